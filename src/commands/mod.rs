@@ -1,0 +1,4 @@
+//! One module per `gaitmap` subcommand: its clap arguments and a thin `run` over library
+//! code. `main.rs` only dispatches here.
+
+pub mod analyze;

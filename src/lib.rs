@@ -1,0 +1,7 @@
+//! gaitmap: MAP-Elites over walking gaits of legged robots simulated in MuJoCo, and the
+//! multi-objective analysis of the paper "Multi-objective Analysis of MAP-Elites
+//! Performance". See SPEC.md for the experiment; modules follow its sections.
+
+pub mod commands;
+pub mod sim;
+pub mod stats;

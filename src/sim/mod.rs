@@ -1,0 +1,513 @@
+//! Our thin safe layer over MuJoCo 2.2 (bound with bindgen in `build.rs`).
+//!
+//! [`Model`] owns one compiled `mjModel` (shared read-only between threads), and
+//! [`Simulation`] owns one `mjData` stepped through `&mut self` on one thread at a time.
+//! MuJoCo's fatal errors come back as [`SimError`] through the C shim in `shim.c`; its
+//! warnings are counted per simulation. This module knows nothing about robots or gaits.
+
+mod ffi;
+
+use std::ffi::{CStr, CString, c_char, c_int};
+use std::path::Path;
+use std::ptr::NonNull;
+use std::sync::{Arc, Once};
+
+/// Errors from MuJoCo, each carrying MuJoCo's own message.
+#[derive(Debug, thiserror::Error, Clone, PartialEq)]
+pub enum SimError {
+    #[error("MuJoCo could not load model {name}: {message}")]
+    Load { name: String, message: String },
+    #[error("MuJoCo error: {0}")]
+    Runtime(String),
+    #[error(
+        "MuJoCo library version {library} does not match the headers gaitmap was built with ({header}); rebuild gaitmap"
+    )]
+    VersionMismatch { header: i32, library: i32 },
+    #[error("no {kind} named {name:?} in the model")]
+    UnknownName { kind: &'static str, name: String },
+}
+
+const ERR_LEN: usize = 1024;
+
+/// MuJoCo's version as the headers state it, e.g. 222.
+pub const HEADER_VERSION: i32 = ffi::mjVERSION_HEADER as i32;
+
+static INIT: Once = Once::new();
+
+/// Installs the error handlers once per process and checks the linked library against the
+/// headers. Every constructor calls it; it costs nothing after the first call.
+fn init() -> Result<(), SimError> {
+    // SAFETY: gm_install_handlers only assigns MuJoCo's two global handler pointers; the
+    // Once makes the write happen before any other MuJoCo call of this process.
+    INIT.call_once(|| unsafe { ffi::gm_install_handlers() });
+    let library = library_version();
+    if library != HEADER_VERSION {
+        return Err(SimError::VersionMismatch {
+            header: HEADER_VERSION,
+            library,
+        });
+    }
+    Ok(())
+}
+
+/// The linked library's version number, e.g. 222.
+pub fn library_version() -> i32 {
+    // SAFETY: mj_version reads a compile-time constant of the library.
+    unsafe { ffi::mj_version() }
+}
+
+/// The linked library's version string, e.g. "2.2.2".
+pub fn version_string() -> String {
+    // SAFETY: mj_versionString returns a pointer to a static NUL-terminated string.
+    unsafe { CStr::from_ptr(ffi::mj_versionString()) }
+        .to_string_lossy()
+        .into_owned()
+}
+
+fn message(buf: &[c_char]) -> String {
+    let bytes: Vec<u8> = buf
+        .iter()
+        .take_while(|&&c| c != 0)
+        .map(|&c| c as u8)
+        .collect();
+    String::from_utf8_lossy(&bytes).trim().to_string()
+}
+
+/// A compiled model. Read-only after loading, so it is shared between threads.
+#[derive(Debug)]
+pub struct Model {
+    ptr: NonNull<ffi::mjModel>,
+    name: String,
+    compiler_warning: Option<String>,
+}
+
+// SAFETY: the mjModel is never written after mj_loadXML returns (all our accessors take
+// &self and MuJoCo's simulation functions take `const mjModel*`), so moving it to or
+// sharing it between threads is sound.
+unsafe impl Send for Model {}
+// SAFETY: as above: concurrent reads of an immutable C struct.
+unsafe impl Sync for Model {}
+
+impl Model {
+    /// Compiles an MJCF document held in memory; `name` labels it in messages.
+    pub fn from_xml(name: &str, xml: &str) -> Result<Model, SimError> {
+        let file_name = if name.ends_with(".xml") {
+            name.to_string()
+        } else {
+            format!("{name}.xml")
+        };
+        let load_error = |message: String| SimError::Load {
+            name: name.to_string(),
+            message,
+        };
+        let c_name = CString::new(file_name).map_err(|_| load_error("name contains NUL".into()))?;
+        let len =
+            c_int::try_from(xml.len()).map_err(|_| load_error("document too large".into()))?;
+        Self::load(name, &c_name, Some(xml.as_bytes()), len)
+    }
+
+    /// Compiles an MJCF file (relative includes and assets resolve against its folder).
+    pub fn from_file(path: &Path) -> Result<Model, SimError> {
+        let name = path.display().to_string();
+        let c_path =
+            CString::new(path.as_os_str().as_encoded_bytes()).map_err(|_| SimError::Load {
+                name: name.clone(),
+                message: "path contains NUL".into(),
+            })?;
+        Self::load(&name, &c_path, None, 0)
+    }
+
+    fn load(name: &str, c_name: &CStr, xml: Option<&[u8]>, len: c_int) -> Result<Model, SimError> {
+        init()?;
+        let mut err = [0 as c_char; ERR_LEN];
+        let mut out: *mut ffi::mjModel = std::ptr::null_mut();
+        let xml_ptr = xml.map_or(std::ptr::null(), |x| x.as_ptr() as *const c_char);
+        // SAFETY: c_name is NUL-terminated; xml_ptr is either null or points at `len`
+        // readable bytes that outlive the call (the shim copies them); err and out are
+        // valid for writes of the sizes given.
+        let rc = unsafe {
+            ffi::gm_load_xml(
+                c_name.as_ptr(),
+                xml_ptr,
+                len,
+                &mut out,
+                err.as_mut_ptr(),
+                ERR_LEN as c_int,
+            )
+        };
+        let text = message(&err);
+        match NonNull::new(out) {
+            Some(ptr) if rc == 0 => Ok(Model {
+                ptr,
+                name: name.to_string(),
+                compiler_warning: (!text.is_empty()).then_some(text),
+            }),
+            _ => Err(SimError::Load {
+                name: name.to_string(),
+                message: if text.is_empty() {
+                    "unknown error".into()
+                } else {
+                    text
+                },
+            }),
+        }
+    }
+
+    fn raw(&self) -> &ffi::mjModel {
+        // SAFETY: ptr came from a successful mj_loadXML and stays valid until Drop.
+        unsafe { self.ptr.as_ref() }
+    }
+
+    /// The name the model was loaded under.
+    pub fn name(&self) -> &str {
+        &self.name
+    }
+
+    /// The compiler's warning, if MuJoCo gave one while loading.
+    pub fn compiler_warning(&self) -> Option<&str> {
+        self.compiler_warning.as_deref()
+    }
+
+    pub fn timestep_s(&self) -> f64 {
+        self.raw().opt.timestep
+    }
+    pub fn gravity(&self) -> [f64; 3] {
+        self.raw().opt.gravity
+    }
+    pub fn nq(&self) -> usize {
+        self.raw().nq as usize
+    }
+    pub fn nv(&self) -> usize {
+        self.raw().nv as usize
+    }
+    /// Number of actuators (= length of `ctrl`).
+    pub fn nu(&self) -> usize {
+        self.raw().nu as usize
+    }
+    /// Number of joints, including the free joint of a floating base.
+    pub fn njnt(&self) -> usize {
+        self.raw().njnt as usize
+    }
+    pub fn nbody(&self) -> usize {
+        self.raw().nbody as usize
+    }
+    pub fn ngeom(&self) -> usize {
+        self.raw().ngeom as usize
+    }
+
+    fn slice<T>(&self, ptr: *const T, len: usize) -> &[T] {
+        if len == 0 {
+            return &[];
+        }
+        // SAFETY: MuJoCo allocates every per-element model array with the length given by
+        // the matching size field, and the model is immutable while borrowed.
+        unsafe { std::slice::from_raw_parts(ptr, len) }
+    }
+
+    fn id(&self, kind: &'static str, obj: ffi::mjtObj, name: &str) -> Result<usize, SimError> {
+        let unknown = || SimError::UnknownName {
+            kind,
+            name: name.to_string(),
+        };
+        let c = CString::new(name).map_err(|_| unknown())?;
+        // SAFETY: the model is valid and c is NUL-terminated.
+        let id = unsafe { ffi::mj_name2id(self.ptr.as_ptr(), obj as c_int, c.as_ptr()) };
+        usize::try_from(id).map_err(|_| unknown())
+    }
+
+    fn name_of(&self, adr: c_int) -> String {
+        let names = self.slice(self.raw().names, self.raw().nnames as usize);
+        let start = adr as usize;
+        let end = names[start..]
+            .iter()
+            .position(|&c| c == 0)
+            .map_or(names.len(), |p| start + p);
+        names[start..end].iter().map(|&c| c as u8 as char).collect()
+    }
+
+    pub fn body_id(&self, name: &str) -> Result<usize, SimError> {
+        self.id("body", ffi::mjtObj__mjOBJ_BODY, name)
+    }
+    pub fn joint_id(&self, name: &str) -> Result<usize, SimError> {
+        self.id("joint", ffi::mjtObj__mjOBJ_JOINT, name)
+    }
+    pub fn actuator_id(&self, name: &str) -> Result<usize, SimError> {
+        self.id("actuator", ffi::mjtObj__mjOBJ_ACTUATOR, name)
+    }
+
+    pub fn joint_name(&self, id: usize) -> String {
+        self.name_of(self.slice(self.raw().name_jntadr, self.njnt())[id])
+    }
+    pub fn actuator_name(&self, id: usize) -> String {
+        self.name_of(self.slice(self.raw().name_actuatoradr, self.nu())[id])
+    }
+    pub fn body_name(&self, id: usize) -> String {
+        self.name_of(self.slice(self.raw().name_bodyadr, self.nbody())[id])
+    }
+
+    /// Joint types as MuJoCo numbers them (0 free, 1 ball, 2 slide, 3 hinge).
+    pub fn joint_type(&self, id: usize) -> i32 {
+        self.slice(self.raw().jnt_type, self.njnt())[id]
+    }
+    /// Joint limits `[lo, hi]` (radians for hinges).
+    pub fn joint_range(&self, id: usize) -> [f64; 2] {
+        let r = self.slice(self.raw().jnt_range, 2 * self.njnt());
+        [r[2 * id], r[2 * id + 1]]
+    }
+    /// Address of the joint's first coordinate in `qpos`.
+    pub fn joint_qpos_adr(&self, id: usize) -> usize {
+        self.slice(self.raw().jnt_qposadr, self.njnt())[id] as usize
+    }
+    /// Joint id driven by the actuator (every gaitmap actuator drives one joint).
+    pub fn actuator_joint(&self, id: usize) -> usize {
+        self.slice(self.raw().actuator_trnid, 2 * self.nu())[2 * id] as usize
+    }
+    pub fn actuator_ctrl_range(&self, id: usize) -> [f64; 2] {
+        let r = self.slice(self.raw().actuator_ctrlrange, 2 * self.nu());
+        [r[2 * id], r[2 * id + 1]]
+    }
+    pub fn actuator_force_range(&self, id: usize) -> [f64; 2] {
+        let r = self.slice(self.raw().actuator_forcerange, 2 * self.nu());
+        [r[2 * id], r[2 * id + 1]]
+    }
+    /// Proportional gain of a position actuator (first gain parameter).
+    pub fn actuator_gain(&self, id: usize) -> f64 {
+        let g = self.slice(
+            self.raw().actuator_gainprm,
+            ffi::mjNGAIN as usize * self.nu(),
+        );
+        g[ffi::mjNGAIN as usize * id]
+    }
+    pub fn body_mass_kg(&self, id: usize) -> f64 {
+        self.slice(self.raw().body_mass, self.nbody())[id]
+    }
+    /// Total mass of all bodies (the world body has none).
+    pub fn total_mass_kg(&self) -> f64 {
+        self.slice(self.raw().body_mass, self.nbody()).iter().sum()
+    }
+    /// Sliding friction coefficient of every geom.
+    pub fn geom_sliding_friction(&self) -> Vec<f64> {
+        let f = self.slice(self.raw().geom_friction, 3 * self.ngeom());
+        f.chunks(3).map(|c| c[0]).collect()
+    }
+    /// Initial generalized coordinates as compiled.
+    pub fn qpos0(&self) -> &[f64] {
+        self.slice(self.raw().qpos0, self.nq())
+    }
+}
+
+impl Drop for Model {
+    fn drop(&mut self) {
+        // SAFETY: ptr came from mj_loadXML and is freed exactly once, here. Every
+        // Simulation holds an Arc<Model>, so no mjData outlives its model.
+        unsafe { ffi::mj_deleteModel(self.ptr.as_ptr()) }
+    }
+}
+
+/// Warnings MuJoCo counts per simulation (a subset of `mjtWarning`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Warning {
+    /// Bad number in the accelerations: MuJoCo reset the state to `qpos0`.
+    BadQacc,
+    BadQpos,
+    BadQvel,
+    ContactFull,
+    ConstraintFull,
+}
+
+impl Warning {
+    fn index(self) -> usize {
+        (match self {
+            Warning::BadQacc => ffi::mjtWarning__mjWARN_BADQACC,
+            Warning::BadQpos => ffi::mjtWarning__mjWARN_BADQPOS,
+            Warning::BadQvel => ffi::mjtWarning__mjWARN_BADQVEL,
+            Warning::ContactFull => ffi::mjtWarning__mjWARN_CONTACTFULL,
+            Warning::ConstraintFull => ffi::mjtWarning__mjWARN_CNSTRFULL,
+        }) as usize
+    }
+}
+
+/// One running simulation of a model: owns its `mjData`.
+#[derive(Debug)]
+pub struct Simulation {
+    model: Arc<Model>,
+    data: NonNull<ffi::mjData>,
+    /// Steps taken since creation (MuJoCo's own `time` goes back to 0 on a reset).
+    steps: u64,
+}
+
+// SAFETY: an mjData is plain heap memory owned by this value alone; it may move to another
+// thread. It is not Sync: every mutation goes through &mut self.
+unsafe impl Send for Simulation {}
+
+impl Simulation {
+    /// A fresh simulation at the model's initial state, with `mj_forward` applied.
+    pub fn new(model: Arc<Model>) -> Result<Simulation, SimError> {
+        init()?;
+        let mut err = [0 as c_char; ERR_LEN];
+        let mut out: *mut ffi::mjData = std::ptr::null_mut();
+        // SAFETY: the model is valid for the lifetime of the Arc; err/out are writable.
+        let rc = unsafe {
+            ffi::gm_make_data(
+                model.ptr.as_ptr(),
+                &mut out,
+                err.as_mut_ptr(),
+                ERR_LEN as c_int,
+            )
+        };
+        let data = match NonNull::new(out) {
+            Some(d) if rc == 0 => d,
+            _ => return Err(SimError::Runtime(message(&err))),
+        };
+        let mut sim = Simulation {
+            model,
+            data,
+            steps: 0,
+        };
+        sim.forward()?;
+        Ok(sim)
+    }
+
+    pub fn model(&self) -> &Arc<Model> {
+        &self.model
+    }
+
+    fn guarded(
+        &mut self,
+        f: impl FnOnce(*const ffi::mjModel, *mut ffi::mjData, *mut c_char) -> c_int,
+    ) -> Result<(), SimError> {
+        let mut err = [0 as c_char; ERR_LEN];
+        let rc = f(
+            self.model.ptr.as_ptr(),
+            self.data.as_ptr(),
+            err.as_mut_ptr(),
+        );
+        if rc == 0 {
+            Ok(())
+        } else {
+            Err(SimError::Runtime(message(&err)))
+        }
+    }
+
+    /// Advances the simulation by `n` time steps.
+    pub fn step(&mut self, n: u32) -> Result<(), SimError> {
+        let n_c = c_int::try_from(n).unwrap_or(c_int::MAX);
+        // SAFETY: model and data are valid and belong together (data was made from this
+        // model); &mut self guarantees no other access to data during the call.
+        let r = self.guarded(|m, d, e| unsafe { ffi::gm_step(m, d, n_c, e, ERR_LEN as c_int) });
+        self.steps += u64::from(n);
+        r
+    }
+
+    /// Recomputes derived quantities (positions, contacts) without advancing time.
+    pub fn forward(&mut self) -> Result<(), SimError> {
+        // SAFETY: as in `step`.
+        self.guarded(|m, d, e| unsafe { ffi::gm_forward(m, d, e, ERR_LEN as c_int) })
+    }
+
+    /// Resets the state to the model's initial state (MuJoCo's `mj_resetData`).
+    pub fn reset(&mut self) -> Result<(), SimError> {
+        // SAFETY: as in `step`.
+        self.guarded(|m, d, e| unsafe { ffi::gm_reset(m, d, e, ERR_LEN as c_int) })?;
+        self.forward()
+    }
+
+    fn data(&self) -> &ffi::mjData {
+        // SAFETY: data is valid until Drop and only mutated through &mut self.
+        unsafe { self.data.as_ref() }
+    }
+
+    fn slice<T>(&self, ptr: *const T, len: usize) -> &[T] {
+        if len == 0 {
+            return &[];
+        }
+        // SAFETY: MuJoCo allocates each mjData array with the model's matching size, and
+        // the borrow of self keeps data alive and unmodified.
+        unsafe { std::slice::from_raw_parts(ptr, len) }
+    }
+
+    fn slice_mut<T>(&mut self, ptr: *mut T, len: usize) -> &mut [T] {
+        if len == 0 {
+            return &mut [];
+        }
+        // SAFETY: as in `slice`, and &mut self makes the borrow exclusive.
+        unsafe { std::slice::from_raw_parts_mut(ptr, len) }
+    }
+
+    /// MuJoCo's simulation time (goes back to 0 when MuJoCo resets an unstable state).
+    pub fn time_s(&self) -> f64 {
+        self.data().time
+    }
+    /// Steps taken through [`Simulation::step`] since this simulation was created.
+    pub fn steps(&self) -> u64 {
+        self.steps
+    }
+    pub fn qpos(&self) -> &[f64] {
+        self.slice(self.data().qpos, self.model.nq())
+    }
+    pub fn qpos_mut(&mut self) -> &mut [f64] {
+        let (p, n) = (self.data().qpos, self.model.nq());
+        self.slice_mut(p, n)
+    }
+    pub fn qvel(&self) -> &[f64] {
+        self.slice(self.data().qvel, self.model.nv())
+    }
+    pub fn qvel_mut(&mut self) -> &mut [f64] {
+        let (p, n) = (self.data().qvel, self.model.nv());
+        self.slice_mut(p, n)
+    }
+    pub fn ctrl(&self) -> &[f64] {
+        self.slice(self.data().ctrl, self.model.nu())
+    }
+    /// Actuator inputs; for gaitmap's position servos these are the joint set points.
+    pub fn ctrl_mut(&mut self) -> &mut [f64] {
+        let (p, n) = (self.data().ctrl, self.model.nu());
+        self.slice_mut(p, n)
+    }
+    /// Actuator forces (torques, N·m) of the last step.
+    pub fn actuator_force(&self) -> &[f64] {
+        self.slice(self.data().actuator_force, self.model.nu())
+    }
+    /// World position of a body's frame (after the last step or forward).
+    pub fn body_position(&self, body: usize) -> [f64; 3] {
+        let x = self.slice(self.data().xpos, 3 * self.model.nbody());
+        [x[3 * body], x[3 * body + 1], x[3 * body + 2]]
+    }
+    /// World orientation of a body's frame as a unit quaternion (w, x, y, z).
+    pub fn body_quaternion(&self, body: usize) -> [f64; 4] {
+        let q = self.slice(self.data().xquat, 4 * self.model.nbody());
+        [
+            q[4 * body],
+            q[4 * body + 1],
+            q[4 * body + 2],
+            q[4 * body + 3],
+        ]
+    }
+    /// Number of active contacts.
+    pub fn contact_count(&self) -> usize {
+        self.data().ncon as usize
+    }
+
+    /// How often MuJoCo raised `w` since the last [`Simulation::clear_warnings`] (MuJoCo's
+    /// own reset after BADQACC clears the counters and then counts that warning once).
+    pub fn warning_count(&self, w: Warning) -> u32 {
+        self.data().warning[w.index()].number.max(0) as u32
+    }
+
+    pub fn clear_warnings(&mut self) {
+        // SAFETY: exclusive access through &mut self; warning is a plain array in mjData.
+        let d = unsafe { self.data.as_mut() };
+        for w in d.warning.iter_mut() {
+            w.number = 0;
+            w.lastinfo = 0;
+        }
+    }
+}
+
+impl Drop for Simulation {
+    fn drop(&mut self) {
+        // SAFETY: data came from mj_makeData and is freed exactly once, here; the Arc keeps
+        // its model alive until after this.
+        unsafe { ffi::mj_deleteData(self.data.as_ptr()) }
+    }
+}

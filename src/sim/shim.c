@@ -1,0 +1,133 @@
+/* See shim.h. The error handler longjmps back into the guarded call that is running on
+ * the same thread; only C frames lie between setjmp and longjmp. */
+#include "shim.h"
+
+#include <setjmp.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+static _Thread_local jmp_buf* gm_jump = NULL;
+static _Thread_local char gm_error_msg[1024];
+static _Thread_local char gm_warning_msg[1024];
+static _Thread_local long gm_warning_count = 0;
+
+static void gm_copy(char* dst, int dst_sz, const char* src) {
+  if (dst == NULL || dst_sz <= 0) return;
+  strncpy(dst, src ? src : "", (size_t)dst_sz - 1);
+  dst[dst_sz - 1] = '\0';
+}
+
+static void gm_error_handler(const char* msg) {
+  gm_copy(gm_error_msg, (int)sizeof gm_error_msg, msg);
+  if (gm_jump != NULL) longjmp(*gm_jump, 1);
+  /* Not inside a guarded call: MuJoCo cannot continue, so say why before stopping. */
+  fprintf(stderr, "gaitmap: fatal MuJoCo error outside a guarded call: %s\n", msg);
+  abort();
+}
+
+static void gm_warning_handler(const char* msg) {
+  gm_copy(gm_warning_msg, (int)sizeof gm_warning_msg, msg);
+  gm_warning_count++;
+}
+
+void gm_install_handlers(void) {
+  mju_user_error = gm_error_handler;
+  mju_user_warning = gm_warning_handler;
+}
+
+long gm_thread_warning_count(void) { return gm_warning_count; }
+const char* gm_thread_last_warning(void) { return gm_warning_msg; }
+
+#define GM_GUARD_BEGIN(err, err_sz)                 \
+  jmp_buf gm_buf;                                   \
+  jmp_buf* gm_prev = gm_jump;                       \
+  if (setjmp(gm_buf) != 0) {                        \
+    gm_jump = gm_prev;                              \
+    gm_copy(err, err_sz, gm_error_msg);             \
+    return 1;                                       \
+  }                                                 \
+  gm_jump = &gm_buf;
+
+#define GM_GUARD_END() gm_jump = gm_prev;
+
+int gm_load_xml(const char* name, const char* xml, int xml_len, mjModel** out,
+                char* err, int err_sz) {
+  /* volatile: these are read after a longjmp back into this frame. */
+  mjVFS* volatile vfs = NULL;
+  *out = NULL;
+  gm_copy(err, err_sz, "");
+  {
+    jmp_buf gm_buf;
+    jmp_buf* gm_prev = gm_jump;
+    if (setjmp(gm_buf) != 0) {
+      gm_jump = gm_prev;
+      gm_copy(err, err_sz, gm_error_msg);
+      if (vfs != NULL) {
+        mj_deleteVFS(vfs);
+        free(vfs);
+      }
+      return 1;
+    }
+    gm_jump = &gm_buf;
+    if (xml != NULL) {
+      vfs = (mjVFS*)malloc(sizeof(mjVFS));
+      if (vfs == NULL) {
+        gm_jump = gm_prev;
+        gm_copy(err, err_sz, "out of memory allocating the virtual file system");
+        return 1;
+      }
+      mj_defaultVFS(vfs);
+      int rc = mj_makeEmptyFileVFS(vfs, name, xml_len);
+      if (rc != 0) {
+        gm_jump = gm_prev;
+        mj_deleteVFS(vfs);
+        free(vfs);
+        gm_copy(err, err_sz, "could not create the model's entry in MuJoCo's virtual file system");
+        return 1;
+      }
+      int idx = mj_findFileVFS(vfs, name);
+      memcpy(vfs->filedata[idx], xml, (size_t)xml_len);
+    }
+    *out = mj_loadXML(name, vfs, err, err_sz);
+    gm_jump = gm_prev;
+  }
+  if (vfs != NULL) {
+    mj_deleteVFS(vfs);
+    free(vfs);
+  }
+  return *out == NULL ? 1 : 0;
+}
+
+int gm_make_data(const mjModel* m, mjData** out, char* err, int err_sz) {
+  *out = NULL;
+  GM_GUARD_BEGIN(err, err_sz)
+  *out = mj_makeData(m);
+  GM_GUARD_END()
+  if (*out == NULL) {
+    gm_copy(err, err_sz, "mj_makeData returned NULL (out of memory?)");
+    return 1;
+  }
+  return 0;
+}
+
+int gm_step(const mjModel* m, mjData* d, int nstep, char* err, int err_sz) {
+  GM_GUARD_BEGIN(err, err_sz)
+  for (int i = 0; i < nstep; i++) mj_step(m, d);
+  GM_GUARD_END()
+  return 0;
+}
+
+int gm_forward(const mjModel* m, mjData* d, char* err, int err_sz) {
+  GM_GUARD_BEGIN(err, err_sz)
+  mj_forward(m, d);
+  GM_GUARD_END()
+  return 0;
+}
+
+int gm_reset(const mjModel* m, mjData* d, char* err, int err_sz) {
+  GM_GUARD_BEGIN(err, err_sz)
+  mj_resetData(m, d);
+  GM_GUARD_END()
+  return 0;
+}
