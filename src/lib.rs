@@ -3,5 +3,7 @@
 //! Performance". See SPEC.md for the experiment; modules follow its sections.
 
 pub mod commands;
+pub mod controller;
+pub mod morphology;
 pub mod sim;
 pub mod stats;

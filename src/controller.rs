@@ -1,0 +1,338 @@
+//! The open-loop gait controller of SPEC §2: genome → one periodic set point per joint.
+//!
+//! A genome is a flat vector of genes laid out unit by unit (see
+//! [`crate::morphology::ControlUnit`]): a left/right pair has `phase, phase_diff, duty, v0,
+//! v1`; a midline joint `phase, duty, v0, v1`. This module knows the layout and the
+//! waveform; it does not step the simulation or judge gaits.
+
+use crate::morphology::{ControlUnit, Robot};
+use crate::sim::{Model, SimError};
+
+/// Smallest duty cycle; D is kept in [ε, 1 − ε] so the waveform never divides by zero.
+pub const DUTY_EPSILON: f64 = 1e-3;
+
+/// What a gene means, which decides how mutation treats it (SPEC §5: v0/v1 are bounded,
+/// phases and d are not).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum GeneKind {
+    Phase,
+    PhaseDiff,
+    Duty,
+    V0,
+    V1,
+}
+
+impl GeneKind {
+    /// Whether the gene lives in [−1, 1] (the extreme values); the others are unbounded.
+    pub fn is_bounded(self) -> bool {
+        matches!(self, GeneKind::V0 | GeneKind::V1)
+    }
+    fn suffix(self) -> &'static str {
+        match self {
+            GeneKind::Phase => "phase",
+            GeneKind::PhaseDiff => "phase_diff",
+            GeneKind::Duty => "duty",
+            GeneKind::V0 => "v0",
+            GeneKind::V1 => "v1",
+        }
+    }
+    /// The neutral genome's value (SPEC §2): d = 0.5, everything else 0.
+    pub fn neutral(self) -> f64 {
+        if self == GeneKind::Duty { 0.5 } else { 0.0 }
+    }
+}
+
+/// One named gene of a robot's genome.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Gene {
+    pub name: String,
+    pub kind: GeneKind,
+}
+
+/// Names and kinds of a robot's genes, in genome order.
+pub fn genome_layout(robot: &Robot) -> Vec<Gene> {
+    let mut genes = Vec::new();
+    for unit in robot.control_units() {
+        let (name, kinds): (&str, &[GeneKind]) = match &unit {
+            ControlUnit::Pair { name, .. } => (
+                name,
+                &[
+                    GeneKind::Phase,
+                    GeneKind::PhaseDiff,
+                    GeneKind::Duty,
+                    GeneKind::V0,
+                    GeneKind::V1,
+                ],
+            ),
+            ControlUnit::Midline { name, .. } => (
+                name,
+                &[GeneKind::Phase, GeneKind::Duty, GeneKind::V0, GeneKind::V1],
+            ),
+        };
+        for &kind in kinds {
+            genes.push(Gene {
+                name: format!("{name}.{}", kind.suffix()),
+                kind,
+            });
+        }
+    }
+    genes
+}
+
+/// The neutral genome: standing still (all set points 0).
+pub fn neutral_genome(robot: &Robot) -> Vec<f64> {
+    genome_layout(robot)
+        .iter()
+        .map(|g| g.kind.neutral())
+        .collect()
+}
+
+/// The triangle wrap of SPEC §2 mapping an unbounded d onto D ∈ [0, 1] without jumps:
+/// D = d − ⌊d⌋ when ⌊d⌋ is even, ⌈d⌉ − d otherwise. (⌊d⌋ + 1 stands for ⌈d⌉ so that the
+/// odd integers themselves map to 1, their limit from both sides, not to 0.)
+pub fn wrap_duty(d: f64) -> f64 {
+    let fl = d.floor();
+    if (fl as i64).rem_euclid(2) == 0 {
+        d - fl
+    } else {
+        fl + 1.0 - d
+    }
+}
+
+/// Set point in [−1, 1] units at phase position τ ∈ [0, 1) (SPEC §2): rising from v0 to v1
+/// over the duty cycle D, falling back over the rest.
+pub fn waveform(tau: f64, duty: f64, v0: f64, v1: f64) -> f64 {
+    if tau < duty {
+        v0 + (v1 - v0) * tau / duty
+    } else {
+        v1 - (v1 - v0) * (tau - duty) / (1.0 - duty)
+    }
+}
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct JointWave {
+    actuator: usize,
+    phase: f64,
+    duty: f64,
+    v0_rad: f64,
+    v1_rad: f64,
+}
+
+/// How a robot's genome reaches its actuators: actuator index and half-range of every
+/// joint of every unit. Built once per model.
+#[derive(Debug, Clone)]
+pub struct Controller {
+    /// Per unit: the actuators it drives, left first for pairs.
+    units: Vec<Vec<(usize, f64)>>,
+    gene_names: Vec<String>,
+    nu: usize,
+    period_s: f64,
+}
+
+/// Errors in the genome handed to the controller.
+#[derive(Debug, thiserror::Error, PartialEq)]
+pub enum GenomeError {
+    #[error("genome has {got} genes but {robot} needs {expected}")]
+    WrongLength {
+        robot: String,
+        expected: usize,
+        got: usize,
+    },
+    #[error("gene {index} ({name}) is not a finite number")]
+    NotFinite { index: usize, name: String },
+}
+
+impl Controller {
+    pub fn new(robot: &Robot, model: &Model, period_s: f64) -> Result<Controller, SimError> {
+        let half_range = |joint: &str| -> Result<(usize, f64), SimError> {
+            let a = model.actuator_id(joint)?;
+            let [lo, hi] = model.actuator_ctrl_range(a);
+            Ok((a, (hi - lo) / 2.0))
+        };
+        let mut units = Vec::new();
+        for unit in robot.control_units() {
+            units.push(match unit {
+                ControlUnit::Pair { left, right, .. } => {
+                    vec![half_range(&left)?, half_range(&right)?]
+                }
+                ControlUnit::Midline { joint, .. } => vec![half_range(&joint)?],
+            });
+        }
+        Ok(Controller {
+            units,
+            gene_names: genome_layout(robot).into_iter().map(|g| g.name).collect(),
+            nu: model.nu(),
+            period_s,
+        })
+    }
+
+    pub fn genome_len(&self) -> usize {
+        self.gene_names.len()
+    }
+
+    /// Decodes a genome into per-joint waves; checked once per evaluation.
+    pub fn gait(&self, robot_name: &str, genome: &[f64]) -> Result<Gait, GenomeError> {
+        if genome.len() != self.genome_len() {
+            return Err(GenomeError::WrongLength {
+                robot: robot_name.to_string(),
+                expected: self.genome_len(),
+                got: genome.len(),
+            });
+        }
+        if let Some(index) = genome.iter().position(|g| !g.is_finite()) {
+            return Err(GenomeError::NotFinite {
+                index,
+                name: self.gene_names[index].clone(),
+            });
+        }
+        let mut waves = Vec::with_capacity(self.nu);
+        let mut g = genome;
+        for unit in &self.units {
+            // Pair: phase, phase_diff, duty, v0, v1; midline: phase, duty, v0, v1.
+            let (phases, shape, used) = match unit.len() {
+                2 => ([g[0], g[0] + g[1]], &g[2..5], 5),
+                _ => ([g[0], g[0]], &g[1..4], 4),
+            };
+            let duty = wrap_duty(shape[0]).clamp(DUTY_EPSILON, 1.0 - DUTY_EPSILON);
+            for (&(actuator, half), phase) in unit.iter().zip(phases) {
+                waves.push(JointWave {
+                    actuator,
+                    phase: phase - phase.floor(),
+                    duty,
+                    v0_rad: shape[1] * half,
+                    v1_rad: shape[2] * half,
+                });
+            }
+            g = &g[used..];
+        }
+        Ok(Gait {
+            waves,
+            period_s: self.period_s,
+        })
+    }
+}
+
+/// A decoded genome: everything needed to compute set points at any time.
+#[derive(Debug, Clone)]
+pub struct Gait {
+    waves: Vec<JointWave>,
+    period_s: f64,
+}
+
+impl Gait {
+    /// Writes every joint's set point (radians) at time `t_s` since the gait started.
+    pub fn set_points(&self, t_s: f64, ctrl: &mut [f64]) {
+        let cycles = t_s / self.period_s;
+        for w in &self.waves {
+            let x = cycles - w.phase;
+            let tau = x - x.floor();
+            ctrl[w.actuator] = waveform(tau, w.duty, w.v0_rad, w.v1_rad);
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::morphology::{robot, to_mjcf};
+    use approx::assert_abs_diff_eq;
+
+    #[test]
+    fn duty_wrap_is_a_triangle() {
+        // Hand values from the paper's "Wrapping d onto [0, 1]" figure.
+        for (d, want) in [
+            (0.3, 0.3),
+            (1.3, 0.7),
+            (2.3, 0.3),
+            (-0.3, 0.3),
+            (-1.3, 0.7),
+            (1.0, 1.0),
+            (2.0, 0.0),
+        ] {
+            assert_abs_diff_eq!(wrap_duty(d), want, epsilon = 1e-12);
+        }
+        // Continuous across the integers.
+        for k in -4..4 {
+            let x = f64::from(k);
+            assert_abs_diff_eq!(wrap_duty(x - 1e-9), wrap_duty(x + 1e-9), epsilon = 1e-8);
+        }
+    }
+
+    #[test]
+    fn waveform_rises_over_duty_and_falls_back() {
+        assert_abs_diff_eq!(waveform(0.0, 0.25, -1.0, 1.0), -1.0);
+        assert_abs_diff_eq!(waveform(0.125, 0.25, -1.0, 1.0), 0.0);
+        assert_abs_diff_eq!(waveform(0.25, 0.25, -1.0, 1.0), 1.0);
+        assert_abs_diff_eq!(waveform(0.625, 0.25, -1.0, 1.0), 0.0);
+        assert_abs_diff_eq!(waveform(1.0 - 1e-12, 0.25, -1.0, 1.0), -1.0, epsilon = 1e-9);
+    }
+
+    fn controller(name: &str) -> (Robot, Controller) {
+        let r = robot(name).unwrap();
+        let m = Model::from_xml(name, &to_mjcf(&r)).unwrap();
+        let c = Controller::new(&r, &m, 1.0).unwrap();
+        (r, c)
+    }
+
+    #[test]
+    fn layout_names_every_gene_once() {
+        for name in crate::morphology::ROBOT_NAMES {
+            let r = robot(name).unwrap();
+            let layout = genome_layout(&r);
+            assert_eq!(layout.len(), r.genome_len());
+            let mut names: Vec<_> = layout.iter().map(|g| g.name.clone()).collect();
+            names.sort();
+            names.dedup();
+            assert_eq!(names.len(), layout.len(), "{name}: duplicate gene names");
+        }
+    }
+
+    #[test]
+    fn neutral_genome_sets_every_joint_to_zero() {
+        let (r, c) = controller("robot5");
+        let gait = c.gait("robot5", &neutral_genome(&r)).unwrap();
+        let mut ctrl = vec![9.0; 14];
+        for t in [0.0, 0.3, 0.77, 5.5] {
+            gait.set_points(t, &mut ctrl);
+            assert!(ctrl.iter().all(|&x| x == 0.0), "{ctrl:?}");
+        }
+    }
+
+    #[test]
+    fn pair_shares_shape_and_differs_by_phase_diff() {
+        let (r, c) = controller("robot2");
+        let mut g = neutral_genome(&r);
+        // front_hip: phase 0.1, phase_diff 0.5, duty 0.5, v0 -1, v1 1.
+        g[..5].copy_from_slice(&[0.1, 0.5, 0.5, -1.0, 1.0]);
+        let gait = c.gait("robot2", &g).unwrap();
+        let mut ctrl = vec![0.0; 6];
+        let m = Model::from_xml("robot2", &to_mjcf(&r)).unwrap();
+        let left = m.actuator_id("front_left_hip").unwrap();
+        let right = m.actuator_id("front_right_hip").unwrap();
+        let half = m.actuator_ctrl_range(left)[1];
+        // At t = 0.1 the left joint is at tau = 0 (v0); the right one half a cycle later.
+        gait.set_points(0.1, &mut ctrl);
+        assert_abs_diff_eq!(ctrl[left], -half, epsilon = 1e-12);
+        assert_abs_diff_eq!(ctrl[right], half, epsilon = 1e-12);
+        gait.set_points(0.6, &mut ctrl);
+        assert_abs_diff_eq!(ctrl[left], half, epsilon = 1e-12);
+        assert_abs_diff_eq!(ctrl[right], -half, epsilon = 1e-12);
+    }
+
+    #[test]
+    fn wrong_genomes_are_rejected_with_names() {
+        let (r, c) = controller("robot3");
+        assert_eq!(
+            c.gait("robot3", &[0.0; 5]).unwrap_err(),
+            GenomeError::WrongLength {
+                robot: "robot3".into(),
+                expected: 24,
+                got: 5
+            }
+        );
+        let mut g = neutral_genome(&r);
+        g[7] = f64::NAN;
+        let e = c.gait("robot3", &g).unwrap_err();
+        assert!(e.to_string().contains("front_knee.duty"), "{e}");
+    }
+}

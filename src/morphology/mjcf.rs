@@ -1,0 +1,285 @@
+//! Writes a [`Robot`] as an MJCF document with quick-xml. Only elements and attributes
+//! that mean the same in MuJoCo 2.2 and 3.x are used, so the files also load in newer
+//! versions.
+
+use super::{Axis, LegPair, Robot, Side};
+use quick_xml::Writer;
+use quick_xml::events::{BytesDecl, BytesEnd, BytesStart, Event};
+
+/// A minimal element tree, serialised in one pass.
+struct Element {
+    name: &'static str,
+    attrs: Vec<(&'static str, String)>,
+    children: Vec<Element>,
+}
+
+impl Element {
+    fn new(name: &'static str) -> Element {
+        Element {
+            name,
+            attrs: Vec::new(),
+            children: Vec::new(),
+        }
+    }
+    fn attr(mut self, key: &'static str, value: impl Into<String>) -> Element {
+        self.attrs.push((key, value.into()));
+        self
+    }
+    fn child(mut self, c: Element) -> Element {
+        self.children.push(c);
+        self
+    }
+    fn push(&mut self, c: Element) {
+        self.children.push(c);
+    }
+
+    fn write(&self, w: &mut Writer<Vec<u8>>) -> std::io::Result<()> {
+        let mut start = BytesStart::new(self.name);
+        for (k, v) in &self.attrs {
+            start.push_attribute((*k, v.as_str()));
+        }
+        if self.children.is_empty() {
+            w.write_event(Event::Empty(start))
+        } else {
+            w.write_event(Event::Start(start))?;
+            for c in &self.children {
+                c.write(w)?;
+            }
+            w.write_event(Event::End(BytesEnd::new(self.name)))
+        }
+    }
+}
+
+/// A number as MJCF wants it: shortest decimal form, rounded to 1e-9 so that sums of
+/// lengths print cleanly (0.3, not 0.30000000000000004).
+fn num(x: f64) -> String {
+    let r = (x * 1e9).round() / 1e9;
+    let s = format!("{r}");
+    if s == "-0" { "0".into() } else { s }
+}
+
+fn vec3(v: [f64; 3]) -> String {
+    format!("{} {} {}", num(v[0]), num(v[1]), num(v[2]))
+}
+
+fn axis(a: Axis) -> String {
+    vec3(a.vector())
+}
+
+/// Hinge joint with the robot's servo damping and armature, limited to ±range.
+fn hinge(robot: &Robot, name: &str, a: Axis, range_rad: f64) -> Element {
+    Element::new("joint")
+        .attr("name", name)
+        .attr("type", "hinge")
+        .attr("axis", axis(a))
+        .attr("limited", "true")
+        .attr("range", format!("{} {}", num(-range_rad), num(range_rad)))
+        .attr("damping", num(robot.servo.damping))
+        .attr("armature", num(robot.servo.armature))
+}
+
+fn position_servo(robot: &Robot, joint: &str, range_rad: f64) -> Element {
+    let t = robot.servo.stall_torque_nm;
+    Element::new("position")
+        .attr("name", joint)
+        .attr("joint", joint)
+        .attr("kp", num(robot.servo.kp))
+        .attr("ctrllimited", "true")
+        .attr(
+            "ctrlrange",
+            format!("{} {}", num(-range_rad), num(range_rad)),
+        )
+        .attr("forcelimited", "true")
+        .attr("forcerange", format!("{} {}", num(-t), num(t)))
+}
+
+/// The leg chain as nested bodies: a joint with no link shares its body with the next.
+fn leg(robot: &Robot, leg: &LegPair, side: Side, attach: [f64; 3]) -> Element {
+    let mut bodies: Vec<Element> = Vec::new();
+    let mut current = Element::new("body")
+        .attr("name", format!("{}_{}", leg.name, side.name()))
+        .attr("pos", vec3(attach));
+    for j in &leg.joints {
+        let name = Robot::leg_joint_name(leg, side, j);
+        current.push(hinge(robot, &name, j.axis, j.range_rad));
+        if j.link_m > 0.0 {
+            current.push(
+                Element::new("geom")
+                    .attr("name", format!("{name}_link"))
+                    .attr("type", "capsule")
+                    .attr("fromto", format!("0 0 0 0 0 {}", num(-j.link_m)))
+                    .attr("size", num(robot.leg_radius_m))
+                    .attr("mass", num(j.link_mass_kg))
+                    .attr("rgba", "0.2 0.2 0.25 1"),
+            );
+            let next = Element::new("body")
+                .attr("name", format!("{name}_end"))
+                .attr("pos", vec3([0.0, 0.0, -j.link_m]));
+            bodies.push(std::mem::replace(&mut current, next));
+        }
+    }
+    // The last body (below the last link) holds nothing: fold the chain without it.
+    let mut chain = bodies.pop().expect("a leg has at least one link");
+    while let Some(mut parent) = bodies.pop() {
+        parent.push(chain);
+        chain = parent;
+    }
+    chain
+}
+
+/// The contents of trunk segment `i` (its box and its legs) in the frame of the body that
+/// holds it, with the segment centred at `centre_x`; the following segments come nested in
+/// a child body behind their spine joint.
+fn segment_parts(robot: &Robot, i: usize, centre_x: f64) -> Vec<Element> {
+    let s = &robot.segments[i];
+    let mut parts = vec![
+        Element::new("geom")
+            .attr("name", format!("segment{i}"))
+            .attr("type", "box")
+            .attr("pos", vec3([centre_x, 0.0, 0.0]))
+            .attr(
+                "size",
+                vec3([s.length_m / 2.0, s.width_m / 2.0, s.height_m / 2.0]),
+            )
+            .attr("mass", num(s.mass_kg))
+            .attr("rgba", "0.85 0.45 0.1 1"),
+    ];
+    for l in robot.legs.iter().filter(|l| l.segment == i) {
+        for side in [Side::Left, Side::Right] {
+            let y = side.sign() * (s.width_m / 2.0 + robot.leg_radius_m);
+            parts.push(leg(robot, l, side, [centre_x + l.x_m, y, 0.0]));
+        }
+    }
+    if let Some(sp) = robot.spine.get(i) {
+        let joint_x = centre_x - s.length_m / 2.0 - sp.gap_m / 2.0;
+        let next_centre = -sp.gap_m / 2.0 - robot.segments[i + 1].length_m / 2.0;
+        let mut next = Element::new("body")
+            .attr("name", format!("segment{}_body", i + 1))
+            .attr("pos", vec3([joint_x, 0.0, 0.0]))
+            .child(hinge(
+                robot,
+                &Robot::spine_joint_name(i),
+                sp.axis,
+                sp.range_rad,
+            ));
+        for p in segment_parts(robot, i + 1, next_centre) {
+            next.push(p);
+        }
+        parts.push(next);
+    }
+    parts
+}
+
+/// The MJCF document of `robot`, ready for `sim::Model::from_xml`.
+pub fn to_mjcf(robot: &Robot) -> String {
+    let f = num(robot.friction);
+    let mut torso = Element::new("body")
+        .attr("name", "torso")
+        .attr("pos", vec3([0.0, 0.0, robot.standing_height_m() + 0.002]))
+        .child(
+            Element::new("joint")
+                .attr("name", "root")
+                .attr("type", "free")
+                .attr("limited", "false")
+                .attr("damping", "0")
+                .attr("armature", "0"),
+        );
+    for p in segment_parts(robot, 0, 0.0) {
+        torso.push(p);
+    }
+
+    let mut actuators = Element::new("actuator");
+    for l in &robot.legs {
+        for j in &l.joints {
+            for side in [Side::Left, Side::Right] {
+                actuators.push(position_servo(
+                    robot,
+                    &Robot::leg_joint_name(l, side, j),
+                    j.range_rad,
+                ));
+            }
+        }
+    }
+    for (i, sp) in robot.spine.iter().enumerate() {
+        actuators.push(position_servo(
+            robot,
+            &Robot::spine_joint_name(i),
+            sp.range_rad,
+        ));
+    }
+
+    let doc = Element::new("mujoco")
+        .attr("model", robot.name)
+        .child(Element::new("compiler").attr("angle", "radian"))
+        .child(
+            Element::new("option")
+                .attr("timestep", num(robot.timestep_s))
+                .attr("gravity", "0 0 -9.81")
+                .attr("integrator", "Euler"),
+        )
+        .child(
+            Element::new("default").child(
+                Element::new("geom")
+                    .attr("contype", "1")
+                    .attr("conaffinity", "0")
+                    .attr("condim", "3")
+                    .attr("friction", format!("{f} 0.005 0.0001")),
+            ),
+        )
+        .child(
+            Element::new("asset")
+                .child(
+                    Element::new("texture")
+                        .attr("name", "grid")
+                        .attr("type", "2d")
+                        .attr("builtin", "checker")
+                        .attr("width", "512")
+                        .attr("height", "512")
+                        .attr("rgb1", "0.25 0.3 0.35")
+                        .attr("rgb2", "0.35 0.4 0.45"),
+                )
+                .child(
+                    Element::new("material")
+                        .attr("name", "grid")
+                        .attr("texture", "grid")
+                        .attr("texrepeat", "8 8")
+                        .attr("reflectance", "0.1"),
+                ),
+        )
+        .child(
+            Element::new("worldbody")
+                .child(
+                    Element::new("light")
+                        .attr("directional", "true")
+                        .attr("pos", "0 0 3")
+                        .attr("dir", "0 0 -1"),
+                )
+                .child(
+                    // Planes are infinite for collisions; the size only sets how it is drawn.
+                    Element::new("geom")
+                        .attr("name", "floor")
+                        .attr("type", "plane")
+                        .attr("size", "5 5 0.05")
+                        .attr("material", "grid")
+                        .attr("contype", "0")
+                        .attr("conaffinity", "1")
+                        .attr("friction", format!("{f} 0.005 0.0001")),
+                )
+                .child(torso),
+        )
+        .child(actuators);
+
+    let mut w = Writer::new_with_indent(Vec::new(), b' ', 2);
+    w.write_event(Event::Decl(BytesDecl::new("1.0", Some("utf-8"), None)))
+        .and_then(|_| {
+            w.write_event(Event::Comment(quick_xml::events::BytesText::new(&format!(
+                " {} — generated by `gaitmap models`; edit src/morphology, not this file ",
+                robot.name
+            ))))
+        })
+        .and_then(|_| doc.write(&mut w))
+        .expect("writing XML into a Vec cannot fail");
+    let mut s = String::from_utf8(w.into_inner()).expect("all our text is UTF-8");
+    s.push('\n');
+    s
+}
