@@ -2,6 +2,7 @@
 //! multi-objective analysis of the paper "Multi-objective Analysis of MAP-Elites
 //! Performance". See SPEC.md for the experiment; modules follow its sections.
 
+pub mod behaviour;
 pub mod commands;
 pub mod controller;
 pub mod morphology;
