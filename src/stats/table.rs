@@ -1,0 +1,391 @@
+//! Writing an [`Analysis`]: `effects.csv` (one row per comparison), and the effect-size
+//! tables in Markdown and LaTeX in the layout of the paper's Table III — lower triangle,
+//! row a against column b, significant deltas in bold, the implied order beneath. Only
+//! formatting; every number comes from the analysis.
+
+use std::fmt::Write;
+
+use super::order::Notation;
+use super::{Analysis, Comparison, EffectTable, Measure};
+
+/// The header of effects.csv.
+pub const CSV_COLUMNS: [&str; 16] = [
+    "parameter",
+    "a",
+    "b",
+    "measure",
+    "delta",
+    "ci_low",
+    "ci_high",
+    "q25",
+    "q75",
+    "significant",
+    "groups",
+    "n_a",
+    "n_b",
+    "grouped_by",
+    "confidence",
+    "resamples",
+];
+
+/// effects.csv: one row per comparison, full precision.
+pub fn render_csv(analysis: &Analysis) -> String {
+    let mut w = csv::Writer::from_writer(Vec::new());
+    let memory = "writing CSV to memory cannot fail";
+    w.write_record(CSV_COLUMNS).expect(memory);
+    for c in analysis.comparisons() {
+        let i = &c.interval;
+        w.write_record([
+            c.parameter.name().to_string(),
+            c.a.clone(),
+            c.b.clone(),
+            c.measure.name().to_string(),
+            c.delta.to_string(),
+            i.low.to_string(),
+            i.high.to_string(),
+            i.q25.to_string(),
+            i.q75.to_string(),
+            c.significant.to_string(),
+            c.groups.to_string(),
+            c.n_a.to_string(),
+            c.n_b.to_string(),
+            c.parameter.grouping().replace(", ", "+"),
+            analysis.options.confidence.to_string(),
+            analysis.options.resamples.to_string(),
+        ])
+        .expect(memory);
+    }
+    String::from_utf8(w.into_inner().expect(memory)).expect("CSV of UTF-8 strings is UTF-8")
+}
+
+/// A delta as the paper prints it: sign and three decimals (no "−0.000").
+fn signed(x: f64) -> String {
+    let s = format!("{x:+.3}");
+    if s == "-0.000" { "+0.000".into() } else { s }
+}
+
+fn measure_heading(measure: Measure) -> String {
+    match measure {
+        Measure::Pareto => "Pareto delta d_ab over (precision, coverage)".into(),
+        m => format!("Cliff's delta δ_ab on {}", m.name()),
+    }
+}
+
+fn percent(confidence: f64) -> String {
+    format!("{}", (confidence * 1000.0).round() / 10.0)
+}
+
+/// All tables as Markdown, measure by measure (the Pareto delta first, as Table III).
+pub fn render_markdown(analysis: &Analysis) -> String {
+    let o = &analysis.options;
+    let mut md = String::new();
+    let _ = writeln!(md, "# Effect sizes\n");
+    let _ = writeln!(
+        md,
+        "{} runs. Row a against column b: a delta > 0 means a tends to be better. \
+         Intervals: {} % stratified percentile bootstrap, B = {}, seed {}; \
+         **bold** when the interval excludes 0.",
+        analysis.runs,
+        percent(o.confidence),
+        o.resamples,
+        o.seed
+    );
+    let mut last_measure = None;
+    for table in &analysis.tables {
+        if last_measure != Some(table.measure) {
+            let _ = writeln!(md, "\n## {}", measure_heading(table.measure));
+            last_measure = Some(table.measure);
+        }
+        markdown_table(&mut md, table);
+    }
+    md
+}
+
+fn markdown_table(md: &mut String, t: &EffectTable) {
+    let _ = writeln!(
+        md,
+        "\n### {} (grouped by {})\n",
+        t.parameter.title(),
+        t.parameter.grouping()
+    );
+    let columns = &t.values[..t.values.len() - 1];
+    let _ = writeln!(md, "| a \\ b | {} |", columns.join(" | "));
+    let _ = writeln!(md, "|---|{}", "---|".repeat(columns.len()));
+    for (row, a) in t.values.iter().enumerate().skip(1) {
+        let cells: Vec<String> = columns
+            .iter()
+            .enumerate()
+            .map(|(col, b)| match (col < row, t.cell(a, b)) {
+                (false, _) => String::new(),
+                (true, None) => "–".into(),
+                (true, Some(c)) => markdown_cell(c),
+            })
+            .collect();
+        let _ = writeln!(md, "| {a} | {} |", cells.join(" | "));
+    }
+    let labels: Vec<String> = t.values.clone();
+    let order = t.order.render(&labels, Notation::Unicode);
+    if order.is_empty() {
+        let _ = writeln!(md, "\nOrder: none (no significant difference)");
+    } else {
+        let _ = writeln!(md, "\nOrder: {order}");
+    }
+}
+
+fn markdown_cell(c: &Comparison) -> String {
+    let delta = signed(c.delta);
+    let delta = if c.significant {
+        format!("**{delta}**")
+    } else {
+        delta
+    };
+    format!(
+        "{delta} [{}, {}]",
+        signed(c.interval.low),
+        signed(c.interval.high)
+    )
+}
+
+/// Escapes text for LaTeX.
+fn latex_text(s: &str) -> String {
+    let mut out = String::with_capacity(s.len());
+    for ch in s.chars() {
+        match ch {
+            '&' | '%' | '$' | '#' | '_' | '{' | '}' => {
+                out.push('\\');
+                out.push(ch);
+            }
+            '\\' => out.push_str("\\textbackslash{}"),
+            '~' => out.push_str("\\textasciitilde{}"),
+            '^' => out.push_str("\\textasciicircum{}"),
+            'σ' => out.push_str("$\\sigma$"),
+            'δ' => out.push_str("$\\delta$"),
+            _ => out.push(ch),
+        }
+    }
+    out
+}
+
+/// A value in math mode: numbers as they are, names upright.
+fn latex_math_value(v: &str) -> String {
+    if v.parse::<f64>().is_ok() {
+        v.to_string()
+    } else {
+        format!("\\textrm{{{}}}", latex_text(v))
+    }
+}
+
+/// All tables as LaTeX, one `table` float per measure, laid out like the paper's Table III.
+/// Needs `\usepackage{diagbox}`.
+pub fn render_latex(analysis: &Analysis) -> String {
+    let o = &analysis.options;
+    let mut tex = String::new();
+    let _ = writeln!(
+        tex,
+        "% Effect sizes by gaitmap analyze: {} runs, {} % stratified percentile bootstrap \
+         intervals, B = {}, seed {}.\n% Needs \\usepackage{{diagbox}}.",
+        analysis.runs,
+        percent(o.confidence),
+        o.resamples,
+        o.seed
+    );
+    for measure in Measure::ALL {
+        let tables: Vec<&EffectTable> = analysis
+            .tables
+            .iter()
+            .filter(|t| t.measure == measure)
+            .collect();
+        if tables.is_empty() {
+            continue;
+        }
+        let caption = match measure {
+            Measure::Pareto => "Pareto-based Cliff's delta effect sizes $d_{ab}$".to_string(),
+            m => format!(
+                "Cliff's delta effect sizes $\\delta_{{ab}}$ on {}",
+                m.name()
+            ),
+        };
+        let _ = writeln!(tex, "\n\\begin{{table}}");
+        let _ = writeln!(
+            tex,
+            "\\caption{{{caption} for each pair of parameter values; bold: the {} \\% \
+             interval (beneath) excludes 0}}",
+            percent(o.confidence)
+        );
+        let _ = writeln!(tex, "\\label{{tbl:effects-{}}}", measure.name());
+        let _ = writeln!(tex, "\\centering\\small");
+        for (i, t) in tables.iter().enumerate() {
+            latex_table(&mut tex, t, i + 1 == tables.len());
+        }
+        let _ = writeln!(tex, "\\end{{table}}");
+    }
+    tex
+}
+
+fn latex_table(tex: &mut String, t: &EffectTable, last: bool) {
+    let columns = &t.values[..t.values.len() - 1];
+    let _ = writeln!(
+        tex,
+        "{} (grouped by {}) \\\\",
+        latex_text(t.parameter.title()),
+        latex_text(&t.parameter.grouping())
+    );
+    let _ = writeln!(tex, "\\begin{{tabular}}{{{}}}", "c".repeat(t.values.len()));
+    let _ = writeln!(tex, "\\hline");
+    let header: Vec<String> = columns.iter().map(|v| latex_text(v)).collect();
+    let _ = writeln!(
+        tex,
+        " \\diagbox[height=1.5em]{{$a$}}{{$b$}} & {} \\\\",
+        header.join(" & ")
+    );
+    let _ = writeln!(tex, "\\hline");
+    for (row, a) in t.values.iter().enumerate().skip(1) {
+        let cells: Vec<String> = columns
+            .iter()
+            .enumerate()
+            .map(|(col, b)| match (col < row, t.cell(a, b)) {
+                (false, _) => String::new(),
+                (true, None) => "--".into(),
+                (true, Some(c)) => latex_cell(c),
+            })
+            .collect();
+        let _ = writeln!(tex, " {} & {} \\\\", latex_text(a), cells.join(" & "));
+    }
+    let _ = writeln!(tex, "\\hline");
+    let _ = write!(tex, "\\end{{tabular}}");
+    let labels: Vec<String> = t.values.iter().map(|v| latex_math_value(v)).collect();
+    let order = t.order.render(&labels, Notation::Latex);
+    if !order.is_empty() {
+        let _ = write!(tex, " \\\\\n${order}$");
+    }
+    if last {
+        let _ = writeln!(tex);
+    } else {
+        let _ = writeln!(tex, " \\\\[6pt]");
+    }
+}
+
+fn latex_cell(c: &Comparison) -> String {
+    let delta = signed(c.delta);
+    let delta = if c.significant {
+        format!("\\mathbf{{{delta}}}")
+    } else {
+        delta
+    };
+    format!(
+        "\\hspace{{-6pt}}$\\begin{{array}}{{c}}{delta} \\\\ \\lbrack {}, {} \\rbrack\\end{{array}}\\hspace{{-6pt}}$",
+        signed(c.interval.low),
+        signed(c.interval.high)
+    )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::stats::bootstrap::Interval;
+    use crate::stats::order::{PartialOrder, Significance};
+    use crate::stats::{AnalyzeOptions, Parameter};
+
+    /// The paper's resolution table (Table III), with made-up symmetric intervals of the
+    /// printed half-widths.
+    fn paper_resolutions() -> Analysis {
+        let cell = |a: &str, b: &str, delta: f64, half: f64| Comparison {
+            parameter: Parameter::Resolution,
+            a: a.into(),
+            b: b.into(),
+            measure: Measure::Pareto,
+            delta,
+            interval: Interval {
+                low: delta - half,
+                high: delta + half,
+                q25: delta - half / 3.0,
+                q75: delta + half / 3.0,
+            },
+            significant: true,
+            groups: 20,
+            n_a: 960,
+            n_b: 960,
+        };
+        let mut s = Significance::new(3);
+        s.set_better(0, 1);
+        s.set_better(0, 2);
+        s.set_better(1, 2);
+        Analysis {
+            options: AnalyzeOptions::default(),
+            runs: 2880,
+            tables: vec![EffectTable {
+                parameter: Parameter::Resolution,
+                measure: Measure::Pareto,
+                values: vec!["5".into(), "7".into(), "9".into()],
+                comparisons: vec![
+                    cell("7", "5", -0.172, 0.051),
+                    cell("9", "5", -0.264, 0.055),
+                    cell("9", "7", -0.147, 0.057),
+                ],
+                order: PartialOrder::from_significance(&s),
+            }],
+        }
+    }
+
+    #[test]
+    fn markdown_has_the_lower_triangle_bold_values_and_the_order() {
+        let md = render_markdown(&paper_resolutions());
+        assert!(md.contains("| a \\ b | 5 | 7 |"), "{md}");
+        assert!(
+            md.contains("| 7 | **-0.172** [-0.223, -0.121] |  |"),
+            "{md}"
+        );
+        assert!(
+            md.contains("| 9 | **-0.264** [-0.319, -0.209] | **-0.147** [-0.204, -0.090] |"),
+            "{md}"
+        );
+        assert!(md.contains("Order: 5 ≻ 7 ≻ 9"), "{md}");
+        assert!(md.contains("grouped by robot, sigma"), "{md}");
+    }
+
+    #[test]
+    fn latex_cells_follow_the_paper_source() {
+        let tex = render_latex(&paper_resolutions());
+        assert!(
+            tex.contains(
+                r"\hspace{-6pt}$\begin{array}{c}\mathbf{-0.172} \\ \lbrack -0.223, -0.121 \rbrack\end{array}\hspace{-6pt}$"
+            ),
+            "{tex}"
+        );
+        assert!(
+            tex.contains(r"\diagbox[height=1.5em]{$a$}{$b$} & 5 & 7 \\"),
+            "{tex}"
+        );
+        assert!(tex.contains(r"$5 \succ 7 \succ 9$"), "{tex}");
+        assert_eq!(tex.matches(r"\begin{tabular}").count(), 1);
+        assert_eq!(
+            tex.matches(r"\begin{table}").count(),
+            tex.matches(r"\end{table}").count()
+        );
+    }
+
+    #[test]
+    fn csv_has_one_row_per_comparison_with_the_required_columns() {
+        let csv = render_csv(&paper_resolutions());
+        let mut lines = csv.lines();
+        assert_eq!(
+            lines.next().unwrap(),
+            "parameter,a,b,measure,delta,ci_low,ci_high,q25,q75,significant,groups,n_a,n_b,\
+             grouped_by,confidence,resamples"
+        );
+        let first: Vec<&str> = lines.next().unwrap().split(',').collect();
+        assert_eq!(&first[..4], ["resolution", "7", "5", "pareto"]);
+        assert_eq!(first[4].parse::<f64>().unwrap(), -0.172);
+        assert_eq!(first[9], "true");
+        assert_eq!(lines.count(), 2);
+    }
+
+    #[test]
+    fn names_are_upright_and_escaped_in_latex() {
+        assert_eq!(latex_math_value("0.05"), "0.05");
+        assert_eq!(latex_math_value("some-soft"), r"\textrm{some-soft}");
+        assert_eq!(latex_text("a_b & 5%"), r"a\_b \& 5\%");
+        assert_eq!(signed(-0.0001), "+0.000");
+        assert_eq!(signed(0.2364), "+0.236");
+    }
+}
