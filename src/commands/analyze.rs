@@ -1,13 +1,48 @@
-//! `gaitmap analyze DIR`: effect-size tables from a sweep's `summary.csv` (SPEC §7).
+//! `gaitmap analyze DIR`: effect-size tables from a sweep's `summary.csv` (SPEC §7). A thin
+//! wrapper over [`gaitmap::stats::analyze_dir`](crate::stats::analyze_dir).
 
 use std::path::PathBuf;
 
+use crate::stats::{self, AnalyzeOptions};
+
+/// Reads DIR/summary.csv, writes DIR/effects.csv, DIR/effects.md and DIR/effects.tex, and
+/// prints the Markdown tables.
 #[derive(Debug, clap::Args)]
+#[command(after_help = "Examples:\n  \
+    gaitmap analyze runs/paper\n  \
+    gaitmap analyze runs/paper --resamples 999 --seed 7      # quick look\n  \
+    gaitmap analyze runs/paper --confidence 0.95")]
 pub struct Args {
-    /// Sweep folder holding summary.csv
+    /// Sweep folder holding summary.csv, e.g. runs/paper; the tables are written there too
     pub dir: PathBuf,
+
+    /// Bootstrap resamples B per comparison, e.g. --resamples 999 for a quick look
+    #[arg(long, default_value_t = AnalyzeOptions::default().resamples)]
+    pub resamples: usize,
+
+    /// Coverage of the bootstrap intervals; significant when the interval excludes 0,
+    /// e.g. --confidence 0.95
+    #[arg(long, default_value_t = AnalyzeOptions::default().confidence)]
+    pub confidence: f64,
+
+    /// Seed of the bootstrap (same seed, same intervals), e.g. --seed 7
+    #[arg(long, default_value_t = AnalyzeOptions::default().seed)]
+    pub seed: u64,
 }
 
 pub fn run(args: &Args) -> anyhow::Result<()> {
-    anyhow::bail!("analyze is not implemented yet ({})", args.dir.display())
+    let options = AnalyzeOptions {
+        resamples: args.resamples,
+        confidence: args.confidence,
+        seed: args.seed,
+    };
+    // StatsError messages already name the file and the problem.
+    let analysis = stats::analyze_dir(&args.dir, &options)?;
+    print!("{}", stats::render_markdown(&analysis));
+    let written: Vec<String> = stats::OUTPUT_FILES
+        .iter()
+        .map(|f| args.dir.join(f).display().to_string())
+        .collect();
+    eprintln!("wrote {}", written.join(", "));
+    Ok(())
 }
