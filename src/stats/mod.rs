@@ -534,3 +534,253 @@ fn comparison_id(parameter: Parameter, a: &str, b: &str) -> u64 {
     }
     hash
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn run(
+        robot: &str,
+        resolution: u32,
+        sigma: &str,
+        mutation: &str,
+        p: f64,
+        c: f64,
+    ) -> RunSummary {
+        RunSummary {
+            robot: robot.into(),
+            resolution: resolution.to_string(),
+            resolution_cells: resolution,
+            sigma: sigma.into(),
+            sigma_value: sigma.parse().unwrap(),
+            mutation: mutation.into(),
+            precision: p,
+            coverage: c,
+            reliability: p * c,
+        }
+    }
+
+    fn quick() -> AnalyzeOptions {
+        AnalyzeOptions {
+            resamples: 499,
+            ..AnalyzeOptions::default()
+        }
+    }
+
+    #[test]
+    fn numeric_values_are_ordered_by_number_and_keep_their_spelling() {
+        let runs: Vec<RunSummary> = ["0.8", "0.05", "0.4", "0.10", "0.2"]
+            .iter()
+            .map(|s| run("r", 9, s, "all-hard", 1.0, 0.5))
+            .chain([run("r", 5, "0.8", "some-soft", 1.0, 0.5)])
+            .collect();
+        assert_eq!(
+            table_values(&runs, Parameter::Sigma),
+            ["0.05", "0.10", "0.2", "0.4", "0.8"]
+        );
+        assert_eq!(table_values(&runs, Parameter::Resolution), ["5", "9"]);
+        assert_eq!(
+            table_values(&runs, Parameter::Mutation),
+            ["all-hard", "some-soft"]
+        );
+        assert_eq!(table_values(&runs, Parameter::Selection), ["all", "some"]);
+        assert_eq!(table_values(&runs, Parameter::Bounds), ["hard", "soft"]);
+    }
+
+    #[test]
+    fn stratification_compares_inside_groups_and_weights_them_equally() {
+        // Within each σ, resolution 5 beats 7 on both objectives. Across σ the levels
+        // differ by far more than that, and the arms are unbalanced (σ = 0.1 holds most
+        // of the 5s, σ = 0.4 most of the 7s), so pooling all runs would favour 7.
+        let mut runs = Vec::new();
+        for i in 0..9 {
+            let x = f64::from(i) * 0.01;
+            runs.push(run("r", 5, "0.1", "all-hard", 1.0 + x, 0.1 + x));
+        }
+        runs.push(run("r", 7, "0.1", "all-hard", 0.5, 0.05));
+        runs.push(run("r", 5, "0.4", "all-hard", 11.0, 0.9));
+        for i in 0..9 {
+            let x = f64::from(i) * 0.01;
+            runs.push(run("r", 7, "0.4", "all-hard", 10.0 + x, 0.5 + x));
+        }
+        let pooled: Vec<f64> = runs
+            .iter()
+            .filter(|r| r.resolution == "7")
+            .map(|r| r.precision)
+            .collect();
+        let fives: Vec<f64> = runs
+            .iter()
+            .filter(|r| r.resolution == "5")
+            .map(|r| r.precision)
+            .collect();
+        assert!(
+            cliff::cliffs_delta(&pooled, &fives) > 0.5,
+            "the trap is set"
+        );
+
+        let analysis = analyze(&runs, &quick()).unwrap();
+        for measure in Measure::ALL {
+            let table = analysis.table(Parameter::Resolution, measure).unwrap();
+            let c = table.cell("7", "5").unwrap();
+            assert_eq!(c.delta, -1.0, "{measure:?}");
+            assert_eq!((c.interval.low, c.interval.high), (-1.0, -1.0));
+            assert!(c.significant);
+            assert_eq!((c.groups, c.n_a, c.n_b), (2, 10, 10));
+            let labels = table.values.clone();
+            assert_eq!(
+                table.order.render(&labels, order::Notation::Unicode),
+                "5 ≻ 7"
+            );
+        }
+    }
+
+    #[test]
+    fn groups_follow_the_documented_factors() {
+        // A full small grid: 2 robots × 2 σ × 2 resolutions × 4 operators × 3 runs.
+        let mut runs = Vec::new();
+        let mut k = 0.0;
+        for robot in ["r2", "r3"] {
+            for sigma in ["0.1", "0.4"] {
+                for resolution in [5, 7] {
+                    for mutation in ["all-hard", "all-soft", "some-hard", "some-soft"] {
+                        for _ in 0..3 {
+                            k += 1.0;
+                            let p = (k * 0.37f64).sin();
+                            runs.push(run(robot, resolution, sigma, mutation, p, (k * 0.11).cos()));
+                        }
+                    }
+                }
+            }
+        }
+        let analysis = analyze(&runs, &quick()).unwrap();
+        let get = |p: Parameter, a: &str, b: &str| {
+            analysis
+                .table(p, Measure::Pareto)
+                .unwrap()
+                .cell(a, b)
+                .unwrap()
+                .clone()
+        };
+        // (groups, runs per arm): resolution by robot × σ pools the 4 operators.
+        let shape = |c: Comparison| (c.groups, c.n_a, c.n_b);
+        assert_eq!(shape(get(Parameter::Resolution, "7", "5")), (4, 48, 48));
+        assert_eq!(shape(get(Parameter::Sigma, "0.4", "0.1")), (4, 48, 48));
+        assert_eq!(
+            shape(get(Parameter::Mutation, "some-soft", "all-hard")),
+            (8, 24, 24)
+        );
+        // Selection and bounds: the other half of the operator is part of the group.
+        assert_eq!(
+            shape(get(Parameter::Selection, "some", "all")),
+            (16, 48, 48)
+        );
+        assert_eq!(shape(get(Parameter::Bounds, "soft", "hard")), (16, 48, 48));
+        // One pair each for resolution, σ, selection and bounds, six for the operators.
+        assert_eq!(analysis.comparisons().count(), 4 * (1 + 1 + 1 + 1 + 6));
+        // The table's delta is the equally weighted mean of the groups' exact deltas.
+        let c = get(Parameter::Resolution, "7", "5");
+        let mut deltas = Vec::new();
+        for robot in ["r2", "r3"] {
+            for sigma in ["0.1", "0.4"] {
+                let arm = |res: &str| -> Vec<[f64; 2]> {
+                    runs.iter()
+                        .filter(|r| r.robot == robot && r.sigma == sigma && r.resolution == res)
+                        .map(|r| [r.precision, r.coverage])
+                        .collect()
+                };
+                deltas.push(cliff::pareto_delta(&arm("7"), &arm("5")));
+            }
+        }
+        assert!((c.delta - deltas.iter().sum::<f64>() / 4.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn groups_missing_an_arm_are_skipped_and_a_parameter_with_one_value_has_no_table() {
+        let runs = vec![
+            run("r2", 5, "0.1", "all-hard", 2.0, 0.5),
+            run("r2", 7, "0.1", "all-hard", 1.0, 0.4),
+            run("r3", 5, "0.1", "all-hard", 2.0, 0.5), // r3 has no resolution 7
+        ];
+        let analysis = analyze(&runs, &quick()).unwrap();
+        let c = analysis
+            .table(Parameter::Resolution, Measure::Pareto)
+            .unwrap()
+            .cell("7", "5")
+            .unwrap();
+        assert_eq!((c.groups, c.n_a, c.n_b), (1, 1, 1));
+        assert!(analysis.table(Parameter::Sigma, Measure::Pareto).is_none());
+        assert_eq!(analysis.tables.len(), 4); // resolution only, on four measures
+    }
+
+    #[test]
+    fn results_depend_on_the_seed_only() {
+        let runs: Vec<RunSummary> = (0..24)
+            .map(|i| {
+                let x = f64::from(i);
+                run(
+                    "r",
+                    if i % 2 == 0 { 5 } else { 7 },
+                    "0.1",
+                    "all-hard",
+                    (x * 1.3).sin(),
+                    (x * 0.7).cos(),
+                )
+            })
+            .collect();
+        let a = analyze(&runs, &quick()).unwrap();
+        assert_eq!(a, analyze(&runs, &quick()).unwrap());
+        let other = AnalyzeOptions { seed: 2, ..quick() };
+        assert_ne!(a, analyze(&runs, &other).unwrap());
+    }
+
+    #[test]
+    fn bad_options_are_rejected() {
+        let runs = vec![run("r", 5, "0.1", "all-hard", 1.0, 0.5)];
+        for options in [
+            AnalyzeOptions {
+                resamples: 0,
+                ..quick()
+            },
+            AnalyzeOptions {
+                confidence: 1.0,
+                ..quick()
+            },
+            AnalyzeOptions {
+                confidence: f64::NAN,
+                ..quick()
+            },
+        ] {
+            assert!(matches!(
+                analyze(&runs, &options),
+                Err(StatsError::BadOption(_))
+            ));
+        }
+    }
+
+    #[test]
+    fn analyze_dir_writes_all_outputs_and_leaves_no_temporary_files() {
+        let dir = tempfile::tempdir().unwrap();
+        let mut text =
+            String::from("robot,resolution,mutation,sigma,precision,coverage,reliability\n");
+        for i in 0..6 {
+            text.push_str(&format!(
+                "r,5,all-hard,0.1,{},0.5,0.5\nr,7,all-hard,0.1,0.{i},0.4,0.1\n",
+                2 + i
+            ));
+        }
+        std::fs::write(dir.path().join("summary.csv"), text).unwrap();
+        let analysis = analyze_dir(dir.path(), &quick()).unwrap();
+        assert_eq!(analysis.runs, 12);
+        let mut names: Vec<String> = std::fs::read_dir(dir.path())
+            .unwrap()
+            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+            .collect();
+        names.sort();
+        assert_eq!(
+            names,
+            ["effects.csv", "effects.md", "effects.tex", "summary.csv"]
+        );
+        let md = std::fs::read_to_string(dir.path().join("effects.md")).unwrap();
+        assert_eq!(md, render_markdown(&analysis));
+    }
+}

@@ -104,7 +104,7 @@ pub fn render_markdown(analysis: &Analysis) -> String {
 fn markdown_table(md: &mut String, t: &EffectTable) {
     let _ = writeln!(
         md,
-        "\n### {} (grouped by {})\n",
+        "\n### {} — grouped by {}\n",
         t.parameter.title(),
         t.parameter.grouping()
     );
@@ -226,7 +226,7 @@ fn latex_table(tex: &mut String, t: &EffectTable, last: bool) {
     let columns = &t.values[..t.values.len() - 1];
     let _ = writeln!(
         tex,
-        "{} (grouped by {}) \\\\",
+        "{} --- grouped by {} \\\\",
         latex_text(t.parameter.title()),
         latex_text(&t.parameter.grouping())
     );
@@ -340,7 +340,10 @@ mod tests {
             "{md}"
         );
         assert!(md.contains("Order: 5 ≻ 7 ≻ 9"), "{md}");
-        assert!(md.contains("grouped by robot, sigma"), "{md}");
+        assert!(
+            md.contains("### Map resolutions — grouped by robot, sigma"),
+            "{md}"
+        );
     }
 
     #[test]
