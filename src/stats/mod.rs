@@ -117,8 +117,8 @@ impl Parameter {
         match self {
             Parameter::Resolution => "Map resolutions",
             Parameter::Sigma => "Mutation magnitudes σ",
-            Parameter::Selection => "Mutation types (selection)",
-            Parameter::Bounds => "Bounds handling",
+            Parameter::Selection => "Mutation types: selection",
+            Parameter::Bounds => "Mutation types: bounds",
             Parameter::Mutation => "Mutation operators",
         }
     }

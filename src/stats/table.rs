@@ -228,7 +228,7 @@ fn latex_table(tex: &mut String, t: &EffectTable, last: bool) {
         tex,
         "{} --- grouped by {} \\\\",
         latex_text(t.parameter.title()),
-        latex_text(&t.parameter.grouping())
+        latex_text(&t.parameter.grouping()).replace("sigma", "$\\sigma$")
     );
     let _ = writeln!(tex, "\\begin{{tabular}}{{{}}}", "c".repeat(t.values.len()));
     let _ = writeln!(tex, "\\hline");
@@ -360,6 +360,10 @@ mod tests {
             "{tex}"
         );
         assert!(tex.contains(r"$5 \succ 7 \succ 9$"), "{tex}");
+        assert!(
+            tex.contains(r"Map resolutions --- grouped by robot, $\sigma$ \\"),
+            "{tex}"
+        );
         assert_eq!(tex.matches(r"\begin{tabular}").count(), 1);
         assert_eq!(
             tex.matches(r"\begin{table}").count(),
