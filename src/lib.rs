@@ -5,6 +5,7 @@
 pub mod behaviour;
 pub mod commands;
 pub mod controller;
+pub mod evaluation;
 pub mod morphology;
 pub mod sim;
 pub mod stats;

@@ -98,7 +98,8 @@ fn leg(robot: &Robot, leg: &LegPair, side: Side, attach: [f64; 3]) -> Element {
     let mut bodies: Vec<Element> = Vec::new();
     let mut current = Element::new("body")
         .attr("name", format!("{}_{}", leg.name, side.name()))
-        .attr("pos", vec3(attach));
+        .attr("pos", vec3(attach))
+        .attr("euler", vec3([side.sign() * leg.splay_rad, 0.0, 0.0]));
     for j in &leg.joints {
         let name = Robot::leg_joint_name(leg, side, j);
         current.push(hinge(robot, &name, j.axis, j.range_rad));

@@ -71,6 +71,8 @@ pub struct LegPair {
     pub segment: usize,
     /// Attachment along the segment, from its centre (positive forward).
     pub x_m: f64,
+    /// Outward tilt of the legs in the standing pose (a wider, steadier stance), rad.
+    pub splay_rad: f64,
     pub joints: Vec<LegJoint>,
 }
 
@@ -207,12 +209,12 @@ impl Robot {
         trunk + legs
     }
 
-    /// Height of the torso origin over the ground in the standing pose: the longest leg
-    /// plus the foot's radius.
+    /// Height of the torso origin over the ground in the standing pose: the longest leg's
+    /// vertical reach plus the foot's radius.
     pub fn standing_height_m(&self) -> f64 {
         self.legs
             .iter()
-            .map(|l| l.joints.iter().map(|j| j.link_m).sum::<f64>())
+            .map(|l| l.splay_rad.cos() * l.joints.iter().map(|j| j.link_m).sum::<f64>())
             .fold(0.0, f64::max)
             + self.leg_radius_m
     }

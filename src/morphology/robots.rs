@@ -7,19 +7,20 @@ use super::{Axis, LegJoint, LegPair, Robot, Segment, Servo, SpineJoint};
 /// Names accepted by [`robot`], in the paper's order.
 pub const ROBOT_NAMES: [&str; 4] = ["robot2", "robot3", "robot4", "robot5"];
 
-const UPPER_M: f64 = 0.06;
-const LOWER_M: f64 = 0.06;
-const LINK_MASS_KG: f64 = 0.06;
-const HIP_RANGE_RAD: f64 = 0.6;
+const UPPER_M: f64 = 0.07;
+const LOWER_M: f64 = 0.07;
+const LINK_MASS_KG: f64 = 0.07;
+const HIP_RANGE_RAD: f64 = 0.35;
 const LIFT_RANGE_RAD: f64 = 0.4;
-const KNEE_RANGE_RAD: f64 = 0.6;
+const KNEE_RANGE_RAD: f64 = 0.35;
 const SPINE_RANGE_RAD: f64 = 0.4;
+const SPLAY_RAD: f64 = 0.3;
 
 fn servo() -> Servo {
     Servo {
         kp: 6.0,
         stall_torque_nm: 1.8,
-        damping: 0.2,
+        damping: 0.35,
         armature: 0.005,
     }
 }
@@ -56,6 +57,7 @@ fn pair(name: &'static str, segment: usize, x_m: f64, joints: Vec<LegJoint>) -> 
         name,
         segment,
         x_m,
+        splay_rad: SPLAY_RAD,
         joints,
     }
 }
@@ -63,7 +65,7 @@ fn pair(name: &'static str, segment: usize, x_m: f64, joints: Vec<LegJoint>) -> 
 fn segment(length_m: f64, mass_kg: f64) -> Segment {
     Segment {
         length_m,
-        width_m: 0.12,
+        width_m: 0.14,
         height_m: 0.04,
         mass_kg,
     }
@@ -101,17 +103,17 @@ pub fn robot(name: &str) -> Option<Robot> {
         // Front legs hip + knee, rear legs one long hip-driven link: 3 pairs.
         "robot2" => base(
             "robot2",
-            vec![segment(0.22, 0.5)],
+            vec![segment(0.30, 0.9)],
             vec![],
             vec![
-                pair("front", 0, 0.08, two_joint_leg()),
-                pair("rear", 0, -0.08, vec![hip(UPPER_M + LOWER_M)]),
+                pair("front", 0, 0.115, two_joint_leg()),
+                pair("rear", 0, -0.115, vec![hip(UPPER_M + LOWER_M)]),
             ],
         ),
         // Front and rear segment joined by one spine joint; hip + knee legs: 4 pairs + 1.
         "robot3" => base(
             "robot3",
-            vec![segment(0.12, 0.3), segment(0.12, 0.3)],
+            vec![segment(0.135, 0.45), segment(0.135, 0.45)],
             vec![spine()],
             vec![
                 pair("front", 0, 0.02, two_joint_leg()),
@@ -121,11 +123,11 @@ pub fn robot(name: &str) -> Option<Robot> {
         // Front legs hip-lift + hip-swing + knee, rear legs hip + knee: 5 pairs.
         "robot4" => base(
             "robot4",
-            vec![segment(0.24, 0.5)],
+            vec![segment(0.30, 0.9)],
             vec![],
             vec![
-                pair("front", 0, 0.09, vec![lift(), hip(UPPER_M), knee()]),
-                pair("rear", 0, -0.09, two_joint_leg()),
+                pair("front", 0, 0.115, vec![lift(), hip(UPPER_M), knee()]),
+                pair("rear", 0, -0.115, two_joint_leg()),
             ],
         ),
         // Three segments, two spine joints, six hip + knee legs: 6 pairs + 2.

@@ -1,0 +1,280 @@
+//! The continuous evaluation protocol of SPEC §3: one simulation kept alive across gaits,
+//! a pre-evaluation period, then sampled evaluation periods; tilted and unstable (BADQACC)
+//! detection. Time is counted in steps, never read from MuJoCo's `time`, which a reset
+//! sets back to 0.
+
+use std::sync::Arc;
+
+use serde::{Deserialize, Serialize};
+
+use crate::behaviour::{Behaviour, BehaviourConfig, Sample, describe, unwrap_angle};
+use crate::controller::{Controller, GenomeError};
+use crate::morphology::Robot;
+use crate::sim::{Model, SimError, Simulation, Warning};
+
+/// Timing of one evaluation and the tilt limit; defaults are the paper's.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct EvaluationConfig {
+    /// Control period T, s.
+    pub period_s: f64,
+    pub pre_evaluation_periods: u32,
+    pub evaluation_periods: u32,
+    pub samples_per_period: u32,
+    /// Tilted: the torso's up axis is further than this from vertical at the last sample.
+    pub tilt_limit_deg: f64,
+}
+
+impl Default for EvaluationConfig {
+    fn default() -> Self {
+        EvaluationConfig {
+            period_s: 1.0,
+            pre_evaluation_periods: 1,
+            evaluation_periods: 4,
+            samples_per_period: 4,
+            tilt_limit_deg: 60.0,
+        }
+    }
+}
+
+impl EvaluationConfig {
+    /// The descriptor settings that follow from this timing.
+    pub fn behaviour(&self, base: BehaviourConfig) -> BehaviourConfig {
+        BehaviourConfig {
+            sample_interval_s: self.period_s / f64::from(self.samples_per_period),
+            samples_per_period: self.samples_per_period as usize,
+            ..base
+        }
+    }
+
+    /// Physics steps of one evaluation at time step `dt`.
+    pub fn steps_per_evaluation(&self, dt_s: f64) -> Result<u64, EvalError> {
+        let (period, _) = self.step_counts(dt_s)?;
+        Ok(u64::from(period) * u64::from(self.pre_evaluation_periods + self.evaluation_periods))
+    }
+
+    /// Steps per period and per sample interval; both must be whole numbers.
+    fn step_counts(&self, dt_s: f64) -> Result<(u32, u32), EvalError> {
+        let bad = || EvalError::Timing {
+            period_s: self.period_s,
+            samples_per_period: self.samples_per_period,
+            timestep_s: dt_s,
+        };
+        let per_period = self.period_s / dt_s;
+        let rounded = per_period.round();
+        if self.samples_per_period == 0
+            || self.evaluation_periods == 0
+            || (per_period - rounded).abs() > 1e-6
+            || rounded < 1.0
+        {
+            return Err(bad());
+        }
+        let per_period = rounded as u32;
+        if per_period % self.samples_per_period != 0 {
+            return Err(bad());
+        }
+        Ok((per_period, per_period / self.samples_per_period))
+    }
+}
+
+#[derive(Debug, thiserror::Error)]
+pub enum EvalError {
+    #[error(transparent)]
+    Sim(#[from] SimError),
+    #[error(transparent)]
+    Genome(#[from] GenomeError),
+    #[error(
+        "a period of {period_s} s with {samples_per_period} samples is not a whole number of {timestep_s} s time steps per sample"
+    )]
+    Timing {
+        period_s: f64,
+        samples_per_period: u32,
+        timestep_s: f64,
+    },
+    #[error("the model has no body named \"torso\" (the body reference point)")]
+    NoTorso,
+}
+
+/// One sample of the body reference point as MuJoCo reports it, for traces.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct TracePoint {
+    /// Simulated time since the simulation was created (counted in steps), s.
+    pub t: f64,
+    pub x: f64,
+    pub y: f64,
+    pub z: f64,
+    /// ZYX Euler angles of the torso, rad; yaw unwrapped within the evaluation.
+    pub yaw: f64,
+    pub pitch: f64,
+    pub roll: f64,
+    pub qw: f64,
+    pub qx: f64,
+    pub qy: f64,
+    pub qz: f64,
+}
+
+/// The outcome of evaluating one genome.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Evaluation {
+    #[serde(flatten)]
+    pub behaviour: Behaviour,
+    /// The torso was more than the tilt limit from upright at the last sample.
+    pub tilted: bool,
+    /// MuJoCo found the state unstable (BADQACC) and reset it during this evaluation.
+    pub unstable: bool,
+}
+
+/// ZYX Euler angles (yaw, pitch, roll) of a unit quaternion (w, x, y, z).
+pub fn euler_zyx(q: [f64; 4]) -> (f64, f64, f64) {
+    let [w, x, y, z] = q;
+    let yaw = (2.0 * (w * z + x * y)).atan2(1.0 - 2.0 * (y * y + z * z));
+    let pitch = (2.0 * (w * y - z * x)).clamp(-1.0, 1.0).asin();
+    let roll = (2.0 * (w * x + y * z)).atan2(1.0 - 2.0 * (x * x + y * y));
+    (yaw, pitch, roll)
+}
+
+/// z component of the torso's up axis: cos of its angle from vertical.
+fn up_z(q: [f64; 4]) -> f64 {
+    1.0 - 2.0 * (q[1] * q[1] + q[2] * q[2])
+}
+
+/// Evaluates gaits one after the other on one live simulation.
+pub struct Evaluator {
+    robot_name: String,
+    controller: Controller,
+    sim: Simulation,
+    torso: usize,
+    cfg: EvaluationConfig,
+    behaviour_cfg: BehaviourConfig,
+    steps_per_period: u32,
+    steps_per_sample: u32,
+    dt_s: f64,
+    /// Samples of the last evaluation (reused buffers).
+    trace: Vec<TracePoint>,
+    samples: Vec<Sample>,
+    unstable_total: u64,
+}
+
+impl Evaluator {
+    pub fn new(
+        robot: &Robot,
+        model: Arc<Model>,
+        cfg: EvaluationConfig,
+        behaviour: BehaviourConfig,
+    ) -> Result<Evaluator, EvalError> {
+        let dt_s = model.timestep_s();
+        let (steps_per_period, steps_per_sample) = cfg.step_counts(dt_s)?;
+        let torso = model.body_id("torso").map_err(|_| EvalError::NoTorso)?;
+        let controller = Controller::new(robot, &model, cfg.period_s)?;
+        let sim = Simulation::new(model)?;
+        let n = (cfg.evaluation_periods * cfg.samples_per_period + 1) as usize;
+        Ok(Evaluator {
+            robot_name: robot.name.to_string(),
+            controller,
+            sim,
+            torso,
+            cfg,
+            behaviour_cfg: cfg.behaviour(behaviour),
+            steps_per_period,
+            steps_per_sample,
+            dt_s,
+            trace: Vec::with_capacity(n),
+            samples: Vec::with_capacity(n),
+            unstable_total: 0,
+        })
+    }
+
+    pub fn genome_len(&self) -> usize {
+        self.controller.genome_len()
+    }
+
+    /// Physics steps taken so far.
+    pub fn steps(&self) -> u64 {
+        self.sim.steps()
+    }
+
+    /// Evaluations so far during which MuJoCo reset an unstable state.
+    pub fn unstable_evaluations(&self) -> u64 {
+        self.unstable_total
+    }
+
+    /// The samples of the last evaluation.
+    pub fn trace(&self) -> &[TracePoint] {
+        &self.trace
+    }
+
+    /// Puts the robot back into its initial standing pose.
+    pub fn reset(&mut self) -> Result<(), EvalError> {
+        self.sim.reset()?;
+        Ok(())
+    }
+
+    pub fn simulation(&self) -> &Simulation {
+        &self.sim
+    }
+
+    fn record(&mut self) {
+        let p = self.sim.body_position(self.torso);
+        let q = self.sim.body_quaternion(self.torso);
+        let (yaw, pitch, roll) = euler_zyx(q);
+        let yaw = self
+            .trace
+            .last()
+            .map_or(yaw, |prev| unwrap_angle(prev.yaw, yaw));
+        self.trace.push(TracePoint {
+            t: self.sim.steps() as f64 * self.dt_s,
+            x: p[0],
+            y: p[1],
+            z: p[2],
+            yaw,
+            pitch,
+            roll,
+            qw: q[0],
+            qx: q[1],
+            qy: q[2],
+            qz: q[3],
+        });
+    }
+
+    /// Runs one evaluation of `genome` from wherever the previous one left the robot.
+    pub fn evaluate(&mut self, genome: &[f64]) -> Result<Evaluation, EvalError> {
+        let gait = self.controller.gait(&self.robot_name, genome)?;
+        self.sim.clear_warnings();
+        self.trace.clear();
+        let pre = self.steps_per_period * self.cfg.pre_evaluation_periods;
+        let total = pre + self.steps_per_period * self.cfg.evaluation_periods;
+        if pre == 0 {
+            self.record();
+        }
+        for k in 0..total {
+            gait.set_points(f64::from(k) * self.dt_s, self.sim.ctrl_mut());
+            self.sim.step(1)?;
+            let done = k + 1;
+            if done >= pre && (done - pre) % self.steps_per_sample == 0 && done > 0 {
+                self.record();
+            }
+        }
+        let unstable = self.sim.warning_count(Warning::BadQacc) > 0;
+        if unstable {
+            self.unstable_total += 1;
+        }
+        let last = self.trace.last().expect("at least one sample is taken");
+        let tilted =
+            up_z([last.qw, last.qx, last.qy, last.qz]) < self.cfg.tilt_limit_deg.to_radians().cos();
+        self.samples.clear();
+        self.samples.extend(self.trace.iter().map(|p| Sample {
+            x_m: p.x,
+            y_m: p.y,
+            yaw_rad: p.yaw,
+            pitch_rad: p.pitch,
+            height_m: p.z,
+        }));
+        // The first sample is taken at the end of the pre-evaluation period (x_0).
+        let behaviour = describe(&self.samples, &self.behaviour_cfg);
+        Ok(Evaluation {
+            behaviour,
+            tilted,
+            unstable,
+        })
+    }
+}
