@@ -1,11 +1,16 @@
 //! gaitmap: MAP-Elites over walking gaits of legged robots simulated in MuJoCo, and the
 //! multi-objective analysis of the paper "Multi-objective Analysis of MAP-Elites
-//! Performance". See SPEC.md for the experiment; modules follow its sections.
+//! Performance". See SPEC.md for the experiment; modules follow its sections:
+//!
+//! config ─▶ sweep ─▶ run ─▶ evaluation ─▶ archive ─▶ logs ─▶ stats
+//! with `morphology` (robot → MJCF), `controller` (genome → set points), `sim` (MuJoCo)
+//! and `behaviour` (samples → descriptors, fitness) beneath the evaluation.
 
 pub mod behaviour;
 pub mod commands;
 pub mod controller;
 pub mod evaluation;
+pub mod fsutil;
 pub mod morphology;
 pub mod sim;
 pub mod stats;

@@ -16,6 +16,16 @@ struct Cli {
 
 #[derive(Subcommand)]
 enum Command {
+    /// Write, check or list the robots' MJCF models (models/robot2.xml … robot5.xml)
+    Models(commands::models::Args),
+    /// Print a robot's gene names and its neutral genome
+    Genome(commands::genome::Args),
+    /// Evaluate one gait on a robot and print its descriptors and fitness as JSON
+    Eval(commands::eval::Args),
+    /// One MAP-Elites run
+    Run(commands::run::Args),
+    /// The experiment's sweep of MAP-Elites runs (quick preset by default)
+    Sweep(commands::sweep::Args),
     /// Effect-size tables (Cliff's delta, Pareto delta, bootstrap CIs) from a sweep's summary.csv
     Analyze(commands::analyze::Args),
 }
@@ -23,6 +33,11 @@ enum Command {
 fn main() {
     let cli = Cli::parse();
     let result = match &cli.command {
+        Command::Models(a) => commands::models::run(a),
+        Command::Genome(a) => commands::genome::run(a),
+        Command::Eval(a) => commands::eval::run(a),
+        Command::Run(a) => commands::run::run(a),
+        Command::Sweep(a) => commands::sweep::run(a),
         Command::Analyze(a) => commands::analyze::run(a),
     };
     if let Err(e) = result {

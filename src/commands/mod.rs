@@ -2,3 +2,8 @@
 //! code. `main.rs` only dispatches here.
 
 pub mod analyze;
+pub mod eval;
+pub mod genome;
+pub mod models;
+pub mod run;
+pub mod sweep;

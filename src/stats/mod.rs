@@ -31,7 +31,6 @@ pub mod summary;
 pub mod table;
 
 use std::collections::BTreeMap;
-use std::io::Write;
 use std::path::{Path, PathBuf};
 
 use rayon::prelude::*;
@@ -303,30 +302,11 @@ pub fn analyze_dir(dir: &Path, options: &AnalyzeOptions) -> Result<Analysis, Sta
     Ok(analysis)
 }
 
-/// Writes `path` through a temporary file in the same folder, so readers never see a
-/// half-written file.
 fn write_atomically(path: &Path, bytes: &[u8]) -> Result<(), StatsError> {
-    let error = |source| StatsError::Write {
+    crate::fsutil::write_atomically(path, bytes).map_err(|source| StatsError::Write {
         path: path.to_path_buf(),
         source,
-    };
-    let file_name = path
-        .file_name()
-        .map_or_else(Default::default, |n| n.to_os_string());
-    let mut tmp_name = std::ffi::OsString::from(".");
-    tmp_name.push(&file_name);
-    tmp_name.push(format!(".tmp{}", std::process::id()));
-    let tmp = path.with_file_name(tmp_name);
-    let result = (|| {
-        let mut file = std::fs::File::create(&tmp)?;
-        file.write_all(bytes)?;
-        file.sync_all()?;
-        std::fs::rename(&tmp, path)
-    })();
-    if result.is_err() {
-        let _ = std::fs::remove_file(&tmp);
-    }
-    result.map_err(error)
+    })
 }
 
 /// All comparisons of SPEC §7 on `runs`: every pair of values of every parameter (with at

@@ -1,0 +1,8 @@
+//! `gaitmap eval` (not written yet).
+
+#[derive(Debug, clap::Args)]
+pub struct Args {}
+
+pub fn run(_args: &Args) -> anyhow::Result<()> {
+    anyhow::bail!("`gaitmap eval` is not implemented yet")
+}

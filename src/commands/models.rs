@@ -1,0 +1,8 @@
+//! `gaitmap models` (not written yet).
+
+#[derive(Debug, clap::Args)]
+pub struct Args {}
+
+pub fn run(_args: &Args) -> anyhow::Result<()> {
+    anyhow::bail!("`gaitmap models` is not implemented yet")
+}

@@ -1,0 +1,8 @@
+//! `gaitmap run` (not written yet).
+
+#[derive(Debug, clap::Args)]
+pub struct Args {}
+
+pub fn run(_args: &Args) -> anyhow::Result<()> {
+    anyhow::bail!("`gaitmap run` is not implemented yet")
+}
