@@ -278,3 +278,64 @@ impl Evaluator {
         })
     }
 }
+
+/// One row of a trace file (`gaitmap eval --trace`).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct TraceRow {
+    pub evaluation: usize,
+    pub sample: usize,
+    pub t: f64,
+    pub x: f64,
+    pub y: f64,
+    pub z: f64,
+    pub yaw: f64,
+    pub pitch: f64,
+    pub roll: f64,
+    pub qw: f64,
+    pub qx: f64,
+    pub qy: f64,
+    pub qz: f64,
+}
+
+impl TraceRow {
+    pub fn new(evaluation: usize, sample: usize, p: &TracePoint) -> TraceRow {
+        TraceRow {
+            evaluation,
+            sample,
+            t: p.t,
+            x: p.x,
+            y: p.y,
+            z: p.z,
+            yaw: p.yaw,
+            pitch: p.pitch,
+            roll: p.roll,
+            qw: p.qw,
+            qx: p.qx,
+            qy: p.qy,
+            qz: p.qz,
+        }
+    }
+}
+
+/// What `gaitmap eval` computes: `evaluations` consecutive evaluations of one genome from
+/// the robot's initial pose, with every sample.
+pub fn evaluate_repeatedly(
+    evaluator: &mut Evaluator,
+    genome: &[f64],
+    evaluations: usize,
+) -> Result<(Vec<Evaluation>, Vec<TraceRow>), EvalError> {
+    evaluator.reset()?;
+    let mut results = Vec::with_capacity(evaluations);
+    let mut rows = Vec::new();
+    for e in 0..evaluations {
+        results.push(evaluator.evaluate(genome)?);
+        rows.extend(
+            evaluator
+                .trace()
+                .iter()
+                .enumerate()
+                .map(|(i, p)| TraceRow::new(e, i, p)),
+        );
+    }
+    Ok((results, rows))
+}

@@ -31,6 +31,11 @@ enum Command {
 }
 
 fn main() {
+    // Die quietly on a closed pipe (`gaitmap genome --robot robot2 | head`), as CLI tools do.
+    // SAFETY: restoring the default disposition of SIGPIPE before any thread starts.
+    unsafe {
+        libc::signal(libc::SIGPIPE, libc::SIG_DFL);
+    }
     let cli = Cli::parse();
     let result = match &cli.command {
         Command::Models(a) => commands::models::run(a),

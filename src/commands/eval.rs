@@ -1,8 +1,133 @@
-//! `gaitmap eval` (not written yet).
+//! `gaitmap eval`: K consecutive evaluations of one gait from the robot's initial pose,
+//! one JSON object per evaluation on stdout (SPEC §3–§4), optionally every sample as CSV.
+
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+
+use anyhow::{Context, bail};
+use serde::Serialize;
+
+use crate::evaluation::{EvaluationConfig, Evaluator, TraceRow, evaluate_repeatedly};
+use crate::morphology::{ROBOT_NAMES, Robot, robot, to_mjcf};
+use crate::sim::Model;
 
 #[derive(Debug, clap::Args)]
-pub struct Args {}
+#[command(
+    after_help = "Examples:\n  gaitmap eval --robot robot4 --random 7\n  gaitmap eval --robot robot2 --genome gait.json --evaluations 3 --trace trace.csv\n\nA genome file is a JSON array of the robot's genome length (see `gaitmap genome`)."
+)]
+#[command(group(clap::ArgGroup::new("gait").required(true).args(["genome", "random"])))]
+pub struct Args {
+    /// Robot: robot2, robot3, robot4 or robot5
+    #[arg(long)]
+    pub robot: String,
+    /// JSON file holding the genome as an array of numbers
+    #[arg(long)]
+    pub genome: Option<PathBuf>,
+    /// Draw the genome the way the initial population does, from this seed
+    #[arg(long)]
+    pub random: Option<u64>,
+    /// Consecutive evaluations of the same gait, without resetting in between
+    #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u32).range(1..))]
+    pub evaluations: u32,
+    /// Write every sample as CSV (evaluation, sample, t, x, y, z, yaw, pitch, roll, qw, qx, qy, qz)
+    #[arg(long)]
+    pub trace: Option<PathBuf>,
+}
 
-pub fn run(_args: &Args) -> anyhow::Result<()> {
-    anyhow::bail!("`gaitmap eval` is not implemented yet")
+/// The built-in robot called `name`, or an error listing the known ones.
+pub fn builtin_robot(name: &str) -> anyhow::Result<Robot> {
+    robot(name).with_context(|| {
+        format!(
+            "unknown robot {name:?}: choose one of {}",
+            ROBOT_NAMES.join(", ")
+        )
+    })
+}
+
+/// Reads a genome file: a JSON array of numbers.
+pub fn read_genome(path: &Path) -> anyhow::Result<Vec<f64>> {
+    let text = std::fs::read_to_string(path)
+        .with_context(|| format!("cannot read genome file {}", path.display()))?;
+    serde_json::from_str(&text).with_context(|| {
+        format!(
+            "genome file {} is not a JSON array of numbers",
+            path.display()
+        )
+    })
+}
+
+#[derive(Serialize)]
+struct Line<'a> {
+    genome: &'a [f64],
+    #[serde(flatten)]
+    evaluation: crate::evaluation::Evaluation,
+}
+
+pub fn run(args: &Args) -> anyhow::Result<()> {
+    let robot = builtin_robot(&args.robot)?;
+    let genome = match (&args.genome, args.random) {
+        (Some(path), _) => read_genome(path)?,
+        (None, Some(seed)) => initial_genome(&robot, seed),
+        (None, None) => bail!("give --genome FILE or --random SEED"),
+    };
+    if genome.len() != robot.genome_len() {
+        bail!(
+            "genome has {} genes but {} needs {}",
+            genome.len(),
+            robot.name,
+            robot.genome_len()
+        );
+    }
+    let model = Arc::new(Model::from_xml(robot.name, &to_mjcf(&robot))?);
+    let mut evaluator = Evaluator::new(
+        &robot,
+        model,
+        EvaluationConfig::default(),
+        Default::default(),
+    )?;
+    let (results, rows) = evaluate_repeatedly(&mut evaluator, &genome, args.evaluations as usize)?;
+    if let Some(path) = &args.trace {
+        write_trace(path, &rows)?;
+    }
+    for evaluation in results {
+        let line = Line {
+            genome: &genome,
+            evaluation,
+        };
+        println!(
+            "{}",
+            serde_json::to_string(&line).context("serialising the evaluation")?
+        );
+    }
+    Ok(())
+}
+
+/// Writes trace rows as CSV, atomically.
+pub fn write_trace(path: &Path, rows: &[TraceRow]) -> anyhow::Result<()> {
+    let mut w = csv::Writer::from_writer(Vec::new());
+    for r in rows {
+        w.serialize(r).context("serialising a trace row")?;
+    }
+    let bytes = w.into_inner().context("finishing the trace")?;
+    crate::fsutil::write_atomically(path, &bytes)
+        .with_context(|| format!("cannot write trace {}", path.display()))
+}
+
+// TODO(mutation): replace with the MAP-Elites initial-population draw once it lands.
+fn initial_genome(robot: &Robot, seed: u64) -> Vec<f64> {
+    use rand::SeedableRng;
+    use rand_distr::{Distribution, Normal};
+    let mut rng = rand_pcg::Pcg64::seed_from_u64(seed);
+    let normal = Normal::new(0.0, 0.5).expect("sigma > 0");
+    crate::controller::genome_layout(robot)
+        .iter()
+        .map(|g| {
+            let x = g.kind.neutral() + normal.sample(&mut rng);
+            if g.kind.is_bounded() {
+                x.clamp(-1.0, 1.0)
+            } else {
+                x
+            }
+        })
+        .collect()
 }

@@ -1,8 +1,41 @@
-//! `gaitmap genome` (not written yet).
+//! `gaitmap genome --robot R`: the robot's gene names in genome order and its neutral
+//! genome (SPEC §2).
+
+use anyhow::Context;
+
+use crate::controller::{genome_layout, neutral_genome};
 
 #[derive(Debug, clap::Args)]
-pub struct Args {}
+#[command(
+    after_help = "Examples:\n  gaitmap genome --robot robot3\n  gaitmap genome --robot robot2 --json > stand.json && gaitmap eval --robot robot2 --genome stand.json"
+)]
+pub struct Args {
+    /// Robot: robot2, robot3, robot4 or robot5
+    #[arg(long)]
+    pub robot: String,
+    /// Print only the neutral genome as a JSON array (a genome file for `gaitmap eval`)
+    #[arg(long)]
+    pub json: bool,
+}
 
-pub fn run(_args: &Args) -> anyhow::Result<()> {
-    anyhow::bail!("`gaitmap genome` is not implemented yet")
+pub fn run(args: &Args) -> anyhow::Result<()> {
+    let robot = super::eval::builtin_robot(&args.robot)?;
+    let neutral = neutral_genome(&robot);
+    if args.json {
+        println!(
+            "{}",
+            serde_json::to_string(&neutral).context("serialising the genome")?
+        );
+        return Ok(());
+    }
+    println!("{}: {} genes", robot.name, neutral.len());
+    println!("{:>5}  {:<24} {:>8}", "index", "gene", "neutral");
+    for (i, (gene, value)) in genome_layout(&robot).iter().zip(&neutral).enumerate() {
+        println!("{i:>5}  {:<24} {value:>8}", gene.name);
+    }
+    println!(
+        "neutral genome: {}",
+        serde_json::to_string(&neutral).context("serialising the genome")?
+    );
+    Ok(())
 }
