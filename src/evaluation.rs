@@ -70,7 +70,7 @@ impl EvaluationConfig {
             return Err(bad());
         }
         let per_period = rounded as u32;
-        if per_period % self.samples_per_period != 0 {
+        if !per_period.is_multiple_of(self.samples_per_period) {
             return Err(bad());
         }
         Ok((per_period, per_period / self.samples_per_period))
@@ -250,7 +250,7 @@ impl Evaluator {
             gait.set_points(f64::from(k) * self.dt_s, self.sim.ctrl_mut());
             self.sim.step(1)?;
             let done = k + 1;
-            if done >= pre && (done - pre) % self.steps_per_sample == 0 && done > 0 {
+            if done >= pre && (done - pre).is_multiple_of(self.steps_per_sample) && done > 0 {
                 self.record();
             }
         }
