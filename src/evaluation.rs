@@ -339,3 +339,119 @@ pub fn evaluate_repeatedly(
     }
     Ok((results, rows))
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::controller::neutral_genome;
+    use crate::morphology::{robot, to_mjcf};
+
+    fn evaluator(r: &Robot) -> Evaluator {
+        let model = Arc::new(Model::from_xml(r.name, &to_mjcf(r)).unwrap());
+        Evaluator::new(
+            r,
+            model,
+            EvaluationConfig::default(),
+            BehaviourConfig::default(),
+        )
+        .unwrap()
+    }
+
+    #[test]
+    fn samples_are_taken_after_the_pre_evaluation_period_at_four_hertz() {
+        let r = robot("robot2").unwrap();
+        let mut ev = evaluator(&r);
+        ev.evaluate(&neutral_genome(&r)).unwrap();
+        let t: Vec<f64> = ev.trace().iter().map(|p| p.t).collect();
+        assert_eq!(t.len(), 17);
+        for (i, ti) in t.iter().enumerate() {
+            assert_eq!(*ti, 1.0 + 0.25 * i as f64);
+        }
+        assert_eq!(ev.steps(), 640);
+        // The next evaluation continues the clock (no reset between gaits).
+        ev.evaluate(&neutral_genome(&r)).unwrap();
+        assert_eq!(ev.trace()[0].t, 6.0);
+    }
+
+    #[test]
+    fn an_exploding_simulation_is_flagged_unstable_and_the_run_goes_on() {
+        // Servos far too stiff for the time step, with no damping: the explicit position
+        // gain blows the state up until MuJoCo reports BADQACC and resets it.
+        let mut r = robot("robot2").unwrap();
+        r.servo.kp = 1e7;
+        r.servo.damping = 0.0;
+        r.servo.armature = 0.0;
+        r.servo.stall_torque_nm = 1e9;
+        let mut ev = evaluator(&r);
+        let mut g = neutral_genome(&r);
+        g[3] = -1.0;
+        g[4] = 1.0;
+        let first = ev.evaluate(&g).unwrap();
+        assert!(first.unstable, "{first:?}");
+        assert_eq!(ev.unstable_evaluations(), 1);
+        // MuJoCo's time went back to 0 at the reset; our step count did not.
+        assert!(ev.simulation().time_s() < ev.steps() as f64 / 128.0);
+        assert_eq!(ev.steps(), 640);
+        let times: Vec<f64> = ev.trace().iter().map(|p| p.t).collect();
+        assert!(times.windows(2).all(|w| w[1] > w[0]), "{times:?}");
+        // The same simulation goes on with the next gait, from MuJoCo's reset state (the
+        // initial pose at the origin), without an error.
+        let next = ev.evaluate(&neutral_genome(&r));
+        assert!(next.is_ok(), "{next:?}");
+        assert_eq!(ev.trace()[0].t, 6.0);
+        assert!(ev.trace()[0].x.abs() < 1e-3 && ev.trace()[0].y.abs() < 1e-3);
+    }
+
+    #[test]
+    fn a_flipped_robot_is_tilted() {
+        let r = robot("robot3").unwrap();
+        let mut ev = evaluator(&r);
+        // Turn the robot on its back: a half turn about x of the free joint's quaternion.
+        let q = ev.sim.qpos_mut();
+        q[2] = 0.2;
+        q[3..7].copy_from_slice(&[0.0, 1.0, 0.0, 0.0]);
+        ev.sim.forward().unwrap();
+        let e = ev.evaluate(&neutral_genome(&r)).unwrap();
+        assert!(e.tilted);
+        let mut upright = evaluator(&r);
+        assert!(!upright.evaluate(&neutral_genome(&r)).unwrap().tilted);
+    }
+
+    #[test]
+    fn euler_angles_of_known_rotations() {
+        let h = std::f64::consts::FRAC_1_SQRT_2;
+        // 90° about z: yaw π/2.
+        let (yaw, pitch, roll) = euler_zyx([h, 0.0, 0.0, h]);
+        assert!(
+            (yaw - std::f64::consts::FRAC_PI_2).abs() < 1e-12
+                && pitch.abs() < 1e-12
+                && roll.abs() < 1e-12
+        );
+        // 30° about y: pitch π/6.
+        let a = std::f64::consts::FRAC_PI_6 / 2.0;
+        let (yaw, pitch, roll) = euler_zyx([a.cos(), 0.0, a.sin(), 0.0]);
+        assert!(
+            yaw.abs() < 1e-12
+                && (pitch - std::f64::consts::FRAC_PI_6).abs() < 1e-12
+                && roll.abs() < 1e-12
+        );
+    }
+
+    #[test]
+    fn timing_that_is_not_whole_steps_is_refused() {
+        let cfg = EvaluationConfig {
+            samples_per_period: 5,
+            ..Default::default()
+        };
+        assert!(matches!(
+            cfg.steps_per_evaluation(1.0 / 128.0),
+            Err(EvalError::Timing { .. })
+        ));
+        assert_eq!(
+            EvaluationConfig::default()
+                .steps_per_evaluation(1.0 / 128.0)
+                .unwrap(),
+            640
+        );
+    }
+}
