@@ -6,11 +6,17 @@
 //! with `morphology` (robot → MJCF), `controller` (genome → set points), `sim` (MuJoCo)
 //! and `behaviour` (samples → descriptors, fitness) beneath the evaluation.
 
+pub mod archive;
 pub mod behaviour;
 pub mod commands;
+pub mod config;
 pub mod controller;
 pub mod evaluation;
 pub mod fsutil;
+pub mod logs;
 pub mod morphology;
+pub mod mutation;
+pub mod run;
 pub mod sim;
 pub mod stats;
+pub mod sweep;

@@ -1,0 +1,344 @@
+//! One MAP-Elites run (SPEC §5): an initial population from the neutral genome, then
+//! uniform parent selection, mutation, continuous evaluation and insertion until the
+//! budget or the tilted early stop; the map's measures after every evaluation.
+//!
+//! [`map_elites`] is the loop itself, reporting each evaluation to a callback;
+//! [`run_in_dir`] runs it into a run folder through [`crate::logs`]. Which runs to make
+//! and in what order is [`crate::sweep`]'s business.
+
+use std::path::Path;
+use std::sync::Arc;
+use std::time::Instant;
+
+use rand::{RngExt, SeedableRng};
+use rand_pcg::Pcg64;
+use serde::{Deserialize, Serialize};
+
+use crate::archive::{Archive, Grid, Measures};
+use crate::config::{ConfigError, RunSettings, check_resolution, check_robot, check_sigma};
+use crate::controller::{genome_layout, neutral_genome};
+use crate::evaluation::{EvalError, Evaluation, Evaluator};
+use crate::logs::{self, LogError};
+use crate::morphology::{Robot, robot, to_mjcf};
+use crate::mutation::{MutationError, MutationOperator, Mutator};
+use crate::sim::{Model, SimError};
+
+#[derive(Debug, thiserror::Error)]
+pub enum RunError {
+    #[error(transparent)]
+    Config(#[from] ConfigError),
+    #[error(transparent)]
+    Mutation(#[from] MutationError),
+    #[error(transparent)]
+    Eval(#[from] EvalError),
+    #[error(transparent)]
+    Sim(#[from] SimError),
+    #[error(transparent)]
+    Log(#[from] LogError),
+}
+
+/// Who a run is: the swept parameters, its index among equal runs, and its seed.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct RunSpec {
+    pub robot: String,
+    pub resolution: u32,
+    pub sigma: f64,
+    pub mutation: MutationOperator,
+    /// Index among the runs of one combination, from 0.
+    pub run: u32,
+    pub seed: u64,
+}
+
+impl RunSpec {
+    /// The folder name, e.g. `robot2-r5-all-hard-s0.05-00`.
+    pub fn name(&self) -> String {
+        format!(
+            "{}-r{}-{}-s{}-{:02}",
+            self.robot, self.resolution, self.mutation, self.sigma, self.run
+        )
+    }
+
+    /// The identity the seed is derived from (everything but the seed), in a fixed text
+    /// form: `robot2/sigma=0.05/resolution=5/mutation=all-hard/run=0`.
+    pub fn identity(&self) -> String {
+        identity(
+            &self.robot,
+            self.sigma,
+            self.resolution,
+            self.mutation,
+            self.run,
+        )
+    }
+
+    pub fn validate(&self) -> Result<(), ConfigError> {
+        check_robot(&self.robot)?;
+        check_resolution(self.resolution)?;
+        check_sigma(self.sigma)
+    }
+}
+
+/// See [`RunSpec::identity`]. f64's `Display` is the shortest text that reads back as the
+/// same number, so the identity of σ = 0.05 is "0.05" on every platform.
+pub fn identity(
+    robot: &str,
+    sigma: f64,
+    resolution: u32,
+    mutation: MutationOperator,
+    run: u32,
+) -> String {
+    format!("{robot}/sigma={sigma}/resolution={resolution}/mutation={mutation}/run={run}")
+}
+
+/// Why a run ended.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum StopReason {
+    /// The evaluation budget was spent.
+    Budget,
+    /// The robot was tilted for the configured number of consecutive evaluations.
+    Tilted,
+}
+
+impl StopReason {
+    pub fn name(self) -> &'static str {
+        match self {
+            StopReason::Budget => "budget",
+            StopReason::Tilted => "tilted",
+        }
+    }
+}
+
+/// One evaluation of a run as it is logged.
+#[derive(Debug, Clone, Copy)]
+pub struct Step {
+    /// 1-based evaluation count.
+    pub evaluation: u64,
+    /// The map's measures after this evaluation.
+    pub measures: Measures,
+    pub result: Evaluation,
+    /// The candidate's cell (None for NaN descriptors).
+    pub cell: Option<usize>,
+    pub inserted: bool,
+}
+
+/// How a run ended.
+#[derive(Debug, Clone)]
+pub struct RunOutcome {
+    pub evaluations: u64,
+    pub stop_reason: StopReason,
+    pub measures: Measures,
+    pub max_fitness: f64,
+    pub unstable_evaluations: u64,
+    pub physics_steps: u64,
+    pub archive: Archive,
+}
+
+/// A robot and its compiled model, shared read-only by every run of that robot.
+pub fn compile_robot(name: &str) -> Result<(Robot, Arc<Model>), RunError> {
+    let r = robot(name).ok_or_else(|| ConfigError::UnknownRobot(name.to_string()))?;
+    let model = Model::from_xml(name, &to_mjcf(&r))?;
+    Ok((r, Arc::new(model)))
+}
+
+/// The grid of a run.
+pub fn grid(spec: &RunSpec, settings: &RunSettings) -> Grid {
+    Grid {
+        resolution: spec.resolution as usize,
+        turn_rate_extent: settings.map_elites.turn_rate_extent,
+        forward_speed_extent: settings.map_elites.forward_speed_extent,
+    }
+}
+
+/// The MAP-Elites loop of SPEC §5 on one evaluator (one live simulation for the whole
+/// run). `on_step` sees every evaluation in order; an error from it ends the run.
+///
+/// The random stream is one Pcg64 seeded with `spec.seed`, drawn in a fixed order
+/// (parent index, then the mutation's draws), so the run depends on nothing else.
+/// Unstable evaluations are logged but not inserted. While the map is empty (e.g. every
+/// initial genome was unstable) new genomes keep coming from the initial population's
+/// operator.
+pub fn map_elites(
+    spec: &RunSpec,
+    settings: &RunSettings,
+    robot: &Robot,
+    evaluator: &mut Evaluator,
+    mut on_step: impl FnMut(&Step) -> Result<(), RunError>,
+) -> Result<RunOutcome, RunError> {
+    spec.validate()?;
+    settings.validate()?;
+    let me = &settings.map_elites;
+    let layout = genome_layout(robot);
+    let neutral = neutral_genome(robot);
+    let initial = Mutator::new(me.initial_mutation, me.initial_sigma, &layout)?;
+    let mutator = Mutator::new(spec.mutation, spec.sigma, &layout)?;
+    let mut rng = Pcg64::seed_from_u64(spec.seed);
+    let mut archive = Archive::new(grid(spec, settings));
+    let mut child = Vec::with_capacity(layout.len());
+    let mut tilted_in_a_row = 0u64;
+    let mut unstable = 0u64;
+    let mut stop_reason = StopReason::Budget;
+    let mut evaluations = 0u64;
+    let steps_before = evaluator.steps();
+
+    for evaluation in 1..=me.evaluations {
+        if evaluation <= me.initial_population || archive.is_empty() {
+            initial.mutate(&neutral, &mut child, &mut rng)?;
+        } else {
+            let pick = rng.random_range(0..archive.filled());
+            let parent = archive.nth_elite(pick).expect("pick < filled cells");
+            mutator.mutate(&parent.genome, &mut child, &mut rng)?;
+        }
+        let result = evaluator.evaluate(&child)?;
+        let b = &result.behaviour;
+        let (cell, inserted) = if result.unstable {
+            unstable += 1;
+            (archive.grid().cell(b.turn_rate, b.forward_speed), false)
+        } else {
+            let ins = archive.insert(&child, b.turn_rate, b.forward_speed, b.fitness);
+            (ins.cell, ins.inserted)
+        };
+        evaluations = evaluation;
+        on_step(&Step {
+            evaluation,
+            measures: archive.measures(),
+            result,
+            cell,
+            inserted,
+        })?;
+        tilted_in_a_row = if result.tilted {
+            tilted_in_a_row + 1
+        } else {
+            0
+        };
+        if me.tilted_stop > 0 && tilted_in_a_row >= me.tilted_stop {
+            stop_reason = StopReason::Tilted;
+            break;
+        }
+    }
+    Ok(RunOutcome {
+        evaluations,
+        stop_reason,
+        measures: archive.measures(),
+        max_fitness: archive.max_fitness(),
+        unstable_evaluations: unstable,
+        physics_steps: evaluator.steps() - steps_before,
+        archive,
+    })
+}
+
+/// Runs `spec` into `dir` (which must exist and hold no finished run): streams
+/// `progress.csv`, then writes `archive.csv`, `meta.json` and, last, `done.json`, each
+/// through a temporary name. `on_evaluation` is called after every evaluation (progress
+/// bars). Returns the completion marker.
+pub fn run_in_dir(
+    spec: &RunSpec,
+    settings: &RunSettings,
+    robot: &Robot,
+    model: Arc<Model>,
+    dir: &Path,
+    on_evaluation: &(dyn Fn() + Sync),
+) -> Result<logs::Done, RunError> {
+    let started = std::time::SystemTime::now();
+    let clock = Instant::now();
+    let mut evaluator = Evaluator::new(
+        robot,
+        model,
+        settings.evaluation,
+        settings.behaviour.behaviour_config(&settings.evaluation),
+    )?;
+    let mut progress = logs::ProgressLog::create(dir)?;
+    let outcome = map_elites(spec, settings, robot, &mut evaluator, |step| {
+        progress.write(step)?;
+        on_evaluation();
+        Ok(())
+    })?;
+    progress.finish()?;
+    logs::write_archive(dir, &outcome.archive, &genome_layout(robot))?;
+    let wall_s = clock.elapsed().as_secs_f64();
+    logs::write_meta(dir, spec, settings, started, std::time::SystemTime::now())?;
+    let done = logs::Done::new(spec, settings, &outcome, wall_s, dir)?;
+    done.write(dir)?;
+    Ok(done)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::behaviour::BehaviourConfig;
+    use crate::evaluation::EvaluationConfig;
+
+    fn spec(mutation: MutationOperator) -> RunSpec {
+        RunSpec {
+            robot: "robot2".into(),
+            resolution: 5,
+            sigma: 0.2,
+            mutation,
+            run: 0,
+            seed: 11,
+        }
+    }
+
+    #[test]
+    fn names_and_identities() {
+        let s = RunSpec {
+            sigma: 0.05,
+            ..spec(MutationOperator::SomeSoft)
+        };
+        assert_eq!(s.name(), "robot2-r5-some-soft-s0.05-00");
+        assert_eq!(
+            s.identity(),
+            "robot2/sigma=0.05/resolution=5/mutation=some-soft/run=0"
+        );
+    }
+
+    #[test]
+    fn a_short_run_is_deterministic_and_its_measures_are_consistent() {
+        let settings = RunSettings {
+            map_elites: crate::config::MapElitesSettings {
+                evaluations: 12,
+                initial_population: 6,
+                ..Default::default()
+            },
+            ..Default::default()
+        };
+        let (robot, model) = compile_robot("robot2").unwrap();
+        let go = || {
+            let mut ev = Evaluator::new(
+                &robot,
+                model.clone(),
+                EvaluationConfig::default(),
+                BehaviourConfig::default(),
+            )
+            .unwrap();
+            let mut steps = Vec::new();
+            let out = map_elites(
+                &spec(MutationOperator::SomeHard),
+                &settings,
+                &robot,
+                &mut ev,
+                |s| {
+                    steps.push(*s);
+                    Ok(())
+                },
+            )
+            .unwrap();
+            (out, steps)
+        };
+        let (a, sa) = go();
+        let (b, sb) = go();
+        assert_eq!(a.evaluations, b.evaluations);
+        assert_eq!(a.measures, b.measures);
+        assert_eq!(sa.len() as u64, a.evaluations);
+        for (x, y) in sa.iter().zip(&sb) {
+            assert_eq!(x.measures, y.measures);
+            assert_eq!(x.result.behaviour.fitness, y.result.behaviour.fitness);
+        }
+        for (i, s) in sa.iter().enumerate() {
+            assert_eq!(s.evaluation, i as u64 + 1);
+            let m = s.measures;
+            assert!((m.reliability - m.precision * m.coverage).abs() < 1e-12);
+        }
+        assert_eq!(a.physics_steps, a.evaluations * 640);
+        assert!(a.archive.filled() >= 1);
+    }
+}
