@@ -387,6 +387,14 @@ mod tests {
     }
 
     #[test]
+    fn the_example_file_parses_and_shows_the_defaults() {
+        let text = include_str!("../configs/example.toml");
+        let c = Config::from_toml(text, Path::new("configs/example.toml")).unwrap();
+        c.validate().unwrap();
+        assert_eq!(c, Config::default());
+    }
+
+    #[test]
     fn round_trips_through_toml() {
         let c = Config::default();
         let back = Config::from_toml(&c.to_toml(), Path::new("x.toml")).unwrap();

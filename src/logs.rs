@@ -275,6 +275,16 @@ struct Meta<'a> {
     host: String,
     started: String,
     ended: String,
+    /// Peak resident memory of the whole process so far (VmHWM), KiB; shared by the
+    /// runs of a sweep process.
+    process_peak_rss_kib: Option<u64>,
+}
+
+/// The process's peak resident set size (VmHWM in /proc/self/status), KiB, on Linux.
+pub fn peak_rss_kib() -> Option<u64> {
+    let status = std::fs::read_to_string("/proc/self/status").ok()?;
+    let line = status.lines().find(|l| l.starts_with("VmHWM:"))?;
+    line.split_whitespace().nth(1)?.parse().ok()
 }
 
 pub fn write_meta(
@@ -293,6 +303,7 @@ pub fn write_meta(
         host: host_name(),
         started: rfc3339(started),
         ended: rfc3339(ended),
+        process_peak_rss_kib: peak_rss_kib(),
     };
     let text = serde_json::to_string_pretty(&meta).expect("meta serialises");
     atomically(&dir.join(META_FILE), format!("{text}\n").as_bytes())

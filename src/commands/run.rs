@@ -23,7 +23,7 @@ pub struct Args {
     #[arg(long, default_value_t = 5)]
     pub resolution: u32,
     /// Mutation standard deviation σ
-    #[arg(long, default_value_t = 0.05)]
+    #[arg(long, default_value_t = 0.05, allow_hyphen_values = true)]
     pub sigma: f64,
     /// Mutation operator: all-hard, all-soft, some-hard or some-soft
     #[arg(long, default_value = "all-hard")]
