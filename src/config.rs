@@ -121,22 +121,12 @@ impl Default for MapElitesSettings {
 }
 
 /// Everything one run depends on besides its identity and seed.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
 #[serde(deny_unknown_fields, default)]
 pub struct RunSettings {
     pub evaluation: EvaluationConfig,
     pub behaviour: BehaviourSettings,
     pub map_elites: MapElitesSettings,
-}
-
-impl Default for RunSettings {
-    fn default() -> Self {
-        RunSettings {
-            evaluation: EvaluationConfig::default(),
-            behaviour: BehaviourSettings::default(),
-            map_elites: MapElitesSettings::default(),
-        }
-    }
 }
 
 impl RunSettings {

@@ -569,6 +569,17 @@ pub fn render_summary(report: &SweepReport, out: &Path) -> String {
     s
 }
 
+/// "4.2 min", "3.1 h", "12.0 days".
+fn duration(seconds: f64) -> String {
+    if seconds < 3600.0 {
+        format!("{:.1} min", seconds / 60.0)
+    } else if seconds < 3.0 * 86_400.0 {
+        format!("{:.1} h", seconds / 3600.0)
+    } else {
+        format!("{:.1} days", seconds / 86_400.0)
+    }
+}
+
 /// The `--dry-run` listing: every run with its seed and folder, and the projection.
 pub fn render_dry_run(config: &Config, out: &Path) -> Result<String, SweepError> {
     use std::fmt::Write;
@@ -596,11 +607,13 @@ pub fn render_dry_run(config: &Config, out: &Path) -> Result<String, SweepError>
         .iter()
         .map(|r| format!("{r} {:.0}", steps_per_s(r)))
         .collect();
+    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
     let _ = writeln!(
         s,
         "\n{} runs ({} finished) × {} evaluations = {} evaluations, {} physics steps;\n\
-         projected {:.1} core-hours ({:.1} h on {} threads) at the measured single-core \
-         rates (steps/s: {}; release build, 2-core development machine).\n\
+         projected {:.2} core-hours ({} wall on {cores} free cores) at the \
+         measured single-core rates in steps/s ({}; release build on the 2-core \
+         development machine, see sweep::MEASURED_STEPS_PER_S).\n\
          Output: {}",
         p.runs,
         finished,
@@ -608,8 +621,7 @@ pub fn render_dry_run(config: &Config, out: &Path) -> Result<String, SweepError>
         p.evaluations,
         p.physics_steps,
         p.core_hours,
-        p.core_hours / std::thread::available_parallelism().map_or(1, |n| n.get()) as f64,
-        std::thread::available_parallelism().map_or(1, |n| n.get()),
+        duration(p.core_hours * 3600.0 / cores as f64),
         rate.join(", "),
         out.display()
     );
