@@ -337,7 +337,7 @@ pub enum Completion {
     Finished(Box<Done>),
     /// No folder, or no readable, consistent marker: the run must be (re)done.
     Unfinished,
-    /// A valid marker for the same run made with different settings.
+    /// A valid marker for a run of this name made with another seed or other settings.
     OtherSettings,
 }
 
@@ -394,10 +394,11 @@ impl Done {
         let Ok(done) = serde_json::from_str::<Done>(&text) else {
             return Completion::Unfinished;
         };
-        if done.run != *spec || file_bytes(dir) != Some(done.file_bytes) {
+        if file_bytes(dir) != Some(done.file_bytes) {
             return Completion::Unfinished;
         }
-        if done.settings != *settings {
+        // A whole run of another seed or configuration is never silently replaced.
+        if done.run != *spec || done.settings != *settings {
             return Completion::OtherSettings;
         }
         Completion::Finished(Box::new(done))

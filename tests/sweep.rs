@@ -273,6 +273,17 @@ fn resuming_with_other_settings_is_refused() {
     assert!(!o.status.success());
     let err = String::from_utf8_lossy(&o.stderr);
     assert!(err.contains("other settings"), "{err}");
+    // Another master seed gives the same run names other seeds: refused too.
+    std::fs::write(&other, format!("{small}master_seed = 7\n")).unwrap();
+    let o = Command::new(BIN)
+        .args(["sweep", "--quiet", "--config"])
+        .arg(&other)
+        .arg("--out")
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert!(!o.status.success());
+    assert!(String::from_utf8_lossy(&o.stderr).contains("seed"));
 }
 
 #[test]
