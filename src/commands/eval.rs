@@ -67,7 +67,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     let robot = builtin_robot(&args.robot)?;
     let genome = match (&args.genome, args.random) {
         (Some(path), _) => read_genome(path)?,
-        (None, Some(seed)) => initial_genome(&robot, seed),
+        (None, Some(seed)) => initial_genome(&robot, seed)?,
         (None, None) => bail!("give --genome FILE or --random SEED"),
     };
     if genome.len() != robot.genome_len() {
@@ -113,21 +113,20 @@ pub fn write_trace(path: &Path, rows: &[TraceRow]) -> anyhow::Result<()> {
         .with_context(|| format!("cannot write trace {}", path.display()))
 }
 
-// TODO(mutation): replace with the MAP-Elites initial-population draw once it lands.
-fn initial_genome(robot: &Robot, seed: u64) -> Vec<f64> {
+/// A genome drawn as the initial population draws one (SPEC §5): the neutral genome
+/// mutated with the default initial operator and σ, from `seed`.
+fn initial_genome(robot: &Robot, seed: u64) -> anyhow::Result<Vec<f64>> {
     use rand::SeedableRng;
-    use rand_distr::{Distribution, Normal};
+    let defaults = crate::config::MapElitesSettings::default();
+    let layout = crate::controller::genome_layout(robot);
+    let mutator =
+        crate::mutation::Mutator::new(defaults.initial_mutation, defaults.initial_sigma, &layout)?;
+    let mut genome = Vec::new();
     let mut rng = rand_pcg::Pcg64::seed_from_u64(seed);
-    let normal = Normal::new(0.0, 0.5).expect("sigma > 0");
-    crate::controller::genome_layout(robot)
-        .iter()
-        .map(|g| {
-            let x = g.kind.neutral() + normal.sample(&mut rng);
-            if g.kind.is_bounded() {
-                x.clamp(-1.0, 1.0)
-            } else {
-                x
-            }
-        })
-        .collect()
+    mutator.mutate(
+        &crate::controller::neutral_genome(robot),
+        &mut genome,
+        &mut rng,
+    )?;
+    Ok(genome)
 }
