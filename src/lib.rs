@@ -16,6 +16,7 @@ pub mod fsutil;
 pub mod logs;
 pub mod morphology;
 pub mod mutation;
+pub mod report;
 pub mod run;
 pub mod sim;
 pub mod stats;

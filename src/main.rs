@@ -28,6 +28,8 @@ enum Command {
     Sweep(commands::sweep::Args),
     /// Effect-size tables (Cliff's delta, Pareto delta, bootstrap CIs) from a sweep's summary.csv
     Analyze(commands::analyze::Args),
+    /// Figures (SVG, PNG) and an HTML page of a sweep: DIR/report/index.html
+    Report(commands::report::Args),
 }
 
 fn main() {
@@ -44,6 +46,7 @@ fn main() {
         Command::Run(a) => commands::run::run(a),
         Command::Sweep(a) => commands::sweep::run(a),
         Command::Analyze(a) => commands::analyze::run(a),
+        Command::Report(a) => commands::report::run(a),
     };
     if let Err(e) = result {
         eprintln!("gaitmap: error: {e:#}");

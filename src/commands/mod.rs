@@ -5,5 +5,6 @@ pub mod analyze;
 pub mod eval;
 pub mod genome;
 pub mod models;
+pub mod report;
 pub mod run;
 pub mod sweep;

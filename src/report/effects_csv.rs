@@ -1,0 +1,222 @@
+//! Reading `effects.csv` (written by [`crate::stats::render_csv`]) back into an
+//! [`Analysis`], so the page shows exactly the tables `gaitmap analyze` made, with the
+//! partial orders derived from their significant pairs as [`crate::stats`] derives them.
+
+use std::collections::BTreeMap;
+use std::path::Path;
+
+use super::ReportError;
+use super::figures::sort_values;
+use crate::stats::bootstrap::Interval;
+use crate::stats::order::{PartialOrder, Significance};
+use crate::stats::{Analysis, AnalyzeOptions, Comparison, EffectTable, Measure, Parameter};
+
+/// Parses `path`; `runs` is the number of runs in the summary it was made from.
+pub fn read_effects(path: &Path, runs: usize) -> Result<Analysis, ReportError> {
+    let csv_error = |source| ReportError::Csv {
+        path: path.to_path_buf(),
+        source,
+    };
+    let invalid = |message: String| ReportError::Invalid {
+        path: path.to_path_buf(),
+        message,
+    };
+    let mut reader = csv::ReaderBuilder::new()
+        .trim(csv::Trim::All)
+        .from_path(path)
+        .map_err(csv_error)?;
+    let headers = reader.headers().map_err(csv_error)?.clone();
+    let column = |name: &'static str| {
+        headers
+            .iter()
+            .position(|h| h == name)
+            .ok_or_else(|| invalid(format!("no column `{name}`")))
+    };
+    let [
+        parameter,
+        a,
+        b,
+        measure,
+        delta,
+        low,
+        high,
+        q25,
+        q75,
+        significant,
+        groups,
+        n_a,
+        n_b,
+    ] = [
+        "parameter",
+        "a",
+        "b",
+        "measure",
+        "delta",
+        "ci_low",
+        "ci_high",
+        "q25",
+        "q75",
+        "significant",
+        "groups",
+        "n_a",
+        "n_b",
+    ]
+    .map(column);
+    let (parameter, a, b, measure) = (parameter?, a?, b?, measure?);
+    let (delta, low, high, q25, q75) = (delta?, low?, high?, q25?, q75?);
+    let (significant, groups, n_a, n_b) = (significant?, groups?, n_a?, n_b?);
+    let confidence = headers.iter().position(|h| h == "confidence");
+    let resamples = headers.iter().position(|h| h == "resamples");
+
+    let mut options = AnalyzeOptions::default();
+    let mut tables: BTreeMap<(Measure, Parameter), Vec<Comparison>> = BTreeMap::new();
+    for (i, record) in reader.records().enumerate() {
+        let record = record.map_err(csv_error)?;
+        let line = i + 2;
+        let field = |c: usize| record.get(c).unwrap_or("");
+        let bad = |c: usize| {
+            invalid(format!(
+                "line {line}: {} `{}` is not valid",
+                headers.get(c).unwrap_or(""),
+                field(c)
+            ))
+        };
+        let number = |c: usize| field(c).parse::<f64>().map_err(|_| bad(c));
+        let count = |c: usize| field(c).parse::<usize>().map_err(|_| bad(c));
+        let p = Parameter::ALL
+            .into_iter()
+            .find(|p| p.name() == field(parameter))
+            .ok_or_else(|| bad(parameter))?;
+        let m = Measure::ALL
+            .into_iter()
+            .find(|m| m.name() == field(measure))
+            .ok_or_else(|| bad(measure))?;
+        if let Some(c) = confidence {
+            options.confidence = number(c)?;
+        }
+        if let Some(c) = resamples {
+            options.resamples = count(c)?;
+        }
+        tables.entry((m, p)).or_default().push(Comparison {
+            parameter: p,
+            a: field(a).to_string(),
+            b: field(b).to_string(),
+            measure: m,
+            delta: number(delta)?,
+            interval: Interval {
+                low: number(low)?,
+                high: number(high)?,
+                q25: number(q25)?,
+                q75: number(q75)?,
+            },
+            significant: field(significant)
+                .parse::<bool>()
+                .map_err(|_| bad(significant))?,
+            groups: count(groups)?,
+            n_a: count(n_a)?,
+            n_b: count(n_b)?,
+        });
+    }
+
+    // Tables measure by measure, parameters in their table order, as stats writes them.
+    let tables = tables
+        .into_iter()
+        .map(|((measure, parameter), comparisons)| {
+            let mut values: Vec<String> = comparisons
+                .iter()
+                .flat_map(|c| [c.a.clone(), c.b.clone()])
+                .collect();
+            sort_values(&mut values);
+            values.dedup();
+            let index = |v: &str| values.iter().position(|x| x == v).expect("a value");
+            let mut s = Significance::new(values.len());
+            for c in comparisons.iter().filter(|c| c.significant) {
+                let (ia, ib) = (index(&c.a), index(&c.b));
+                if c.interval.low > 0.0 {
+                    s.set_better(ia, ib);
+                } else {
+                    s.set_better(ib, ia);
+                }
+            }
+            EffectTable {
+                parameter,
+                measure,
+                values,
+                comparisons,
+                order: PartialOrder::from_significance(&s),
+            }
+        })
+        .collect();
+    Ok(Analysis {
+        options,
+        runs,
+        tables,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::stats::{RunSummary, analyze, render_csv};
+
+    #[test]
+    fn effects_csv_reads_back_as_the_analysis_that_wrote_it() {
+        let mut runs = Vec::new();
+        for i in 0..36 {
+            let x = f64::from(i);
+            let (resolution, sigma) =
+                ([5u32, 7, 9][i as usize % 3], ["0.1", "0.4"][i as usize % 2]);
+            runs.push(RunSummary {
+                robot: ["robot2", "robot3"][i as usize % 4 / 2].into(),
+                resolution: resolution.to_string(),
+                resolution_cells: resolution,
+                sigma: sigma.into(),
+                sigma_value: sigma.parse().unwrap(),
+                mutation: ["all-hard", "some-soft"][i as usize / 18].into(),
+                precision: 3.0 - f64::from(resolution) * 0.2 + (x * 0.7).sin() * 0.1,
+                coverage: 0.3 + (x * 1.3).cos() * 0.1,
+                reliability: 0.0,
+            });
+        }
+        let options = AnalyzeOptions {
+            resamples: 199,
+            ..AnalyzeOptions::default()
+        };
+        let analysis = analyze(&runs, &options).unwrap();
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("effects.csv");
+        std::fs::write(&path, render_csv(&analysis)).unwrap();
+        let back = read_effects(&path, runs.len()).unwrap();
+        assert_eq!(back.runs, analysis.runs);
+        assert_eq!(back.options.resamples, 199);
+        // Tables without any comparison (here: selection and bounds, whose halves never
+        // meet in one group) have no rows to read back.
+        let compared: Vec<_> = analysis
+            .tables
+            .iter()
+            .filter(|t| !t.comparisons.is_empty())
+            .collect();
+        assert_eq!(back.tables.len(), compared.len());
+        assert_eq!(compared.len(), 12);
+        for t in compared {
+            let b = back.table(t.parameter, t.measure).unwrap();
+            assert_eq!(b.values, t.values);
+            assert_eq!(b.comparisons, t.comparisons);
+            assert_eq!(b.order, t.order);
+        }
+    }
+
+    #[test]
+    fn a_bad_row_is_named() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("effects.csv");
+        std::fs::write(
+            &path,
+            "parameter,a,b,measure,delta,ci_low,ci_high,q25,q75,significant,groups,n_a,n_b\n\
+             resolution,7,5,pareto,oops,0,0,0,0,false,1,1,1\n",
+        )
+        .unwrap();
+        let e = read_effects(&path, 2).unwrap_err().to_string();
+        assert!(e.contains("line 2: delta `oops`"), "{e}");
+    }
+}

@@ -1,0 +1,241 @@
+//! Coverage–precision plots of one parameter, one panel per robot (the paper's Fig.
+//! "Precision and coverage"): the mean trace of each parameter value's runs over the
+//! evaluations with marks at the paper's evaluations 350, 1250 and 5000 (scaled to the
+//! budget), the area dominated by at least half of the value's runs at the end (shaded;
+//! [`crate::report::attainment`]) and light reliability isocurves P·C = const.
+
+use plotters::coord::Shift;
+use plotters::prelude::*;
+use plotters::style::text_anchor::{HPos, VPos};
+
+use crate::report::attainment::{Point, dominated_polygon};
+use crate::report::plot::{
+    self, GREY, LABEL, LIGHT_GREY, Plot, PlotResult, SMALL, TICK, TITLE, anchored, text,
+};
+
+/// One parameter value's runs on one robot.
+#[derive(Debug, Clone)]
+pub struct CpGroup {
+    pub colour_index: usize,
+    /// Mean (coverage, precision) over the runs at each sampled evaluation; empty when
+    /// no run folder of this group was found.
+    pub trace: Vec<Point>,
+    /// The mean trace at the three mark evaluations.
+    pub marks: Option<[Point; 3]>,
+    /// Corners of the median attainment surface of the final (coverage, precision).
+    pub surface: Vec<Point>,
+    pub runs: usize,
+}
+
+#[derive(Debug, Clone)]
+pub struct CpPanel {
+    pub robot: String,
+    pub groups: Vec<CpGroup>,
+}
+
+#[derive(Debug, Clone)]
+pub struct CoveragePrecision {
+    /// e.g. "mutation magnitude σ".
+    pub parameter: String,
+    /// Legend labels, by colour index.
+    pub values: Vec<String>,
+    /// The evaluations the marks stand for.
+    pub marks: [u64; 3],
+    pub panels: Vec<CpPanel>,
+}
+
+const WIDTH: u32 = 1200;
+const PANEL_HEIGHT: u32 = 520;
+const HEADER: u32 = 96;
+
+impl CoveragePrecision {
+    fn columns(&self) -> usize {
+        self.panels.len().clamp(1, 2)
+    }
+}
+
+/// Draws the mark shape `k` (circle, triangle, square) at the pixel `(x, y)` of `area`.
+fn mark<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    k: usize,
+    (x, y): (i32, i32),
+    colour: RGBColor,
+) -> PlotResult {
+    let fill = colour.filled();
+    let edge = BLACK.stroke_width(1);
+    match k {
+        0 => {
+            area.draw(&Circle::new((x, y), 5, fill))?;
+            area.draw(&Circle::new((x, y), 5, edge))?;
+        }
+        1 => {
+            // Triangles are always filled: the edge is a larger black one beneath.
+            area.draw(&TriangleMarker::new((x, y - 1), 9, BLACK.filled()))?;
+            area.draw(&TriangleMarker::new((x, y), 6, fill))?;
+        }
+        _ => {
+            let corners = [(x - 5, y - 5), (x + 5, y + 5)];
+            area.draw(&Rectangle::new(corners, fill))?;
+            area.draw(&Rectangle::new(corners, edge))?;
+        }
+    }
+    Ok(())
+}
+
+impl Plot for CoveragePrecision {
+    fn size(&self) -> (u32, u32) {
+        let rows = self.panels.len().div_ceil(self.columns()).max(1) as u32;
+        (WIDTH, HEADER + rows * PANEL_HEIGHT)
+    }
+
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> PlotResult {
+        let (header, body) = root.split_vertically(HEADER);
+        header.draw(&Text::new(
+            format!("Coverage and precision by {}", self.parameter),
+            (20, 12),
+            text(TITLE),
+        ))?;
+        // Legend: one swatch per value, then the marks, then the shading.
+        let mut x = 20;
+        let y = 56;
+        for (i, v) in self.values.iter().enumerate() {
+            let colour = plot::value_colour(i);
+            header.draw(&PathElement::new(
+                vec![(x, y), (x + 28, y)],
+                colour.stroke_width(3),
+            ))?;
+            header.draw(&Rectangle::new(
+                [(x + 6, y - 7), (x + 22, y + 7)],
+                colour.mix(0.25).filled(),
+            ))?;
+            header.draw(&Text::new(
+                v.clone(),
+                (x + 34, y),
+                anchored(text(LABEL), HPos::Left, VPos::Center),
+            ))?;
+            x += 34 + (v.chars().count() as i32 * 10).max(24) + 26;
+        }
+        x += 20;
+        for (k, e) in self.marks.iter().enumerate() {
+            mark(&header, k, (x, y), RGBColor(255, 255, 255))?;
+            let label = format!("evaluation {e}");
+            header.draw(&Text::new(
+                label.clone(),
+                (x + 10, y),
+                anchored(text(TICK), HPos::Left, VPos::Center),
+            ))?;
+            x += 10 + label.chars().count() as i32 * 8 + 22;
+        }
+        header.draw(&Text::new(
+            "lines: mean of the runs; shaded: dominated by at least half of the runs at the \
+             end; grey: reliability G = P·C",
+            (20, 82),
+            anchored(text(SMALL).color(&GREY), HPos::Left, VPos::Center),
+        ))?;
+
+        let columns = self.columns();
+        let rows = self.panels.len().div_ceil(columns).max(1);
+        for (panel, area) in self.panels.iter().zip(body.split_evenly((rows, columns))) {
+            draw_panel(panel, &area)?;
+        }
+        Ok(())
+    }
+}
+
+fn draw_panel<DB: DrawingBackend>(panel: &CpPanel, area: &DrawingArea<DB, Shift>) -> PlotResult {
+    // Axes from 0 to a little beyond every trace and surface.
+    let points = panel
+        .groups
+        .iter()
+        .flat_map(|g| g.trace.iter().chain(&g.surface));
+    let (cx, px) = points.fold((0.0f64, 0.0f64), |(cx, px), &(c, p)| (cx.max(c), px.max(p)));
+    let c_max = if cx > 0.0 { (cx * 1.08).min(1.0) } else { 1.0 };
+    let p_max = if px > 0.0 { px * 1.08 } else { 1.0 };
+    let mut chart = ChartBuilder::on(area)
+        .caption(&panel.robot, text(LABEL + 2.0))
+        .margin(12)
+        .margin_right(24)
+        .x_label_area_size(52)
+        .y_label_area_size(72)
+        .build_cartesian_2d(0.0..c_max, 0.0..p_max)?;
+    chart
+        .configure_mesh()
+        .x_labels(8)
+        .y_labels(8)
+        .x_label_formatter(&|v| plot::tick(*v))
+        .y_label_formatter(&|v| plot::tick(*v))
+        .x_desc("coverage C (filled cells / r²)")
+        .y_desc("precision P (mean fitness of the elites)")
+        .label_style(text(TICK))
+        .axis_desc_style(text(LABEL))
+        .light_line_style(WHITE)
+        .bold_line_style(RGBColor(240, 240, 240))
+        .draw()?;
+
+    // Reliability isocurves G = P·C at nice levels below the top-right corner.
+    let g_max = c_max * p_max;
+    let g_step = plot::nice_step(g_max, 6);
+    let mut level = g_step;
+    while level < g_max * 0.999 {
+        let c0 = level / p_max;
+        let curve: Vec<(f64, f64)> = (0..=80)
+            .map(|i| c0 * (c_max / c0).powf(f64::from(i) / 80.0))
+            .map(|c| (c, level / c))
+            .collect();
+        chart.draw_series(std::iter::once(PathElement::new(
+            curve,
+            LIGHT_GREY.stroke_width(1),
+        )))?;
+        // Label where the curve leaves through the right edge.
+        let at_edge = level / c_max;
+        if at_edge > p_max * 0.04 {
+            chart.draw_series(std::iter::once(Text::new(
+                format!("G = {}", plot::tick(level)),
+                (c_max, at_edge),
+                anchored(text(SMALL).color(&GREY), HPos::Right, VPos::Bottom),
+            )))?;
+        }
+        level += g_step;
+    }
+
+    for g in &panel.groups {
+        let colour = plot::value_colour(g.colour_index);
+        let polygon = dominated_polygon(&g.surface, (0.0, 0.0));
+        if !polygon.is_empty() {
+            chart.draw_series(std::iter::once(Polygon::new(
+                polygon.clone(),
+                colour.mix(0.10).filled(),
+            )))?;
+            // The staircase itself, without the axes' edges.
+            let stairs = polygon[1..polygon.len() - 1].to_vec();
+            chart.draw_series(std::iter::once(PathElement::new(
+                stairs,
+                colour.mix(0.85).stroke_width(1),
+            )))?;
+        }
+    }
+    for g in &panel.groups {
+        let colour = plot::value_colour(g.colour_index);
+        if g.trace.len() > 1 {
+            chart.draw_series(std::iter::once(PathElement::new(
+                g.trace.clone(),
+                colour.stroke_width(2),
+            )))?;
+        }
+    }
+    let (ax, ay) = area.get_base_pixel();
+    for g in &panel.groups {
+        if let Some(marks) = g.marks {
+            for (k, m) in marks.iter().enumerate() {
+                let (x, y) = chart.backend_coord(m);
+                mark(
+                    area,
+                    k,
+                    (x - ax, y - ay),
+                    plot::value_colour(g.colour_index),
+                )?;
+            }
+        }
+    }
+    Ok(())
+}

@@ -1,0 +1,201 @@
+//! The effect-size interval plot (the paper's Fig. "Graphical representation"): one row
+//! per column b of each effect-size table, one coloured line per row value a; the thin
+//! line is the confidence interval of the delta, the thick one the central 50 % of the
+//! bootstrap distribution, the tick the delta itself. A thin line that misses the zero
+//! line is a significant difference.
+
+use plotters::coord::Shift;
+use plotters::prelude::*;
+use plotters::style::text_anchor::{HPos, VPos};
+
+use crate::report::plot::{
+    self, GREY, LABEL, Plot, PlotResult, SMALL, TICK, TITLE, anchored, text,
+};
+
+/// δ_ab (or d_ab) of one pair with its intervals.
+#[derive(Debug, Clone, PartialEq)]
+pub struct IntervalLine {
+    pub a: String,
+    pub colour_index: usize,
+    pub delta: f64,
+    pub low: f64,
+    pub high: f64,
+    pub q25: f64,
+    pub q75: f64,
+    pub significant: bool,
+}
+
+/// The comparisons against one column value b.
+#[derive(Debug, Clone, PartialEq)]
+pub struct IntervalRow {
+    pub b: String,
+    pub lines: Vec<IntervalLine>,
+}
+
+/// One table: a parameter on one measure.
+#[derive(Debug, Clone, PartialEq)]
+pub struct IntervalSection {
+    pub title: String,
+    pub rows: Vec<IntervalRow>,
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct EffectIntervals {
+    /// e.g. "Pareto delta d_ab over (precision, coverage)".
+    pub measure: String,
+    /// e.g. "d_ab".
+    pub symbol: String,
+    /// Coverage of the thin intervals, e.g. 0.99.
+    pub confidence: f64,
+    pub sections: Vec<IntervalSection>,
+}
+
+const WIDTH: u32 = 1100;
+const HEADER: u32 = 64;
+const FOOTER: u32 = 66;
+const LINE: f64 = 1.0;
+const ROW_GAP: f64 = 0.7;
+const SECTION_GAP: f64 = 1.6;
+const UNIT_PX: f64 = 19.0;
+const LABELS: u32 = 250;
+
+impl EffectIntervals {
+    /// Vertical layout in line units: (y of each line per section/row, section title y,
+    /// total height).
+    fn layout(&self) -> (Vec<Vec<Vec<f64>>>, Vec<f64>, f64) {
+        let mut y = 0.0;
+        let mut lines = Vec::new();
+        let mut titles = Vec::new();
+        for section in &self.sections {
+            y += SECTION_GAP;
+            titles.push(y - 0.55);
+            let mut rows = Vec::new();
+            for row in &section.rows {
+                let ys: Vec<f64> = (0..row.lines.len())
+                    .map(|i| y + LINE * (i as f64 + 0.5))
+                    .collect();
+                y += LINE * row.lines.len() as f64 + ROW_GAP;
+                rows.push(ys);
+            }
+            lines.push(rows);
+        }
+        (lines, titles, y + 0.2)
+    }
+}
+
+impl Plot for EffectIntervals {
+    fn size(&self) -> (u32, u32) {
+        let (_, _, total) = self.layout();
+        (WIDTH, HEADER + FOOTER + (total * UNIT_PX).ceil() as u32)
+    }
+
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> PlotResult {
+        let (header, body) = root.split_vertically(HEADER);
+        header.draw(&Text::new(
+            format!("Effect sizes: {}", self.measure),
+            (20, 10),
+            text(TITLE),
+        ))?;
+        header.draw(&Text::new(
+            format!(
+                "row: b; colour and label: a; thin: {} % interval, thick: central 50 %, tick: \
+                 {}; * the interval excludes 0; > 0 means a tends to be better",
+                (self.confidence * 1000.0).round() / 10.0,
+                self.symbol
+            ),
+            (20, 44),
+            anchored(text(SMALL).color(&GREY), HPos::Left, VPos::Center),
+        ))?;
+        let (ys, titles, total) = self.layout();
+        let all = self
+            .sections
+            .iter()
+            .flat_map(|s| &s.rows)
+            .flat_map(|r| &r.lines);
+        let (lo, hi) = all.fold((0.0f64, 0.0f64), |(lo, hi), l| {
+            (lo.min(l.low).min(l.delta), hi.max(l.high).max(l.delta))
+        });
+        let (x0, x1) = plot::padded(lo, hi, 0.12);
+        let (x0, x1) = (x0.max(-1.05), x1.min(1.05));
+        let mut chart = ChartBuilder::on(&body)
+            .margin_right(120)
+            .margin_top(0)
+            .x_label_area_size(FOOTER)
+            .y_label_area_size(LABELS)
+            .build_cartesian_2d(x0..x1, total..0.0)?;
+        chart
+            .configure_mesh()
+            .disable_y_mesh()
+            .y_labels(0)
+            .x_labels(10)
+            .x_label_formatter(&|v| plot::tick(*v))
+            .x_desc(self.symbol.clone())
+            .label_style(text(TICK))
+            .axis_desc_style(text(LABEL))
+            .light_line_style(WHITE)
+            .bold_line_style(RGBColor(238, 238, 238))
+            .draw()?;
+        chart.draw_series(std::iter::once(PathElement::new(
+            vec![(0.0, 0.0), (0.0, total)],
+            BLACK.stroke_width(1),
+        )))?;
+
+        let left = chart.backend_coord(&(x0, 0.0)).0;
+        for ((section, rows), &title_y) in self.sections.iter().zip(&ys).zip(&titles) {
+            let (_, py) = chart.backend_coord(&(x0, title_y));
+            root.draw(&Text::new(
+                section.title.clone(),
+                (16, py),
+                anchored(text(LABEL), HPos::Left, VPos::Center),
+            ))?;
+            for (row, lines) in section.rows.iter().zip(rows) {
+                let (first, last) = (lines[0], lines[lines.len() - 1]);
+                let (_, py) = chart.backend_coord(&(x0, (first + last) / 2.0));
+                root.draw(&Text::new(
+                    format!("b = {}", row.b),
+                    (left - 12, py),
+                    anchored(text(TICK), HPos::Right, VPos::Center),
+                ))?;
+                // A faint band behind each row keeps its lines together.
+                chart.draw_series(std::iter::once(Rectangle::new(
+                    [(x0, first - 0.5 * LINE), (x1, last + 0.5 * LINE)],
+                    RGBColor(246, 246, 246).filled(),
+                )))?;
+                chart.draw_series(std::iter::once(PathElement::new(
+                    vec![(0.0, first - 0.5 * LINE), (0.0, last + 0.5 * LINE)],
+                    BLACK.stroke_width(1),
+                )))?;
+                for (line, &y) in row.lines.iter().zip(lines) {
+                    let colour = plot::value_colour(line.colour_index);
+                    chart.draw_series([
+                        PathElement::new(
+                            vec![(line.low, y), (line.high, y)],
+                            colour.stroke_width(2),
+                        ),
+                        PathElement::new(
+                            vec![(line.q25, y), (line.q75, y)],
+                            colour.stroke_width(8),
+                        ),
+                    ])?;
+                    let (dx, dy) = chart.backend_coord(&(line.delta, y));
+                    root.draw(&PathElement::new(
+                        vec![(dx, dy - 6), (dx, dy + 6)],
+                        BLACK.stroke_width(2),
+                    ))?;
+                    let (hx, _) = chart.backend_coord(&(line.high, y));
+                    let label = if line.significant {
+                        format!("a = {} *", line.a)
+                    } else {
+                        format!("a = {}", line.a)
+                    };
+                    root.draw(&Text::new(
+                        label,
+                        (hx + 6, dy),
+                        anchored(text(SMALL).color(&colour), HPos::Left, VPos::Center),
+                    ))?;
+                }
+            }
+        }
+        Ok(())
+    }
+}

@@ -1,0 +1,445 @@
+//! The report's figures (SPEC §8): which ones there are, and how the sweep's data becomes
+//! each figure's plain data. Each submodule draws one kind of figure from that data and
+//! knows nothing about files or runs.
+//!
+//! Colours follow a parameter's values in table order (numbers ascending, names
+//! alphabetically), the same in every figure.
+
+pub mod boxplots;
+pub mod coverage_precision;
+pub mod effects;
+pub mod heatmap;
+
+use std::collections::{BTreeMap, BTreeSet};
+use std::path::Path;
+
+use rayon::prelude::*;
+
+use super::ReportError;
+use super::attainment::{Point, median_attainment_surface};
+use super::data::{self, RunFolder, SweepData};
+use super::plot;
+use crate::stats::{Analysis, Measure, Parameter, RunSummary};
+use boxplots::{BoxGroup, BoxPlots, BoxSection};
+use coverage_precision::{CoveragePrecision, CpGroup, CpPanel};
+use effects::{EffectIntervals, IntervalLine, IntervalRow, IntervalSection};
+use heatmap::ArchiveHeatMap;
+
+/// What a figure shows, for the page's sections.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
+pub enum FigureKind {
+    BoxPlots,
+    CoveragePrecision,
+    EffectSizes,
+    Archive,
+}
+
+/// A figure written as `stem.svg` and `stem.png`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FigureFile {
+    pub kind: FigureKind,
+    pub stem: String,
+    /// Alt text and caption.
+    pub caption: String,
+}
+
+impl FigureFile {
+    pub fn svg(&self) -> String {
+        format!("{}.svg", self.stem)
+    }
+    pub fn png(&self) -> String {
+        format!("{}.png", self.stem)
+    }
+}
+
+/// The parameters of the box plots, in the paper's order, and of the coverage–precision
+/// plots.
+const BOX_PARAMETERS: [Parameter; 3] =
+    [Parameter::Sigma, Parameter::Resolution, Parameter::Mutation];
+const CP_PARAMETERS: [Parameter; 3] =
+    [Parameter::Resolution, Parameter::Sigma, Parameter::Mutation];
+
+/// The parameter as the figures name it.
+pub fn parameter_label(p: Parameter) -> &'static str {
+    match p {
+        Parameter::Resolution => "map resolution r",
+        Parameter::Sigma => "mutation magnitude σ",
+        Parameter::Mutation => "mutation operator",
+        Parameter::Selection => "mutation selection",
+        Parameter::Bounds => "mutation bounds",
+    }
+}
+
+/// One figure to draw.
+enum Figure {
+    BoxPlots(BoxPlots),
+    CoveragePrecision(CoveragePrecision),
+    EffectSizes(EffectIntervals),
+    Archive(ArchiveHeatMap),
+}
+
+/// Builds and writes every figure into `out`; returns them in page order.
+pub fn write_figures(
+    data: &SweepData,
+    analysis: &Analysis,
+    out: &Path,
+) -> Result<Vec<FigureFile>, ReportError> {
+    let mut figures: Vec<(FigureFile, Figure)> = Vec::new();
+    let robots = robots(&data.runs);
+    let values: BTreeMap<Parameter, Vec<String>> = BOX_PARAMETERS
+        .into_iter()
+        .chain(CP_PARAMETERS)
+        .map(|p| (p, values_in_order(&data.runs, p)))
+        .collect();
+
+    for robot in &robots {
+        let plots = box_plots(data, robot, &values);
+        figures.push((
+            FigureFile {
+                kind: FigureKind::BoxPlots,
+                stem: format!("boxplots-{}", file_safe(robot)),
+                caption: format!(
+                    "Box plots of the final coverage, reliability and precision of {robot}'s \
+                     {} runs, grouped by σ, map resolution and mutation operator (boxes: \
+                     quartiles and median; whiskers: 1.5 IQR; circles: outliers).",
+                    plots.runs
+                ),
+            },
+            Figure::BoxPlots(plots),
+        ));
+    }
+
+    let marks = data.grid.marks.map(|(e, _)| e);
+    for parameter in CP_PARAMETERS {
+        let plot = coverage_precision(data, parameter, &robots, &values[&parameter]);
+        figures.push((
+            FigureFile {
+                kind: FigureKind::CoveragePrecision,
+                stem: format!("coverage-precision-{}", parameter.name()),
+                caption: format!(
+                    "Coverage and precision grouped by {}, one panel per robot. Lines trace \
+                     the mean of each group as the evaluations go on, with marks at \
+                     evaluations {}, {} and {} (the paper's 350, 1250 and 5000 of 20 000, \
+                     scaled to the budget of {}); shaded: the area dominated by at least half \
+                     of the group's runs after the last evaluation; grey: reliability \
+                     isocurves.",
+                    parameter_label(parameter),
+                    marks[0],
+                    marks[1],
+                    marks[2],
+                    data.grid.budget
+                ),
+            },
+            Figure::CoveragePrecision(plot),
+        ));
+    }
+
+    for measure in Measure::ALL {
+        if let Some(plot) = effect_intervals(analysis, measure) {
+            figures.push((
+                FigureFile {
+                    kind: FigureKind::EffectSizes,
+                    stem: format!("effects-{}", measure.name()),
+                    caption: format!(
+                        "Graphical representation of the effect sizes ({}). Each row is a \
+                         column b of the tables; colour and label give a. Thin lines: {} % \
+                         bootstrap interval; thick lines: the central 50 %; a thin line that \
+                         misses the zero line marks a significant difference.",
+                        plot.measure,
+                        (plot.confidence * 1000.0).round() / 10.0
+                    ),
+                },
+                Figure::EffectSizes(plot),
+            ));
+        }
+    }
+
+    for robot in &robots {
+        let Some(best) = best_run(&data.folders, robot) else {
+            continue;
+        };
+        let cells = data::read_archive(best)?;
+        let l = &best.last;
+        let name = best
+            .path
+            .file_name()
+            .map(|n| n.to_string_lossy().into_owned())
+            .unwrap_or_default();
+        figures.push((
+            FigureFile {
+                kind: FigureKind::Archive,
+                stem: format!("archive-{}", file_safe(robot)),
+                caption: format!(
+                    "Final map of {robot}'s best run (highest final reliability, then \
+                     QD-score): {}, runs/{name}. Colour: the elite's fitness; grey: empty cell.",
+                    best.identity.describe()
+                ),
+            },
+            Figure::Archive(ArchiveHeatMap {
+                title: format!("{robot}: final map of the best run"),
+                subtitle: format!(
+                    "{}; G = {:.3}, C = {:.3}, P = {:.3}, QD-score {:.2} after {} evaluations",
+                    best.identity.describe(),
+                    l.reliability,
+                    l.coverage,
+                    l.precision,
+                    l.qd_score,
+                    l.evaluations
+                ),
+                resolution: best.identity.resolution as usize,
+                turn_rate_extent: best.turn_rate_extent,
+                forward_speed_extent: best.forward_speed_extent,
+                cells,
+            }),
+        ));
+    }
+
+    figures
+        .par_iter()
+        .map(|(file, figure)| match figure {
+            Figure::BoxPlots(p) => plot::render(p, out, &file.stem),
+            Figure::CoveragePrecision(p) => plot::render(p, out, &file.stem),
+            Figure::EffectSizes(p) => plot::render(p, out, &file.stem),
+            Figure::Archive(p) => plot::render(p, out, &file.stem),
+        })
+        .collect::<Result<Vec<()>, ReportError>>()?;
+    Ok(figures.into_iter().map(|(f, _)| f).collect())
+}
+
+/// Robot names in file order of first appearance, sorted.
+pub fn robots(runs: &[RunSummary]) -> Vec<String> {
+    runs.iter()
+        .map(|r| r.robot.clone())
+        .collect::<BTreeSet<_>>()
+        .into_iter()
+        .collect()
+}
+
+/// Distinct values of `parameter` in table order: numbers ascending, names alphabetically
+/// (as [`crate::stats`] orders its tables).
+pub fn values_in_order(runs: &[RunSummary], parameter: Parameter) -> Vec<String> {
+    let mut values: Vec<String> = runs
+        .iter()
+        .map(|r| parameter.value(r).to_string())
+        .collect::<BTreeSet<_>>()
+        .into_iter()
+        .collect();
+    sort_values(&mut values);
+    values
+}
+
+/// Numbers ascending (then by spelling), anything else alphabetically after them.
+pub fn sort_values(values: &mut [String]) {
+    values.sort_by(|a, b| match (a.parse::<f64>(), b.parse::<f64>()) {
+        (Ok(x), Ok(y)) => x.total_cmp(&y).then_with(|| a.cmp(b)),
+        (Ok(_), Err(_)) => std::cmp::Ordering::Less,
+        (Err(_), Ok(_)) => std::cmp::Ordering::Greater,
+        _ => a.cmp(b),
+    });
+}
+
+/// A name usable in a file name.
+fn file_safe(s: &str) -> String {
+    s.chars()
+        .map(|c| {
+            if c.is_ascii_alphanumeric() || c == '-' || c == '_' {
+                c
+            } else {
+                '_'
+            }
+        })
+        .collect()
+}
+
+fn box_plots(data: &SweepData, robot: &str, values: &BTreeMap<Parameter, Vec<String>>) -> BoxPlots {
+    let runs: Vec<&RunSummary> = data.runs.iter().filter(|r| r.robot == robot).collect();
+    let sections = BOX_PARAMETERS
+        .into_iter()
+        .map(|p| BoxSection {
+            title: parameter_label(p).to_string(),
+            groups: values[&p]
+                .iter()
+                .enumerate()
+                .filter_map(|(i, v)| {
+                    let group: Vec<&&RunSummary> =
+                        runs.iter().filter(|r| p.value(r) == v).collect();
+                    (!group.is_empty()).then(|| BoxGroup {
+                        label: v.clone(),
+                        colour_index: i,
+                        measures: [
+                            group.iter().map(|r| r.coverage).collect(),
+                            group.iter().map(|r| r.reliability).collect(),
+                            group.iter().map(|r| r.precision).collect(),
+                        ],
+                    })
+                })
+                .collect(),
+        })
+        .collect();
+    BoxPlots {
+        robot: robot.to_string(),
+        runs: runs.len(),
+        sections,
+    }
+}
+
+fn coverage_precision(
+    data: &SweepData,
+    parameter: Parameter,
+    robots: &[String],
+    values: &[String],
+) -> CoveragePrecision {
+    let panels = robots
+        .iter()
+        .map(|robot| CpPanel {
+            robot: robot.clone(),
+            groups: values
+                .iter()
+                .enumerate()
+                .filter_map(|(i, v)| {
+                    let finals: Vec<Point> = data
+                        .runs
+                        .iter()
+                        .filter(|r| &r.robot == robot && parameter.value(r) == v)
+                        .map(|r| (r.coverage, r.precision))
+                        .collect();
+                    if finals.is_empty() {
+                        return None;
+                    }
+                    let folders: Vec<&RunFolder> = data
+                        .folders
+                        .iter()
+                        .filter(|f| &f.identity.robot == robot && f.identity.value(parameter) == *v)
+                        .collect();
+                    let trace = mean_trace(&folders);
+                    let marks =
+                        (!trace.is_empty()).then(|| data.grid.marks.map(|(_, index)| trace[index]));
+                    Some(CpGroup {
+                        colour_index: i,
+                        trace,
+                        marks,
+                        surface: median_attainment_surface(&finals),
+                        runs: finals.len(),
+                    })
+                })
+                .collect(),
+        })
+        .collect();
+    CoveragePrecision {
+        parameter: parameter_label(parameter).to_string(),
+        values: values.to_vec(),
+        marks: data.grid.marks.map(|(e, _)| e),
+        panels,
+    }
+}
+
+/// The mean (coverage, precision) of `folders` at every sampled evaluation.
+fn mean_trace(folders: &[&RunFolder]) -> Vec<Point> {
+    let Some(first) = folders.first() else {
+        return Vec::new();
+    };
+    let n = folders.len() as f64;
+    (0..first.trace.coverage.len())
+        .map(|k| {
+            let (c, p) = folders.iter().fold((0.0, 0.0), |(c, p), f| {
+                (c + f.trace.coverage[k], p + f.trace.precision[k])
+            });
+            (c / n, p / n)
+        })
+        .collect()
+}
+
+/// The run of `robot` with the highest final reliability, then QD-score, that left an
+/// archive.csv.
+fn best_run<'a>(folders: &'a [RunFolder], robot: &str) -> Option<&'a RunFolder> {
+    folders
+        .iter()
+        .filter(|f| f.identity.robot == robot && f.path.join("archive.csv").is_file())
+        .max_by(|a, b| {
+            a.last
+                .reliability
+                .total_cmp(&b.last.reliability)
+                .then(a.last.qd_score.total_cmp(&b.last.qd_score))
+                // Ties: the first folder in path order.
+                .then(b.path.cmp(&a.path))
+        })
+}
+
+/// The interval plot of one measure, or None when the analysis has no table for it.
+fn effect_intervals(analysis: &Analysis, measure: Measure) -> Option<EffectIntervals> {
+    let sections: Vec<IntervalSection> = analysis
+        .tables
+        .iter()
+        .filter(|t| t.measure == measure && t.values.len() > 1)
+        .map(|t| IntervalSection {
+            title: format!(
+                "{} (grouped by {})",
+                t.parameter.title(),
+                t.parameter.grouping()
+            ),
+            rows: t.values[..t.values.len() - 1]
+                .iter()
+                .filter_map(|b| {
+                    let lines: Vec<IntervalLine> = t
+                        .values
+                        .iter()
+                        .enumerate()
+                        .filter_map(|(i, a)| {
+                            let c = t.cell(a, b)?;
+                            Some(IntervalLine {
+                                a: a.clone(),
+                                colour_index: i,
+                                delta: c.delta,
+                                low: c.interval.low,
+                                high: c.interval.high,
+                                q25: c.interval.q25,
+                                q75: c.interval.q75,
+                                significant: c.significant,
+                            })
+                        })
+                        .collect();
+                    (!lines.is_empty()).then(|| IntervalRow {
+                        b: b.clone(),
+                        lines,
+                    })
+                })
+                .collect(),
+        })
+        .filter(|s: &IntervalSection| !s.rows.is_empty())
+        .collect();
+    if sections.is_empty() {
+        return None;
+    }
+    let (name, symbol) = match measure {
+        Measure::Pareto => (
+            "Pareto delta d_ab over (precision, coverage)".to_string(),
+            "Pareto delta d_ab".to_string(),
+        ),
+        m => (
+            format!("Cliff's delta δ_ab on {}", m.name()),
+            format!("Cliff's delta δ_ab ({})", m.name()),
+        ),
+    };
+    Some(EffectIntervals {
+        measure: name,
+        symbol,
+        confidence: analysis.options.confidence,
+        sections,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn values_are_in_table_order() {
+        let mut v: Vec<String> = ["0.8", "0.05", "some-soft", "0.4", "all-hard", "0.10"]
+            .iter()
+            .map(|s| s.to_string())
+            .collect();
+        sort_values(&mut v);
+        assert_eq!(v, ["0.05", "0.10", "0.4", "0.8", "all-hard", "some-soft"]);
+        assert_eq!(file_safe("robot 2/x"), "robot_2_x");
+    }
+}

@@ -1,0 +1,459 @@
+//! The report page, `index.html`: one self-contained document (inline CSS, no scripts,
+//! images by relative path) with the figures, the effect-size tables in the layout of the
+//! paper's Table III (significant deltas in bold, the partial order beneath), the run
+//! counts, the configuration and the versions. Only formatting; every number comes from
+//! [`super::data`] or the analysis.
+
+use std::collections::{BTreeMap, BTreeSet};
+use std::fmt::Write;
+
+use super::AnalysisSource;
+use super::data::SweepData;
+use super::figures::{FigureFile, FigureKind, robots, values_in_order};
+use crate::stats::order::Notation;
+use crate::stats::{Analysis, EffectTable, Measure, Parameter};
+
+/// What the page is made of.
+pub struct Page<'a> {
+    pub data: &'a SweepData,
+    pub analysis: &'a Analysis,
+    pub source: &'a AnalysisSource,
+    pub figures: &'a [FigureFile],
+}
+
+/// Escapes text for HTML content and attribute values.
+pub fn escape(s: &str) -> String {
+    let mut out = String::with_capacity(s.len());
+    for c in s.chars() {
+        match c {
+            '&' => out.push_str("&amp;"),
+            '<' => out.push_str("&lt;"),
+            '>' => out.push_str("&gt;"),
+            '"' => out.push_str("&quot;"),
+            '\'' => out.push_str("&#39;"),
+            _ => out.push(c),
+        }
+    }
+    out
+}
+
+const CSS: &str = "
+body { font-family: 'DejaVu Sans', Verdana, sans-serif; margin: 0 auto; max-width: 1260px;
+       padding: 1em 2em 4em; color: #222; line-height: 1.45; }
+h1 { font-size: 1.7em; margin-bottom: 0.2em; }
+h2 { border-bottom: 2px solid #ddd; padding-bottom: 0.2em; margin-top: 2em; }
+h3 { margin-bottom: 0.3em; }
+nav a { margin-right: 1.2em; }
+figure { margin: 1.5em 0; }
+figure img { max-width: 100%; height: auto; border: 1px solid #eee; }
+figcaption { font-size: 0.9em; color: #444; max-width: 60em; }
+table { border-collapse: collapse; margin: 0.5em 0 0.3em; font-size: 0.92em; }
+th, td { border: 1px solid #ccc; padding: 0.25em 0.6em; text-align: center; }
+th { background: #f4f4f4; }
+td.left, th.left { text-align: left; }
+td .ci { display: block; font-size: 0.82em; color: #555; }
+.order { margin: 0.2em 0 1.2em; }
+.tables { display: flex; flex-wrap: wrap; gap: 0 2.5em; }
+.note { color: #555; font-size: 0.9em; }
+pre { background: #f7f7f7; border: 1px solid #e4e4e4; padding: 0.8em; overflow-x: auto;
+      font-size: 0.85em; }
+.grid2 { display: grid; grid-template-columns: 1fr 1fr; gap: 0 1.5em; }
+";
+
+/// The whole page.
+pub fn render_page(page: &Page) -> String {
+    let mut h = String::new();
+    let data = page.data;
+    let _ = write!(
+        h,
+        "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n\
+         <title>gaitmap report: {}</title>\n<style>{CSS}</style>\n</head>\n<body>\n",
+        escape(&data.dir.display().to_string())
+    );
+    let _ = writeln!(
+        h,
+        "<h1>MAP-Elites sweep report</h1>\n<p class=\"note\">Sweep folder <code>{}</code>: \
+         {} runs in summary.csv, {} run folders read. Multi-objective analysis after \
+         “Multi-objective Analysis of MAP-Elites Performance”: precision P, coverage C, \
+         reliability G = P·C of the final maps.</p>",
+        escape(&data.dir.display().to_string()),
+        data.runs.len(),
+        data.folders.len()
+    );
+    h.push_str(
+        "<nav><a href=\"#boxplots\">Box plots</a><a href=\"#coverage-precision\">Coverage and \
+         precision</a><a href=\"#effects\">Effect sizes</a><a href=\"#archives\">Final maps</a>\
+         <a href=\"#runs\">Runs</a><a href=\"#configuration\">Configuration and versions</a></nav>\n",
+    );
+
+    figure_section(
+        &mut h,
+        page.figures,
+        FigureKind::BoxPlots,
+        "boxplots",
+        "Box plots of the final measures",
+        "",
+    );
+    figure_section(
+        &mut h,
+        page.figures,
+        FigureKind::CoveragePrecision,
+        "coverage-precision",
+        "Coverage and precision",
+        if data.folders.is_empty() {
+            "<p class=\"note\">No run folder with a progress.csv was found under runs/, so \
+             the plots show the final half-dominated areas only, without traces.</p>"
+        } else {
+            ""
+        },
+    );
+    effects_section(&mut h, page);
+    figure_section(
+        &mut h,
+        page.figures,
+        FigureKind::Archive,
+        "archives",
+        "Final maps of the best runs",
+        if data.folders.is_empty() {
+            "<p class=\"note\">No run folders found: no maps to show.</p>"
+        } else {
+            ""
+        },
+    );
+    runs_section(&mut h, data);
+    configuration_section(&mut h, data);
+    h.push_str("</body>\n</html>\n");
+    h
+}
+
+fn figure_section(
+    h: &mut String,
+    figures: &[FigureFile],
+    kind: FigureKind,
+    id: &str,
+    title: &str,
+    note: &str,
+) {
+    let _ = writeln!(h, "<h2 id=\"{id}\">{}</h2>", escape(title));
+    h.push_str(note);
+    let figures: Vec<&FigureFile> = figures.iter().filter(|f| f.kind == kind).collect();
+    let grid = kind == FigureKind::Archive && figures.len() > 1;
+    if grid {
+        h.push_str("<div class=\"grid2\">\n");
+    }
+    for f in figures {
+        figure(h, f);
+    }
+    if grid {
+        h.push_str("</div>\n");
+    }
+}
+
+fn signed(x: f64) -> String {
+    let s = format!("{x:+.3}");
+    let s = if s == "-0.000" {
+        "+0.000".to_string()
+    } else {
+        s
+    };
+    s.replace('-', "−")
+}
+
+fn effects_section(h: &mut String, page: &Page) {
+    let a = page.analysis;
+    let _ = writeln!(h, "<h2 id=\"effects\">Effect sizes</h2>");
+    let source = match page.source {
+        AnalysisSource::File(p) => {
+            format!("From <code>{}</code>.", escape(&p.display().to_string()))
+        }
+        AnalysisSource::Computed { reason } => escape(reason),
+    };
+    let _ = writeln!(
+        h,
+        "<p class=\"note\">{source} Row a against column b; a delta &gt; 0 means a tends to be \
+         better. Beneath each delta its {} % stratified percentile bootstrap interval \
+         (B = {}); <b>bold</b> when the interval excludes 0. The order beneath a table is the \
+         partial order the significant pairs imply.</p>",
+        (a.options.confidence * 1000.0).round() / 10.0,
+        a.options.resamples
+    );
+    if a.tables.is_empty() {
+        h.push_str(
+            "<p class=\"note\">No parameter has two values with runs in a common group: no \
+             comparisons.</p>\n",
+        );
+    }
+    for measure in Measure::ALL {
+        let tables: Vec<&EffectTable> = a.tables.iter().filter(|t| t.measure == measure).collect();
+        if tables.is_empty() {
+            continue;
+        }
+        let heading = match measure {
+            Measure::Pareto => "Pareto delta d<sub>ab</sub> over (precision, coverage)".into(),
+            m => format!("Cliff's delta δ<sub>ab</sub> on {}", m.name()),
+        };
+        let _ = writeln!(h, "<h3>{heading}</h3>\n<div class=\"tables\">");
+        for t in tables {
+            effect_table(h, t);
+        }
+        h.push_str("</div>\n");
+        if let Some(f) = page.figures.iter().find(|f| {
+            f.kind == FigureKind::EffectSizes && f.stem == format!("effects-{}", measure.name())
+        }) {
+            figure(h, f);
+        }
+    }
+}
+
+/// One figure: the PNG (drawn with the bundled font), linking to the SVG.
+fn figure(h: &mut String, f: &FigureFile) {
+    let _ = writeln!(
+        h,
+        "<figure id=\"{stem}\"><a href=\"{svg}\"><img src=\"{png}\" alt=\"{alt}\"></a>\
+         <figcaption>{alt} <a href=\"{svg}\">SVG</a> · <a href=\"{png}\">PNG</a></figcaption>\
+         </figure>",
+        stem = escape(&f.stem),
+        svg = escape(&f.svg()),
+        png = escape(&f.png()),
+        alt = escape(&f.caption),
+    );
+}
+
+fn effect_table(h: &mut String, t: &EffectTable) {
+    let _ = writeln!(
+        h,
+        "<div><h4>{} <span class=\"note\">grouped by {}</span></h4>\n<table>",
+        escape(t.parameter.title()),
+        escape(&t.parameter.grouping())
+    );
+    let columns = &t.values[..t.values.len().saturating_sub(1)];
+    let _ = write!(h, "<tr><th>a \\ b</th>");
+    for b in columns {
+        let _ = write!(h, "<th>{}</th>", escape(b));
+    }
+    h.push_str("</tr>\n");
+    for (row, a) in t.values.iter().enumerate().skip(1) {
+        let _ = write!(h, "<tr><th>{}</th>", escape(a));
+        for (col, b) in columns.iter().enumerate() {
+            if col >= row {
+                h.push_str("<td></td>");
+                continue;
+            }
+            match t.cell(a, b) {
+                None => h.push_str("<td>–</td>"),
+                Some(c) => {
+                    let delta = signed(c.delta);
+                    let delta = if c.significant {
+                        format!("<b>{delta}</b>")
+                    } else {
+                        delta
+                    };
+                    let _ = write!(
+                        h,
+                        "<td>{delta}<span class=\"ci\">[{}, {}]</span></td>",
+                        signed(c.interval.low),
+                        signed(c.interval.high)
+                    );
+                }
+            }
+        }
+        h.push_str("</tr>\n");
+    }
+    h.push_str("</table>\n");
+    let order = t.order.render(&t.values, Notation::Unicode);
+    if order.is_empty() {
+        h.push_str("<p class=\"order\">Order: none (no significant difference)</p></div>\n");
+    } else {
+        let _ = writeln!(h, "<p class=\"order\">Order: {}</p></div>", escape(&order));
+    }
+}
+
+fn runs_section(h: &mut String, data: &SweepData) {
+    let _ = writeln!(h, "<h2 id=\"runs\">Runs</h2>");
+    let combos: BTreeMap<(String, String, String, String), usize> =
+        data.runs.iter().fold(BTreeMap::new(), |mut m, r| {
+            *m.entry((
+                r.robot.clone(),
+                r.resolution.clone(),
+                r.sigma.clone(),
+                r.mutation.clone(),
+            ))
+            .or_insert(0) += 1;
+            m
+        });
+    let (lo, hi) = combos
+        .values()
+        .fold((usize::MAX, 0), |(lo, hi), &n| (lo.min(n), hi.max(n)));
+    let _ = writeln!(
+        h,
+        "<p>{} finished runs in summary.csv over {} combinations of robot, resolution, σ and \
+         mutation operator ({} runs each); {} run folders read under runs/.</p>",
+        data.runs.len(),
+        combos.len(),
+        if lo == hi {
+            lo.to_string()
+        } else {
+            format!("{lo}–{hi}")
+        },
+        data.folders.len()
+    );
+    if !data.stop_reasons.is_empty() {
+        let reasons: Vec<String> = data
+            .stop_reasons
+            .iter()
+            .map(|(r, n)| format!("{} {n}", escape(r)))
+            .collect();
+        let _ = writeln!(h, "<p>Stop reasons: {}.", reasons.join(", "));
+        if let Some(u) = data.unstable_evaluations {
+            let _ = write!(h, " Unstable evaluations (not inserted), all runs: {u}.");
+        }
+        h.push_str("</p>\n");
+    }
+    // Runs per robot and parameter value.
+    let robots = robots(&data.runs);
+    let parameters = [Parameter::Resolution, Parameter::Sigma, Parameter::Mutation];
+    h.push_str("<table>\n<tr><th class=\"left\">runs</th>");
+    let mut columns = Vec::new();
+    for p in parameters {
+        for v in values_in_order(&data.runs, p) {
+            let label = match p {
+                Parameter::Resolution => format!("r = {v}"),
+                Parameter::Sigma => format!("σ = {v}"),
+                _ => v.clone(),
+            };
+            let _ = write!(h, "<th>{}</th>", escape(&label));
+            columns.push((p, v));
+        }
+    }
+    h.push_str("<th>all</th></tr>\n");
+    for robot in &robots {
+        let _ = write!(h, "<tr><td class=\"left\">{}</td>", escape(robot));
+        let mine: Vec<_> = data.runs.iter().filter(|r| &r.robot == robot).collect();
+        for (p, v) in &columns {
+            let n = mine.iter().filter(|r| p.value(r) == v).count();
+            let _ = write!(h, "<td>{n}</td>");
+        }
+        let _ = writeln!(h, "<td>{}</td></tr>", mine.len());
+    }
+    h.push_str("</table>\n");
+    if !data.unreadable.is_empty() {
+        let _ = writeln!(
+            h,
+            "<p>{} run folders could not be read and are left out:</p>\n<ul>",
+            data.unreadable.len()
+        );
+        for (path, why) in &data.unreadable {
+            let _ = writeln!(
+                h,
+                "<li><code>{}</code>: {}</li>",
+                escape(&path.display().to_string()),
+                escape(why)
+            );
+        }
+        h.push_str("</ul>\n");
+    }
+}
+
+fn configuration_section(h: &mut String, data: &SweepData) {
+    let _ = writeln!(
+        h,
+        "<h2 id=\"configuration\">Configuration and versions</h2>"
+    );
+    let metas: Vec<&serde_json::Value> = data
+        .folders
+        .iter()
+        .filter_map(|f| f.meta.as_ref())
+        .collect();
+    let distinct = |key: &str| -> Vec<String> {
+        metas
+            .iter()
+            .filter_map(|m| m.get(key).and_then(|v| v.as_str()).map(str::to_string))
+            .collect::<BTreeSet<_>>()
+            .into_iter()
+            .collect()
+    };
+    let listed = |v: Vec<String>| {
+        if v.is_empty() {
+            "not recorded (no meta.json)".to_string()
+        } else {
+            escape(&v.join(", "))
+        }
+    };
+    h.push_str("<table>\n");
+    let rows = [
+        (
+            "runs made with gaitmap",
+            listed(distinct("gaitmap_version")),
+        ),
+        ("from git commit", listed(distinct("git_commit"))),
+        ("with MuJoCo", listed(distinct("mujoco_version"))),
+        (
+            "report made by gaitmap",
+            escape(&format!(
+                "{} (MuJoCo {})",
+                env!("CARGO_PKG_VERSION"),
+                crate::sim::version_string()
+            )),
+        ),
+        (
+            "evaluation budget",
+            format!(
+                "{} (trace marks at {})",
+                data.grid.budget,
+                data.grid
+                    .marks
+                    .iter()
+                    .map(|(e, _)| e.to_string())
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            ),
+        ),
+    ];
+    for (k, v) in rows {
+        let _ = writeln!(
+            h,
+            "<tr><th class=\"left\">{k}</th><td class=\"left\">{v}</td></tr>"
+        );
+    }
+    h.push_str("</table>\n");
+    match &data.sweep_config {
+        Some((name, text)) => {
+            let _ = writeln!(
+                h,
+                "<h3>Sweep configuration <code>{}</code></h3>\n<pre>{}</pre>",
+                escape(name),
+                escape(text)
+            );
+        }
+        None => {
+            h.push_str("<p class=\"note\">No sweep configuration file in the sweep folder.</p>\n")
+        }
+    }
+    // The settings every run depends on, from the first run's meta.json.
+    if let Some((folder, settings)) = data.folders.iter().find_map(|f| {
+        f.meta
+            .as_ref()
+            .and_then(|m| m.get("settings"))
+            .map(|s| (f, s))
+    }) {
+        let text = serde_json::to_string_pretty(settings).unwrap_or_default();
+        let _ = writeln!(
+            h,
+            "<h3>Run settings <span class=\"note\">from <code>{}</code></span></h3>\n<pre>{}</pre>",
+            escape(&folder.path.join("meta.json").display().to_string()),
+            escape(&text)
+        );
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn escapes_markup() {
+        assert_eq!(escape("a<b & \"c\"'"), "a&lt;b &amp; &quot;c&quot;&#39;");
+        assert_eq!(signed(-0.0001), "+0.000");
+        assert_eq!(signed(-0.25), "−0.250");
+    }
+}

@@ -1,0 +1,145 @@
+//! The sweep's report (SPEC §8): every figure of the paper as SVG and PNG, and one HTML
+//! page, `DIR/report/index.html`, that shows them with the effect-size tables, the partial
+//! orders, the run counts, the configuration and the versions. The page works offline: its
+//! CSS is inline and its images are files beside it.
+//!
+//! Data flows `DIR/{summary.csv, runs/*, effects.csv}` ─▶ [`data`] ─▶ [`figures`] (with
+//! [`attainment`] for the median attainment areas, drawn through [`plot`]) and [`html`].
+//! No statistics are computed here: effect sizes come from `effects.csv` as `gaitmap
+//! analyze` wrote it, or, when that is missing or older than `summary.csv`, from
+//! [`crate::stats::analyze`] in memory (nothing is written beside the summary).
+
+pub mod attainment;
+pub mod data;
+pub mod effects_csv;
+pub mod figures;
+pub mod html;
+pub mod plot;
+
+use std::path::{Path, PathBuf};
+
+use crate::stats::{self, AnalyzeOptions, StatsError};
+use figures::FigureFile;
+
+/// The folder inside the sweep folder that the report is written to.
+pub const REPORT_DIR: &str = "report";
+pub const INDEX_FILE: &str = "index.html";
+
+/// Everything that stops a report. Messages are one line; causes are the `source`.
+#[derive(Debug, thiserror::Error)]
+pub enum ReportError {
+    #[error("sweep folder {} does not exist", .0.display())]
+    NoDir(PathBuf),
+    #[error("{} is missing: is this a sweep folder?", .0.display())]
+    NoSummary(PathBuf),
+    #[error(transparent)]
+    Stats(#[from] StatsError),
+    #[error("cannot read {}: {source}", path.display())]
+    Read {
+        path: PathBuf,
+        source: std::io::Error,
+    },
+    #[error("{} is not valid CSV: {source}", path.display())]
+    Csv { path: PathBuf, source: csv::Error },
+    #[error("{}: {message}", path.display())]
+    Invalid { path: PathBuf, message: String },
+    #[error("cannot write {}: {source}", path.display())]
+    Write {
+        path: PathBuf,
+        source: std::io::Error,
+    },
+    #[error("cannot draw figure {figure}: {message}")]
+    Plot { figure: String, message: String },
+}
+
+/// Where the effect sizes on the page come from.
+#[derive(Debug, Clone, PartialEq)]
+pub enum AnalysisSource {
+    /// `DIR/effects.csv`, as `gaitmap analyze` wrote it.
+    File(PathBuf),
+    /// Computed for the page with these options, because effects.csv was missing or
+    /// older than summary.csv.
+    Computed { reason: String },
+}
+
+/// What [`write_report`] wrote.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ReportSummary {
+    /// `DIR/report/index.html`.
+    pub index: PathBuf,
+    pub figures: Vec<FigureFile>,
+    /// Rows of summary.csv.
+    pub runs: usize,
+    /// Run folders whose progress.csv was read.
+    pub run_folders: usize,
+    /// Run folders that could not be read (named on the page).
+    pub unreadable_folders: usize,
+    pub analysis: AnalysisSource,
+}
+
+/// Writes `dir/report/index.html` and its figures for the sweep folder `dir` (which must
+/// hold `summary.csv`; `runs/*/` and `effects.csv` are used when present). Every file is
+/// written atomically; figures of an earlier report that this one does not make are left
+/// alone.
+pub fn write_report(dir: &Path) -> Result<ReportSummary, ReportError> {
+    let data = data::read_sweep(dir)?;
+    let (analysis, source) = load_analysis(dir, &data.runs)?;
+    let out = dir.join(REPORT_DIR);
+    std::fs::create_dir_all(&out).map_err(|source| ReportError::Write {
+        path: out.clone(),
+        source,
+    })?;
+    let figures = figures::write_figures(&data, &analysis, &out)?;
+    let page = html::render_page(&html::Page {
+        data: &data,
+        analysis: &analysis,
+        source: &source,
+        figures: &figures,
+    });
+    let index = out.join(INDEX_FILE);
+    crate::fsutil::write_atomically(&index, page.as_bytes()).map_err(|source| {
+        ReportError::Write {
+            path: index.clone(),
+            source,
+        }
+    })?;
+    Ok(ReportSummary {
+        index,
+        figures,
+        runs: data.runs.len(),
+        run_folders: data.folders.len(),
+        unreadable_folders: data.unreadable.len(),
+        analysis: source,
+    })
+}
+
+/// effects.csv when it is at least as new as summary.csv, else a fresh analysis.
+fn load_analysis(
+    dir: &Path,
+    runs: &[stats::RunSummary],
+) -> Result<(stats::Analysis, AnalysisSource), ReportError> {
+    let effects = dir.join("effects.csv");
+    let modified = |p: &Path| std::fs::metadata(p).and_then(|m| m.modified()).ok();
+    let reason = match (modified(&effects), modified(&dir.join("summary.csv"))) {
+        (None, _) => "effects.csv is missing".to_string(),
+        (Some(e), Some(s)) if e < s => "effects.csv is older than summary.csv".to_string(),
+        _ => {
+            let analysis = effects_csv::read_effects(&effects, runs.len())?;
+            return Ok((analysis, AnalysisSource::File(effects)));
+        }
+    };
+    let options = AnalyzeOptions::default();
+    let analysis = stats::analyze(runs, &options)?;
+    Ok((
+        analysis,
+        AnalysisSource::Computed {
+            reason: format!(
+                "{reason}; computed for this page with B = {}, {} % intervals, seed {} \
+                 (run `gaitmap analyze` to write the tables)",
+                options.resamples,
+                options.confidence * 100.0,
+                options.seed
+            ),
+        },
+    ))
+}
