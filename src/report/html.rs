@@ -209,13 +209,15 @@ fn effects_section(h: &mut String, page: &Page) {
 fn figure(h: &mut String, f: &FigureFile) {
     let _ = writeln!(
         h,
-        "<figure id=\"{stem}\"><a href=\"{svg}\"><img src=\"{png}\" alt=\"{alt}\"></a>\
+        "<figure id=\"{stem}\"><a href=\"{svg}\"><img src=\"{png}\" width=\"{w}\" height=\"{h}\" alt=\"{alt}\"></a>\
          <figcaption>{alt} <a href=\"{svg}\">SVG</a> · <a href=\"{png}\">PNG</a></figcaption>\
          </figure>",
         stem = escape(&f.stem),
         svg = escape(&f.svg()),
         png = escape(&f.png()),
         alt = escape(&f.caption),
+        w = f.size.0,
+        h = f.size.1,
     );
 }
 

@@ -18,7 +18,7 @@ use rayon::prelude::*;
 use super::ReportError;
 use super::attainment::{Point, median_attainment_surface};
 use super::data::{self, RunFolder, SweepData};
-use super::plot;
+use super::plot::{self, Plot};
 use crate::stats::{Analysis, Measure, Parameter, RunSummary};
 use boxplots::{BoxGroup, BoxPlots, BoxSection};
 use coverage_precision::{CoveragePrecision, CpGroup, CpPanel};
@@ -41,6 +41,8 @@ pub struct FigureFile {
     pub stem: String,
     /// Alt text and caption.
     pub caption: String,
+    /// Width and height in pixels (of the PNG; the SVG's user units).
+    pub size: (u32, u32),
 }
 
 impl FigureFile {
@@ -78,6 +80,17 @@ enum Figure {
     Archive(ArchiveHeatMap),
 }
 
+impl Figure {
+    fn size(&self) -> (u32, u32) {
+        match self {
+            Figure::BoxPlots(p) => p.size(),
+            Figure::CoveragePrecision(p) => p.size(),
+            Figure::EffectSizes(p) => p.size(),
+            Figure::Archive(p) => p.size(),
+        }
+    }
+}
+
 /// Builds and writes every figure into `out`; returns them in page order.
 pub fn write_figures(
     data: &SweepData,
@@ -104,6 +117,7 @@ pub fn write_figures(
                      quartiles and median; whiskers: 1.5 IQR; circles: outliers).",
                     plots.runs
                 ),
+                size: (0, 0),
             },
             Figure::BoxPlots(plots),
         ));
@@ -129,6 +143,7 @@ pub fn write_figures(
                     marks[2],
                     data.grid.budget
                 ),
+                size: (0, 0),
             },
             Figure::CoveragePrecision(plot),
         ));
@@ -148,6 +163,7 @@ pub fn write_figures(
                         plot.measure,
                         (plot.confidence * 1000.0).round() / 10.0
                     ),
+                    size: (0, 0),
                 },
                 Figure::EffectSizes(plot),
             ));
@@ -174,6 +190,7 @@ pub fn write_figures(
                      QD-score): {}, runs/{name}. Colour: the elite's fitness; grey: empty cell.",
                     best.identity.describe()
                 ),
+                size: (0, 0),
             },
             Figure::Archive(ArchiveHeatMap {
                 title: format!("{robot}: final map of the best run"),
@@ -203,7 +220,13 @@ pub fn write_figures(
             Figure::Archive(p) => plot::render(p, out, &file.stem),
         })
         .collect::<Result<Vec<()>, ReportError>>()?;
-    Ok(figures.into_iter().map(|(f, _)| f).collect())
+    Ok(figures
+        .into_iter()
+        .map(|(file, figure)| FigureFile {
+            size: figure.size(),
+            ..file
+        })
+        .collect())
 }
 
 /// Robot names in file order of first appearance, sorted.
