@@ -191,7 +191,7 @@ fn draw_panel<DB: DrawingBackend>(panel: &CpPanel, area: &DrawingArea<DB, Shift>
         if at_edge > p_max * 0.04 {
             chart.draw_series(std::iter::once(Text::new(
                 format!("G = {}", plot::tick(level)),
-                (c_max, at_edge),
+                (c_max * 0.99, at_edge),
                 anchored(text(SMALL).color(&GREY), HPos::Right, VPos::Bottom),
             )))?;
         }
