@@ -224,6 +224,14 @@ pub fn to_mjcf(robot: &Robot) -> String {
                     .attr("contype", "1")
                     .attr("conaffinity", "0")
                     .attr("condim", "3")
+                    .attr(
+                        "solref",
+                        format!(
+                            "{} {}",
+                            num(robot.contact_solref[0]),
+                            num(robot.contact_solref[1])
+                        ),
+                    )
                     .attr("friction", format!("{f} 0.005 0.0001")),
             ),
         )

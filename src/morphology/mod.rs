@@ -100,6 +100,8 @@ pub struct Robot {
     pub servo: Servo,
     pub leg_radius_m: f64,
     pub friction: f64,
+    /// Contact softness, MuJoCo's `solref` (time constant s, damping ratio).
+    pub contact_solref: [f64; 2],
     pub timestep_s: f64,
 }
 

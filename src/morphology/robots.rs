@@ -10,11 +10,11 @@ pub const ROBOT_NAMES: [&str; 4] = ["robot2", "robot3", "robot4", "robot5"];
 const UPPER_M: f64 = 0.07;
 const LOWER_M: f64 = 0.07;
 const LINK_MASS_KG: f64 = 0.07;
-const HIP_RANGE_RAD: f64 = 0.35;
+const HIP_RANGE_RAD: f64 = 0.5;
 const LIFT_RANGE_RAD: f64 = 0.4;
 const KNEE_RANGE_RAD: f64 = 0.35;
-const SPINE_RANGE_RAD: f64 = 0.4;
-const SPLAY_RAD: f64 = 0.3;
+const SPINE_RANGE_RAD: f64 = 0.5;
+const SPLAY_RAD: f64 = 0.45;
 
 fn servo() -> Servo {
     Servo {
@@ -93,6 +93,7 @@ fn base(
         servo: servo(),
         leg_radius_m: 0.012,
         friction: 0.3,
+        contact_solref: [0.02, 1.0],
         timestep_s: 1.0 / 128.0,
     }
 }
@@ -103,40 +104,40 @@ pub fn robot(name: &str) -> Option<Robot> {
         // Front legs hip + knee, rear legs one long hip-driven link: 3 pairs.
         "robot2" => base(
             "robot2",
-            vec![segment(0.30, 0.9)],
+            vec![segment(0.34, 0.9)],
             vec![],
             vec![
-                pair("front", 0, 0.115, two_joint_leg()),
-                pair("rear", 0, -0.115, vec![hip(UPPER_M + LOWER_M)]),
+                pair("front", 0, 0.15, two_joint_leg()),
+                pair("rear", 0, -0.15, vec![hip(UPPER_M + LOWER_M)]),
             ],
         ),
         // Front and rear segment joined by one spine joint; hip + knee legs: 4 pairs + 1.
         "robot3" => base(
             "robot3",
-            vec![segment(0.135, 0.45), segment(0.135, 0.45)],
+            vec![segment(0.15, 0.45), segment(0.15, 0.45)],
             vec![spine()],
             vec![
-                pair("front", 0, 0.02, two_joint_leg()),
-                pair("rear", 1, -0.02, two_joint_leg()),
+                pair("front", 0, 0.025, two_joint_leg()),
+                pair("rear", 1, -0.025, two_joint_leg()),
             ],
         ),
         // Front legs hip-lift + hip-swing + knee, rear legs hip + knee: 5 pairs.
         "robot4" => base(
             "robot4",
-            vec![segment(0.30, 0.9)],
+            vec![segment(0.34, 0.9)],
             vec![],
             vec![
-                pair("front", 0, 0.115, vec![lift(), hip(UPPER_M), knee()]),
-                pair("rear", 0, -0.115, two_joint_leg()),
+                pair("front", 0, 0.15, vec![lift(), hip(UPPER_M), knee()]),
+                pair("rear", 0, -0.15, two_joint_leg()),
             ],
         ),
         // Three segments, two spine joints, six hip + knee legs: 6 pairs + 2.
         "robot5" => base(
             "robot5",
             vec![
-                segment(0.09, 0.25),
-                segment(0.09, 0.25),
-                segment(0.09, 0.25),
+                segment(0.095, 0.25),
+                segment(0.095, 0.25),
+                segment(0.095, 0.25),
             ],
             vec![spine(), spine()],
             vec![
