@@ -16,7 +16,7 @@
     <body name="torso" pos="0 0 0.140062594">
       <joint name="root" type="free" limited="false" damping="0" armature="0"/>
       <geom name="segment0" type="box" pos="0 0 0" size="0.075 0.07 0.02" mass="0.45" rgba="0.85 0.45 0.1 1"/>
-      <body name="front_left" pos="0.025 0.082 0" euler="0.45 0 0">
+      <body name="front_left" pos="0.055 0.082 0" euler="0.45 0 0">
         <joint name="front_left_hip" type="hinge" axis="0 1 0" limited="true" range="-0.5 0.5" damping="0.35" armature="0.005"/>
         <geom name="front_left_hip_link" type="capsule" fromto="0 0 0 0 0 -0.07" size="0.012" mass="0.07" rgba="0.2 0.2 0.25 1"/>
         <body name="front_left_hip_end" pos="0 0 -0.07">
@@ -24,7 +24,7 @@
           <geom name="front_left_knee_link" type="capsule" fromto="0 0 0 0 0 -0.07" size="0.012" mass="0.07" rgba="0.2 0.2 0.25 1"/>
         </body>
       </body>
-      <body name="front_right" pos="0.025 -0.082 0" euler="-0.45 0 0">
+      <body name="front_right" pos="0.055 -0.082 0" euler="-0.45 0 0">
         <joint name="front_right_hip" type="hinge" axis="0 1 0" limited="true" range="-0.5 0.5" damping="0.35" armature="0.005"/>
         <geom name="front_right_hip_link" type="capsule" fromto="0 0 0 0 0 -0.07" size="0.012" mass="0.07" rgba="0.2 0.2 0.25 1"/>
         <body name="front_right_hip_end" pos="0 0 -0.07">
@@ -35,7 +35,7 @@
       <body name="segment1_body" pos="-0.09 0 0">
         <joint name="spine0" type="hinge" axis="0 0 1" limited="true" range="-0.5 0.5" damping="0.35" armature="0.005"/>
         <geom name="segment1" type="box" pos="-0.09 0 0" size="0.075 0.07 0.02" mass="0.45" rgba="0.85 0.45 0.1 1"/>
-        <body name="rear_left" pos="-0.115 0.082 0" euler="0.45 0 0">
+        <body name="rear_left" pos="-0.145 0.082 0" euler="0.45 0 0">
           <joint name="rear_left_hip" type="hinge" axis="0 1 0" limited="true" range="-0.5 0.5" damping="0.35" armature="0.005"/>
           <geom name="rear_left_hip_link" type="capsule" fromto="0 0 0 0 0 -0.07" size="0.012" mass="0.07" rgba="0.2 0.2 0.25 1"/>
           <body name="rear_left_hip_end" pos="0 0 -0.07">
@@ -43,7 +43,7 @@
             <geom name="rear_left_knee_link" type="capsule" fromto="0 0 0 0 0 -0.07" size="0.012" mass="0.07" rgba="0.2 0.2 0.25 1"/>
           </body>
         </body>
-        <body name="rear_right" pos="-0.115 -0.082 0" euler="-0.45 0 0">
+        <body name="rear_right" pos="-0.145 -0.082 0" euler="-0.45 0 0">
           <joint name="rear_right_hip" type="hinge" axis="0 1 0" limited="true" range="-0.5 0.5" damping="0.35" armature="0.005"/>
           <geom name="rear_right_hip_link" type="capsule" fromto="0 0 0 0 0 -0.07" size="0.012" mass="0.07" rgba="0.2 0.2 0.25 1"/>
           <body name="rear_right_hip_end" pos="0 0 -0.07">

@@ -117,8 +117,8 @@ pub fn robot(name: &str) -> Option<Robot> {
             vec![segment(0.15, 0.45), segment(0.15, 0.45)],
             vec![spine()],
             vec![
-                pair("front", 0, 0.025, two_joint_leg()),
-                pair("rear", 1, -0.025, two_joint_leg()),
+                pair("front", 0, 0.055, two_joint_leg()),
+                pair("rear", 1, -0.055, two_joint_leg()),
             ],
         ),
         // Front legs hip-lift + hip-swing + knee, rear legs hip + knee: 5 pairs.
