@@ -11,9 +11,15 @@ pub fn write_atomically(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
     let file_name = path
         .file_name()
         .map_or_else(Default::default, |n| n.to_os_string());
+    // Host and pid in the name: shards on several nodes may write the same file of a shared
+    // sweep folder at once, and each must rename only its own temporary file.
     let mut tmp_name = std::ffi::OsString::from(".");
     tmp_name.push(&file_name);
-    tmp_name.push(format!(".tmp{}", std::process::id()));
+    tmp_name.push(format!(
+        ".tmp-{}-{}",
+        crate::logs::host_name(),
+        std::process::id()
+    ));
     let tmp = path.with_file_name(tmp_name);
     let result = (|| {
         let mut file = std::fs::File::create(&tmp)?;

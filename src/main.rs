@@ -26,6 +26,8 @@ enum Command {
     Run(commands::run::Args),
     /// The experiment's sweep of MAP-Elites runs (quick preset by default)
     Sweep(commands::sweep::Args),
+    /// Rebuild summary.csv, statistics and report of a (sharded) sweep; list missing runs
+    Merge(commands::merge::Args),
     /// Effect-size tables (Cliff's delta, Pareto delta, bootstrap CIs) from a sweep's summary.csv
     Analyze(commands::analyze::Args),
     /// Figures (SVG, PNG) and an HTML page of a sweep: DIR/report/index.html
@@ -45,6 +47,7 @@ fn main() {
         Command::Eval(a) => commands::eval::run(a),
         Command::Run(a) => commands::run::run(a),
         Command::Sweep(a) => commands::sweep::run(a),
+        Command::Merge(a) => commands::merge::run(a),
         Command::Analyze(a) => commands::analyze::run(a),
         Command::Report(a) => commands::report::run(a),
     };

@@ -47,6 +47,10 @@ pub enum SweepError {
     OtherSettings { path: PathBuf },
     #[error("cannot build a pool of {threads} threads: {message}")]
     Pool { threads: usize, message: String },
+    #[error(transparent)]
+    Report(#[from] crate::report::ReportError),
+    #[error("{0}")]
+    Shard(String),
     #[error("{failed} of {total} runs failed; first: {first}")]
     RunsFailed {
         failed: usize,
@@ -158,6 +162,97 @@ pub fn plan(config: &Config) -> Vec<RunSpec> {
         }
     }
     runs
+}
+
+/// One share of a sweep's runs: run `i` of the plan belongs to shard `i mod count`. The
+/// plan order interleaves robots, σ, resolutions and operators, so every shard gets the
+/// same number of runs (±1) and a like mix of cheap and expensive ones, and the split
+/// depends only on the configuration — never on which machine runs which shard.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Shard {
+    pub index: usize,
+    pub count: usize,
+}
+
+impl std::str::FromStr for Shard {
+    type Err = SweepError;
+
+    /// `i/n` with 0 ≤ i < n.
+    fn from_str(s: &str) -> Result<Shard, SweepError> {
+        let bad = || {
+            SweepError::Shard(format!(
+                "--shard {s:?} is not i/n with 0 <= i < n (e.g. 0/4)"
+            ))
+        };
+        let (i, n) = s.split_once('/').ok_or_else(bad)?;
+        let shard = Shard {
+            index: i.trim().parse().map_err(|_| bad())?,
+            count: n.trim().parse().map_err(|_| bad())?,
+        };
+        if shard.count == 0 || shard.index >= shard.count {
+            return Err(bad());
+        }
+        Ok(shard)
+    }
+}
+
+impl std::fmt::Display for Shard {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{}/{}", self.index, self.count)
+    }
+}
+
+impl Shard {
+    /// The shard a job array assigns through the environment: Slurm's
+    /// `SLURM_ARRAY_TASK_ID` (less `SLURM_ARRAY_TASK_MIN`) of `SLURM_ARRAY_TASK_COUNT`, or
+    /// Kubernetes' `JOB_COMPLETION_INDEX` of `GAITMAP_SHARD_COUNT` (an indexed Job's
+    /// completions, which Kubernetes does not export). None outside a job array.
+    pub fn from_env(var: impl Fn(&str) -> Option<String>) -> Result<Option<Shard>, SweepError> {
+        let number = |name: &str| -> Result<Option<usize>, SweepError> {
+            var(name)
+                .map(|v| {
+                    v.trim().parse().map_err(|_| {
+                        SweepError::Shard(format!("{name}={v:?} is not a whole number"))
+                    })
+                })
+                .transpose()
+        };
+        let (index, count, source) = if let Some(id) = number("SLURM_ARRAY_TASK_ID")? {
+            let count = number("SLURM_ARRAY_TASK_COUNT")?.ok_or_else(|| {
+                SweepError::Shard(
+                    "SLURM_ARRAY_TASK_ID is set but SLURM_ARRAY_TASK_COUNT is not".into(),
+                )
+            })?;
+            let min = number("SLURM_ARRAY_TASK_MIN")?.unwrap_or(0);
+            let index = id.checked_sub(min).ok_or_else(|| {
+                SweepError::Shard(format!(
+                    "SLURM_ARRAY_TASK_ID {id} is below SLURM_ARRAY_TASK_MIN {min}"
+                ))
+            })?;
+            (
+                index,
+                count,
+                "SLURM_ARRAY_TASK_ID - SLURM_ARRAY_TASK_MIN, SLURM_ARRAY_TASK_COUNT",
+            )
+        } else if let Some(index) = number("JOB_COMPLETION_INDEX")? {
+            let count = number("GAITMAP_SHARD_COUNT")?.ok_or_else(|| {
+                SweepError::Shard("JOB_COMPLETION_INDEX is set: give the number of shards in GAITMAP_SHARD_COUNT or use --shard i/n".into())
+            })?;
+            (index, count, "JOB_COMPLETION_INDEX, GAITMAP_SHARD_COUNT")
+        } else {
+            return Ok(None);
+        };
+        if count == 0 || index >= count {
+            return Err(SweepError::Shard(format!(
+                "shard {index} of {count} from {source} is out of range (the array must be contiguous)"
+            )));
+        }
+        Ok(Some(Shard { index, count }))
+    }
+
+    pub fn contains(&self, plan_index: usize) -> bool {
+        plan_index % self.count == self.index
+    }
 }
 
 /// The folder of a run inside the sweep folder.
@@ -311,6 +406,9 @@ pub struct SweepOptions {
     pub threads: Option<usize>,
     /// No progress output.
     pub quiet: bool,
+    /// Only this share of the runs; the summary, statistics and report are then left to
+    /// `gaitmap merge`.
+    pub shard: Option<Shard>,
 }
 
 /// What a sweep did.
@@ -324,6 +422,9 @@ pub struct SweepReport {
     pub made: usize,
     /// The analysis, when some parameter had two values.
     pub analysis: Option<stats::Analysis>,
+    /// The figures and page (not for a shard).
+    pub report: Option<crate::report::ReportSummary>,
+    pub shard: Option<Shard>,
     pub wall_s: f64,
 }
 
@@ -336,13 +437,16 @@ struct Prepared {
     robots: BTreeMap<String, (Robot, std::sync::Arc<Model>)>,
 }
 
-fn prepare(config: &Config, out: &Path) -> Result<Prepared, SweepError> {
+fn prepare(config: &Config, out: &Path, shard: Option<Shard>) -> Result<Prepared, SweepError> {
     config.validate()?;
     check_writable(out)?;
     let settings = config.run_settings();
     let runs = plan(config);
     let mut pending = Vec::new();
     for (i, spec) in runs.iter().enumerate() {
+        if shard.is_some_and(|s| !s.contains(i)) {
+            continue;
+        }
         let dir = run_dir(out, spec);
         match Done::read_valid(&dir, spec, &settings) {
             Completion::Finished(_) => {}
@@ -368,7 +472,7 @@ fn prepare(config: &Config, out: &Path) -> Result<Prepared, SweepError> {
 pub fn execute(config: &Config, options: &SweepOptions) -> Result<SweepReport, SweepError> {
     let clock = Instant::now();
     let out = &options.out;
-    let prepared = prepare(config, out)?;
+    let prepared = prepare(config, out, options.shard)?;
     let settings = config.run_settings();
     let text = format!(
         "# The resolved configuration of this sweep (gaitmap {}).\n{}",
@@ -439,8 +543,6 @@ pub fn execute(config: &Config, options: &SweepOptions) -> Result<SweepReport, S
     let made = results.iter().filter(|r| r.is_ok()).count();
     let failures: Vec<String> = results.into_iter().filter_map(Result::err).collect();
 
-    let finished = rebuild_summary(config, out)?;
-    let analysis = analyze(config, out, &finished)?;
     if let Some(first) = failures.first() {
         return Err(SweepError::RunsFailed {
             failed: failures.len(),
@@ -448,12 +550,111 @@ pub fn execute(config: &Config, options: &SweepOptions) -> Result<SweepReport, S
             first: first.clone(),
         });
     }
+    let in_scope = (0..prepared.runs.len())
+        .filter(|&i| options.shard.is_none_or(|s| s.contains(i)))
+        .count();
+    let skipped = in_scope - prepared.pending.len();
+    if options.shard.is_some() {
+        // Other shards may still be running: the whole-sweep outputs wait for the merge.
+        let settings = config.run_settings();
+        let finished = prepared
+            .runs
+            .iter()
+            .enumerate()
+            .filter(|(i, _)| options.shard.is_some_and(|s| s.contains(*i)))
+            .filter_map(
+                |(_, spec)| match Done::read_valid(&run_dir(out, spec), spec, &settings) {
+                    Completion::Finished(d) => Some(*d),
+                    _ => None,
+                },
+            )
+            .collect();
+        return Ok(SweepReport {
+            skipped,
+            made,
+            finished,
+            analysis: None,
+            report: None,
+            shard: options.shard,
+            wall_s: clock.elapsed().as_secs_f64(),
+        });
+    }
+    let Conclusion {
+        finished,
+        analysis,
+        report,
+    } = conclude(config, out)?;
     Ok(SweepReport {
-        skipped: prepared.runs.len() - prepared.pending.len(),
+        skipped,
         made,
         finished,
         analysis,
+        report,
+        shard: None,
         wall_s: clock.elapsed().as_secs_f64(),
+    })
+}
+
+/// The whole-sweep outputs: the finished runs, their statistics and the report.
+struct Conclusion {
+    finished: Vec<Done>,
+    analysis: Option<stats::Analysis>,
+    report: Option<crate::report::ReportSummary>,
+}
+
+/// Writes the whole-sweep outputs from the finished run folders: `summary.csv`, the
+/// statistics and the report.
+fn conclude(config: &Config, out: &Path) -> Result<Conclusion, SweepError> {
+    let finished = rebuild_summary(config, out)?;
+    let analysis = analyze(config, out, &finished)?;
+    let report = if finished.is_empty() {
+        None
+    } else {
+        Some(crate::report::write_report(out)?)
+    };
+    Ok(Conclusion {
+        finished,
+        analysis,
+        report,
+    })
+}
+
+/// What `gaitmap merge` found.
+#[derive(Debug)]
+pub struct Merge {
+    pub finished: Vec<Done>,
+    /// Runs of the plan without a valid completion marker, with their plan index.
+    pub missing: Vec<(usize, RunSpec)>,
+    pub analysis: Option<stats::Analysis>,
+    pub report: Option<crate::report::ReportSummary>,
+}
+
+/// Rebuilds the whole-sweep outputs of `out` from its finished run folders (whichever
+/// machines made them) and lists the runs still missing.
+pub fn merge(config: &Config, out: &Path) -> Result<Merge, SweepError> {
+    config.validate()?;
+    check_writable(out)?;
+    let settings = config.run_settings();
+    let missing = plan(config)
+        .into_iter()
+        .enumerate()
+        .filter(|(_, spec)| {
+            !matches!(
+                Done::read_valid(&run_dir(out, spec), spec, &settings),
+                Completion::Finished(_)
+            )
+        })
+        .collect();
+    let Conclusion {
+        finished,
+        analysis,
+        report,
+    } = conclude(config, out)?;
+    Ok(Merge {
+        finished,
+        missing,
+        analysis,
+        report,
     })
 }
 
@@ -709,5 +910,108 @@ mod tests {
         assert_eq!(p.runs, 2880);
         assert_eq!(p.evaluations, 2880 * 20_000);
         assert_eq!(p.physics_steps, 2880 * 20_000 * 640);
+    }
+}
+
+#[cfg(test)]
+mod shard_tests {
+    use super::*;
+
+    #[test]
+    fn shards_parse_and_reject_out_of_range() {
+        assert_eq!(
+            "2/5".parse::<Shard>().unwrap(),
+            Shard { index: 2, count: 5 }
+        );
+        for bad in ["5/5", "0/0", "-1/3", "1", "a/b", "1/3/4"] {
+            assert!(bad.parse::<Shard>().is_err(), "{bad}");
+        }
+    }
+
+    #[test]
+    fn the_environment_of_a_job_array_picks_the_shard() {
+        let env = |pairs: &'static [(&'static str, &'static str)]| {
+            move |name: &str| {
+                pairs
+                    .iter()
+                    .find(|(k, _)| *k == name)
+                    .map(|(_, v)| v.to_string())
+            }
+        };
+        assert_eq!(Shard::from_env(env(&[])).unwrap(), None);
+        assert_eq!(
+            Shard::from_env(env(&[
+                ("SLURM_ARRAY_TASK_ID", "4"),
+                ("SLURM_ARRAY_TASK_COUNT", "10")
+            ]))
+            .unwrap(),
+            Some(Shard {
+                index: 4,
+                count: 10
+            })
+        );
+        // An array declared --array=1-10 counts from 1.
+        assert_eq!(
+            Shard::from_env(env(&[
+                ("SLURM_ARRAY_TASK_ID", "10"),
+                ("SLURM_ARRAY_TASK_MIN", "1"),
+                ("SLURM_ARRAY_TASK_COUNT", "10")
+            ]))
+            .unwrap(),
+            Some(Shard {
+                index: 9,
+                count: 10
+            })
+        );
+        assert_eq!(
+            Shard::from_env(env(&[
+                ("JOB_COMPLETION_INDEX", "0"),
+                ("GAITMAP_SHARD_COUNT", "3")
+            ]))
+            .unwrap(),
+            Some(Shard { index: 0, count: 3 })
+        );
+        assert!(Shard::from_env(env(&[("JOB_COMPLETION_INDEX", "0")])).is_err());
+        assert!(
+            Shard::from_env(env(&[
+                ("SLURM_ARRAY_TASK_ID", "3"),
+                ("SLURM_ARRAY_TASK_COUNT", "3")
+            ]))
+            .is_err()
+        );
+    }
+
+    #[test]
+    fn the_paper_sweep_splits_evenly_over_a_job_array() {
+        let runs = plan(&Preset::Paper.config());
+        assert_eq!(runs.len(), 2880);
+        let count = 1000;
+        let mut sizes = vec![0usize; count];
+        for i in 0..runs.len() {
+            let shard = (0..count)
+                .find(|&k| Shard { index: k, count }.contains(i))
+                .unwrap();
+            sizes[shard] += 1;
+        }
+        let (min, max) = (sizes.iter().min().unwrap(), sizes.iter().max().unwrap());
+        assert!(max - min <= 1, "shard sizes {min}..{max}");
+        // Each run is in exactly one shard.
+        assert_eq!(sizes.iter().sum::<usize>(), 2880);
+        // 100 shards: every shard holds runs of every robot (costs are mixed, not lumped).
+        for k in 0..100 {
+            let s = Shard {
+                index: k,
+                count: 100,
+            };
+            let mut names: Vec<&str> = runs
+                .iter()
+                .enumerate()
+                .filter(|(i, _)| s.contains(*i))
+                .map(|(_, r)| r.robot.as_str())
+                .collect();
+            names.sort();
+            names.dedup();
+            assert_eq!(names.len(), 4, "shard {k} holds only {names:?}");
+        }
     }
 }

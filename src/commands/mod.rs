@@ -4,6 +4,7 @@
 pub mod analyze;
 pub mod eval;
 pub mod genome;
+pub mod merge;
 pub mod models;
 pub mod report;
 pub mod run;

@@ -4,7 +4,7 @@
 use std::path::PathBuf;
 
 use crate::config::Config;
-use crate::sweep::{self, Preset, SweepOptions};
+use crate::sweep::{self, Preset, Shard, SweepOptions};
 
 #[derive(Debug, clap::Args)]
 #[command(after_help = "Examples:\n  \
@@ -12,6 +12,8 @@ use crate::sweep::{self, Preset, SweepOptions};
     gaitmap sweep --preset paper --dry-run          # list the paper's 2880 runs and their cost\n  \
     gaitmap sweep --preset paper --out results/paper --threads 32\n  \
     gaitmap sweep --config configs/example.toml --runs 2 --evaluations 200\n\n\
+    gaitmap sweep --preset paper --out /shared/paper --shard 3/100   # one share of many
+
     Running the same command again resumes: finished runs are skipped, unfinished ones redone.")]
 pub struct Args {
     /// Named sweep; --config starts from the paper's defaults instead
@@ -39,6 +41,12 @@ pub struct Args {
     /// No progress output
     #[arg(long, short)]
     pub quiet: bool,
+    /// Run only share i of n of the runs (0 <= i < n), e.g. one task of a job array; then
+    /// `gaitmap merge DIR` builds the summary, statistics and report. Without it, Slurm's
+    /// SLURM_ARRAY_TASK_ID/SLURM_ARRAY_TASK_COUNT (or Kubernetes' JOB_COMPLETION_INDEX with
+    /// GAITMAP_SHARD_COUNT) are used when set
+    #[arg(long, value_name = "i/n")]
+    pub shard: Option<String>,
 }
 
 pub fn run(args: &Args) -> anyhow::Result<()> {
@@ -74,12 +82,32 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         print!("{}", sweep::render_dry_run(&config, &out)?);
         return Ok(());
     }
+    let shard = match &args.shard {
+        Some(s) => Some(s.parse::<Shard>()?),
+        None => Shard::from_env(|name| std::env::var(name).ok())?,
+    };
     let options = SweepOptions {
         out: out.clone(),
         threads: args.threads,
         quiet: args.quiet,
+        shard,
     };
     let report = sweep::execute(&config, &options)?;
-    print!("{}", sweep::render_summary(&report, &out));
+    match report.shard {
+        Some(shard) => println!(
+            "shard {shard}: {} runs finished ({} made now, {} already done) in {:.1} s; when every shard is done: gaitmap merge {}",
+            report.finished.len(),
+            report.made,
+            report.skipped,
+            report.wall_s,
+            out.display()
+        ),
+        None => {
+            print!("{}", sweep::render_summary(&report, &out));
+            if let Some(r) = &report.report {
+                println!("report: {}", r.index.display());
+            }
+        }
+    }
     Ok(())
 }

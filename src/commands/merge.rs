@@ -1,0 +1,65 @@
+//! `gaitmap merge DIR`: after a sharded sweep, rebuilds `summary.csv` from the finished
+//! run folders, runs the statistics and writes the report, and lists the runs still
+//! missing with the command that would finish them. A thin wrapper over
+//! [`crate::sweep::merge`].
+
+use std::path::PathBuf;
+
+use anyhow::Context;
+
+use crate::config::Config;
+use crate::sweep;
+
+#[derive(Debug, clap::Args)]
+#[command(after_help = "Examples:\n  \
+    gaitmap merge results/paper                      # uses results/paper/sweep.toml\n  \
+    gaitmap merge results/paper --config paper.toml\n\n\
+    Exits with status 3 when runs are missing (after writing what the finished runs give).")]
+pub struct Args {
+    /// Sweep folder (holding runs/ and the sweep.toml that `gaitmap sweep` wrote)
+    pub dir: PathBuf,
+    /// The sweep's configuration [default: DIR/sweep.toml]
+    #[arg(long)]
+    pub config: Option<PathBuf>,
+}
+
+/// Exit status when the sweep is not complete.
+pub const INCOMPLETE: i32 = 3;
+
+pub fn run(args: &Args) -> anyhow::Result<()> {
+    let config_path = args
+        .config
+        .clone()
+        .unwrap_or_else(|| args.dir.join("sweep.toml"));
+    if !config_path.is_file() {
+        anyhow::bail!(
+            "{} not found: give the sweep's configuration with --config (no sweep has started in {}?)",
+            config_path.display(),
+            args.dir.display()
+        );
+    }
+    let config = Config::from_file(&config_path)?;
+    let merge = sweep::merge(&config, &args.dir).context("merging the sweep")?;
+    let total = merge.finished.len() + merge.missing.len();
+    println!(
+        "merge: {} of {total} runs finished; {}",
+        merge.finished.len(),
+        args.dir.join("summary.csv").display()
+    );
+    if let Some(r) = &merge.report {
+        println!("report: {}", r.index.display());
+    }
+    if merge.missing.is_empty() {
+        return Ok(());
+    }
+    println!("missing or unfinished ({}):", merge.missing.len());
+    for (_, spec) in &merge.missing {
+        println!("  {}", spec.name());
+    }
+    println!(
+        "finish them with (resumes, skipping finished runs):\n  gaitmap sweep --config {} --out {}",
+        config_path.display(),
+        args.dir.display()
+    );
+    std::process::exit(INCOMPLETE);
+}
