@@ -22,6 +22,10 @@ declare -A GROUP_PACKAGES=(
     [viewer]="libmujoco-samples"
     # venv for scripts/check-mujoco3 (installs MuJoCo >= 3 from PyPI).
     [python]="python3 python3-venv"
+    # A one-node Slurm cluster for scripts/test-slurm.
+    [slurm]="slurm-wlm munge"
+    # Headless Chromium for scripts/check-report.
+    [report]="chromium"
 )
 DEFAULT_GROUPS=(build mujoco viewer python)
 

@@ -1,8 +1,10 @@
 #!/usr/bin/env bash
 # The project's test command (also what .ci/run runs): builds the release binary, runs
-# every cargo test in release mode (the tests simulate physics, which is much faster
-# optimised), checks that models/ matches the generator, and checks the models in
-# MuJoCo >= 3. Expects the system packages from scripts/setup.sh.
+# every cargo test in release mode, checks that models/ matches the generator, checks the
+# models in MuJoCo >= 3, makes a small sweep and checks its report in headless Chromium,
+# and runs the sweep as a Slurm job array on a one-node cluster (scripts/test-slurm).
+# Expects the system packages from scripts/setup.sh; installs the optional groups the
+# last two steps need (report: chromium; slurm: slurm-wlm, munge) itself.
 set -euo pipefail
 
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
@@ -25,6 +27,14 @@ cargo run --release --locked -q -- models --check
 
 step "scripts/check-mujoco3"
 bash scripts/check-mujoco3
+
+step "small sweep, then scripts/check-report on its report"
+bash scripts/setup.sh --with report
+target/release/gaitmap sweep --quiet --runs 2 --evaluations 60 --out target/ci-sweep | head -n 1
+bash scripts/check-report target/ci-sweep
+
+step "scripts/test-slurm"
+bash scripts/test-slurm
 
 echo
 echo "test.sh: all steps passed in $((SECONDS - start)) s"
