@@ -8,6 +8,7 @@
 
 pub mod archive;
 pub mod behaviour;
+pub mod bench;
 pub mod commands;
 pub mod config;
 pub mod controller;

@@ -26,6 +26,8 @@ enum Command {
     Run(commands::run::Args),
     /// The experiment's sweep of MAP-Elites runs (quick preset by default)
     Sweep(commands::sweep::Args),
+    /// Throughput of the pipeline against raw MuJoCo, and scaling with threads
+    Bench(commands::bench::Args),
     /// Rebuild summary.csv, statistics and report of a (sharded) sweep; list missing runs
     Merge(commands::merge::Args),
     /// Effect-size tables (Cliff's delta, Pareto delta, bootstrap CIs) from a sweep's summary.csv
@@ -48,6 +50,7 @@ fn main() {
         Command::Run(a) => commands::run::run(a),
         Command::Sweep(a) => commands::sweep::run(a),
         Command::Merge(a) => commands::merge::run(a),
+        Command::Bench(a) => commands::bench::run(a),
         Command::Analyze(a) => commands::analyze::run(a),
         Command::Report(a) => commands::report::run(a),
     };

@@ -110,9 +110,11 @@ impl StopReason {
 
 /// One evaluation of a run as it is logged.
 #[derive(Debug, Clone, Copy)]
-pub struct Step {
+pub struct Step<'a> {
     /// 1-based evaluation count.
     pub evaluation: u64,
+    /// The genome just evaluated.
+    pub genome: &'a [f64],
     /// The map's measures after this evaluation.
     pub measures: Measures,
     pub result: Evaluation,
@@ -200,6 +202,7 @@ pub fn map_elites(
         evaluations = evaluation;
         on_step(&Step {
             evaluation,
+            genome: &child,
             measures: archive.measures(),
             result,
             cell,
@@ -228,15 +231,15 @@ pub fn map_elites(
 
 /// Runs `spec` into `dir` (which must exist and hold no finished run): streams
 /// `progress.csv`, then writes `archive.csv`, `meta.json` and, last, `done.json`, each
-/// through a temporary name. `on_evaluation` is called after every evaluation (progress
-/// bars). Returns the completion marker.
+/// through a temporary name. `on_step` sees every evaluation after it is logged (progress
+/// bars, benchmarks). Returns the completion marker.
 pub fn run_in_dir(
     spec: &RunSpec,
     settings: &RunSettings,
     robot: &Robot,
     model: Arc<Model>,
     dir: &Path,
-    on_evaluation: &(dyn Fn() + Sync),
+    on_step: &(dyn Fn(&Step) + Sync),
 ) -> Result<logs::Done, RunError> {
     let started = std::time::SystemTime::now();
     let clock = Instant::now();
@@ -249,7 +252,7 @@ pub fn run_in_dir(
     let mut progress = logs::ProgressLog::create(dir)?;
     let outcome = map_elites(spec, settings, robot, &mut evaluator, |step| {
         progress.write(step)?;
-        on_evaluation();
+        on_step(step);
         Ok(())
     })?;
     progress.finish()?;
@@ -317,7 +320,7 @@ mod tests {
                 &robot,
                 &mut ev,
                 |s| {
-                    steps.push(*s);
+                    steps.push((s.evaluation, s.measures, s.result, s.genome.to_vec()));
                     Ok(())
                 },
             )
@@ -330,12 +333,12 @@ mod tests {
         assert_eq!(a.measures, b.measures);
         assert_eq!(sa.len() as u64, a.evaluations);
         for (x, y) in sa.iter().zip(&sb) {
-            assert_eq!(x.measures, y.measures);
-            assert_eq!(x.result.behaviour.fitness, y.result.behaviour.fitness);
+            assert_eq!(x.1, y.1);
+            assert_eq!(x.2.behaviour.fitness, y.2.behaviour.fitness);
+            assert_eq!(x.3, y.3, "the same genomes in the same order");
         }
-        for (i, s) in sa.iter().enumerate() {
-            assert_eq!(s.evaluation, i as u64 + 1);
-            let m = s.measures;
+        for (i, (evaluation, m, _, _)) in sa.iter().enumerate() {
+            assert_eq!(*evaluation, i as u64 + 1);
             assert!((m.reliability - m.precision * m.coverage).abs() < 1e-12);
         }
         assert_eq!(a.physics_steps, a.evaluations * 640);

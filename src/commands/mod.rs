@@ -2,6 +2,7 @@
 //! code. `main.rs` only dispatches here.
 
 pub mod analyze;
+pub mod bench;
 pub mod eval;
 pub mod genome;
 pub mod merge;

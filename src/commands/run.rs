@@ -76,7 +76,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         settings.map_elites.evaluations,
         args.out.display()
     );
-    let done = run::run_in_dir(&spec, &settings, &robot, model, &args.out, &|| {})?;
+    let done = run::run_in_dir(&spec, &settings, &robot, model, &args.out, &|_| {})?;
     println!(
         "{}: {} evaluations ({}), precision {:.4}, coverage {:.4}, reliability {:.4}, \
          qd_score {:.3}, max fitness {:.3}, {} unstable, {:.1} s",
