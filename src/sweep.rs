@@ -63,7 +63,7 @@ pub enum SweepError {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
 pub enum Preset {
     /// Every factor varied at two values (robot, σ, resolution) or four (operators), 3
-    /// runs each, 400 evaluations: a few minutes on two cores.
+    /// runs each, 800 evaluations: under ten minutes on two cores.
     Quick,
     /// SPEC §6 in full: 4 robots × 5 σ × 3 resolutions × 4 operators × 12 runs × 20 000
     /// evaluations.
@@ -94,16 +94,16 @@ impl Preset {
 }
 
 /// Evaluations per run of the quick preset.
-pub const QUICK_EVALUATIONS: u64 = 400;
+pub const QUICK_EVALUATIONS: u64 = 800;
 
-/// Physics steps per second of one core, per robot, measured with release builds of
-/// `gaitmap run` (640 steps per evaluation) on the 2-core development machine. Used by
-/// `--dry-run` to project core-hours.
+/// Physics steps per second of one core, per robot: the single-thread pipeline rates of
+/// `gaitmap bench` (release build) on the 2-core development machine. Used by `--dry-run`
+/// to project core-hours; `gaitmap bench` measures them on your machine.
 pub const MEASURED_STEPS_PER_S: [(&str, f64); 4] = [
-    ("robot2", 61_000.0),
-    ("robot3", 40_000.0),
-    ("robot4", 55_000.0),
-    ("robot5", 31_000.0),
+    ("robot2", 73_500.0),
+    ("robot3", 61_800.0),
+    ("robot4", 63_000.0),
+    ("robot5", 46_800.0),
 ];
 
 fn steps_per_s(robot: &str) -> f64 {
@@ -528,7 +528,7 @@ pub fn execute(config: &Config, options: &SweepOptions) -> Result<SweepReport, S
                         robot,
                         model.clone(),
                         &dir,
-                        &|| progress.evaluation(quiet),
+                        &|_| progress.evaluation(quiet),
                     )?)
                 })();
                 let skipped = result
