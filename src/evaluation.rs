@@ -378,10 +378,12 @@ mod tests {
         // Servos far too stiff for the time step, with no damping: the explicit position
         // gain blows the state up until MuJoCo reports BADQACC and resets it.
         let mut r = robot("robot2").unwrap();
-        r.servo.kp = 1e7;
-        r.servo.damping = 0.0;
-        r.servo.armature = 0.0;
-        r.servo.stall_torque_nm = 1e9;
+        for servo in r.servos_mut() {
+            servo.kp = 1e7;
+            servo.no_load_speed_rad_s = f64::INFINITY;
+            servo.armature = 0.0;
+            servo.stall_torque_nm = 1e9;
+        }
         let mut ev = evaluator(&r);
         let mut g = neutral_genome(&r);
         g[3] = -1.0;

@@ -58,9 +58,15 @@ fn servos_are_limited_to_the_stall_torque_and_the_joint_range() {
     for name in ROBOT_NAMES {
         let m = load(name);
         for a in 0..m.nu() {
+            let joint = m.actuator_name(a);
+            let stall = robot(name)
+                .unwrap()
+                .servo_of(&joint)
+                .unwrap_or_else(|| panic!("{name}: no servo for {joint}"))
+                .stall_torque_nm;
             assert_eq!(
                 m.actuator_force_range(a),
-                [-1.8, 1.8],
+                [-stall, stall],
                 "{name}: {}",
                 m.actuator_name(a)
             );
@@ -219,4 +225,103 @@ fn models_check_fails_on_a_changed_file() {
         err.contains("robot4.xml") && err.lines().count() == 1,
         "{err}"
     );
+}
+
+#[test]
+fn right_legs_are_mirror_images_of_the_left_in_the_compiled_model() {
+    // Every right-side body sits at the mirror image (y → −y) of its left twin, and every
+    // right joint turns about the reflected axis (x, y, z) → (−x, y, −z), so equal set
+    // points give mirror-image poses.
+    for name in ROBOT_NAMES {
+        let m = load(name);
+        let mut checked = 0;
+        for b in 0..m.nbody() {
+            let left = m.body_name(b);
+            if !left.contains("_left") {
+                continue;
+            }
+            let right = m.body_id(&left.replace("_left", "_right")).unwrap();
+            let (pl, pr) = (m.body_pos(b), m.body_pos(right));
+            assert!(
+                (pl[0] - pr[0]).abs() < 1e-12
+                    && (pl[1] + pr[1]).abs() < 1e-12
+                    && (pl[2] - pr[2]).abs() < 1e-12,
+                "{name}: {left} at {pl:?}, its twin at {pr:?}"
+            );
+            checked += 1;
+        }
+        for j in 0..m.njnt() {
+            let left = m.joint_name(j);
+            if !left.contains("_left") {
+                continue;
+            }
+            let right = m.joint_id(&left.replace("_left", "_right")).unwrap();
+            let (al, ar) = (m.joint_axis(j), m.joint_axis(right));
+            assert!(
+                (al[0] + ar[0]).abs() < 1e-12
+                    && (al[1] - ar[1]).abs() < 1e-12
+                    && (al[2] + ar[2]).abs() < 1e-12,
+                "{name}: {left} axis {al:?}, its twin {ar:?}"
+            );
+            assert_eq!(m.joint_range(j), m.joint_range(right), "{name}: {left}");
+            checked += 1;
+        }
+        // Every leg root and link body, and every left joint (half the leg joints).
+        let r = robot(name).unwrap();
+        assert!(
+            checked > (r.joint_count() - r.spine.len()) / 2,
+            "{name}: {checked}"
+        );
+    }
+}
+
+#[test]
+fn a_symmetric_gait_walks_straight_on_every_robot() {
+    // With Δφ = 0 on every pair and the spine held straight, the two sides move as mirror
+    // images, so the robot must not turn: |b_T| stays near 0 (MuJoCo's contact solver is
+    // not exactly symmetric, hence the tolerance). The same gaits with the right side half
+    // a period late do turn or drift, so the check can tell the difference.
+    use gaitmap::controller::{GeneKind, genome_layout};
+    use gaitmap::evaluation::{EvaluationConfig, Evaluator, evaluate_repeatedly};
+    use rand::SeedableRng;
+    use rand_distr::{Distribution, Normal};
+    for name in ROBOT_NAMES {
+        let r = robot(name).unwrap();
+        let layout = genome_layout(&r);
+        let mut ev = Evaluator::new(
+            &r,
+            load(name),
+            EvaluationConfig::default(),
+            Default::default(),
+        )
+        .unwrap();
+        let mut rng = rand_pcg::Pcg64::seed_from_u64(5);
+        let normal = Normal::new(0.0_f64, 0.6).unwrap();
+        let mut moved = 0.0_f64;
+        for _ in 0..4 {
+            let genome: Vec<f64> = layout
+                .iter()
+                .map(|g| match g.kind {
+                    GeneKind::PhaseDiff => 0.0,
+                    _ if g.name.starts_with("spine") && g.kind.is_bounded() => 0.0,
+                    k if k.is_bounded() => normal.sample(&mut rng).clamp(-1.0, 1.0),
+                    k => k.neutral() + normal.sample(&mut rng),
+                })
+                .collect();
+            let (results, _) = evaluate_repeatedly(&mut ev, &genome, 2).unwrap();
+            for e in &results {
+                assert!(!e.tilted && !e.unstable, "{name}: {e:?}");
+                assert!(
+                    e.behaviour.turn_rate.abs() < 0.02,
+                    "{name}: a symmetric gait turns at {} rad/s ({genome:?})",
+                    e.behaviour.turn_rate
+                );
+                moved = moved.max(e.behaviour.forward_speed.abs());
+            }
+        }
+        assert!(
+            moved > 0.02,
+            "{name}: the symmetric gaits barely move ({moved} m/s)"
+        );
+    }
 }

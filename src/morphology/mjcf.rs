@@ -2,7 +2,9 @@
 //! that mean the same in MuJoCo 2.2 and 3.x are used, so the files also load in newer
 //! versions.
 
-use super::{Axis, LegPair, Robot, Side};
+use nalgebra::Vector3;
+
+use super::{LegPair, Robot, Servo, Side};
 use quick_xml::Writer;
 use quick_xml::events::{BytesDecl, BytesEnd, BytesStart, Event};
 
@@ -58,32 +60,28 @@ fn num(x: f64) -> String {
     if s == "-0" { "0".into() } else { s }
 }
 
-fn vec3(v: [f64; 3]) -> String {
-    format!("{} {} {}", num(v[0]), num(v[1]), num(v[2]))
+fn vec3(v: Vector3<f64>) -> String {
+    format!("{} {} {}", num(v.x), num(v.y), num(v.z))
 }
 
-fn axis(a: Axis) -> String {
-    vec3(a.vector())
-}
-
-/// Hinge joint with the robot's servo damping and armature, limited to ±range.
-fn hinge(robot: &Robot, name: &str, a: Axis, range_rad: f64) -> Element {
+/// Hinge joint with its servo's damping and armature, limited to ±range.
+fn hinge(name: &str, axis: Vector3<f64>, range_rad: f64, servo: &Servo) -> Element {
     Element::new("joint")
         .attr("name", name)
         .attr("type", "hinge")
-        .attr("axis", axis(a))
+        .attr("axis", vec3(axis))
         .attr("limited", "true")
         .attr("range", format!("{} {}", num(-range_rad), num(range_rad)))
-        .attr("damping", num(robot.servo.damping))
-        .attr("armature", num(robot.servo.armature))
+        .attr("damping", num(servo.damping()))
+        .attr("armature", num(servo.armature))
 }
 
-fn position_servo(robot: &Robot, joint: &str, range_rad: f64) -> Element {
-    let t = robot.servo.stall_torque_nm;
+fn position_servo(joint: &str, range_rad: f64, servo: &Servo) -> Element {
+    let t = servo.stall_torque_nm;
     Element::new("position")
         .attr("name", joint)
         .attr("joint", joint)
-        .attr("kp", num(robot.servo.kp))
+        .attr("kp", num(servo.kp))
         .attr("ctrllimited", "true")
         .attr(
             "ctrlrange",
@@ -93,33 +91,39 @@ fn position_servo(robot: &Robot, joint: &str, range_rad: f64) -> Element {
         .attr("forcerange", format!("{} {}", num(-t), num(t)))
 }
 
-/// The leg chain as nested bodies: a joint with no link shares its body with the next.
-fn leg(robot: &Robot, leg: &LegPair, side: Side, attach: [f64; 3]) -> Element {
+/// The leg chain as nested bodies, one per joint that moves links; a joint with no links
+/// shares its body with the next. The right leg mirrors the left one's points and axes.
+fn leg(robot: &Robot, leg: &LegPair, side: Side, attach: Vector3<f64>) -> Element {
     let mut bodies: Vec<Element> = Vec::new();
     let mut current = Element::new("body")
         .attr("name", format!("{}_{}", leg.name, side.name()))
-        .attr("pos", vec3(attach))
-        .attr("euler", vec3([side.sign() * leg.splay_rad, 0.0, 0.0]));
+        .attr("pos", vec3(attach));
     for j in &leg.joints {
         let name = Robot::leg_joint_name(leg, side, j);
-        current.push(hinge(robot, &name, j.axis, j.range_rad));
-        if j.link_m > 0.0 {
+        current.push(hinge(&name, side.axis(j.axis), j.range_rad, &j.servo));
+        if j.links.is_empty() {
+            continue;
+        }
+        let mut from = Vector3::zeros();
+        for (k, l) in j.links.iter().enumerate() {
+            let to = from + side.point(l.vector_m);
             current.push(
                 Element::new("geom")
-                    .attr("name", format!("{name}_link"))
+                    .attr("name", format!("{name}_link{k}"))
                     .attr("type", "capsule")
-                    .attr("fromto", format!("0 0 0 0 0 {}", num(-j.link_m)))
+                    .attr("fromto", format!("{} {}", vec3(from), vec3(to)))
                     .attr("size", num(robot.leg_radius_m))
-                    .attr("mass", num(j.link_mass_kg))
+                    .attr("mass", num(l.mass_kg))
                     .attr("rgba", "0.2 0.2 0.25 1"),
             );
-            let next = Element::new("body")
-                .attr("name", format!("{name}_end"))
-                .attr("pos", vec3([0.0, 0.0, -j.link_m]));
-            bodies.push(std::mem::replace(&mut current, next));
+            from = to;
         }
+        let next = Element::new("body")
+            .attr("name", format!("{name}_end"))
+            .attr("pos", vec3(from));
+        bodies.push(std::mem::replace(&mut current, next));
     }
-    // The last body (below the last link) holds nothing: fold the chain without it.
+    // The last body (past the last link) holds nothing: fold the chain without it.
     let mut chain = bodies.pop().expect("a leg has at least one link");
     while let Some(mut parent) = bodies.pop() {
         parent.push(chain);
@@ -137,18 +141,18 @@ fn segment_parts(robot: &Robot, i: usize, centre_x: f64) -> Vec<Element> {
         Element::new("geom")
             .attr("name", format!("segment{i}"))
             .attr("type", "box")
-            .attr("pos", vec3([centre_x, 0.0, 0.0]))
+            .attr("pos", vec3(Vector3::new(centre_x, 0.0, 0.0)))
             .attr(
                 "size",
-                vec3([s.length_m / 2.0, s.width_m / 2.0, s.height_m / 2.0]),
+                vec3(Vector3::new(s.length_m, s.width_m, s.height_m) / 2.0),
             )
             .attr("mass", num(s.mass_kg))
             .attr("rgba", "0.85 0.45 0.1 1"),
     ];
     for l in robot.legs.iter().filter(|l| l.segment == i) {
         for side in [Side::Left, Side::Right] {
-            let y = side.sign() * (s.width_m / 2.0 + robot.leg_radius_m);
-            parts.push(leg(robot, l, side, [centre_x + l.x_m, y, 0.0]));
+            let y = side.sign() * s.width_m / 2.0;
+            parts.push(leg(robot, l, side, Vector3::new(centre_x + l.x_m, y, 0.0)));
         }
     }
     if let Some(sp) = robot.spine.get(i) {
@@ -156,12 +160,12 @@ fn segment_parts(robot: &Robot, i: usize, centre_x: f64) -> Vec<Element> {
         let next_centre = -sp.gap_m / 2.0 - robot.segments[i + 1].length_m / 2.0;
         let mut next = Element::new("body")
             .attr("name", format!("segment{}_body", i + 1))
-            .attr("pos", vec3([joint_x, 0.0, 0.0]))
+            .attr("pos", vec3(Vector3::new(joint_x, 0.0, 0.0)))
             .child(hinge(
-                robot,
                 &Robot::spine_joint_name(i),
                 sp.axis,
                 sp.range_rad,
+                &sp.servo,
             ));
         for p in segment_parts(robot, i + 1, next_centre) {
             next.push(p);
@@ -176,7 +180,10 @@ pub fn to_mjcf(robot: &Robot) -> String {
     let f = num(robot.friction);
     let mut torso = Element::new("body")
         .attr("name", "torso")
-        .attr("pos", vec3([0.0, 0.0, robot.standing_height_m() + 0.002]))
+        .attr(
+            "pos",
+            vec3(Vector3::new(0.0, 0.0, robot.standing_height_m() + 0.002)),
+        )
         .child(
             Element::new("joint")
                 .attr("name", "root")
@@ -185,7 +192,7 @@ pub fn to_mjcf(robot: &Robot) -> String {
                 .attr("damping", "0")
                 .attr("armature", "0"),
         );
-    for p in segment_parts(robot, 0, 0.0) {
+    for p in segment_parts(robot, 0, robot.front_segment_centre_x_m()) {
         torso.push(p);
     }
 
@@ -194,18 +201,18 @@ pub fn to_mjcf(robot: &Robot) -> String {
         for j in &l.joints {
             for side in [Side::Left, Side::Right] {
                 actuators.push(position_servo(
-                    robot,
                     &Robot::leg_joint_name(l, side, j),
                     j.range_rad,
+                    &j.servo,
                 ));
             }
         }
     }
     for (i, sp) in robot.spine.iter().enumerate() {
         actuators.push(position_servo(
-            robot,
             &Robot::spine_joint_name(i),
             sp.range_rad,
+            &sp.servo,
         ));
     }
 

@@ -1,108 +1,41 @@
-//! Robot morphologies (SPEC §1): a plain Rust description of a legged robot — body
-//! segments, spine joints, legs with their joints and links, servos — and its translation
+//! Robot morphologies (SPEC §1): a plain Rust description of a legged robot — trunk
+//! segments, spine joints, legs as chains of joints and links, servos — and its translation
 //! into MJCF. The four robots of the paper are in [`robots`].
 //!
-//! Conventions: x forward, y left, z up; legs come in left/right mirror pairs; all joints at
-//! 0 is the standing pose (legs straight down); joint ranges are symmetric about 0.
+//! Conventions: x forward, y left, z up. A leg is described once, as the left member of
+//! its pair, in the trunk's frame at the standing pose; the right member is its mirror
+//! image through the x–z plane (points y → −y; rotation axes, being axial vectors,
+//! (x, y, z) → (−x, y, −z)), so the same set point moves the two legs as mirror images.
+//! All joints at 0 is the standing pose; joint ranges are symmetric about 0. The torso is
+//! the front segment; see [`Robot::front_segment_centre_x_m`] for its origin.
 //! This module does not simulate anything; `sim` compiles what it writes.
 
 mod mjcf;
 pub mod robots;
 
+use nalgebra::Vector3;
+
 pub use mjcf::to_mjcf;
 pub use robots::{ROBOT_NAMES, robot};
 
-/// Rotation axis of a joint in its parent body's frame.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Axis {
-    /// About y: swings a leg fore and aft, or pitches a spine.
-    Pitch,
-    /// About x: lifts a leg sideways (abduction).
-    Roll,
-    /// About z: bends a spine sideways.
-    Yaw,
-}
+/// Rotation axes of joints, in the trunk's frame at the standing pose (left side).
+pub mod axis {
+    use nalgebra::Vector3;
 
-impl Axis {
-    pub fn vector(self) -> [f64; 3] {
-        match self {
-            Axis::Pitch => [0.0, 1.0, 0.0],
-            Axis::Roll => [1.0, 0.0, 0.0],
-            Axis::Yaw => [0.0, 0.0, 1.0],
-        }
+    /// About y: swings a hanging leg fore and aft, or pitches a spine.
+    pub fn pitch() -> Vector3<f64> {
+        Vector3::y()
     }
-}
-
-/// A rigid body segment of the trunk, front to rear.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Segment {
-    pub length_m: f64,
-    pub width_m: f64,
-    pub height_m: f64,
-    pub mass_kg: f64,
-}
-
-/// A midline joint between trunk segment `i` and `i + 1`.
-#[derive(Debug, Clone, PartialEq)]
-pub struct SpineJoint {
-    pub axis: Axis,
-    pub range_rad: f64,
-    /// Gap between the two segments, where the servo sits.
-    pub gap_m: f64,
-}
-
-/// One joint of a leg and the link (a capsule) that hangs below it; a joint with
-/// `link_m == 0` shares its body with the next joint (e.g. hip-lift before hip-swing).
-#[derive(Debug, Clone, PartialEq)]
-pub struct LegJoint {
-    /// Short name: `hip`, `lift`, `knee`.
-    pub name: &'static str,
-    pub axis: Axis,
-    pub range_rad: f64,
-    pub link_m: f64,
-    pub link_mass_kg: f64,
-}
-
-/// A left/right pair of legs attached to one trunk segment.
-#[derive(Debug, Clone, PartialEq)]
-pub struct LegPair {
-    /// `front`, `middle`, `rear`.
-    pub name: &'static str,
-    pub segment: usize,
-    /// Attachment along the segment, from its centre (positive forward).
-    pub x_m: f64,
-    /// Outward tilt of the legs in the standing pose (a wider, steadier stance), rad.
-    pub splay_rad: f64,
-    pub joints: Vec<LegJoint>,
-}
-
-/// The hobby-servo model shared by every joint.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Servo {
-    /// Position gain, N·m/rad.
-    pub kp: f64,
-    /// Stall torque, N·m: the actuator's force range.
-    pub stall_torque_nm: f64,
-    /// Joint damping, N·m·s/rad.
-    pub damping: f64,
-    /// Reflected rotor inertia, kg·m².
-    pub armature: f64,
-}
-
-/// The whole robot.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Robot {
-    pub name: &'static str,
-    pub segments: Vec<Segment>,
-    /// `segments.len() - 1` joints.
-    pub spine: Vec<SpineJoint>,
-    pub legs: Vec<LegPair>,
-    pub servo: Servo,
-    pub leg_radius_m: f64,
-    pub friction: f64,
-    /// Contact softness, MuJoCo's `solref` (time constant s, damping ratio).
-    pub contact_solref: [f64; 2],
-    pub timestep_s: f64,
+    /// About x: raises or lowers a leg that reaches out sideways (positive: the left foot
+    /// goes up).
+    pub fn roll() -> Vector3<f64> {
+        Vector3::x()
+    }
+    /// About z: swings a sprawled leg fore and aft (positive: the left foot goes
+    /// backwards), or bends a spine sideways.
+    pub fn yaw() -> Vector3<f64> {
+        Vector3::z()
+    }
 }
 
 /// Left or right member of a symmetric pair.
@@ -119,6 +52,7 @@ impl Side {
             Side::Right => "right",
         }
     }
+
     /// +1 on the left (positive y), −1 on the right.
     pub fn sign(self) -> f64 {
         match self {
@@ -126,6 +60,122 @@ impl Side {
             Side::Right => -1.0,
         }
     }
+
+    /// A point (or link vector) of the left leg, as this side's leg has it.
+    pub fn point(self, left: Vector3<f64>) -> Vector3<f64> {
+        match self {
+            Side::Left => left,
+            Side::Right => Vector3::new(left.x, -left.y, left.z),
+        }
+    }
+
+    /// A rotation axis of the left leg, as this side's leg has it: the reflection of an
+    /// axial vector, so that equal joint angles give mirror-image poses.
+    pub fn axis(self, left: Vector3<f64>) -> Vector3<f64> {
+        match self {
+            Side::Left => left,
+            Side::Right => Vector3::new(-left.x, left.y, -left.z),
+        }
+    }
+}
+
+/// A rigid body segment of the trunk, front to rear, centred on the hips' height.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Segment {
+    pub length_m: f64,
+    pub width_m: f64,
+    pub height_m: f64,
+    pub mass_kg: f64,
+}
+
+/// A midline joint between trunk segment `i` and `i + 1`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SpineJoint {
+    /// Unit rotation axis.
+    pub axis: Vector3<f64>,
+    pub range_rad: f64,
+    pub servo: Servo,
+    /// Gap between the two segments, where the servo sits.
+    pub gap_m: f64,
+}
+
+/// A straight piece of a leg (a capsule of the robot's leg radius).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Link {
+    /// From the start of the piece to its end, left leg, standing pose, m.
+    pub vector_m: Vector3<f64>,
+    pub mass_kg: f64,
+}
+
+/// One joint of a leg and the rigid links it moves, up to the next joint. A joint without
+/// links shares its body with the next joint (e.g. a hip lift in front of a hip swing).
+#[derive(Debug, Clone, PartialEq)]
+pub struct LegJoint {
+    /// Short name: `hip`, `lift`, `knee`.
+    pub name: &'static str,
+    /// Unit rotation axis, left leg, standing pose.
+    pub axis: Vector3<f64>,
+    pub range_rad: f64,
+    pub servo: Servo,
+    pub links: Vec<Link>,
+}
+
+impl LegJoint {
+    /// Where the next joint sits, relative to this one (standing pose, left leg).
+    pub fn reach_m(&self) -> Vector3<f64> {
+        self.links.iter().map(|l| l.vector_m).sum()
+    }
+}
+
+/// A left/right pair of legs attached to one trunk segment, at its sides.
+#[derive(Debug, Clone, PartialEq)]
+pub struct LegPair {
+    /// `front`, `middle`, `rear`.
+    pub name: &'static str,
+    pub segment: usize,
+    /// Attachment along the segment, from its centre (positive forward).
+    pub x_m: f64,
+    pub joints: Vec<LegJoint>,
+}
+
+/// A hobby servo: a position loop whose output saturates at the stall torque, and the
+/// motor's back-EMF as joint damping, so that the joint turns at most at the no-load speed.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Servo {
+    /// Position gain, N·m/rad.
+    pub kp: f64,
+    /// Stall torque, N·m: the actuator's force range.
+    pub stall_torque_nm: f64,
+    /// Speed at which the back-EMF cancels the stall torque, rad/s.
+    pub no_load_speed_rad_s: f64,
+    /// Reflected rotor inertia, kg·m².
+    pub armature: f64,
+}
+
+impl Servo {
+    /// Joint damping, N·m·s/rad: stall torque / no-load speed (0 for an unlimited speed).
+    pub fn damping(&self) -> f64 {
+        if self.no_load_speed_rad_s.is_finite() {
+            self.stall_torque_nm / self.no_load_speed_rad_s
+        } else {
+            0.0
+        }
+    }
+}
+
+/// The whole robot.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Robot {
+    pub name: &'static str,
+    pub segments: Vec<Segment>,
+    /// `segments.len() - 1` joints.
+    pub spine: Vec<SpineJoint>,
+    pub legs: Vec<LegPair>,
+    pub leg_radius_m: f64,
+    pub friction: f64,
+    /// Contact softness, MuJoCo's `solref` (time constant s, damping ratio).
+    pub contact_solref: [f64; 2],
+    pub timestep_s: f64,
 }
 
 /// A unit of the symmetric genome encoding (SPEC §2): either a left/right joint pair that
@@ -172,7 +222,7 @@ impl Robot {
     }
 
     /// The controller's units in genome order: leg pairs front to rear (each leg's joints
-    /// from the hip down), then the spine joints front to rear.
+    /// from the hip outwards), then the spine joints front to rear.
     pub fn control_units(&self) -> Vec<ControlUnit> {
         let mut units = Vec::new();
         for leg in &self.legs {
@@ -206,18 +256,110 @@ impl Robot {
             .legs
             .iter()
             .flat_map(|l| &l.joints)
-            .map(|j| 2.0 * j.link_mass_kg)
+            .flat_map(|j| &j.links)
+            .map(|l| 2.0 * l.mass_kg)
             .sum();
         trunk + legs
     }
 
-    /// Height of the torso origin over the ground in the standing pose: the longest leg's
-    /// vertical reach plus the foot's radius.
+    /// The lowest point of a leg in the standing pose, relative to its hip, m (≤ 0).
+    pub fn leg_depth_m(leg: &LegPair) -> f64 {
+        let mut z = 0.0_f64;
+        let mut lowest = 0.0_f64;
+        for l in leg.joints.iter().flat_map(|j| &j.links) {
+            z += l.vector_m.z;
+            lowest = lowest.min(z);
+        }
+        lowest
+    }
+
+    /// Height of the torso origin (the hips' height) over the ground in the standing pose:
+    /// the deepest leg's reach plus the foot's radius.
     pub fn standing_height_m(&self) -> f64 {
-        self.legs
-            .iter()
-            .map(|l| l.splay_rad.cos() * l.joints.iter().map(|j| j.link_m).sum::<f64>())
-            .fold(0.0, f64::max)
-            + self.leg_radius_m
+        -self.legs.iter().map(Self::leg_depth_m).fold(0.0, f64::min) + self.leg_radius_m
+    }
+
+    /// Every joint's servo, leg joints (left legs stand for their pair) then spine.
+    pub fn servos_mut(&mut self) -> impl Iterator<Item = &mut Servo> {
+        let legs = self
+            .legs
+            .iter_mut()
+            .flat_map(|l| l.joints.iter_mut())
+            .map(|j| &mut j.servo);
+        legs.chain(self.spine.iter_mut().map(|s| &mut s.servo))
+    }
+
+    /// The servo that drives the joint (or actuator) called `joint`.
+    pub fn servo_of(&self, joint: &str) -> Option<&Servo> {
+        for l in &self.legs {
+            for j in &l.joints {
+                if [Side::Left, Side::Right]
+                    .iter()
+                    .any(|&side| Self::leg_joint_name(l, side, j) == joint)
+                {
+                    return Some(&j.servo);
+                }
+            }
+        }
+        (0..self.spine.len())
+            .find(|&i| Self::spine_joint_name(i) == joint)
+            .map(|i| &self.spine[i].servo)
+    }
+
+    /// Where the front segment's centre lies in the torso's frame, m. The torso's origin
+    /// is the body reference point of SPEC §1: on a one-segment trunk its centre; with a
+    /// spine, the first spine joint's axis, near the middle of the robot, so that turning
+    /// on the spot moves the reference point little.
+    pub fn front_segment_centre_x_m(&self) -> f64 {
+        match self.spine.first() {
+            Some(sp) => self.segments[0].length_m / 2.0 + sp.gap_m / 2.0,
+            None => 0.0,
+        }
+    }
+
+    /// Total length of the trunk, segments and gaps, m.
+    pub fn body_length_m(&self) -> f64 {
+        self.segments.iter().map(|s| s.length_m).sum::<f64>()
+            + self.spine.iter().map(|s| s.gap_m).sum::<f64>()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_right_side_is_the_mirror_image_of_the_left() {
+        // Rotating a left point about a left axis, then mirroring, equals mirroring both and
+        // rotating the mirrored point about the mirrored axis by the same angle.
+        use nalgebra::{Rotation3, Unit};
+        let p = Vector3::new(0.1, 0.2, -0.05);
+        let tilted = Vector3::new(0.3, -0.5, 0.8).normalize();
+        for a in [axis::pitch(), axis::roll(), axis::yaw(), tilted] {
+            for angle in [-0.7, 0.3, 1.1] {
+                let left = Rotation3::from_axis_angle(&Unit::new_normalize(a), angle);
+                let right =
+                    Rotation3::from_axis_angle(&Unit::new_normalize(Side::Right.axis(a)), angle);
+                let mirrored = Side::Right.point(left * p);
+                let direct = right * Side::Right.point(p);
+                assert!((mirrored - direct).norm() < 1e-12, "{a:?} {angle}");
+            }
+        }
+    }
+
+    #[test]
+    fn servo_damping_is_stall_torque_over_no_load_speed() {
+        let s = Servo {
+            kp: 20.0,
+            stall_torque_nm: 3.0,
+            no_load_speed_rad_s: 6.0,
+            armature: 0.01,
+        };
+        assert_eq!(s.damping(), 0.5);
+        let free = Servo {
+            no_load_speed_rad_s: f64::INFINITY,
+            ..s
+        };
+        assert_eq!(free.damping(), 0.0);
     }
 }

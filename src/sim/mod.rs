@@ -254,6 +254,16 @@ impl Model {
         let r = self.slice(self.raw().jnt_range, 2 * self.njnt());
         [r[2 * id], r[2 * id + 1]]
     }
+    /// A joint's axis in its body's frame (hinge and slide joints).
+    pub fn joint_axis(&self, id: usize) -> [f64; 3] {
+        let a = self.slice(self.raw().jnt_axis, 3 * self.njnt());
+        [a[3 * id], a[3 * id + 1], a[3 * id + 2]]
+    }
+    /// A body's position in its parent's frame, as compiled.
+    pub fn body_pos(&self, id: usize) -> [f64; 3] {
+        let p = self.slice(self.raw().body_pos, 3 * self.nbody());
+        [p[3 * id], p[3 * id + 1], p[3 * id + 2]]
+    }
     /// Address of the joint's first coordinate in `qpos`.
     pub fn joint_qpos_adr(&self, id: usize) -> usize {
         self.slice(self.raw().jnt_qposadr, self.njnt())[id] as usize
