@@ -17,6 +17,7 @@ pub mod fsutil;
 pub mod logs;
 pub mod morphology;
 pub mod mutation;
+pub mod probe;
 pub mod report;
 pub mod run;
 pub mod sim;

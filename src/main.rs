@@ -24,6 +24,8 @@ enum Command {
     Eval(commands::eval::Args),
     /// One MAP-Elites run
     Run(commands::run::Args),
+    /// What a robot can reach: MAP-Elites runs on a fine grid, before a sweep
+    Probe(commands::probe::Args),
     /// The experiment's sweep of MAP-Elites runs (quick preset by default)
     Sweep(commands::sweep::Args),
     /// Throughput of the pipeline against raw MuJoCo, and scaling with threads
@@ -48,6 +50,7 @@ fn main() {
         Command::Genome(a) => commands::genome::run(a),
         Command::Eval(a) => commands::eval::run(a),
         Command::Run(a) => commands::run::run(a),
+        Command::Probe(a) => commands::probe::run(a),
         Command::Sweep(a) => commands::sweep::run(a),
         Command::Merge(a) => commands::merge::run(a),
         Command::Bench(a) => commands::bench::run(a),

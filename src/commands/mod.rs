@@ -7,6 +7,7 @@ pub mod eval;
 pub mod genome;
 pub mod merge;
 pub mod models;
+pub mod probe;
 pub mod report;
 pub mod run;
 pub mod sweep;

@@ -1,0 +1,166 @@
+//! `gaitmap probe`: what a robot can reach, before a sweep. A thin wrapper over
+//! [`crate::probe`]: MAP-Elites runs on a fine grid, then the envelope of the elites, the
+//! share of the configured map they cover, tilts and instabilities, and extents that would
+//! fit the robot.
+
+use std::io::IsTerminal;
+use std::path::PathBuf;
+
+use crate::config::Config;
+use crate::mutation::MutationOperator;
+use crate::probe::{self, ProbeOptions, ProbeReport};
+use crate::run::compile_robot;
+
+#[derive(Debug, clap::Args)]
+#[command(after_help = "Examples:\n  \
+    gaitmap probe --robot robot3                     # 2 runs × 5000 evaluations, σ 0.4\n  \
+    gaitmap probe --robot robot5 --runs 4 --evaluations 20000 --threads 2\n  \
+    gaitmap probe --robot robot2 --json > robot2-probe.json\n\n\
+    The fine grid spans twice the configured map's extents (the [map_elites] extents of\n\
+    --config, or the paper's ±3 rad/s × ±0.75 m/s), so the envelope can lie beyond them.")]
+pub struct Args {
+    /// Robot: robot2, robot3, robot4 or robot5
+    #[arg(long)]
+    pub robot: String,
+    /// MAP-Elites runs (each with its own seed)
+    #[arg(long, default_value_t = 2, value_parser = clap::value_parser!(u32).range(1..=1000))]
+    pub runs: u32,
+    /// Evaluations per run, the initial population included
+    #[arg(long, default_value_t = 5000, value_parser = clap::value_parser!(u64).range(1..=100_000_000))]
+    pub evaluations: u64,
+    /// Mutation standard deviation σ
+    #[arg(long, default_value_t = 0.4, allow_hyphen_values = true)]
+    pub sigma: f64,
+    /// Mutation operator: all-hard, all-soft, some-hard or some-soft
+    #[arg(long, default_value = "all-hard")]
+    pub mutation: String,
+    /// Resolution of the fine grid the runs fill
+    #[arg(long, default_value_t = 40, value_parser = clap::value_parser!(u32).range(1..=1000))]
+    pub fine_resolution: u32,
+    /// Worker threads [default: all cores, at most one per run]
+    #[arg(long, value_parser = clap::value_parser!(u32).range(1..=4096))]
+    pub threads: Option<u32>,
+    /// TOML configuration (its [evaluation], [behaviour] and [map_elites] tables and
+    /// sweep.master_seed are used), e.g. configs/example.toml
+    #[arg(long)]
+    pub config: Option<PathBuf>,
+    /// Print one JSON object instead of the text report
+    #[arg(long)]
+    pub json: bool,
+}
+
+pub fn run(args: &Args) -> anyhow::Result<()> {
+    let config = match &args.config {
+        Some(path) => Config::from_file(path)?,
+        None => Config::default(),
+    };
+    let settings = config.run_settings();
+    settings.validate()?;
+    crate::config::check_sigma(args.sigma)?;
+    let mutation: MutationOperator = args.mutation.parse()?;
+    let (robot, model) = compile_robot(&args.robot)?;
+    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+    let threads = args
+        .threads
+        .map_or_else(|| cores.min(args.runs as usize), |t| t as usize);
+    let options = ProbeOptions {
+        runs: args.runs,
+        evaluations: args.evaluations,
+        sigma: args.sigma,
+        mutation,
+        resolution: args.fine_resolution,
+        map_resolutions: vec![5, 7, 9],
+        threads,
+        master_seed: config.sweep.master_seed,
+    };
+    let bar = if std::io::stderr().is_terminal() {
+        let bar = indicatif::ProgressBar::new(args.evaluations * u64::from(args.runs));
+        bar.set_style(
+            indicatif::ProgressStyle::with_template(
+                "probe {msg} [{bar:30}] {pos}/{len} evaluations, {elapsed} (eta {eta})",
+            )
+            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar())
+            .progress_chars("=> "),
+        );
+        bar.set_message(robot.name);
+        Some(bar)
+    } else {
+        eprintln!(
+            "probe {}: {} runs × {} evaluations on {} threads",
+            robot.name, args.runs, args.evaluations, threads
+        );
+        None
+    };
+    let report = probe::probe(&robot, model, &settings, &options, &|p| {
+        if let Some(bar) = &bar {
+            bar.set_position(p.evaluations_done);
+        }
+    })?;
+    if let Some(bar) = bar {
+        bar.finish_and_clear();
+    }
+    if args.json {
+        println!("{}", serde_json::to_string_pretty(&report)?);
+    } else {
+        print!("{}", render(&report));
+    }
+    Ok(())
+}
+
+/// The text report.
+pub fn render(r: &ProbeReport) -> String {
+    use std::fmt::Write;
+    let mut s = String::new();
+    let [tlo, thi] = r.turn_rate_extent;
+    let [flo, fhi] = r.forward_speed_extent;
+    let _ = writeln!(
+        s,
+        "{}: {} runs × {} evaluations, σ {} {}, on a {}×{} grid over twice the map",
+        r.robot,
+        r.runs.len(),
+        r.evaluations_per_run,
+        r.sigma,
+        r.mutation,
+        r.fine_resolution,
+        r.fine_resolution
+    );
+    let _ = writeln!(
+        s,
+        "  turn rate      {:+.2} … {:+.2} rad/s   (map {tlo:+} … {thi:+})",
+        r.turn_rate.min, r.turn_rate.max
+    );
+    let _ = writeln!(
+        s,
+        "  forward speed  {:+.3} … {:+.3} m/s   (map {flo:+} … {fhi:+})",
+        r.forward_speed.min, r.forward_speed.max
+    );
+    for reach in &r.reach {
+        let _ = writeln!(
+            s,
+            "  map cells reached at {0}×{0}: {1:.2} (all runs together), {2:.2} (median run)",
+            reach.resolution, reach.union, reach.median_run
+        );
+    }
+    let _ = writeln!(
+        s,
+        "  runs ended by the tilt rule: {} of {}; tilted evaluations: {:.1} per 1000; unstable (BADQACC): {}",
+        r.tilted_stops,
+        r.runs.len(),
+        r.tilted_per_1000,
+        r.unstable_evaluations
+    );
+    let _ = writeln!(
+        s,
+        "  median precision (fine map): {:.2}",
+        r.median_precision
+    );
+    let _ = writeln!(
+        s,
+        "  extents that would fit: turn_rate_extent = [{}, {}], forward_speed_extent = [{}, {}]",
+        r.suggested_turn_rate_extent[0],
+        r.suggested_turn_rate_extent[1],
+        r.suggested_forward_speed_extent[0],
+        r.suggested_forward_speed_extent[1]
+    );
+    s
+}

@@ -1,0 +1,161 @@
+//! `gaitmap probe`: the envelope and reach it reports agree with the elites of the same
+//! runs made by hand, and bad input gets a one-line error.
+
+use std::process::Command;
+
+use gaitmap::archive::cell_index;
+use gaitmap::config::RunSettings;
+use gaitmap::evaluation::Evaluator;
+use gaitmap::mutation::MutationOperator;
+use gaitmap::probe::{ProbeOptions, probe};
+use gaitmap::run::{RunSpec, compile_robot, map_elites};
+use gaitmap::sweep::derive_seed;
+
+#[test]
+fn the_report_summarises_the_elites_of_its_runs() {
+    let (robot, model) = compile_robot("robot3").unwrap();
+    let settings = RunSettings::default();
+    let options = ProbeOptions {
+        runs: 2,
+        evaluations: 150,
+        resolution: 20,
+        threads: 2,
+        ..Default::default()
+    };
+    let report = probe(&robot, model.clone(), &settings, &options, &|_| {}).unwrap();
+
+    // The same runs by hand: the probe's seeds, its fine grid over twice the extents.
+    let mut fine = settings.clone();
+    fine.map_elites.evaluations = 150;
+    fine.map_elites.turn_rate_extent = [-6.0, 6.0];
+    fine.map_elites.forward_speed_extent = [-1.5, 1.5];
+    let mut elites = Vec::new();
+    let mut cells_per_run = Vec::new();
+    for run in 0..2 {
+        let spec = RunSpec {
+            robot: "robot3".into(),
+            resolution: 20,
+            sigma: 0.4,
+            mutation: MutationOperator::AllHard,
+            run,
+            seed: derive_seed(2024, &format!("probe/robot3/run={run}")),
+        };
+        let mut ev = Evaluator::new(
+            &robot,
+            model.clone(),
+            fine.evaluation,
+            fine.behaviour.behaviour_config(&fine.evaluation),
+        )
+        .unwrap();
+        let out = map_elites(&spec, &fine, &robot, &mut ev, |_| Ok(())).unwrap();
+        assert_eq!(report.runs[run as usize].seed, spec.seed);
+        assert_eq!(report.runs[run as usize].elites, out.archive.filled());
+        let mine: Vec<(f64, f64)> = out
+            .archive
+            .elites()
+            .map(|(_, e)| (e.turn_rate, e.forward_speed))
+            .collect();
+        let mut cells: Vec<(usize, usize)> = mine
+            .iter()
+            .map(|&(t, f)| {
+                (
+                    cell_index(t, [-3.0, 3.0], 5).unwrap(),
+                    cell_index(f, [-0.75, 0.75], 5).unwrap(),
+                )
+            })
+            .collect();
+        cells.sort();
+        cells.dedup();
+        cells_per_run.push(cells);
+        elites.extend(mine);
+    }
+    let min_t = elites.iter().map(|e| e.0).fold(f64::INFINITY, f64::min);
+    let max_f = elites.iter().map(|e| e.1).fold(f64::NEG_INFINITY, f64::max);
+    assert_eq!(report.turn_rate.min, min_t);
+    assert_eq!(report.forward_speed.max, max_f);
+    let mut union: Vec<(usize, usize)> = cells_per_run.concat();
+    union.sort();
+    union.dedup();
+    let r5 = report.reach.iter().find(|r| r.resolution == 5).unwrap();
+    assert_eq!(r5.union, union.len() as f64 / 25.0);
+    let median = (cells_per_run[0].len() + cells_per_run[1].len()) as f64 / 2.0 / 25.0;
+    assert_eq!(r5.median_run, median);
+    // The suggested extents hold the envelope.
+    let [tlo, thi] = report.suggested_turn_rate_extent;
+    let [flo, fhi] = report.suggested_forward_speed_extent;
+    assert!(tlo <= report.turn_rate.min && report.turn_rate.max <= thi && tlo == -thi);
+    assert!(flo <= report.forward_speed.min && report.forward_speed.max <= fhi);
+    assert_eq!(report.tilted_stops, 0);
+}
+
+fn gaitmap(args: &[&str]) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_gaitmap"))
+        .args(args)
+        .output()
+        .unwrap()
+}
+
+#[test]
+fn the_command_prints_json_and_text() {
+    let out = gaitmap(&[
+        "probe",
+        "--robot",
+        "robot2",
+        "--runs",
+        "1",
+        "--evaluations",
+        "110",
+        "--json",
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["robot"], "robot2");
+    assert_eq!(v["runs"][0]["evaluations"], 110);
+    assert_eq!(v["reach"].as_array().unwrap().len(), 3);
+    let out = gaitmap(&[
+        "probe",
+        "--robot",
+        "robot2",
+        "--runs",
+        "1",
+        "--evaluations",
+        "110",
+    ]);
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(out.status.success());
+    for needle in [
+        "turn rate",
+        "forward speed",
+        "map cells reached at 5×5",
+        "tilt rule",
+        "extents that would fit",
+    ] {
+        assert!(text.contains(needle), "{needle} missing from:\n{text}");
+    }
+}
+
+#[test]
+fn bad_input_gets_one_line() {
+    for (args, needle) in [
+        (vec!["probe", "--robot", "robot9"], "unknown robot"),
+        (vec!["probe", "--robot", "robot2", "--sigma", "-1"], "sigma"),
+        (vec!["probe", "--robot", "robot2", "--runs", "0"], "runs"),
+        (
+            vec!["probe", "--robot", "robot2", "--mutation", "all-firm"],
+            "all-firm",
+        ),
+    ] {
+        let out = gaitmap(&args);
+        assert!(!out.status.success(), "{args:?}");
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(err.contains(needle), "{args:?}: {err}");
+        assert!(
+            err.trim().lines().filter(|l| !l.trim().is_empty()).count() <= 3,
+            "{args:?}: {err}"
+        );
+    }
+}
