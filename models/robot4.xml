@@ -55,8 +55,8 @@
   <actuator>
     <position name="front_left_hip" joint="front_left_hip" kp="40" ctrllimited="true" ctrlrange="-0.9 0.9" forcelimited="true" forcerange="-3 3"/>
     <position name="front_right_hip" joint="front_right_hip" kp="40" ctrllimited="true" ctrlrange="-0.9 0.9" forcelimited="true" forcerange="-3 3"/>
-    <position name="front_left_lift" joint="front_left_lift" kp="40" ctrllimited="true" ctrlrange="-0.1 0.1" forcelimited="true" forcerange="-3 3"/>
-    <position name="front_right_lift" joint="front_right_lift" kp="40" ctrllimited="true" ctrlrange="-0.1 0.1" forcelimited="true" forcerange="-3 3"/>
+    <position name="front_left_lift" joint="front_left_lift" kp="80" ctrllimited="true" ctrlrange="-0.1 0.1" forcelimited="true" forcerange="-3 3"/>
+    <position name="front_right_lift" joint="front_right_lift" kp="80" ctrllimited="true" ctrlrange="-0.1 0.1" forcelimited="true" forcerange="-3 3"/>
     <position name="front_left_knee" joint="front_left_knee" kp="40" ctrllimited="true" ctrlrange="-0.6 0.6" forcelimited="true" forcerange="-3 3"/>
     <position name="front_right_knee" joint="front_right_knee" kp="40" ctrllimited="true" ctrlrange="-0.6 0.6" forcelimited="true" forcerange="-3 3"/>
     <position name="rear_left_hip" joint="rear_left_hip" kp="40" ctrllimited="true" ctrlrange="-0.9 0.9" forcelimited="true" forcerange="-3 3"/>

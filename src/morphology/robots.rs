@@ -104,7 +104,12 @@ impl Default for Design {
             spine_gap_m: 0.03,
             hip_servo: HOBBY_SERVO,
             knee_servo: HOBBY_SERVO,
-            lift_servo: HOBBY_SERVO,
+            // The lift holds robot4's front on the long femur: a stiffer position loop keeps
+            // the sag under load (about 1.4 N·m standing) below 1 cm.
+            lift_servo: Servo {
+                kp: 80.0,
+                ..HOBBY_SERVO
+            },
             spine_servo: HOBBY_SERVO,
             leg_radius_m: 0.012,
         }
