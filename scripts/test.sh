@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# The project's test command (also what .ci/run runs): builds the release binary, runs
+# The project's test command (also what .ci/run runs): checks that the module graph flows
+# one way (scripts/module-graph), builds the release binary, runs
 # every cargo test in release mode, checks that models/ matches the generator, checks the
 # models in MuJoCo >= 3, makes a small sweep and checks its report in headless Chromium,
 # and runs the sweep as a Slurm job array on a one-node cluster (scripts/test-slurm).
@@ -15,6 +16,9 @@ step() {
 }
 
 start=$SECONDS
+
+step "scripts/module-graph"
+python3 scripts/module-graph
 
 step "cargo build --release --locked"
 cargo build --release --locked

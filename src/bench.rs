@@ -17,9 +17,10 @@ use serde::Serialize;
 
 use crate::config::{Config, RunSettings};
 use crate::controller::Controller;
+use crate::identity::RunSpec;
 use crate::morphology::Robot;
 use crate::mutation::MutationOperator;
-use crate::run::{RunError, RunSpec, compile_robot, run_in_dir};
+use crate::run::{RunError, compile_robot, run_in_dir};
 use crate::sim::{Model, Simulation};
 use crate::sweep::{Preset, plan};
 
@@ -386,7 +387,7 @@ fn memory_trace(name: &str, evaluations: u64, dir: &Path) -> Result<MemoryTrace,
     };
     run_in_dir(&spec, &settings, &robot, model, dir, &|step| {
         if step.evaluation % every == 0
-            && let Some(rss) = crate::logs::rss_kib()
+            && let Some(rss) = crate::provenance::rss_kib()
         {
             samples
                 .lock()

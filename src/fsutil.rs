@@ -17,7 +17,7 @@ pub fn write_atomically(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
     tmp_name.push(&file_name);
     tmp_name.push(format!(
         ".tmp-{}-{}",
-        crate::logs::host_name(),
+        crate::provenance::host_name(),
         std::process::id()
     ));
     let tmp = path.with_file_name(tmp_name);

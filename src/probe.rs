@@ -17,11 +17,11 @@ use serde::Serialize;
 use crate::archive::{Archive, cell_index};
 use crate::config::{ConfigError, RunSettings, check_sigma};
 use crate::evaluation::Evaluator;
+use crate::identity::{RunSpec, StopReason, derive_seed};
 use crate::morphology::Robot;
 use crate::mutation::MutationOperator;
-use crate::run::{RunError, RunSpec, StopReason, map_elites};
+use crate::run::{RunError, map_elites};
 use crate::sim::Model;
-use crate::sweep::derive_seed;
 
 /// What to probe with.
 #[derive(Debug, Clone)]

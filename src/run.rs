@@ -12,15 +12,15 @@ use std::time::Instant;
 
 use rand::{RngExt, SeedableRng};
 use rand_pcg::Pcg64;
-use serde::{Deserialize, Serialize};
 
-use crate::archive::{Archive, Grid, Measures};
-use crate::config::{ConfigError, RunSettings, check_resolution, check_robot, check_sigma};
+use crate::archive::{Archive, Grid};
+use crate::config::{ConfigError, RunSettings};
 use crate::controller::{genome_layout, neutral_genome};
-use crate::evaluation::{EvalError, Evaluation, Evaluator};
+use crate::evaluation::{EvalError, Evaluator};
+use crate::identity::{RunOutcome, RunSpec, Step, StopReason};
 use crate::logs::{self, LogError};
 use crate::morphology::{Robot, robot, to_mjcf};
-use crate::mutation::{MutationError, MutationOperator, Mutator};
+use crate::mutation::{MutationError, Mutator};
 use crate::sim::{Model, SimError};
 
 #[derive(Debug, thiserror::Error)]
@@ -35,104 +35,6 @@ pub enum RunError {
     Sim(#[from] SimError),
     #[error(transparent)]
     Log(#[from] LogError),
-}
-
-/// Who a run is: the swept parameters, its index among equal runs, and its seed.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct RunSpec {
-    pub robot: String,
-    pub resolution: u32,
-    pub sigma: f64,
-    pub mutation: MutationOperator,
-    /// Index among the runs of one combination, from 0.
-    pub run: u32,
-    pub seed: u64,
-}
-
-impl RunSpec {
-    /// The folder name, e.g. `robot2-r5-all-hard-s0.05-00`.
-    pub fn name(&self) -> String {
-        format!(
-            "{}-r{}-{}-s{}-{:02}",
-            self.robot, self.resolution, self.mutation, self.sigma, self.run
-        )
-    }
-
-    /// The identity the seed is derived from (everything but the seed), in a fixed text
-    /// form: `robot2/sigma=0.05/resolution=5/mutation=all-hard/run=0`.
-    pub fn identity(&self) -> String {
-        identity(
-            &self.robot,
-            self.sigma,
-            self.resolution,
-            self.mutation,
-            self.run,
-        )
-    }
-
-    pub fn validate(&self) -> Result<(), ConfigError> {
-        check_robot(&self.robot)?;
-        check_resolution(self.resolution)?;
-        check_sigma(self.sigma)
-    }
-}
-
-/// See [`RunSpec::identity`]. f64's `Display` is the shortest text that reads back as the
-/// same number, so the identity of σ = 0.05 is "0.05" on every platform.
-pub fn identity(
-    robot: &str,
-    sigma: f64,
-    resolution: u32,
-    mutation: MutationOperator,
-    run: u32,
-) -> String {
-    format!("{robot}/sigma={sigma}/resolution={resolution}/mutation={mutation}/run={run}")
-}
-
-/// Why a run ended.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "lowercase")]
-pub enum StopReason {
-    /// The evaluation budget was spent.
-    Budget,
-    /// The robot was tilted for the configured number of consecutive evaluations.
-    Tilted,
-}
-
-impl StopReason {
-    pub fn name(self) -> &'static str {
-        match self {
-            StopReason::Budget => "budget",
-            StopReason::Tilted => "tilted",
-        }
-    }
-}
-
-/// One evaluation of a run as it is logged.
-#[derive(Debug, Clone, Copy)]
-pub struct Step<'a> {
-    /// 1-based evaluation count.
-    pub evaluation: u64,
-    /// The genome just evaluated.
-    pub genome: &'a [f64],
-    /// The map's measures after this evaluation.
-    pub measures: Measures,
-    pub result: Evaluation,
-    /// The candidate's cell (None for NaN descriptors).
-    pub cell: Option<usize>,
-    pub inserted: bool,
-}
-
-/// How a run ended.
-#[derive(Debug, Clone)]
-pub struct RunOutcome {
-    pub evaluations: u64,
-    pub stop_reason: StopReason,
-    pub measures: Measures,
-    pub max_fitness: f64,
-    pub unstable_evaluations: u64,
-    pub physics_steps: u64,
-    pub archive: Archive,
 }
 
 /// A robot and its compiled model, shared read-only by every run of that robot.
@@ -269,6 +171,7 @@ mod tests {
     use super::*;
     use crate::behaviour::BehaviourConfig;
     use crate::evaluation::EvaluationConfig;
+    use crate::mutation::MutationOperator;
 
     fn spec(mutation: MutationOperator) -> RunSpec {
         RunSpec {
@@ -279,19 +182,6 @@ mod tests {
             run: 0,
             seed: 11,
         }
-    }
-
-    #[test]
-    fn names_and_identities() {
-        let s = RunSpec {
-            sigma: 0.05,
-            ..spec(MutationOperator::SomeSoft)
-        };
-        assert_eq!(s.name(), "robot2-r5-some-soft-s0.05-00");
-        assert_eq!(
-            s.identity(),
-            "robot2/sigma=0.05/resolution=5/mutation=some-soft/run=0"
-        );
     }
 
     #[test]

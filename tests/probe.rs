@@ -6,10 +6,10 @@ use std::process::Command;
 use gaitmap::archive::cell_index;
 use gaitmap::config::RunSettings;
 use gaitmap::evaluation::Evaluator;
+use gaitmap::identity::{RunSpec, derive_seed};
 use gaitmap::mutation::MutationOperator;
 use gaitmap::probe::{ProbeOptions, probe};
-use gaitmap::run::{RunSpec, compile_robot, map_elites};
-use gaitmap::sweep::derive_seed;
+use gaitmap::run::{compile_robot, map_elites};
 
 #[test]
 fn the_report_summarises_the_elites_of_its_runs() {

@@ -6,10 +6,10 @@ use std::path::{Path, PathBuf};
 use anyhow::Context;
 
 use crate::config::Config;
+use crate::identity::{RunSpec, derive_seed, identity};
 use crate::logs::{self, Completion, Done};
 use crate::mutation::MutationOperator;
-use crate::run::{self, RunSpec, compile_robot};
-use crate::sweep::derive_seed;
+use crate::run::{self, compile_robot};
 
 #[derive(Debug, clap::Args)]
 #[command(after_help = "Examples:\n  \
@@ -55,7 +55,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     let settings = config.run_settings();
     settings.validate()?;
     let mutation: MutationOperator = args.mutation.parse()?;
-    let identity = run::identity(&args.robot, args.sigma, args.resolution, mutation, 0);
+    let identity = identity(&args.robot, args.sigma, args.resolution, mutation, 0);
     let spec = RunSpec {
         robot: args.robot.clone(),
         resolution: args.resolution,

@@ -1,10 +1,14 @@
 //! `gaitmap sweep`: the experiment's sweep of MAP-Elites runs (SPEC §6), resumable, with
 //! the statistics at the end. A thin wrapper over [`crate::sweep`].
 
+use std::io::IsTerminal;
 use std::path::PathBuf;
+use std::sync::atomic::{AtomicU64, AtomicUsize, Ordering};
+use std::sync::{Mutex, OnceLock};
+use std::time::{Duration, Instant};
 
 use crate::config::Config;
-use crate::sweep::{self, Preset, Shard, SweepOptions};
+use crate::sweep::{self, Preset, Shard, SweepError, SweepEvent, SweepOptions};
 
 #[derive(Debug, clap::Args)]
 #[command(after_help = "Examples:\n  \
@@ -89,10 +93,23 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     let options = SweepOptions {
         out: out.clone(),
         threads: args.threads,
-        quiet: args.quiet,
         shard,
     };
-    let report = sweep::execute(&config, &options)?;
+    let progress = Progress::new(args.quiet);
+    let result = sweep::execute(&config, &options, &|event| progress.event(event));
+    progress.finish();
+    let report = match result {
+        Err(SweepError::RunsFailed { total, failures }) => {
+            for f in &failures {
+                eprintln!("gaitmap: run failed: {f}");
+            }
+            anyhow::bail!(
+                "{} of {total} runs failed (listed above); the others are finished: run the same command again to redo the failed ones",
+                failures.len()
+            );
+        }
+        other => other?,
+    };
     match report.shard {
         Some(shard) => println!(
             "shard {shard}: {} runs finished ({} made now, {} already done) in {:.1} s; when every shard is done: gaitmap merge {}",
@@ -110,4 +127,120 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         }
     }
     Ok(())
+}
+
+/// Evaluations done across all runs, as a bar on a terminal or as a plain line on stderr
+/// every ten seconds and at the end of each run.
+struct Progress {
+    quiet: bool,
+    bar: OnceLock<indicatif::ProgressBar>,
+    done: AtomicU64,
+    total: AtomicU64,
+    runs_done: AtomicUsize,
+    runs_total: AtomicUsize,
+    start: Instant,
+    last_line: Mutex<Instant>,
+}
+
+const PLAIN_INTERVAL: Duration = Duration::from_secs(10);
+
+impl Progress {
+    fn new(quiet: bool) -> Progress {
+        Progress {
+            quiet,
+            bar: OnceLock::new(),
+            done: AtomicU64::new(0),
+            total: AtomicU64::new(0),
+            runs_done: AtomicUsize::new(0),
+            runs_total: AtomicUsize::new(0),
+            start: Instant::now(),
+            last_line: Mutex::new(Instant::now()),
+        }
+    }
+
+    fn event(&self, event: SweepEvent) {
+        if self.quiet {
+            return;
+        }
+        match event {
+            SweepEvent::Started { runs, evaluations } => {
+                self.total.store(evaluations, Ordering::Relaxed);
+                self.runs_total.store(runs, Ordering::Relaxed);
+                if std::io::stderr().is_terminal() {
+                    let bar = indicatif::ProgressBar::new(evaluations);
+                    bar.set_style(
+                        indicatif::ProgressStyle::with_template(
+                            "{elapsed_precise} [{bar:40}] {pos}/{len} evaluations, {msg} ETA {eta}",
+                        )
+                        .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar())
+                        .progress_chars("=> "),
+                    );
+                    bar.set_message(format!("0/{runs} runs,"));
+                    let _ = self.bar.set(bar);
+                }
+            }
+            SweepEvent::Evaluation => self.add(1, true),
+            SweepEvent::RunEnded {
+                run,
+                failed,
+                unused_evaluations,
+            } => {
+                let runs = self.runs_done.fetch_add(1, Ordering::Relaxed) + 1;
+                self.add(unused_evaluations, false);
+                if let Some(bar) = self.bar.get() {
+                    bar.set_message(format!(
+                        "{runs}/{} runs,",
+                        self.runs_total.load(Ordering::Relaxed)
+                    ));
+                } else {
+                    let what = if failed { "FAILED" } else { "finished" };
+                    eprintln!(
+                        "{what} {}; {}",
+                        run.name(),
+                        self.line(self.done.load(Ordering::Relaxed))
+                    );
+                }
+            }
+        }
+    }
+
+    fn add(&self, n: u64, plain_line: bool) {
+        let done = self.done.fetch_add(n, Ordering::Relaxed) + n;
+        if let Some(bar) = self.bar.get() {
+            bar.inc(n);
+            return;
+        }
+        if plain_line
+            && let Ok(mut last) = self.last_line.try_lock()
+            && last.elapsed() >= PLAIN_INTERVAL
+        {
+            *last = Instant::now();
+            eprintln!("{}", self.line(done));
+        }
+    }
+
+    fn line(&self, done: u64) -> String {
+        let total = self.total.load(Ordering::Relaxed);
+        let elapsed = self.start.elapsed().as_secs_f64();
+        let eta = if done > 0 {
+            format!(
+                ", ETA {:.0} s",
+                elapsed / done as f64 * (total - done.min(total)) as f64
+            )
+        } else {
+            String::new()
+        };
+        format!(
+            "sweep: {done}/{total} evaluations ({:.1} %), {}/{} runs, {elapsed:.0} s{eta}",
+            100.0 * done as f64 / total.max(1) as f64,
+            self.runs_done.load(Ordering::Relaxed),
+            self.runs_total.load(Ordering::Relaxed)
+        )
+    }
+
+    fn finish(&self) {
+        if let Some(bar) = self.bar.get() {
+            bar.finish_and_clear();
+        }
+    }
 }

@@ -1,0 +1,171 @@
+//! Who a run is and how it ended: the identity of a run (the swept parameters, its index
+//! among equal runs and the seed derived from them), why it stopped, what it reports per
+//! evaluation and at the end. Leaf types that the loop ([`crate::run`]), its logs
+//! ([`crate::logs`]), the sweep and the statistics share; nothing here runs anything.
+
+use serde::{Deserialize, Serialize};
+
+use crate::archive::{Archive, Measures};
+use crate::config::{ConfigError, check_resolution, check_robot, check_sigma};
+use crate::evaluation::Evaluation;
+use crate::mutation::MutationOperator;
+
+/// Who a run is: the swept parameters, its index among equal runs, and its seed.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct RunSpec {
+    pub robot: String,
+    pub resolution: u32,
+    pub sigma: f64,
+    pub mutation: MutationOperator,
+    /// Index among the runs of one combination, from 0.
+    pub run: u32,
+    pub seed: u64,
+}
+
+impl RunSpec {
+    /// The folder name, e.g. `robot2-r5-all-hard-s0.05-00`.
+    pub fn name(&self) -> String {
+        format!(
+            "{}-r{}-{}-s{}-{:02}",
+            self.robot, self.resolution, self.mutation, self.sigma, self.run
+        )
+    }
+
+    /// The identity the seed is derived from (everything but the seed), in a fixed text
+    /// form: `robot2/sigma=0.05/resolution=5/mutation=all-hard/run=0`.
+    pub fn identity(&self) -> String {
+        identity(
+            &self.robot,
+            self.sigma,
+            self.resolution,
+            self.mutation,
+            self.run,
+        )
+    }
+
+    pub fn validate(&self) -> Result<(), ConfigError> {
+        check_robot(&self.robot)?;
+        check_resolution(self.resolution)?;
+        check_sigma(self.sigma)
+    }
+}
+
+/// See [`RunSpec::identity`]. f64's `Display` is the shortest text that reads back as the
+/// same number, so the identity of σ = 0.05 is "0.05" on every platform.
+pub fn identity(
+    robot: &str,
+    sigma: f64,
+    resolution: u32,
+    mutation: MutationOperator,
+    run: u32,
+) -> String {
+    format!("{robot}/sigma={sigma}/resolution={resolution}/mutation={mutation}/run={run}")
+}
+
+/// Why a run ended.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum StopReason {
+    /// The evaluation budget was spent.
+    Budget,
+    /// The robot was tilted for the configured number of consecutive evaluations.
+    Tilted,
+}
+
+impl StopReason {
+    pub fn name(self) -> &'static str {
+        match self {
+            StopReason::Budget => "budget",
+            StopReason::Tilted => "tilted",
+        }
+    }
+}
+
+/// One evaluation of a run as it is logged.
+#[derive(Debug, Clone, Copy)]
+pub struct Step<'a> {
+    /// 1-based evaluation count.
+    pub evaluation: u64,
+    /// The genome just evaluated.
+    pub genome: &'a [f64],
+    /// The map's measures after this evaluation.
+    pub measures: Measures,
+    pub result: Evaluation,
+    /// The candidate's cell (None for NaN descriptors).
+    pub cell: Option<usize>,
+    pub inserted: bool,
+}
+
+/// How a run ended.
+#[derive(Debug, Clone)]
+pub struct RunOutcome {
+    pub evaluations: u64,
+    pub stop_reason: StopReason,
+    pub measures: Measures,
+    pub max_fitness: f64,
+    pub unstable_evaluations: u64,
+    pub physics_steps: u64,
+    pub archive: Archive,
+}
+
+/// SplitMix64's finaliser: a bijective mix of 64 bits.
+pub fn splitmix64(mut z: u64) -> u64 {
+    z = z.wrapping_add(0x9E37_79B9_7F4A_7C15);
+    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+    z ^ (z >> 31)
+}
+
+/// 64-bit FNV-1a of `bytes`.
+pub fn fnv1a64(bytes: &[u8]) -> u64 {
+    let mut h: u64 = 0xCBF2_9CE4_8422_2325;
+    for &b in bytes {
+        h ^= u64::from(b);
+        h = h.wrapping_mul(0x0000_0100_0000_01B3);
+    }
+    h
+}
+
+/// A run's seed: `splitmix64(fnv1a64(identity) ^ splitmix64(master_seed))`. Fixed,
+/// portable arithmetic, so the seed of a run is the same on every machine and release.
+pub fn derive_seed(master_seed: u64, identity: &str) -> u64 {
+    splitmix64(fnv1a64(identity.as_bytes()) ^ splitmix64(master_seed))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn spec(mutation: MutationOperator) -> RunSpec {
+        RunSpec {
+            robot: "robot2".into(),
+            resolution: 5,
+            sigma: 0.2,
+            mutation,
+            run: 0,
+            seed: 11,
+        }
+    }
+
+    #[test]
+    fn names_and_identities() {
+        let s = RunSpec {
+            sigma: 0.05,
+            ..spec(MutationOperator::SomeSoft)
+        };
+        assert_eq!(s.name(), "robot2-r5-some-soft-s0.05-00");
+        assert_eq!(
+            s.identity(),
+            "robot2/sigma=0.05/resolution=5/mutation=some-soft/run=0"
+        );
+    }
+
+    #[test]
+    fn fnv_and_splitmix_match_published_values() {
+        // FNV-1a 64 test vectors (Fowler–Noll–Vo reference): "" and "a".
+        assert_eq!(fnv1a64(b""), 0xcbf29ce484222325);
+        assert_eq!(fnv1a64(b"a"), 0xaf63dc4c8601ec8c);
+        // SplitMix64 seeded with 0: first output.
+        assert_eq!(splitmix64(0), 0xe220a8397b1dcdaf);
+    }
+}

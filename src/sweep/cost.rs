@@ -1,0 +1,79 @@
+//! What a sweep costs before it runs: physics steps and core-hours at measured
+//! single-core rates. Used by `--dry-run`; `gaitmap bench` measures the rates.
+
+use crate::config::{Config, ConfigError};
+use crate::identity::RunSpec;
+
+/// Physics steps per second of one core, per robot: the single-thread pipeline rates of
+/// `gaitmap bench` (release build) on the 2-core development machine. Used by `--dry-run`
+/// to project core-hours; `gaitmap bench` measures them on your machine.
+pub const MEASURED_STEPS_PER_S: [(&str, f64); 4] = [
+    ("robot2", 73_500.0),
+    ("robot3", 61_800.0),
+    ("robot4", 63_000.0),
+    ("robot5", 46_800.0),
+];
+
+pub fn steps_per_s(robot: &str) -> f64 {
+    MEASURED_STEPS_PER_S
+        .iter()
+        .find(|(r, _)| *r == robot)
+        .map_or(45_000.0, |(_, s)| *s)
+}
+
+/// What `--dry-run` prints: the runs and the projected cost.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Projection {
+    pub runs: usize,
+    pub evaluations: u64,
+    pub physics_steps: u64,
+    pub core_hours: f64,
+}
+/// Projected cost of `runs` at the full budget (early stops only make it cheaper).
+pub fn projection(config: &Config, runs: &[RunSpec]) -> Result<Projection, ConfigError> {
+    let budget = config.map_elites.evaluations;
+    let dt = crate::morphology::robot("robot2").map_or(1.0 / 128.0, |r| r.timestep_s);
+    let per_evaluation = config
+        .evaluation
+        .steps_per_evaluation(dt)
+        .map_err(|e| ConfigError::Invalid(e.to_string()))?;
+    let mut steps = 0u64;
+    let mut seconds = 0.0;
+    for r in runs {
+        let s = budget * per_evaluation;
+        steps += s;
+        seconds += s as f64 / steps_per_s(&r.robot);
+    }
+    Ok(Projection {
+        runs: runs.len(),
+        evaluations: budget * runs.len() as u64,
+        physics_steps: steps,
+        core_hours: seconds / 3600.0,
+    })
+}
+
+/// "4.2 min", "3.1 h", "12.0 days".
+pub fn duration(seconds: f64) -> String {
+    if seconds < 3600.0 {
+        format!("{:.1} min", seconds / 60.0)
+    } else if seconds < 3.0 * 86_400.0 {
+        format!("{:.1} h", seconds / 3600.0)
+    } else {
+        format!("{:.1} days", seconds / 86_400.0)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::sweep::{Preset, plan};
+
+    #[test]
+    fn paper_projection_counts_steps() {
+        let c = Preset::Paper.config();
+        let p = projection(&c, &plan(&c)).unwrap();
+        assert_eq!(p.runs, 2880);
+        assert_eq!(p.evaluations, 2880 * 20_000);
+        assert_eq!(p.physics_steps, 2880 * 20_000 * 640);
+    }
+}

@@ -1,0 +1,140 @@
+//! Which runs a sweep makes: the named presets and the plan, every combination of robot
+//! × σ × resolution × mutation operator × run index in a fixed order, each with the seed
+//! its identity gives ([`crate::identity::derive_seed`]).
+
+use crate::config::Config;
+use crate::identity::{RunSpec, derive_seed, identity};
+use crate::mutation::MutationOperator;
+
+/// The named sweeps.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum Preset {
+    /// Every factor varied at two values (robot, σ, resolution) or four (operators), 3
+    /// runs each, 800 evaluations: under ten minutes on two cores.
+    Quick,
+    /// SPEC §6 in full: 4 robots × 5 σ × 3 resolutions × 4 operators × 12 runs × 20 000
+    /// evaluations.
+    Paper,
+}
+
+impl Preset {
+    pub fn name(self) -> &'static str {
+        match self {
+            Preset::Quick => "quick",
+            Preset::Paper => "paper",
+        }
+    }
+
+    pub fn config(self) -> Config {
+        let mut c = Config::default();
+        if self == Preset::Quick {
+            c.sweep.robots = vec!["robot2".into(), "robot3".into()];
+            c.sweep.sigmas = vec![0.1, 0.4];
+            c.sweep.resolutions = vec![5, 9];
+            c.sweep.mutations = MutationOperator::ALL.to_vec();
+            c.sweep.runs = 3;
+            c.sweep.resamples = 999;
+            c.map_elites.evaluations = QUICK_EVALUATIONS;
+        }
+        c
+    }
+}
+
+/// Evaluations per run of the quick preset.
+pub const QUICK_EVALUATIONS: u64 = 800;
+
+/// Every run of the sweep in its fixed order: robot, σ, resolution, operator, run index
+/// (each in the order the configuration lists them).
+pub fn plan(config: &Config) -> Vec<RunSpec> {
+    let s = &config.sweep;
+    let mut runs = Vec::new();
+    for robot in &s.robots {
+        for &sigma in &s.sigmas {
+            for &resolution in &s.resolutions {
+                for &mutation in &s.mutations {
+                    for run in 0..s.runs {
+                        let id = identity(robot, sigma, resolution, mutation, run);
+                        runs.push(RunSpec {
+                            robot: robot.clone(),
+                            resolution,
+                            sigma,
+                            mutation,
+                            run,
+                            seed: derive_seed(s.master_seed, &id),
+                        });
+                    }
+                }
+            }
+        }
+    }
+    runs
+}
+
+#[cfg(test)]
+mod tests {
+    use std::collections::BTreeSet;
+
+    use super::*;
+    use crate::identity::RunSpec;
+
+    /// FNV-1a and SplitMix64 written out independently, bit by bit as their references
+    /// define them, to pin the seed derivation.
+    fn reference_seed(master: u64, identity: &str) -> u64 {
+        let mut h = 14_695_981_039_346_656_037u64;
+        for b in identity.bytes() {
+            h = (h ^ b as u64).wrapping_mul(1_099_511_628_211);
+        }
+        let mix = |x: u64| {
+            let mut z = x.wrapping_add(11_400_714_819_323_198_485);
+            z = (z ^ (z >> 30)).wrapping_mul(13_787_848_793_156_543_929);
+            z = (z ^ (z >> 27)).wrapping_mul(10_723_151_780_598_845_931);
+            z ^ (z >> 31)
+        };
+        mix(h ^ mix(master))
+    }
+
+    #[test]
+    fn seeds_are_stable_and_distinct() {
+        let c = Preset::Paper.config();
+        let runs = plan(&c);
+        assert_eq!(runs.len(), 4 * 5 * 3 * 4 * 12);
+        for r in runs.iter().take(50) {
+            assert_eq!(r.seed, reference_seed(c.sweep.master_seed, &r.identity()));
+        }
+        let seeds: BTreeSet<u64> = runs.iter().map(|r| r.seed).collect();
+        assert_eq!(seeds.len(), runs.len());
+        let names: BTreeSet<String> = runs.iter().map(RunSpec::name).collect();
+        assert_eq!(names.len(), runs.len());
+        // A run's seed does not depend on what else is in the sweep.
+        let mut small = c.clone();
+        small.sweep.robots = vec!["robot4".into()];
+        small.sweep.sigmas = vec![0.4];
+        for r in plan(&small) {
+            let same = runs.iter().find(|x| x.name() == r.name()).unwrap();
+            assert_eq!(same.seed, r.seed);
+        }
+        // Pinned value: robot2/sigma=0.05/resolution=5/mutation=all-hard/run=0, master 2024.
+        assert_eq!(
+            derive_seed(
+                2024,
+                "robot2/sigma=0.05/resolution=5/mutation=all-hard/run=0"
+            ),
+            reference_seed(
+                2024,
+                "robot2/sigma=0.05/resolution=5/mutation=all-hard/run=0"
+            )
+        );
+        assert_ne!(derive_seed(1, "x"), derive_seed(2, "x"));
+    }
+
+    #[test]
+    fn quick_preset_varies_every_factor() {
+        let c = Preset::Quick.config();
+        c.validate().unwrap();
+        assert!(c.sweep.robots.len() >= 2);
+        assert!(c.sweep.sigmas.len() >= 2);
+        assert!(c.sweep.resolutions.len() >= 2);
+        assert!(c.sweep.mutations.len() >= 2);
+        assert!(c.sweep.runs >= 3);
+    }
+}

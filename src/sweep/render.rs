@@ -1,0 +1,131 @@
+//! The sweep's text for people: the summary printed at the end and the `--dry-run`
+//! listing with its projected cost. Pure functions of results; the command prints them.
+
+use std::collections::BTreeMap;
+use std::path::Path;
+
+use super::cost::{duration, projection, steps_per_s};
+use super::{SweepError, SweepReport, plan, run_dir};
+use crate::config::Config;
+use crate::logs::{self, Completion, Done};
+
+/// The summary printed at the end of a sweep: mean final measures per parameter value and
+/// the partial orders the analysis found.
+pub fn render_summary(report: &SweepReport, out: &Path) -> String {
+    use std::fmt::Write;
+    let mut s = String::new();
+    let _ = writeln!(
+        s,
+        "sweep: {} runs finished ({} made now, {} already done) in {:.1} s; {}",
+        report.finished.len(),
+        report.made,
+        report.skipped,
+        report.wall_s,
+        out.join(logs::SUMMARY_FILE).display()
+    );
+    type Key = fn(&Done) -> String;
+    let parameters: [(&str, Key); 4] = [
+        ("robot", |d| d.run.robot.clone()),
+        ("resolution", |d| d.run.resolution.to_string()),
+        ("sigma", |d| d.run.sigma.to_string()),
+        ("mutation", |d| d.run.mutation.to_string()),
+    ];
+    let _ = writeln!(
+        s,
+        "\n{:<11} {:<10} {:>5} {:>10} {:>10} {:>12} {:>12}",
+        "parameter", "value", "runs", "precision", "coverage", "reliability", "max_fitness"
+    );
+    for (name, key) in parameters {
+        let mut groups: BTreeMap<String, Vec<&Done>> = BTreeMap::new();
+        for d in &report.finished {
+            groups.entry(key(d)).or_default().push(d);
+        }
+        for (value, runs) in groups {
+            let mean =
+                |f: fn(&Done) -> f64| runs.iter().map(|d| f(d)).sum::<f64>() / runs.len() as f64;
+            let _ = writeln!(
+                s,
+                "{name:<11} {value:<10} {:>5} {:>10.4} {:>10.4} {:>12.4} {:>12.4}",
+                runs.len(),
+                mean(|d| d.precision),
+                mean(|d| d.coverage),
+                mean(|d| d.reliability),
+                mean(|d| d.max_fitness),
+            );
+        }
+    }
+    if let Some(a) = &report.analysis {
+        let _ = writeln!(
+            s,
+            "\nOrders from significant effects ({} % intervals, B = {}); full tables in {}:",
+            a.options.confidence * 100.0,
+            a.options.resamples,
+            out.join("effects.md").display()
+        );
+        for t in &a.tables {
+            let order = t
+                .order
+                .render(&t.values, crate::stats::order::Notation::Unicode);
+            let order = if order.is_empty() {
+                "no significant difference".to_string()
+            } else {
+                order
+            };
+            let _ = writeln!(
+                s,
+                "  {:<12} {:<11} {order}",
+                t.measure.name(),
+                t.parameter.name()
+            );
+        }
+    }
+    s
+}
+
+/// The `--dry-run` listing: every run with its seed and folder, and the projection.
+pub fn render_dry_run(config: &Config, out: &Path) -> Result<String, SweepError> {
+    use std::fmt::Write;
+    config.validate()?;
+    let runs = plan(config);
+    let settings = config.run_settings();
+    let p = projection(config, &runs)?;
+    let mut s = String::new();
+    let _ = writeln!(s, "{:<40} {:>20}  status", "run", "seed");
+    let mut finished = 0;
+    for spec in &runs {
+        let status = match Done::read_valid(&run_dir(out, spec), spec, &settings) {
+            Completion::Finished(_) => {
+                finished += 1;
+                "finished"
+            }
+            Completion::Unfinished => "to do",
+            Completion::OtherSettings => "CONFLICT: other settings",
+        };
+        let _ = writeln!(s, "{:<40} {:>20}  {status}", spec.name(), spec.seed);
+    }
+    let rate: Vec<String> = config
+        .sweep
+        .robots
+        .iter()
+        .map(|r| format!("{r} {:.0}", steps_per_s(r)))
+        .collect();
+    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+    let _ = writeln!(
+        s,
+        "\n{} runs ({} finished) × {} evaluations = {} evaluations, {} physics steps;\n\
+         projected {:.2} core-hours ({} wall on {cores} free cores) at the \
+         measured single-core rates in steps/s ({}; release build on the 2-core \
+         development machine, see sweep::MEASURED_STEPS_PER_S).\n\
+         Output: {}",
+        p.runs,
+        finished,
+        config.map_elites.evaluations,
+        p.evaluations,
+        p.physics_steps,
+        p.core_hours,
+        duration(p.core_hours * 3600.0 / cores as f64),
+        rate.join(", "),
+        out.display()
+    );
+    Ok(s)
+}
