@@ -80,8 +80,10 @@ pub enum StatsError {
     BadOption(String),
 }
 
-/// A parameter of the sweep whose values are compared (SPEC §6, §7).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
+/// A parameter of the sweep whose values are compared (SPEC §6, §7). Deserialized by its
+/// [`Parameter::name`], as `reference/paper.toml` names it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, serde::Deserialize)]
+#[serde(rename_all = "lowercase")]
 pub enum Parameter {
     Resolution,
     Sigma,
@@ -166,8 +168,9 @@ impl Parameter {
     }
 }
 
-/// What a comparison measures.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
+/// What a comparison measures. Deserialized by its [`Measure::name`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, serde::Deserialize)]
+#[serde(rename_all = "lowercase")]
 pub enum Measure {
     /// Pareto delta d_ab over (precision, coverage), the paper's Table III.
     Pareto,
