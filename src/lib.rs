@@ -4,7 +4,8 @@
 //!
 //! config ─▶ sweep ─▶ run ─▶ evaluation ─▶ archive ─▶ logs ─▶ stats
 //! with `morphology` (robot → MJCF), `controller` (genome → set points), `sim` (MuJoCo)
-//! and `behaviour` (samples → descriptors, fitness) beneath the evaluation.
+//! and `behaviour` (samples → descriptors, fitness) beneath the evaluation; `reference`
+//! holds the paper's own published results to compare with.
 
 pub mod archive;
 pub mod behaviour;
@@ -18,6 +19,7 @@ pub mod logs;
 pub mod morphology;
 pub mod mutation;
 pub mod probe;
+pub mod reference;
 pub mod report;
 pub mod run;
 pub mod sim;
