@@ -175,79 +175,50 @@ impl PartialOrder {
 mod tests {
     use super::*;
 
-    /// One cell of the paper's Table III: row a, column b, d_ab, the printed ± and
-    /// whether it is printed in bold (significant).
-    type Cell = (&'static str, &'static str, f64, f64, bool);
+    use crate::reference;
+    use crate::stats::Parameter;
 
-    /// Table III of the paper, transcribed from its LaTeX source.
-    const RESOLUTIONS: [Cell; 3] = [
-        ("7", "5", -0.172, 0.051, true),
-        ("9", "5", -0.264, 0.055, true),
-        ("9", "7", -0.147, 0.057, true),
-    ];
-    const MUTATION_TYPES: [Cell; 1] = [("some", "all", -0.046, 0.056, false)];
-    const MAGNITUDES: [Cell; 10] = [
-        ("0.1", "0.05", 0.236, 0.078, true),
-        ("0.2", "0.05", 0.393, 0.069, true),
-        ("0.2", "0.1", 0.180, 0.072, true),
-        ("0.4", "0.05", 0.337, 0.066, true),
-        ("0.4", "0.1", 0.260, 0.067, true),
-        ("0.4", "0.2", 0.130, 0.071, true),
-        ("0.8", "0.05", 0.153, 0.058, true),
-        ("0.8", "0.1", 0.089, 0.058, true),
-        ("0.8", "0.2", -0.006, 0.061, false),
-        ("0.8", "0.4", -0.131, 0.077, true),
-    ];
-
-    fn order_of(values: &[&str], cells: &[Cell], notation: Notation) -> String {
-        let index = |v: &str| values.iter().position(|&x| x == v).unwrap();
-        let mut s = Significance::new(values.len());
-        for &(a, b, delta, half_width, bold) in cells {
-            // Independent check of the transcription: an interval ±h around d excludes 0
-            // exactly when the paper prints d in bold.
-            assert_eq!(bold, delta.abs() > half_width, "{a} vs {b}");
-            if bold {
-                let (winner, loser) = if delta > 0.0 { (a, b) } else { (b, a) };
-                s.set_better(index(winner), index(loser));
-            }
-        }
-        let labels: Vec<String> = values.iter().map(|v| v.to_string()).collect();
-        PartialOrder::from_significance(&s).render(&labels, notation)
+    /// The order derived from the bold cells of the paper's Table III, as transcribed in
+    /// `reference/paper.toml` (whose tests check the transcription).
+    fn paper_order(parameter: Parameter, notation: Notation) -> String {
+        let paper = reference::paper();
+        let labels: Vec<String> = paper
+            .table3_values(parameter)
+            .into_iter()
+            .map(String::from)
+            .collect();
+        PartialOrder::from_significance(&paper.table3_significance(parameter))
+            .render(&labels, notation)
     }
 
     #[test]
     fn paper_table_iii_resolutions() {
-        let values = ["5", "7", "9"];
         assert_eq!(
-            order_of(&values, &RESOLUTIONS, Notation::Unicode),
+            paper_order(Parameter::Resolution, Notation::Unicode),
             "5 ≻ 7 ≻ 9"
         );
         assert_eq!(
-            order_of(&values, &RESOLUTIONS, Notation::Latex),
+            paper_order(Parameter::Resolution, Notation::Latex),
             "5 \\succ 7 \\succ 9"
         );
     }
 
     #[test]
     fn paper_table_iii_magnitudes() {
-        let values = ["0.05", "0.1", "0.2", "0.4", "0.8"];
         assert_eq!(
-            order_of(&values, &MAGNITUDES, Notation::Unicode),
+            paper_order(Parameter::Sigma, Notation::Unicode),
             "0.4 ≻ {0.8, 0.2} ≻ 0.1 ≻ 0.05"
         );
         // Character for character the line printed beneath the paper's table.
         assert_eq!(
-            format!("${}$", order_of(&values, &MAGNITUDES, Notation::Latex)),
+            format!("${}$", paper_order(Parameter::Sigma, Notation::Latex)),
             r"$0.4 \succ \left\lbrace 0.8, 0.2 \right\rbrace \succ 0.1 \succ 0.05$"
         );
     }
 
     #[test]
     fn paper_table_iii_mutation_types_print_no_order() {
-        assert_eq!(
-            order_of(&["all", "some"], &MUTATION_TYPES, Notation::Unicode),
-            ""
-        );
+        assert_eq!(paper_order(Parameter::Selection, Notation::Unicode), "");
     }
 
     fn order(n: usize, wins: &[(usize, usize)]) -> String {
