@@ -20,6 +20,16 @@ pub enum Selection {
     Some,
 }
 
+impl Selection {
+    /// The first half of an operator's name: `all` or `some`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Selection::All => "all",
+            Selection::Some => "some",
+        }
+    }
+}
+
 /// What happens to a bounded gene (v0, v1) pushed out of [−1, 1].
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum Bounds {
@@ -27,6 +37,16 @@ pub enum Bounds {
     Hard,
     /// Reflected back in (triangle fold).
     Soft,
+}
+
+impl Bounds {
+    /// The second half of an operator's name: `hard` or `soft`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Bounds::Hard => "hard",
+            Bounds::Soft => "soft",
+        }
+    }
 }
 
 /// A mutation operator, named `selection-bounds` as in the paper.
@@ -231,6 +251,8 @@ mod tests {
     fn names_round_trip() {
         for m in MutationOperator::ALL {
             assert_eq!(m.name().parse::<MutationOperator>().unwrap(), m);
+            let parts = format!("{}-{}", m.selection().name(), m.bounds().name());
+            assert_eq!(parts, m.name());
         }
         assert_eq!(
             "some-soft".parse::<MutationOperator>().unwrap().selection(),

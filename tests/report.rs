@@ -96,6 +96,8 @@ fn write_sweep(dir: &Path, grid: &Grid) {
                             let folder = dir.join("runs").join(name);
                             std::fs::create_dir_all(&folder).unwrap();
                             write_run(&folder, grid.budget, r, (c_final, p_final), &mut noise);
+                            // meta.json as gaitmap writes it (logs::Meta), with the
+                            // settings' defaults but for the budget.
                             let meta = serde_json::json!({
                                 "run": {"robot": robot, "resolution": r, "sigma": s,
                                         "mutation": mutation, "run": run, "seed": seed},
@@ -107,6 +109,10 @@ fn write_sweep(dir: &Path, grid: &Grid) {
                                 "gaitmap_version": "0.1.0",
                                 "git_commit": "0123abc",
                                 "mujoco_version": "3.3.0",
+                                "host": "node1",
+                                "started": "2026-01-01T00:00:00Z",
+                                "ended": "2026-01-01T00:00:02Z",
+                                "process_peak_rss_kib": 51200,
                             });
                             std::fs::write(folder.join("meta.json"), meta.to_string()).unwrap();
                             std::fs::write(folder.join("done.json"), "{}").unwrap();

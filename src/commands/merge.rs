@@ -44,7 +44,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     println!(
         "merge: {} of {total} runs finished; {}",
         merge.finished.len(),
-        args.dir.join("summary.csv").display()
+        args.dir.join(crate::logs::SUMMARY_FILE).display()
     );
     if let Some(r) = &merge.report {
         println!("report: {}", r.index.display());

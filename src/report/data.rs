@@ -1,19 +1,20 @@
 //! Reading what a sweep left on disk, as far as the figures need it: the final measures of
 //! every run (`summary.csv`, through [`crate::stats::read_summary`]), each run folder's
-//! identity (`meta.json`), its coverage and precision at a fixed grid of evaluations
-//! (`progress.csv`), and the final map of chosen runs (`archive.csv`).
+//! identity and settings (`meta.json`), its coverage and precision at a fixed grid of
+//! evaluations (`progress.csv`), and the final map of chosen runs (`archive.csv`). Every
+//! file is read through its row type in [`crate::logs`].
 //!
-//! Run folders are found by scanning `DIR/runs/*/progress.csv`; their identity comes from
-//! `meta.json`, and only when that is missing from the folder name. Nothing here plots,
-//! and nothing is written.
+//! Run folders are found by scanning `DIR/runs/*/progress.csv`. Nothing here plots, and
+//! nothing is written.
 
 use std::collections::BTreeMap;
-use std::io::{Read, Seek, SeekFrom};
 use std::path::{Path, PathBuf};
 
 use rayon::prelude::*;
 
 use super::ReportError;
+use crate::identity::RunSpec;
+use crate::logs::{self, LogError, Meta, ProgressRow};
 use crate::stats::{self, Parameter, RunSummary};
 
 /// The paper's budget, against which the marks of the traces are placed (SPEC §8).
@@ -21,50 +22,23 @@ pub const PAPER_BUDGET: u64 = 20_000;
 /// The paper's marks: evaluations 350, 1250 and 5000 of 20 000.
 pub const PAPER_MARKS: [u64; 3] = [350, 1250, 5000];
 
-/// Map extents when a run's meta does not say (SPEC §5): turn rate, rad/s.
-pub const TURN_RATE_EXTENT: [f64; 2] = [-3.0, 3.0];
-/// Forward speed, m/s.
-pub const FORWARD_SPEED_EXTENT: [f64; 2] = [-0.75, 0.75];
-
-/// The parameters a run is identified by, spelled as in `summary.csv`.
-#[derive(Debug, Clone, PartialEq)]
-pub struct RunIdentity {
-    pub robot: String,
-    pub resolution: u32,
-    pub sigma: String,
-    pub mutation: String,
-    /// Index among the runs of one combination, when known.
-    pub run: Option<u32>,
+/// A run's value of `parameter`, spelled as `summary.csv` and the tables spell it.
+pub fn value(spec: &RunSpec, parameter: Parameter) -> String {
+    match parameter {
+        Parameter::Resolution => spec.resolution.to_string(),
+        Parameter::Sigma => spec.sigma.to_string(),
+        Parameter::Mutation => spec.mutation.name().to_string(),
+        Parameter::Selection => spec.mutation.selection().name().to_string(),
+        Parameter::Bounds => spec.mutation.bounds().name().to_string(),
+    }
 }
 
-impl RunIdentity {
-    /// This run's value of `parameter`, as [`Parameter::value`] spells it for summaries.
-    pub fn value(&self, parameter: Parameter) -> String {
-        match parameter {
-            Parameter::Resolution => self.resolution.to_string(),
-            Parameter::Sigma => self.sigma.clone(),
-            Parameter::Mutation => self.mutation.clone(),
-            Parameter::Selection => self
-                .mutation
-                .split_once('-')
-                .map_or("", |(s, _)| s)
-                .to_string(),
-            Parameter::Bounds => self
-                .mutation
-                .split_once('-')
-                .map_or("", |(_, b)| b)
-                .to_string(),
-        }
-    }
-
-    /// e.g. `r = 5, σ = 0.05, all-hard, run 3`.
-    pub fn describe(&self) -> String {
-        let run = self.run.map(|r| format!(", run {r}")).unwrap_or_default();
-        format!(
-            "r = {}, σ = {}, {}{run}",
-            self.resolution, self.sigma, self.mutation
-        )
-    }
+/// e.g. `r = 5, σ = 0.05, all-hard, run 3`.
+pub fn describe(spec: &RunSpec) -> String {
+    format!(
+        "r = {}, σ = {}, {}, run {}",
+        spec.resolution, spec.sigma, spec.mutation, spec.run
+    )
 }
 
 /// Evaluations at which every trace is sampled, shared by all runs so they can be
@@ -137,15 +111,19 @@ pub struct FinalMeasures {
 #[derive(Debug, Clone, PartialEq)]
 pub struct RunFolder {
     pub path: PathBuf,
-    pub identity: RunIdentity,
-    /// The run's evaluation budget (from meta, else its last evaluation).
-    pub budget: u64,
-    pub turn_rate_extent: [f64; 2],
-    pub forward_speed_extent: [f64; 2],
-    /// The run's meta.json, if any.
-    pub meta: Option<serde_json::Value>,
+    /// The run's meta.json: its identity and settings (budget, extents).
+    pub meta: Meta,
     pub trace: Trace,
     pub last: FinalMeasures,
+}
+
+impl RunFolder {
+    pub fn spec(&self) -> &RunSpec {
+        &self.meta.run
+    }
+    pub fn budget(&self) -> u64 {
+        self.meta.settings.map_elites.evaluations
+    }
 }
 
 /// One filled cell of a final map.
@@ -162,9 +140,9 @@ pub struct SweepData {
     pub dir: PathBuf,
     /// One per row of summary.csv.
     pub runs: Vec<RunSummary>,
-    /// Counts of the optional `stop_reason` column, e.g. budget: 230, tilted: 10.
+    /// Counts of the `stop_reason` column, e.g. budget: 230, tilted: 10.
     pub stop_reasons: BTreeMap<String, usize>,
-    /// Sum of the optional `unstable_evaluations` column.
+    /// Sum of the `unstable_evaluations` column, when the summary has it.
     pub unstable_evaluations: Option<u64>,
     pub grid: SampleGrid,
     pub folders: Vec<RunFolder>,
@@ -182,31 +160,44 @@ pub fn read_sweep(dir: &Path) -> Result<SweepData, ReportError> {
     if !dir.is_dir() {
         return Err(ReportError::NoDir(dir.to_path_buf()));
     }
-    let summary = dir.join("summary.csv");
+    let summary = dir.join(logs::SUMMARY_FILE);
     if !summary.is_file() {
         return Err(ReportError::NoSummary(summary));
     }
+    let rows = logs::read_summary(&summary).map_err(stats::StatsError::from)?;
     let runs = stats::read_summary(&summary)?;
-    let (stop_reasons, unstable_evaluations) = optional_summary_columns(&summary)?;
+    let mut stop_reasons = BTreeMap::new();
+    for reason in rows.iter().filter_map(|r| r.stop_reason) {
+        *stop_reasons.entry(reason.name().to_string()).or_insert(0) += 1;
+    }
+    let unstable_evaluations = rows
+        .iter()
+        .map(|r| r.unstable_evaluations)
+        .sum::<Option<u64>>();
 
     let progress_files = find_progress_files(&dir.join("runs"))?;
-    let heads: Vec<Result<FolderHead, String>> = progress_files
+    let metas: Vec<Result<Meta, String>> = progress_files
         .par_iter()
-        .map(|p| read_head(p.parent().expect("a file in a folder")))
+        .map(|p| {
+            logs::read_meta(p.parent().expect("a file in a folder")).map_err(|e| match e {
+                LogError::Read { .. } => "no readable meta.json".to_string(),
+                other => other.to_string(),
+            })
+        })
         .collect();
-    let budget = heads
+    let budget = metas
         .iter()
-        .filter_map(|h| h.as_ref().ok().map(|h| h.budget))
+        .filter_map(|m| m.as_ref().ok().map(|m| m.settings.map_elites.evaluations))
         .max()
         .unwrap_or(PAPER_BUDGET);
     let grid = SampleGrid::new(budget);
 
     let read: Vec<(PathBuf, Result<RunFolder, String>)> = progress_files
         .par_iter()
-        .zip(heads)
-        .map(|(p, head)| {
+        .zip(metas)
+        .map(|(p, meta)| {
             let folder = p.parent().expect("a file in a folder").to_path_buf();
-            let result = head.and_then(|h| read_folder(&folder, h, &grid));
+            let result = meta.and_then(|m| read_folder(&folder, m, &grid));
             (folder, result)
         })
         .collect();
@@ -236,39 +227,6 @@ pub fn read_sweep(dir: &Path) -> Result<SweepData, ReportError> {
     })
 }
 
-/// `stop_reason` counts and the `unstable_evaluations` total, when the columns exist
-/// (they are not needed by the statistics, so [`stats::read_summary`] skips them).
-type OptionalColumns = (BTreeMap<String, usize>, Option<u64>);
-
-fn optional_summary_columns(path: &Path) -> Result<OptionalColumns, ReportError> {
-    let csv_error = |source| ReportError::Csv {
-        path: path.to_path_buf(),
-        source,
-    };
-    let mut reader = csv::ReaderBuilder::new()
-        .trim(csv::Trim::All)
-        .from_path(path)
-        .map_err(csv_error)?;
-    let headers = reader.headers().map_err(csv_error)?.clone();
-    let column = |name: &str| headers.iter().position(|h| h == name);
-    let (stop, unstable) = (column("stop_reason"), column("unstable_evaluations"));
-    let mut reasons = BTreeMap::new();
-    let mut total = unstable.map(|_| 0u64);
-    for record in reader.records() {
-        let record = record.map_err(csv_error)?;
-        if let Some(reason) = stop.and_then(|i| record.get(i)) {
-            *reasons.entry(reason.to_string()).or_insert(0) += 1;
-        }
-        if let (Some(t), Some(n)) = (
-            total.as_mut(),
-            unstable.and_then(|i| record.get(i)?.parse::<u64>().ok()),
-        ) {
-            *t += n;
-        }
-    }
-    Ok((reasons, total))
-}
-
 /// `runs/*/progress.csv`, sorted by path; none when `runs/` does not exist.
 fn find_progress_files(runs: &Path) -> Result<Vec<PathBuf>, ReportError> {
     let entries = match std::fs::read_dir(runs) {
@@ -283,166 +241,24 @@ fn find_progress_files(runs: &Path) -> Result<Vec<PathBuf>, ReportError> {
     };
     let mut files: Vec<PathBuf> = entries
         .filter_map(Result::ok)
-        .map(|e| e.path().join("progress.csv"))
+        .map(|e| e.path().join(logs::PROGRESS_FILE))
         .filter(|p| p.is_file())
         .collect();
     files.sort();
     Ok(files)
 }
 
-/// What is known of a run folder before its progress is read.
-struct FolderHead {
-    identity: RunIdentity,
-    budget: u64,
-    turn_rate_extent: [f64; 2],
-    forward_speed_extent: [f64; 2],
-    meta: Option<serde_json::Value>,
-}
-
-fn read_head(folder: &Path) -> Result<FolderHead, String> {
-    let meta: Option<serde_json::Value> = match std::fs::read_to_string(folder.join("meta.json")) {
-        Ok(text) => {
-            Some(serde_json::from_str(&text).map_err(|e| format!("meta.json is not JSON: {e}"))?)
-        }
-        Err(_) => None,
-    };
-    let identity = match &meta {
-        Some(m) => identity_from_meta(m).ok_or("meta.json has no run identity")?,
-        None => identity_from_name(folder)
-            .ok_or("no meta.json, and the folder name does not say which run it is")?,
-    };
-    let settings = meta
-        .as_ref()
-        .and_then(|m| m.pointer("/settings/map_elites"));
-    let extent = |key: &str, default: [f64; 2]| {
-        settings
-            .and_then(|s| s.get(key))
-            .and_then(|v| serde_json::from_value::<[f64; 2]>(v.clone()).ok())
-            .filter(|[lo, hi]| lo < hi)
-            .unwrap_or(default)
-    };
-    let budget = match settings.and_then(|s| s.get("evaluations")?.as_u64()) {
-        Some(b) => b,
-        None => last_evaluation(&folder.join("progress.csv"))?,
-    };
-    Ok(FolderHead {
-        identity,
-        budget,
-        turn_rate_extent: extent("turn_rate_extent", TURN_RATE_EXTENT),
-        forward_speed_extent: extent("forward_speed_extent", FORWARD_SPEED_EXTENT),
-        meta,
-    })
-}
-
-/// The identity in `meta.json`'s `run` object (robot, resolution, sigma, mutation, run).
-fn identity_from_meta(meta: &serde_json::Value) -> Option<RunIdentity> {
-    let run = meta.get("run")?;
-    let text = |key: &str| -> Option<String> {
-        match run.get(key)? {
-            serde_json::Value::String(s) => Some(s.clone()),
-            // Numbers as Rust prints an f64, the way summary.csv spells them.
-            serde_json::Value::Number(n) => n.as_f64().map(|x| x.to_string()),
-            _ => None,
-        }
-    };
-    Some(RunIdentity {
-        robot: text("robot")?,
-        resolution: u32::try_from(run.get("resolution")?.as_u64()?).ok()?,
-        sigma: text("sigma")?,
-        mutation: text("mutation")?,
-        run: run
-            .get("run")
-            .and_then(|r| r.as_u64())
-            .and_then(|r| u32::try_from(r).ok()),
-    })
-}
-
-/// The fallback: a folder named like `robot2-r5-all-hard-s0.05-00`.
-fn identity_from_name(folder: &Path) -> Option<RunIdentity> {
-    let name = folder.file_name()?.to_str()?;
-    let parts: Vec<&str> = name.split('-').collect();
-    let [robot, resolution, selection, bounds, sigma, run] = parts[..] else {
-        return None;
-    };
-    Some(RunIdentity {
-        robot: robot.to_string(),
-        resolution: resolution.strip_prefix('r')?.parse().ok()?,
-        sigma: sigma.strip_prefix('s')?.parse::<f64>().ok()?.to_string(),
-        mutation: format!("{selection}-{bounds}"),
-        run: run.parse().ok(),
-    })
-}
-
-/// Column positions in progress.csv.
-struct ProgressColumns {
-    evaluation: usize,
-    coverage: usize,
-    precision: usize,
-    reliability: usize,
-    qd_score: usize,
-}
-
-impl ProgressColumns {
-    fn find(headers: &csv::ByteRecord) -> Result<ProgressColumns, String> {
-        let column = |name: &str| {
-            headers
-                .iter()
-                .position(|h| h == name.as_bytes())
-                .ok_or_else(|| format!("progress.csv has no column `{name}`"))
-        };
-        Ok(ProgressColumns {
-            evaluation: column("evaluation")?,
-            coverage: column("coverage")?,
-            precision: column("precision")?,
-            reliability: column("reliability")?,
-            qd_score: column("qd_score")?,
-        })
-    }
-}
-
-fn number<T: std::str::FromStr>(record: &csv::ByteRecord, i: usize) -> Option<T> {
-    std::str::from_utf8(record.get(i)?)
-        .ok()?
-        .trim()
-        .parse()
-        .ok()
-}
-
-/// The evaluation count of the last row, read from the file's tail.
-fn last_evaluation(path: &Path) -> Result<u64, String> {
-    let mut file = std::fs::File::open(path).map_err(|e| format!("cannot open: {e}"))?;
-    let header = {
-        let mut reader = csv::ReaderBuilder::new().from_reader(&mut file);
-        reader
-            .byte_headers()
-            .map_err(|e| format!("progress.csv: {e}"))?
-            .clone()
-    };
-    let columns = ProgressColumns::find(&header)?;
-    let len = file.metadata().map_err(|e| e.to_string())?.len();
-    let start = len.saturating_sub(64 * 1024);
-    file.seek(SeekFrom::Start(start))
-        .map_err(|e| e.to_string())?;
-    let mut tail = String::new();
-    file.read_to_string(&mut tail)
-        .map_err(|e| format!("progress.csv: {e}"))?;
-    tail.lines()
-        .rev()
-        .filter_map(|line| {
-            let field = line.split(',').nth(columns.evaluation)?;
-            field.trim().parse::<u64>().ok()
-        })
-        .next()
-        .ok_or_else(|| "progress.csv has no rows".to_string())
-}
-
-fn read_folder(folder: &Path, head: FolderHead, grid: &SampleGrid) -> Result<RunFolder, String> {
-    let path = folder.join("progress.csv");
+/// One run's trace and final measures from its `progress.csv`, sampled at `grid`.
+fn read_folder(folder: &Path, meta: Meta, grid: &SampleGrid) -> Result<RunFolder, String> {
+    let path = folder.join(logs::PROGRESS_FILE);
     let mut reader = csv::ReaderBuilder::new()
         .trim(csv::Trim::All)
         .from_path(&path)
         .map_err(|e| format!("progress.csv: {e}"))?;
-    let columns = ProgressColumns::find(reader.byte_headers().map_err(|e| e.to_string())?)?;
+    let headers = reader
+        .byte_headers()
+        .map_err(|e| format!("progress.csv: {e}"))?
+        .clone();
     let samples = &grid.evaluations;
     let mut trace = Trace {
         coverage: Vec::with_capacity(samples.len()),
@@ -457,34 +273,34 @@ fn read_folder(folder: &Path, head: FolderHead, grid: &SampleGrid) -> Result<Run
         qd_score: 0.0,
     };
     let mut record = csv::ByteRecord::new();
-    let mut row = 0u64;
+    let mut rows = 0u64;
     while reader
         .read_byte_record(&mut record)
         .map_err(|e| format!("progress.csv: {e}"))?
     {
-        row += 1;
-        let bad = |what: &str| format!("progress.csv row {row}: bad {what}");
-        let evaluation: u64 =
-            number(&record, columns.evaluation).ok_or_else(|| bad("evaluation"))?;
+        rows += 1;
+        let row: ProgressRow = record
+            .deserialize(Some(&headers))
+            .map_err(|e| format!("progress.csv row {rows}: {e}"))?;
         // Samples before this evaluation see the map as it was after the previous row.
-        while trace.coverage.len() < samples.len() && samples[trace.coverage.len()] < evaluation {
+        while trace.coverage.len() < samples.len() && samples[trace.coverage.len()] < row.evaluation
+        {
             trace.coverage.push(last.coverage);
             trace.precision.push(last.precision);
         }
-        let value = |i: usize, what: &str| {
-            number::<f64>(&record, i)
-                .filter(|v| v.is_finite())
-                .ok_or_else(|| bad(what))
-        };
+        let measures = [row.coverage, row.precision, row.reliability, row.qd_score];
+        if measures.iter().any(|v| !v.is_finite()) {
+            return Err(format!("progress.csv row {rows}: a measure is not finite"));
+        }
         last = FinalMeasures {
-            evaluations: evaluation,
-            coverage: value(columns.coverage, "coverage")?,
-            precision: value(columns.precision, "precision")?,
-            reliability: value(columns.reliability, "reliability")?,
-            qd_score: value(columns.qd_score, "qd_score")?,
+            evaluations: row.evaluation,
+            coverage: row.coverage,
+            precision: row.precision,
+            reliability: row.reliability,
+            qd_score: row.qd_score,
         };
     }
-    if row == 0 {
+    if rows == 0 {
         return Err("progress.csv has no rows".into());
     }
     // Samples at or after the last evaluation: the final map carries forward.
@@ -492,91 +308,34 @@ fn read_folder(folder: &Path, head: FolderHead, grid: &SampleGrid) -> Result<Run
     trace.precision.resize(samples.len(), last.precision);
     Ok(RunFolder {
         path: folder.to_path_buf(),
-        identity: head.identity,
-        budget: head.budget,
-        turn_rate_extent: head.turn_rate_extent,
-        forward_speed_extent: head.forward_speed_extent,
-        meta: head.meta,
+        meta,
         trace,
         last,
     })
 }
 
-/// The filled cells of `folder`'s archive.csv. Grid coordinates come from the
-/// `turn_index`/`forward_index` columns when present, else from the descriptors by the
-/// cell formula of SPEC §5 (edge cells take what lies outside the extents).
+/// The filled cells of `folder`'s archive.csv, on the run's own r × r grid.
 pub fn read_archive(folder: &RunFolder) -> Result<Vec<ArchiveCell>, ReportError> {
-    let path = folder.path.join("archive.csv");
-    let csv_error = |source| ReportError::Csv {
-        path: path.clone(),
-        source,
-    };
-    let mut reader = csv::ReaderBuilder::new()
-        .trim(csv::Trim::All)
-        .from_path(&path)
-        .map_err(csv_error)?;
-    let headers = reader.headers().map_err(csv_error)?.clone();
-    let column = |name: &str| headers.iter().position(|h| h == name);
-    let r = folder.identity.resolution as usize;
-    let fitness = column("fitness").ok_or_else(|| ReportError::Invalid {
-        path: path.clone(),
-        message: "no column `fitness`".into(),
-    })?;
-    let indices = column("turn_index").zip(column("forward_index"));
-    let descriptors = column("turn_rate").zip(column("forward_speed"));
-    if indices.is_none() && descriptors.is_none() {
-        return Err(ReportError::Invalid {
-            path,
-            message: "neither turn_index/forward_index nor turn_rate/forward_speed columns".into(),
-        });
-    }
-    let mut cells = Vec::new();
-    for (line, record) in reader.records().enumerate() {
-        let record = record.map_err(csv_error)?;
-        let bad = |what: &str| ReportError::Invalid {
-            path: path.clone(),
-            message: format!("row {}: bad {what}", line + 1),
-        };
-        let get = |i: usize| record.get(i).unwrap_or("");
-        let fitness: f64 = get(fitness)
-            .parse()
-            .ok()
-            .filter(|f: &f64| f.is_finite())
-            .ok_or_else(|| bad("fitness"))?;
-        let (turn_index, forward_index) = match (indices, descriptors) {
-            (Some((t, f)), _) => (
-                get(t).parse().map_err(|_| bad("turn_index"))?,
-                get(f).parse().map_err(|_| bad("forward_index"))?,
-            ),
-            (None, Some((t, f))) => {
-                let value = |i: usize, what: &str| get(i).parse::<f64>().map_err(|_| bad(what));
-                (
-                    cell_index(value(t, "turn_rate")?, folder.turn_rate_extent, r),
-                    cell_index(value(f, "forward_speed")?, folder.forward_speed_extent, r),
-                )
+    let (rows, _genes) = logs::read_archive(&folder.path).map_err(stats::StatsError::from)?;
+    let r = folder.spec().resolution as usize;
+    rows.into_iter()
+        .map(|row| {
+            if row.turn_index >= r || row.forward_index >= r || !row.fitness.is_finite() {
+                return Err(ReportError::Invalid {
+                    path: folder.path.join(logs::ARCHIVE_FILE),
+                    message: format!(
+                        "cell {} ({}, {}) with fitness {} does not fit the {r} × {r} grid",
+                        row.cell, row.turn_index, row.forward_index, row.fitness
+                    ),
+                });
             }
-            (None, None) => unreachable!("checked above"),
-        };
-        if turn_index >= r || forward_index >= r {
-            return Err(bad("cell (outside the r × r grid)"));
-        }
-        cells.push(ArchiveCell {
-            turn_index,
-            forward_index,
-            fitness,
-        });
-    }
-    Ok(cells)
-}
-
-/// ⌊(b − lo)/(hi − lo)·r⌋ clamped to the grid (SPEC §5).
-fn cell_index(b: f64, [lo, hi]: [f64; 2], r: usize) -> usize {
-    let i = ((b - lo) / (hi - lo) * r as f64).floor();
-    if i.is_nan() || i < 0.0 {
-        0
-    } else {
-        (i as usize).min(r.saturating_sub(1))
-    }
+            Ok(ArchiveCell {
+                turn_index: row.turn_index,
+                forward_index: row.forward_index,
+                fitness: row.fitness,
+            })
+        })
+        .collect()
 }
 
 #[cfg(test)]
@@ -596,41 +355,20 @@ mod tests {
     }
 
     #[test]
-    fn identity_from_a_folder_name() {
-        let id = identity_from_name(Path::new("runs/robot2-r5-all-hard-s0.05-03")).unwrap();
-        assert_eq!(
-            id,
-            RunIdentity {
-                robot: "robot2".into(),
-                resolution: 5,
-                sigma: "0.05".into(),
-                mutation: "all-hard".into(),
-                run: Some(3),
-            }
-        );
-        assert!(identity_from_name(Path::new("whatever")).is_none());
-    }
-
-    #[test]
-    fn identity_from_meta_spells_sigma_like_the_summary() {
-        let meta = serde_json::json!({
-            "run": {"robot": "robot3", "resolution": 7, "sigma": 0.1,
-                    "mutation": "some-soft", "run": 2, "seed": 99}
-        });
-        let id = identity_from_meta(&meta).unwrap();
-        assert_eq!(id.sigma, 0.1f64.to_string());
-        assert_eq!(id.value(Parameter::Selection), "some");
-        assert_eq!(id.value(Parameter::Bounds), "soft");
-        assert_eq!(id.value(Parameter::Resolution), "7");
-    }
-
-    #[test]
-    fn cell_index_clamps_to_the_edges() {
-        assert_eq!(cell_index(-3.0, TURN_RATE_EXTENT, 5), 0);
-        assert_eq!(cell_index(0.0, TURN_RATE_EXTENT, 5), 2);
-        assert_eq!(cell_index(3.0, TURN_RATE_EXTENT, 5), 4);
-        assert_eq!(cell_index(-9.0, TURN_RATE_EXTENT, 5), 0);
-        assert_eq!(cell_index(f64::NAN, TURN_RATE_EXTENT, 5), 0);
+    fn values_are_spelled_like_the_summary() {
+        let spec = RunSpec {
+            robot: "robot3".into(),
+            resolution: 7,
+            sigma: 0.1,
+            mutation: crate::mutation::MutationOperator::SomeSoft,
+            run: 2,
+            seed: 99,
+        };
+        assert_eq!(value(&spec, Parameter::Sigma), 0.1f64.to_string());
+        assert_eq!(value(&spec, Parameter::Selection), "some");
+        assert_eq!(value(&spec, Parameter::Bounds), "soft");
+        assert_eq!(value(&spec, Parameter::Resolution), "7");
+        assert_eq!(value(&spec, Parameter::Mutation), "some-soft");
     }
 
     #[test]
@@ -655,23 +393,33 @@ mod tests {
             marks: [(1, 0), (3, 1), (6, 3)],
             budget: 10,
         };
-        let head = FolderHead {
-            identity: identity_from_name(Path::new("robot2-r5-all-hard-s0.05-00")).unwrap(),
-            budget: 10,
-            turn_rate_extent: TURN_RATE_EXTENT,
-            forward_speed_extent: FORWARD_SPEED_EXTENT,
-            meta: None,
+        let mut settings = crate::config::RunSettings::default();
+        settings.map_elites.evaluations = 10;
+        let meta = Meta {
+            run: RunSpec {
+                robot: "robot2".into(),
+                resolution: 5,
+                sigma: 0.05,
+                mutation: crate::mutation::MutationOperator::AllHard,
+                run: 0,
+                seed: 1,
+            },
+            settings,
+            gaitmap_version: "0".into(),
+            git_commit: "unknown".into(),
+            mujoco_version: "2.2.2".into(),
+            host: "h".into(),
+            started: "2026-01-01T00:00:00Z".into(),
+            ended: "2026-01-01T00:00:01Z".into(),
+            process_peak_rss_kib: None,
         };
-        let run = read_folder(dir.path(), head, &grid).unwrap();
+        let run = read_folder(dir.path(), meta, &grid).unwrap();
         let expected = [0.1, 0.3, 0.4, 0.4, 0.4];
         for (got, want) in run.trace.coverage.iter().zip(expected) {
             assert!((got - want).abs() < 1e-12, "{:?}", run.trace.coverage);
         }
         assert_eq!(run.last.evaluations, 4);
         assert!((run.last.qd_score - 1.0).abs() < 1e-12);
-        assert_eq!(
-            last_evaluation(&dir.path().join("progress.csv")).unwrap(),
-            4
-        );
+        assert_eq!(run.budget(), 10);
     }
 }

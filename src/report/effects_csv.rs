@@ -7,8 +7,8 @@ use std::path::Path;
 
 use super::ReportError;
 use super::figures::sort_values;
-use crate::stats::bootstrap::Interval;
 use crate::stats::order::{PartialOrder, Significance};
+use crate::stats::table::EffectRow;
 use crate::stats::{Analysis, AnalyzeOptions, Comparison, EffectTable, Measure, Parameter};
 
 /// Parses `path`; `runs` is the number of runs in the summary it was made from.
@@ -17,105 +17,28 @@ pub fn read_effects(path: &Path, runs: usize) -> Result<Analysis, ReportError> {
         path: path.to_path_buf(),
         source,
     };
-    let invalid = |message: String| ReportError::Invalid {
-        path: path.to_path_buf(),
-        message,
-    };
     let mut reader = csv::ReaderBuilder::new()
         .trim(csv::Trim::All)
         .from_path(path)
         .map_err(csv_error)?;
     let headers = reader.headers().map_err(csv_error)?.clone();
-    let column = |name: &'static str| {
-        headers
-            .iter()
-            .position(|h| h == name)
-            .ok_or_else(|| invalid(format!("no column `{name}`")))
-    };
-    let [
-        parameter,
-        a,
-        b,
-        measure,
-        delta,
-        low,
-        high,
-        q25,
-        q75,
-        significant,
-        groups,
-        n_a,
-        n_b,
-    ] = [
-        "parameter",
-        "a",
-        "b",
-        "measure",
-        "delta",
-        "ci_low",
-        "ci_high",
-        "q25",
-        "q75",
-        "significant",
-        "groups",
-        "n_a",
-        "n_b",
-    ]
-    .map(column);
-    let (parameter, a, b, measure) = (parameter?, a?, b?, measure?);
-    let (delta, low, high, q25, q75) = (delta?, low?, high?, q25?, q75?);
-    let (significant, groups, n_a, n_b) = (significant?, groups?, n_a?, n_b?);
-    let confidence = headers.iter().position(|h| h == "confidence");
-    let resamples = headers.iter().position(|h| h == "resamples");
-
     let mut options = AnalyzeOptions::default();
     let mut tables: BTreeMap<(Measure, Parameter), Vec<Comparison>> = BTreeMap::new();
-    for (i, record) in reader.records().enumerate() {
+    for record in reader.records() {
         let record = record.map_err(csv_error)?;
-        let line = i + 2;
-        let field = |c: usize| record.get(c).unwrap_or("");
-        let bad = |c: usize| {
-            invalid(format!(
-                "line {line}: {} `{}` is not valid",
-                headers.get(c).unwrap_or(""),
-                field(c)
-            ))
-        };
-        let number = |c: usize| field(c).parse::<f64>().map_err(|_| bad(c));
-        let count = |c: usize| field(c).parse::<usize>().map_err(|_| bad(c));
-        let p = Parameter::ALL
-            .into_iter()
-            .find(|p| p.name() == field(parameter))
-            .ok_or_else(|| bad(parameter))?;
-        let m = Measure::ALL
-            .into_iter()
-            .find(|m| m.name() == field(measure))
-            .ok_or_else(|| bad(measure))?;
-        if let Some(c) = confidence {
-            options.confidence = number(c)?;
-        }
-        if let Some(c) = resamples {
-            options.resamples = count(c)?;
-        }
-        tables.entry((m, p)).or_default().push(Comparison {
-            parameter: p,
-            a: field(a).to_string(),
-            b: field(b).to_string(),
-            measure: m,
-            delta: number(delta)?,
-            interval: Interval {
-                low: number(low)?,
-                high: number(high)?,
-                q25: number(q25)?,
-                q75: number(q75)?,
-            },
-            significant: field(significant)
-                .parse::<bool>()
-                .map_err(|_| bad(significant))?,
-            groups: count(groups)?,
-            n_a: count(n_a)?,
-            n_b: count(n_b)?,
-        });
+        let row: EffectRow =
+            record
+                .deserialize(Some(&headers))
+                .map_err(|e| ReportError::Invalid {
+                    path: path.to_path_buf(),
+                    message: crate::logs::row_error(&e, &headers, &record),
+                })?;
+        options.confidence = row.confidence;
+        options.resamples = row.resamples;
+        tables
+            .entry((row.measure, row.parameter))
+            .or_default()
+            .push(row.comparison());
     }
 
     // Tables measure by measure, parameters in their table order, as stats writes them.
@@ -172,7 +95,7 @@ mod tests {
                 resolution_cells: resolution,
                 sigma: sigma.into(),
                 sigma_value: sigma.parse().unwrap(),
-                mutation: ["all-hard", "some-soft"][i as usize / 18].into(),
+                mutation: ["all-hard", "some-soft"][i as usize / 18].parse().unwrap(),
                 precision: 3.0 - f64::from(resolution) * 0.2 + (x * 0.7).sin() * 0.1,
                 coverage: 0.3 + (x * 1.3).cos() * 0.1,
                 reliability: 0.0,
@@ -212,8 +135,9 @@ mod tests {
         let path = dir.path().join("effects.csv");
         std::fs::write(
             &path,
-            "parameter,a,b,measure,delta,ci_low,ci_high,q25,q75,significant,groups,n_a,n_b\n\
-             resolution,7,5,pareto,oops,0,0,0,0,false,1,1,1\n",
+            "parameter,a,b,measure,delta,ci_low,ci_high,q25,q75,significant,groups,n_a,n_b,\
+             grouped_by,confidence,resamples\n\
+             resolution,7,5,pareto,oops,0,0,0,0,false,1,1,1,robot+sigma,0.99,999\n",
         )
         .unwrap();
         let e = read_effects(&path, 2).unwrap_err().to_string();

@@ -278,7 +278,7 @@ fn runs_section(h: &mut String, data: &SweepData) {
                 r.robot.clone(),
                 r.resolution.clone(),
                 r.sigma.clone(),
-                r.mutation.clone(),
+                r.mutation.to_string(),
             ))
             .or_insert(0) += 1;
             m
@@ -361,15 +361,10 @@ fn configuration_section(h: &mut String, data: &SweepData) {
         h,
         "<h2 id=\"configuration\">Configuration and versions</h2>"
     );
-    let metas: Vec<&serde_json::Value> = data
-        .folders
-        .iter()
-        .filter_map(|f| f.meta.as_ref())
-        .collect();
-    let distinct = |key: &str| -> Vec<String> {
-        metas
+    let distinct = |field: fn(&crate::logs::Meta) -> &str| -> Vec<String> {
+        data.folders
             .iter()
-            .filter_map(|m| m.get(key).and_then(|v| v.as_str()).map(str::to_string))
+            .map(|f| field(&f.meta).to_string())
             .collect::<BTreeSet<_>>()
             .into_iter()
             .collect()
@@ -385,10 +380,10 @@ fn configuration_section(h: &mut String, data: &SweepData) {
     let rows = [
         (
             "runs made with gaitmap",
-            listed(distinct("gaitmap_version")),
+            listed(distinct(|m| &m.gaitmap_version)),
         ),
-        ("from git commit", listed(distinct("git_commit"))),
-        ("with MuJoCo", listed(distinct("mujoco_version"))),
+        ("from git commit", listed(distinct(|m| &m.git_commit))),
+        ("with MuJoCo", listed(distinct(|m| &m.mujoco_version))),
         (
             "report made by gaitmap",
             escape(&format!(
@@ -432,17 +427,18 @@ fn configuration_section(h: &mut String, data: &SweepData) {
         }
     }
     // The settings every run depends on, from the first run's meta.json.
-    if let Some((folder, settings)) = data.folders.iter().find_map(|f| {
-        f.meta
-            .as_ref()
-            .and_then(|m| m.get("settings"))
-            .map(|s| (f, s))
-    }) {
-        let text = serde_json::to_string_pretty(settings).unwrap_or_default();
+    if let Some(folder) = data.folders.first() {
+        let text = serde_json::to_string_pretty(&folder.meta.settings).unwrap_or_default();
         let _ = writeln!(
             h,
             "<h3>Run settings <span class=\"note\">from <code>{}</code></span></h3>\n<pre>{}</pre>",
-            escape(&folder.path.join("meta.json").display().to_string()),
+            escape(
+                &folder
+                    .path
+                    .join(crate::logs::META_FILE)
+                    .display()
+                    .to_string()
+            ),
             escape(&text)
         );
     }

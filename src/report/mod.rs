@@ -120,7 +120,10 @@ fn load_analysis(
 ) -> Result<(stats::Analysis, AnalysisSource), ReportError> {
     let effects = dir.join("effects.csv");
     let modified = |p: &Path| std::fs::metadata(p).and_then(|m| m.modified()).ok();
-    let reason = match (modified(&effects), modified(&dir.join("summary.csv"))) {
+    let reason = match (
+        modified(&effects),
+        modified(&dir.join(crate::logs::SUMMARY_FILE)),
+    ) {
         (None, _) => "effects.csv is missing".to_string(),
         (Some(e), Some(s)) if e < s => "effects.csv is older than summary.csv".to_string(),
         _ => {

@@ -62,12 +62,10 @@ pub enum StatsError {
         #[source]
         source: csv::Error,
     },
-    #[error("{} is empty (no header line)", path.display())]
-    Empty { path: PathBuf },
+    #[error(transparent)]
+    Log(#[from] crate::logs::LogError),
     #[error("{} has a header but no runs", path.display())]
     NoRuns { path: PathBuf },
-    #[error("{} has no column `{column}`", path.display())]
-    MissingColumn { path: PathBuf, column: &'static str },
     #[error("{}, line {line}: {column} `{value}` is not {expected}", path.display())]
     BadValue {
         path: PathBuf,
@@ -82,7 +80,9 @@ pub enum StatsError {
 
 /// A parameter of the sweep whose values are compared (SPEC §6, §7). Deserialized by its
 /// [`Parameter::name`], as `reference/paper.toml` names it.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, serde::Deserialize)]
+#[derive(
+    Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, serde::Serialize, serde::Deserialize,
+)]
 #[serde(rename_all = "lowercase")]
 pub enum Parameter {
     Resolution,
@@ -154,7 +154,7 @@ impl Parameter {
             Parameter::Sigma => &run.sigma,
             Parameter::Selection => run.selection(),
             Parameter::Bounds => run.bounds(),
-            Parameter::Mutation => &run.mutation,
+            Parameter::Mutation => run.mutation.name(),
         }
     }
 
@@ -169,7 +169,9 @@ impl Parameter {
 }
 
 /// What a comparison measures. Deserialized by its [`Measure::name`].
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, serde::Deserialize)]
+#[derive(
+    Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, serde::Serialize, serde::Deserialize,
+)]
 #[serde(rename_all = "lowercase")]
 pub enum Measure {
     /// Pareto delta d_ab over (precision, coverage), the paper's Table III.
@@ -295,7 +297,7 @@ pub const OUTPUT_FILES: [&str; 3] = ["effects.csv", "effects.md", "effects.tex"]
 /// `dir/effects.tex`, each atomically (temporary file, then rename). The sweep calls this
 /// at its end; `gaitmap analyze` is a thin wrapper.
 pub fn analyze_dir(dir: &Path, options: &AnalyzeOptions) -> Result<Analysis, StatsError> {
-    let runs = read_summary(&dir.join("summary.csv"))?;
+    let runs = read_summary(&dir.join(crate::logs::SUMMARY_FILE))?;
     let analysis = analyze(&runs, options)?;
     let csv = render_csv(&analysis);
     let outputs = [csv, render_markdown(&analysis), render_latex(&analysis)];
@@ -536,7 +538,7 @@ mod tests {
             resolution_cells: resolution,
             sigma: sigma.into(),
             sigma_value: sigma.parse().unwrap(),
-            mutation: mutation.into(),
+            mutation: mutation.parse().unwrap(),
             precision: p,
             coverage: c,
             reliability: p * c,

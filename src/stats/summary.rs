@@ -1,27 +1,18 @@
-//! Reading a sweep's `summary.csv`: one row per run with its parameters and final measures
-//! (SPEC §5, §6). Columns are found by header name, extra columns are ignored. This module
-//! only parses and validates; it knows nothing about comparisons.
+//! The runs the statistics compare: a sweep's `summary.csv` rows
+//! ([`crate::logs::SummaryRow`], read by [`crate::logs::read_summary`]) with the parameter
+//! values spelled as the tables name them, validated for analysis. This module only
+//! converts and validates; it knows nothing about comparisons.
 
-use std::io::Read;
 use std::path::{Path, PathBuf};
 
 use super::StatsError;
-
-/// The columns analysis needs; any others in the file are ignored.
-pub const REQUIRED_COLUMNS: [&str; 7] = [
-    "robot",
-    "resolution",
-    "sigma",
-    "mutation",
-    "precision",
-    "coverage",
-    "reliability",
-];
+use crate::logs::{self, SummaryRow};
+use crate::mutation::MutationOperator;
 
 /// The final state of one run, as far as the statistics of SPEC §7 need it.
 ///
-/// Parameter values are kept as the strings in the file (they name the table rows); the
-/// numeric ones are also parsed, for validation and for ordering.
+/// Parameter values are kept as the strings the tables show (as `summary.csv` spells
+/// them); the numeric ones are kept as numbers too, for ordering.
 #[derive(Debug, Clone, PartialEq)]
 pub struct RunSummary {
     pub robot: String,
@@ -29,119 +20,89 @@ pub struct RunSummary {
     pub resolution_cells: u32,
     pub sigma: String,
     pub sigma_value: f64,
-    /// Mutation operator name, `selection-bounds`, e.g. `some-soft` (SPEC §5).
-    pub mutation: String,
+    pub mutation: MutationOperator,
     pub precision: f64,
     pub coverage: f64,
     pub reliability: f64,
 }
 
 impl RunSummary {
-    /// The selection half of the operator name (`all` or `some`).
-    pub fn selection(&self) -> &str {
-        self.mutation.split_once('-').map_or("", |(s, _)| s)
+    /// The selection half of the operator (`all` or `some`).
+    pub fn selection(&self) -> &'static str {
+        self.mutation.selection().name()
     }
 
-    /// The bounds half of the operator name (`hard` or `soft`).
-    pub fn bounds(&self) -> &str {
-        self.mutation.split_once('-').map_or("", |(_, b)| b)
+    /// The bounds half of the operator (`hard` or `soft`).
+    pub fn bounds(&self) -> &'static str {
+        self.mutation.bounds().name()
+    }
+
+    /// A summary row for analysis, or why it cannot be one (`line` names it).
+    pub fn from_row(row: &SummaryRow, path: &Path, line: usize) -> Result<RunSummary, StatsError> {
+        let bad =
+            |column: &'static str, value: String, expected: &'static str| StatsError::BadValue {
+                path: path.to_path_buf(),
+                line: line as u64,
+                column: column.to_string(),
+                value,
+                expected,
+            };
+        if row.robot.is_empty() {
+            return Err(bad("robot", String::new(), "a robot name"));
+        }
+        if row.resolution == 0 {
+            return Err(bad("resolution", "0".into(), "a positive integer"));
+        }
+        for (column, value) in [
+            ("sigma", row.sigma),
+            ("precision", row.precision),
+            ("coverage", row.coverage),
+            ("reliability", row.reliability),
+        ] {
+            if !value.is_finite() {
+                return Err(bad(column, value.to_string(), "a finite number"));
+            }
+        }
+        Ok(RunSummary {
+            robot: row.robot.clone(),
+            resolution: row.resolution.to_string(),
+            resolution_cells: row.resolution,
+            sigma: row.sigma.to_string(),
+            sigma_value: row.sigma,
+            mutation: row.mutation,
+            precision: row.precision,
+            coverage: row.coverage,
+            reliability: row.reliability,
+        })
     }
 }
 
-/// Reads `path` (a `summary.csv`).
+/// Reads `path` (a `summary.csv`) for analysis: at least one run, every value usable.
 pub fn read_summary(path: &Path) -> Result<Vec<RunSummary>, StatsError> {
-    let file = std::fs::File::open(path).map_err(|source| StatsError::Io {
-        path: path.to_path_buf(),
-        source,
-    })?;
-    parse_summary(file, path)
+    let rows = logs::read_summary(path)?;
+    from_rows(&rows, path)
 }
 
-/// Parses summary CSV text from `reader`; `path` only names the source in errors.
-pub fn parse_summary<R: Read>(reader: R, path: &Path) -> Result<Vec<RunSummary>, StatsError> {
-    let csv_error = |source| StatsError::Csv {
-        path: path.to_path_buf(),
-        source,
-    };
-    let mut reader = csv::ReaderBuilder::new()
-        .trim(csv::Trim::All)
-        .from_reader(reader);
-    let headers = reader.headers().map_err(csv_error)?.clone();
-    if headers.is_empty() || headers.iter().all(str::is_empty) {
-        return Err(StatsError::Empty {
-            path: path.to_path_buf(),
-        });
-    }
-    let mut index = [0usize; REQUIRED_COLUMNS.len()];
-    for (slot, name) in index.iter_mut().zip(REQUIRED_COLUMNS) {
-        *slot =
-            headers
-                .iter()
-                .position(|h| h == name)
-                .ok_or_else(|| StatsError::MissingColumn {
-                    path: path.to_path_buf(),
-                    column: name,
-                })?;
-    }
-    let [
-        robot,
-        resolution,
-        sigma,
-        mutation,
-        precision,
-        coverage,
-        reliability,
-    ] = index;
+/// [`read_summary`] of CSV text from `reader`; `path` only names the source in errors.
+pub fn parse_summary<R: std::io::Read>(
+    reader: R,
+    path: &Path,
+) -> Result<Vec<RunSummary>, StatsError> {
+    let rows = logs::parse_summary(reader, path)?;
+    from_rows(&rows, path)
+}
 
-    let mut runs = Vec::new();
-    for record in reader.records() {
-        let record = record.map_err(csv_error)?;
-        let line = record.position().map_or(0, |p| p.line());
-        let field = |column: usize| record.get(column).unwrap_or("");
-        let bad = |column: usize, what: &'static str| StatsError::BadValue {
-            path: path.to_path_buf(),
-            line,
-            column: headers.get(column).unwrap_or("").to_string(),
-            value: field(column).to_string(),
-            expected: what,
-        };
-        let number = |column: usize| -> Result<f64, StatsError> {
-            field(column)
-                .parse::<f64>()
-                .ok()
-                .filter(|v| v.is_finite())
-                .ok_or_else(|| bad(column, "a finite number"))
-        };
-        let mutation_name = field(mutation);
-        match mutation_name.split_once('-') {
-            Some((s, b)) if !s.is_empty() && !b.is_empty() => {}
-            _ => return Err(bad(mutation, "an operator name like some-soft")),
-        }
-        if field(robot).is_empty() {
-            return Err(bad(robot, "a robot name"));
-        }
-        runs.push(RunSummary {
-            robot: field(robot).to_string(),
-            resolution: field(resolution).to_string(),
-            resolution_cells: field(resolution)
-                .parse::<u32>()
-                .ok()
-                .filter(|&r| r > 0)
-                .ok_or_else(|| bad(resolution, "a positive integer"))?,
-            sigma: field(sigma).to_string(),
-            sigma_value: number(sigma)?,
-            mutation: mutation_name.to_string(),
-            precision: number(precision)?,
-            coverage: number(coverage)?,
-            reliability: number(reliability)?,
-        });
-    }
-    if runs.is_empty() {
+fn from_rows(rows: &[SummaryRow], path: &Path) -> Result<Vec<RunSummary>, StatsError> {
+    if rows.is_empty() {
         return Err(StatsError::NoRuns {
             path: PathBuf::from(path),
         });
     }
-    Ok(runs)
+    // Line 1 is the header.
+    rows.iter()
+        .enumerate()
+        .map(|(i, row)| RunSummary::from_row(row, path, i + 2))
+        .collect()
 }
 
 #[cfg(test)]
@@ -170,6 +131,7 @@ mod tests {
         assert_eq!(r.sigma, "0.4");
         assert_eq!(r.sigma_value, 0.4);
         assert_eq!((r.selection(), r.bounds()), ("some", "soft"));
+        assert_eq!(r.mutation, MutationOperator::SomeSoft);
         assert_eq!((r.precision, r.coverage, r.reliability), (1.5, 0.25, 0.375));
     }
 
@@ -187,13 +149,7 @@ mod tests {
     fn a_missing_column_is_named() {
         let text = "robot,resolution,mutation,sigma,precision,reliability\nr,5,all-hard,0.1,1,1\n";
         let err = parse(text).unwrap_err();
-        assert!(matches!(
-            err,
-            StatsError::MissingColumn {
-                column: "coverage",
-                ..
-            }
-        ));
+        assert!(matches!(err, StatsError::Log(_)), "{err:?}");
         assert!(err.to_string().contains("coverage"), "{err}");
     }
 
@@ -212,17 +168,28 @@ mod tests {
 
     #[test]
     fn nan_and_bad_names_are_rejected() {
-        let nan = format!("{HEADER}\nr,7,some-soft,0.4,2,9,1,b,NaN,0.2,0.3,1,1,1,1\n");
+        let nan = format!("{HEADER}\nr,7,some-soft,0.4,2,9,1,budget,NaN,0.2,0.3,1,1,1,1\n");
         assert!(matches!(parse(&nan), Err(StatsError::BadValue { .. })));
-        let op = format!("{HEADER}\nr,7,gaussian,0.4,2,9,1,b,1,0.2,0.3,1,1,1,1\n");
-        assert!(matches!(parse(&op), Err(StatsError::BadValue { .. })));
-        let res = format!("{HEADER}\nr,7.5,all-soft,0.4,2,9,1,b,1,0.2,0.3,1,1,1,1\n");
-        assert!(matches!(parse(&res), Err(StatsError::BadValue { .. })));
+        for (text, column) in [
+            (
+                format!("{HEADER}\nr,7,gaussian,0.4,2,9,1,budget,1,0.2,0.3,1,1,1,1\n"),
+                "mutation",
+            ),
+            (
+                format!("{HEADER}\nr,7.5,all-soft,0.4,2,9,1,budget,1,0.2,0.3,1,1,1,1\n"),
+                "resolution",
+            ),
+        ] {
+            let err = parse(&text).unwrap_err();
+            assert!(matches!(err, StatsError::Log(_)), "{err:?}");
+            let msg = err.to_string();
+            assert!(msg.contains("line 2") && msg.contains(column), "{msg}");
+        }
     }
 
     #[test]
     fn empty_input_and_header_only_are_errors() {
-        assert!(matches!(parse(""), Err(StatsError::Empty { .. })));
+        assert!(parse("").unwrap_err().to_string().contains("empty"));
         assert!(matches!(
             parse(&format!("{HEADER}\n")),
             Err(StatsError::NoRuns { .. })

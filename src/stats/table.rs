@@ -5,55 +5,92 @@
 
 use std::fmt::Write;
 
+use super::bootstrap::Interval;
 use super::order::Notation;
-use super::{Analysis, Comparison, EffectTable, Measure};
+use super::{Analysis, AnalyzeOptions, Comparison, EffectTable, Measure, Parameter};
+use crate::logs::format;
 
-/// The header of effects.csv.
-pub const CSV_COLUMNS: [&str; 16] = [
-    "parameter",
-    "a",
-    "b",
-    "measure",
-    "delta",
-    "ci_low",
-    "ci_high",
-    "q25",
-    "q75",
-    "significant",
-    "groups",
-    "n_a",
-    "n_b",
-    "grouped_by",
-    "confidence",
-    "resamples",
-];
+/// One row of `effects.csv`: a comparison, its interval, how it was stratified and the
+/// analysis options. Written by [`render_csv`], read back by the report.
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct EffectRow {
+    pub parameter: Parameter,
+    pub a: String,
+    pub b: String,
+    pub measure: Measure,
+    #[serde(serialize_with = "format::float")]
+    pub delta: f64,
+    #[serde(serialize_with = "format::float")]
+    pub ci_low: f64,
+    #[serde(serialize_with = "format::float")]
+    pub ci_high: f64,
+    #[serde(serialize_with = "format::float")]
+    pub q25: f64,
+    #[serde(serialize_with = "format::float")]
+    pub q75: f64,
+    pub significant: bool,
+    pub groups: usize,
+    pub n_a: usize,
+    pub n_b: usize,
+    /// The stratification factors, `+`-separated (e.g. `robot+sigma`).
+    pub grouped_by: String,
+    #[serde(serialize_with = "format::float")]
+    pub confidence: f64,
+    pub resamples: usize,
+}
+
+impl EffectRow {
+    pub fn new(c: &Comparison, options: &AnalyzeOptions) -> EffectRow {
+        let i = &c.interval;
+        EffectRow {
+            parameter: c.parameter,
+            a: c.a.clone(),
+            b: c.b.clone(),
+            measure: c.measure,
+            delta: c.delta,
+            ci_low: i.low,
+            ci_high: i.high,
+            q25: i.q25,
+            q75: i.q75,
+            significant: c.significant,
+            groups: c.groups,
+            n_a: c.n_a,
+            n_b: c.n_b,
+            grouped_by: c.parameter.grouping().replace(", ", "+"),
+            confidence: options.confidence,
+            resamples: options.resamples,
+        }
+    }
+
+    /// The comparison this row records.
+    pub fn comparison(&self) -> Comparison {
+        Comparison {
+            parameter: self.parameter,
+            a: self.a.clone(),
+            b: self.b.clone(),
+            measure: self.measure,
+            delta: self.delta,
+            interval: Interval {
+                low: self.ci_low,
+                high: self.ci_high,
+                q25: self.q25,
+                q75: self.q75,
+            },
+            significant: self.significant,
+            groups: self.groups,
+            n_a: self.n_a,
+            n_b: self.n_b,
+        }
+    }
+}
 
 /// effects.csv: one row per comparison, full precision.
 pub fn render_csv(analysis: &Analysis) -> String {
     let mut w = csv::Writer::from_writer(Vec::new());
     let memory = "writing CSV to memory cannot fail";
-    w.write_record(CSV_COLUMNS).expect(memory);
     for c in analysis.comparisons() {
-        let i = &c.interval;
-        w.write_record([
-            c.parameter.name().to_string(),
-            c.a.clone(),
-            c.b.clone(),
-            c.measure.name().to_string(),
-            c.delta.to_string(),
-            i.low.to_string(),
-            i.high.to_string(),
-            i.q25.to_string(),
-            i.q75.to_string(),
-            c.significant.to_string(),
-            c.groups.to_string(),
-            c.n_a.to_string(),
-            c.n_b.to_string(),
-            c.parameter.grouping().replace(", ", "+"),
-            analysis.options.confidence.to_string(),
-            analysis.options.resamples.to_string(),
-        ])
-        .expect(memory);
+        w.serialize(EffectRow::new(c, &analysis.options))
+            .expect(memory);
     }
     String::from_utf8(w.into_inner().expect(memory)).expect("CSV of UTF-8 strings is UTF-8")
 }

@@ -188,7 +188,7 @@ pub fn write_figures(
                 caption: format!(
                     "Final map of {robot}'s best run (highest final reliability, then \
                      QD-score): {}, runs/{name}. Colour: the elite's fitness; grey: empty cell.",
-                    best.identity.describe()
+                    data::describe(best.spec())
                 ),
                 size: (0, 0),
             },
@@ -196,16 +196,16 @@ pub fn write_figures(
                 title: format!("{robot}: final map of the best run"),
                 subtitle: format!(
                     "{}; G = {:.3}, C = {:.3}, P = {:.3}, QD-score {:.2} after {} evaluations",
-                    best.identity.describe(),
+                    data::describe(best.spec()),
                     l.reliability,
                     l.coverage,
                     l.precision,
                     l.qd_score,
                     l.evaluations
                 ),
-                resolution: best.identity.resolution as usize,
-                turn_rate_extent: best.turn_rate_extent,
-                forward_speed_extent: best.forward_speed_extent,
+                resolution: best.spec().resolution as usize,
+                turn_rate_extent: best.meta.settings.map_elites.turn_rate_extent,
+                forward_speed_extent: best.meta.settings.map_elites.forward_speed_extent,
                 cells,
             }),
         ));
@@ -332,7 +332,9 @@ fn coverage_precision(
                     let folders: Vec<&RunFolder> = data
                         .folders
                         .iter()
-                        .filter(|f| &f.identity.robot == robot && f.identity.value(parameter) == *v)
+                        .filter(|f| {
+                            &f.spec().robot == robot && data::value(f.spec(), parameter) == *v
+                        })
                         .collect();
                     let trace = mean_trace(&folders);
                     let marks =
@@ -377,7 +379,7 @@ fn mean_trace(folders: &[&RunFolder]) -> Vec<Point> {
 fn best_run<'a>(folders: &'a [RunFolder], robot: &str) -> Option<&'a RunFolder> {
     folders
         .iter()
-        .filter(|f| f.identity.robot == robot && f.path.join("archive.csv").is_file())
+        .filter(|f| f.spec().robot == robot && f.path.join(crate::logs::ARCHIVE_FILE).is_file())
         .max_by(|a, b| {
             a.last
                 .reliability

@@ -1,0 +1,660 @@
+//! What a run leaves on disk and how a sweep reads it back.
+//!
+//! A run folder holds `progress.csv` (one row per evaluation, streamed into a temporary
+//! file and renamed when the run ends), `archive.csv` (the final map), `meta.json`
+//! (resolved configuration, versions, host, times) and `done.json`, the completion marker,
+//! written last. Every file appears under its final name only when complete, and
+//! `done.json` records the others' sizes, so a folder is finished exactly when its marker
+//! reads back and agrees with the files beside it ([`Done::read_valid`]). The sweep's
+//! `summary.csv` is rebuilt from the markers ([`write_summary`]).
+//!
+//! Each file format has one typed definition here — [`ProgressRow`], [`ArchiveRow`],
+//! [`Meta`], [`Done`], [`SummaryRow`] — used by the writers and by every reader (resume,
+//! merge, statistics, report), so a renamed column is a compile error, not a silent
+//! mismatch. The file names are defined here too.
+
+pub mod format;
+
+use std::fs::File;
+use std::io::BufWriter;
+use std::path::{Path, PathBuf};
+use std::time::SystemTime;
+
+use serde::{Deserialize, Serialize};
+
+use crate::archive::Archive;
+use crate::config::RunSettings;
+use crate::controller::Gene;
+use crate::fsutil::write_atomically;
+use crate::identity::{RunOutcome, RunSpec, Step, StopReason};
+use crate::provenance::{git_commit, host_name, peak_rss_kib, rfc3339};
+
+pub const PROGRESS_FILE: &str = "progress.csv";
+pub const ARCHIVE_FILE: &str = "archive.csv";
+pub const META_FILE: &str = "meta.json";
+pub const DONE_FILE: &str = "done.json";
+pub const SUMMARY_FILE: &str = "summary.csv";
+/// The streamed progress log's name until the run ends.
+const PROGRESS_PARTIAL: &str = ".progress.csv.partial";
+
+#[derive(Debug, thiserror::Error)]
+pub enum LogError {
+    #[error("cannot write {}: {source}", path.display())]
+    Write {
+        path: PathBuf,
+        source: std::io::Error,
+    },
+    #[error("cannot read {}: {source}", path.display())]
+    Read {
+        path: PathBuf,
+        source: std::io::Error,
+    },
+    #[error("{} is not a valid {what}: {message}", path.display())]
+    Invalid {
+        path: PathBuf,
+        what: &'static str,
+        message: String,
+    },
+}
+
+/// One row of `progress.csv`: the map's measures after an evaluation, the candidate's
+/// descriptors and what became of it.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct ProgressRow {
+    pub evaluation: u64,
+    #[serde(serialize_with = "format::float")]
+    pub coverage: f64,
+    #[serde(serialize_with = "format::float")]
+    pub precision: f64,
+    #[serde(serialize_with = "format::float")]
+    pub reliability: f64,
+    #[serde(serialize_with = "format::float")]
+    pub qd_score: f64,
+    /// The candidate's fitness and descriptors.
+    #[serde(serialize_with = "format::float")]
+    pub fitness: f64,
+    #[serde(serialize_with = "format::float")]
+    pub turn_rate: f64,
+    #[serde(serialize_with = "format::float")]
+    pub forward_speed: f64,
+    /// The candidate's cell (empty for NaN descriptors).
+    pub cell: Option<usize>,
+    #[serde(
+        serialize_with = "format::flag",
+        deserialize_with = "format::read_flag"
+    )]
+    pub inserted: bool,
+    #[serde(
+        serialize_with = "format::flag",
+        deserialize_with = "format::read_flag"
+    )]
+    pub tilted: bool,
+    #[serde(
+        serialize_with = "format::flag",
+        deserialize_with = "format::read_flag"
+    )]
+    pub unstable: bool,
+}
+
+impl ProgressRow {
+    pub fn new(step: &Step) -> ProgressRow {
+        let m = &step.measures;
+        let b = &step.result.behaviour;
+        ProgressRow {
+            evaluation: step.evaluation,
+            coverage: m.coverage,
+            precision: m.precision,
+            reliability: m.reliability,
+            qd_score: m.qd_score,
+            fitness: b.fitness,
+            turn_rate: b.turn_rate,
+            forward_speed: b.forward_speed,
+            cell: step.cell,
+            inserted: step.inserted,
+            tilted: step.result.tilted,
+            unstable: step.result.unstable,
+        }
+    }
+}
+
+/// One row of `archive.csv`: a filled cell, its grid coordinates, the elite's descriptors,
+/// fitness and genome (one column per gene, named as in `gaitmap genome`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ArchiveRow {
+    pub cell: usize,
+    pub turn_index: usize,
+    pub forward_index: usize,
+    #[serde(serialize_with = "format::float")]
+    pub turn_rate: f64,
+    #[serde(serialize_with = "format::float")]
+    pub forward_speed: f64,
+    #[serde(serialize_with = "format::float")]
+    pub fitness: f64,
+    /// The gene columns, in genome order (the last columns of the row).
+    #[serde(serialize_with = "format::floats")]
+    pub genome: Vec<f64>,
+}
+
+impl ArchiveRow {
+    /// The columns before the genes, in the order of the fields above.
+    pub const FIXED_COLUMNS: [&'static str; 6] = [
+        "cell",
+        "turn_index",
+        "forward_index",
+        "turn_rate",
+        "forward_speed",
+        "fitness",
+    ];
+}
+
+/// One row of `summary.csv`: a finished run's identity and final measures. The analysis
+/// needs the parameters and the three measures; the other columns may be absent in a
+/// summary written by another tool.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct SummaryRow {
+    pub robot: String,
+    pub resolution: u32,
+    pub mutation: crate::mutation::MutationOperator,
+    #[serde(serialize_with = "format::float")]
+    pub sigma: f64,
+    #[serde(default)]
+    pub run: Option<u32>,
+    #[serde(default)]
+    pub seed: Option<u64>,
+    #[serde(default)]
+    pub evaluations: Option<u64>,
+    #[serde(default)]
+    pub stop_reason: Option<StopReason>,
+    #[serde(serialize_with = "format::float")]
+    pub precision: f64,
+    #[serde(serialize_with = "format::float")]
+    pub coverage: f64,
+    #[serde(serialize_with = "format::float")]
+    pub reliability: f64,
+    #[serde(default, serialize_with = "format::option_float")]
+    pub qd_score: Option<f64>,
+    #[serde(default, serialize_with = "format::option_float")]
+    pub max_fitness: Option<f64>,
+    #[serde(default)]
+    pub unstable_evaluations: Option<u64>,
+    #[serde(default, serialize_with = "format::option_millis")]
+    pub wall_s: Option<f64>,
+}
+
+fn write_err(path: &Path) -> impl FnOnce(std::io::Error) -> LogError + '_ {
+    move |source| LogError::Write {
+        path: path.to_path_buf(),
+        source,
+    }
+}
+
+fn csv_err(path: &Path) -> impl FnOnce(csv::Error) -> LogError + '_ {
+    move |e| LogError::Write {
+        path: path.to_path_buf(),
+        source: std::io::Error::other(e),
+    }
+}
+
+fn atomically(path: &Path, bytes: &[u8]) -> Result<(), LogError> {
+    write_atomically(path, bytes).map_err(write_err(path))
+}
+
+/// `progress.csv`, streamed row by row through a fixed-size buffer.
+pub struct ProgressLog {
+    writer: csv::Writer<BufWriter<File>>,
+    partial: PathBuf,
+    path: PathBuf,
+}
+
+impl ProgressLog {
+    pub fn create(dir: &Path) -> Result<ProgressLog, LogError> {
+        let partial = dir.join(PROGRESS_PARTIAL);
+        let file = File::create(&partial).map_err(write_err(&partial))?;
+        // The header comes from ProgressRow's field names with the first row.
+        let writer = csv::Writer::from_writer(BufWriter::new(file));
+        Ok(ProgressLog {
+            writer,
+            partial,
+            path: dir.join(PROGRESS_FILE),
+        })
+    }
+
+    pub fn write(&mut self, step: &Step) -> Result<(), LogError> {
+        self.writer
+            .serialize(ProgressRow::new(step))
+            .map_err(csv_err(&self.partial))
+    }
+
+    /// Flushes, syncs and renames the log to `progress.csv`.
+    pub fn finish(self) -> Result<(), LogError> {
+        let ProgressLog {
+            writer,
+            partial,
+            path,
+            ..
+        } = self;
+        let buffered = writer.into_inner().map_err(|e| LogError::Write {
+            path: partial.clone(),
+            source: std::io::Error::other(e.to_string()),
+        })?;
+        let file = buffered.into_inner().map_err(|e| LogError::Write {
+            path: partial.clone(),
+            source: e.into_error(),
+        })?;
+        file.sync_all().map_err(write_err(&partial))?;
+        drop(file);
+        std::fs::rename(&partial, &path).map_err(write_err(&path))
+    }
+}
+
+/// `archive.csv`: one [`ArchiveRow`] per filled cell, in cell order.
+pub fn write_archive(dir: &Path, archive: &Archive, layout: &[Gene]) -> Result<(), LogError> {
+    let path = dir.join(ARCHIVE_FILE);
+    // The gene columns are named after the genome layout, so the header is written by
+    // hand: the fixed columns, then the genes.
+    let mut w = csv::WriterBuilder::new()
+        .has_headers(false)
+        .from_writer(Vec::new());
+    let header = ArchiveRow::FIXED_COLUMNS
+        .iter()
+        .map(|s| s.to_string())
+        .chain(layout.iter().map(|g| g.name.clone()));
+    w.write_record(header).map_err(csv_err(&path))?;
+    for (cell, e) in archive.elites() {
+        let (turn_index, forward_index) = archive.grid().coordinates(cell);
+        let row = ArchiveRow {
+            cell,
+            turn_index,
+            forward_index,
+            turn_rate: e.turn_rate,
+            forward_speed: e.forward_speed,
+            fitness: e.fitness,
+            genome: e.genome.clone(),
+        };
+        w.serialize(&row).map_err(csv_err(&path))?;
+    }
+    let bytes = w.into_inner().map_err(|e| LogError::Write {
+        path: path.clone(),
+        source: std::io::Error::other(e.to_string()),
+    })?;
+    atomically(&path, &bytes)
+}
+
+/// Reads `dir/archive.csv` (see [`write_archive`]): its rows and the gene names of its
+/// header.
+pub fn read_archive(dir: &Path) -> Result<(Vec<ArchiveRow>, Vec<String>), LogError> {
+    let path = dir.join(ARCHIVE_FILE);
+    let invalid = |message: String| LogError::Invalid {
+        path: path.clone(),
+        what: "archive.csv",
+        message,
+    };
+    let mut reader = csv::ReaderBuilder::new()
+        .trim(csv::Trim::All)
+        .from_path(&path)
+        .map_err(|e| read_or_invalid(&path, "archive.csv", e))?;
+    let headers = reader
+        .headers()
+        .map_err(|e| read_or_invalid(&path, "archive.csv", e))?
+        .clone();
+    let fixed: Vec<&str> = headers
+        .iter()
+        .take(ArchiveRow::FIXED_COLUMNS.len())
+        .collect();
+    if fixed != ArchiveRow::FIXED_COLUMNS {
+        return Err(invalid(format!(
+            "its first columns are {fixed:?}, not {:?}",
+            ArchiveRow::FIXED_COLUMNS
+        )));
+    }
+    let genes: Vec<String> = headers
+        .iter()
+        .skip(ArchiveRow::FIXED_COLUMNS.len())
+        .map(String::from)
+        .collect();
+    let mut rows = Vec::new();
+    for record in reader.records() {
+        let record = record.map_err(|e| read_or_invalid(&path, "archive.csv", e))?;
+        // By position: the genes are the trailing fields.
+        let row: ArchiveRow = record
+            .deserialize(None)
+            .map_err(|e| invalid(row_error(&e, &headers, &record)))?;
+        if row.genome.len() != genes.len() {
+            return Err(invalid(format!(
+                "line {}: {} genes, the header names {}",
+                record.position().map_or(0, |p| p.line()),
+                row.genome.len(),
+                genes.len()
+            )));
+        }
+        rows.push(row);
+    }
+    Ok((rows, genes))
+}
+
+/// A CSV error while reading `path`: an I/O error stays one, anything else means the file
+/// is not what it should be.
+fn read_or_invalid(path: &Path, what: &'static str, e: csv::Error) -> LogError {
+    if e.is_io_error() {
+        match e.into_kind() {
+            csv::ErrorKind::Io(source) => LogError::Read {
+                path: path.to_path_buf(),
+                source,
+            },
+            _ => unreachable!("checked is_io_error"),
+        }
+    } else {
+        LogError::Invalid {
+            path: path.to_path_buf(),
+            what,
+            message: e.to_string(),
+        }
+    }
+}
+
+/// Why a CSV row does not deserialise, in words for people: its line and, by header
+/// name, the column and the value that is wrong, or the column the header lacks.
+pub fn row_error(
+    e: &csv::Error,
+    headers: &csv::StringRecord,
+    record: &csv::StringRecord,
+) -> String {
+    let line = e.position().or(record.position()).map_or(0, |p| p.line());
+    match e.kind() {
+        csv::ErrorKind::Deserialize { err, .. } => match err.field() {
+            Some(i) => format!(
+                "line {line}: {} `{}` is not valid ({})",
+                headers.get(i as usize).unwrap_or("?"),
+                record.get(i as usize).unwrap_or(""),
+                err.kind()
+            ),
+            None => {
+                let text = err.kind().to_string();
+                match text.strip_prefix("missing field ") {
+                    Some(column) => format!("it has no column {column}"),
+                    None => format!("line {line}: {text}"),
+                }
+            }
+        },
+        _ => format!("line {line}: {e}"),
+    }
+}
+
+/// `meta.json`: how the run was made.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Meta {
+    pub run: RunSpec,
+    pub settings: RunSettings,
+    pub gaitmap_version: String,
+    pub git_commit: String,
+    pub mujoco_version: String,
+    pub host: String,
+    /// RFC 3339 UTC.
+    pub started: String,
+    pub ended: String,
+    /// Peak resident memory of the whole process so far (VmHWM), KiB; shared by the
+    /// runs of a sweep process.
+    pub process_peak_rss_kib: Option<u64>,
+}
+
+pub fn write_meta(
+    dir: &Path,
+    spec: &RunSpec,
+    settings: &RunSettings,
+    started: SystemTime,
+    ended: SystemTime,
+) -> Result<(), LogError> {
+    let meta = Meta {
+        run: spec.clone(),
+        settings: settings.clone(),
+        gaitmap_version: env!("CARGO_PKG_VERSION").to_string(),
+        git_commit: git_commit(),
+        mujoco_version: crate::sim::version_string(),
+        host: host_name(),
+        started: rfc3339(started),
+        ended: rfc3339(ended),
+        process_peak_rss_kib: peak_rss_kib(),
+    };
+    let text = serde_json::to_string_pretty(&meta).expect("meta serialises");
+    atomically(&dir.join(META_FILE), format!("{text}\n").as_bytes())
+}
+
+/// Reads `dir/meta.json`.
+pub fn read_meta(dir: &Path) -> Result<Meta, LogError> {
+    let path = dir.join(META_FILE);
+    let text = std::fs::read_to_string(&path).map_err(|source| LogError::Read {
+        path: path.clone(),
+        source,
+    })?;
+    serde_json::from_str(&text).map_err(|e| LogError::Invalid {
+        path,
+        what: "meta.json",
+        message: e.to_string(),
+    })
+}
+
+/// The completion marker `done.json`: the run's identity and settings, its final
+/// measures (the `summary.csv` row) and the sizes of the files it wrote.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Done {
+    pub run: RunSpec,
+    pub settings: RunSettings,
+    pub evaluations: u64,
+    pub stop_reason: StopReason,
+    pub precision: f64,
+    pub coverage: f64,
+    pub reliability: f64,
+    pub qd_score: f64,
+    pub max_fitness: f64,
+    pub unstable_evaluations: u64,
+    pub physics_steps: u64,
+    pub wall_s: f64,
+    /// Byte sizes of progress.csv, archive.csv and meta.json.
+    pub file_bytes: [u64; 3],
+}
+
+/// What [`Done::read_valid`] found in a run folder.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Completion {
+    /// A valid marker for the expected run and settings.
+    Finished(Box<Done>),
+    /// No folder, or no readable, consistent marker: the run must be (re)done.
+    Unfinished,
+    /// A valid marker for a run of this name made with another seed or other settings.
+    OtherSettings,
+}
+
+const LOGGED_FILES: [&str; 3] = [PROGRESS_FILE, ARCHIVE_FILE, META_FILE];
+
+fn file_bytes(dir: &Path) -> Option<[u64; 3]> {
+    let mut sizes = [0; 3];
+    for (s, name) in sizes.iter_mut().zip(LOGGED_FILES) {
+        *s = std::fs::metadata(dir.join(name)).ok()?.len();
+    }
+    Some(sizes)
+}
+
+impl Done {
+    pub fn new(
+        spec: &RunSpec,
+        settings: &RunSettings,
+        outcome: &RunOutcome,
+        wall_s: f64,
+        dir: &Path,
+    ) -> Result<Done, LogError> {
+        let file_bytes = file_bytes(dir).ok_or_else(|| LogError::Read {
+            path: dir.to_path_buf(),
+            source: std::io::Error::other("a log file is missing"),
+        })?;
+        let m = &outcome.measures;
+        Ok(Done {
+            run: spec.clone(),
+            settings: settings.clone(),
+            evaluations: outcome.evaluations,
+            stop_reason: outcome.stop_reason,
+            precision: m.precision,
+            coverage: m.coverage,
+            reliability: m.reliability,
+            qd_score: m.qd_score,
+            max_fitness: outcome.max_fitness,
+            unstable_evaluations: outcome.unstable_evaluations,
+            physics_steps: outcome.physics_steps,
+            wall_s,
+            file_bytes,
+        })
+    }
+
+    pub fn write(&self, dir: &Path) -> Result<(), LogError> {
+        let text = serde_json::to_string_pretty(self).expect("marker serialises");
+        atomically(&dir.join(DONE_FILE), format!("{text}\n").as_bytes())
+    }
+
+    /// Whether `dir` holds the finished run `spec` made with `settings`.
+    pub fn read_valid(dir: &Path, spec: &RunSpec, settings: &RunSettings) -> Completion {
+        let Ok(text) = std::fs::read_to_string(dir.join(DONE_FILE)) else {
+            return Completion::Unfinished;
+        };
+        let Ok(done) = serde_json::from_str::<Done>(&text) else {
+            return Completion::Unfinished;
+        };
+        if file_bytes(dir) != Some(done.file_bytes) {
+            return Completion::Unfinished;
+        }
+        // A whole run of another seed or configuration is never silently replaced.
+        if done.run != *spec || done.settings != *settings {
+            return Completion::OtherSettings;
+        }
+        Completion::Finished(Box::new(done))
+    }
+
+    /// The run's row of `summary.csv`.
+    pub fn summary_row(&self) -> SummaryRow {
+        let r = &self.run;
+        SummaryRow {
+            robot: r.robot.clone(),
+            resolution: r.resolution,
+            mutation: r.mutation,
+            sigma: r.sigma,
+            run: Some(r.run),
+            seed: Some(r.seed),
+            evaluations: Some(self.evaluations),
+            stop_reason: Some(self.stop_reason),
+            precision: self.precision,
+            coverage: self.coverage,
+            reliability: self.reliability,
+            qd_score: Some(self.qd_score),
+            max_fitness: Some(self.max_fitness),
+            unstable_evaluations: Some(self.unstable_evaluations),
+            wall_s: Some(self.wall_s),
+        }
+    }
+}
+
+/// Writes `summary.csv` with one row per finished run, in the order given.
+pub fn write_summary(root: &Path, runs: &[&Done]) -> Result<(), LogError> {
+    let path = root.join(SUMMARY_FILE);
+    let mut w = csv::WriterBuilder::new()
+        .has_headers(false)
+        .from_writer(Vec::new());
+    // The header is written even when there are no rows.
+    w.write_record(summary_columns()).map_err(csv_err(&path))?;
+    for d in runs {
+        w.serialize(d.summary_row()).map_err(csv_err(&path))?;
+    }
+    let bytes = w.into_inner().map_err(|e| LogError::Write {
+        path: path.clone(),
+        source: std::io::Error::other(e.to_string()),
+    })?;
+    atomically(&path, &bytes)
+}
+
+/// The columns of `summary.csv`: [`SummaryRow`]'s field names, in order.
+pub fn summary_columns() -> Vec<String> {
+    field_names::<SummaryRow>()
+}
+
+/// The field names of a row type, in order, as serde sees them (its CSV header).
+fn field_names<T: for<'de> Deserialize<'de>>() -> Vec<String> {
+    use serde::de::{self, Visitor};
+    struct Names(Vec<String>);
+    impl<'de> de::Deserializer<'de> for &mut Names {
+        type Error = de::value::Error;
+        fn deserialize_any<V: Visitor<'de>>(self, _: V) -> Result<V::Value, Self::Error> {
+            Err(de::Error::custom("only structs have field names"))
+        }
+        fn deserialize_struct<V: Visitor<'de>>(
+            self,
+            _name: &'static str,
+            fields: &'static [&'static str],
+            _visitor: V,
+        ) -> Result<V::Value, Self::Error> {
+            self.0 = fields.iter().map(|f| f.to_string()).collect();
+            Err(de::Error::custom("names collected"))
+        }
+        serde::forward_to_deserialize_any! {
+            bool i8 i16 i32 i64 i128 u8 u16 u32 u64 u128 f32 f64 char str string bytes
+            byte_buf option unit unit_struct newtype_struct seq tuple tuple_struct map enum
+            identifier ignored_any
+        }
+    }
+    let mut names = Names(Vec::new());
+    let _ = T::deserialize(&mut names);
+    names.0
+}
+
+/// Reads a `summary.csv`: its rows, by column name (extra columns are ignored). An empty
+/// file, a missing column or a bad value is an error that names the file, the line and
+/// the column.
+pub fn read_summary(path: &Path) -> Result<Vec<SummaryRow>, LogError> {
+    let file = File::open(path).map_err(|source| LogError::Read {
+        path: path.to_path_buf(),
+        source,
+    })?;
+    parse_summary(file, path)
+}
+
+/// [`read_summary`] from any reader; `path` only names the source in errors.
+pub fn parse_summary<R: std::io::Read>(
+    reader: R,
+    path: &Path,
+) -> Result<Vec<SummaryRow>, LogError> {
+    let invalid = |message: String| LogError::Invalid {
+        path: path.to_path_buf(),
+        what: "summary.csv",
+        message,
+    };
+    let mut reader = csv::ReaderBuilder::new()
+        .trim(csv::Trim::All)
+        .from_reader(reader);
+    let headers = reader
+        .headers()
+        .map_err(|e| read_or_invalid(path, "summary.csv", e))?
+        .clone();
+    if headers.iter().all(str::is_empty) {
+        return Err(invalid("it is empty (no header line)".into()));
+    }
+    let mut rows = Vec::new();
+    for record in reader.records() {
+        let record = record.map_err(|e| read_or_invalid(path, "summary.csv", e))?;
+        let row: SummaryRow = record
+            .deserialize(Some(&headers))
+            .map_err(|e| invalid(row_error(&e, &headers, &record)))?;
+        rows.push(row);
+    }
+    Ok(rows)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_summary_header_is_the_row_type() {
+        assert_eq!(
+            summary_columns().join(","),
+            "robot,resolution,mutation,sigma,run,seed,evaluations,stop_reason,precision,\
+             coverage,reliability,qd_score,max_fitness,unstable_evaluations,wall_s"
+        );
+    }
+}
