@@ -25,6 +25,21 @@ use crate::sim::{Model, Simulation};
 use crate::sweep::{Preset, plan};
 
 /// What to measure.
+/// Why a benchmark could not be made.
+#[derive(Debug, thiserror::Error)]
+pub enum BenchError {
+    #[error(transparent)]
+    Run(#[from] RunError),
+    #[error(transparent)]
+    Log(#[from] crate::logs::LogError),
+    /// The bare replay of the pipeline's genomes failed.
+    #[error("the bare mj_step replay failed: {0}")]
+    Replay(RunError),
+    /// The two sides of a measurement did not simulate the same steps.
+    #[error("benchmark sides differ: pipeline {pipeline} steps, raw {raw}")]
+    SidesDiffer { pipeline: u64, raw: u64 },
+}
+
 #[derive(Debug, Clone)]
 pub struct BenchOptions {
     pub robots: Vec<String>,
@@ -108,8 +123,12 @@ impl Replay {
         })
     }
 
-    /// One evaluation's worth of bare steps of `genome`, timed.
+    /// One evaluation's worth of bare steps of `genome`, timed. After an error the replay
+    /// does nothing more: the error is reported when the run ends.
     fn evaluate(&mut self, robot: &str, genome: &[f64]) {
+        if self.error.is_some() {
+            return;
+        }
         let clock = Instant::now();
         let gait = match self.controller.gait(robot, genome) {
             Ok(g) => g,
@@ -147,7 +166,7 @@ fn paired_run(
     settings: &RunSettings,
     seed: u64,
     dir: &Path,
-) -> Result<Paired, RunError> {
+) -> Result<Paired, BenchError> {
     let spec = RunSpec {
         robot: robot.name.to_string(),
         resolution: 9,
@@ -172,16 +191,13 @@ fn paired_run(
     let _ = std::fs::remove_dir_all(dir);
     let replay = replay.into_inner().expect("no panics while held");
     if let Some(e) = replay.error {
-        return Err(e);
+        return Err(BenchError::Replay(e));
     }
     if replay.sim.steps() != done.physics_steps {
-        return Err(RunError::Config(crate::config::ConfigError::Invalid(
-            format!(
-                "benchmark sides differ: pipeline {} steps, raw {}",
-                done.physics_steps,
-                replay.sim.steps()
-            ),
-        )));
+        return Err(BenchError::SidesDiffer {
+            pipeline: done.physics_steps,
+            raw: replay.sim.steps(),
+        });
     }
     Ok(Paired {
         steps: done.physics_steps,
@@ -198,7 +214,7 @@ fn paired_parallel(
     threads: usize,
     seed: u64,
     dir: &Path,
-) -> Result<Vec<Paired>, RunError> {
+) -> Result<Vec<Paired>, BenchError> {
     let barrier = Barrier::new(threads);
     std::thread::scope(|scope| {
         let handles: Vec<_> = (0..threads)
@@ -254,7 +270,7 @@ fn throughput(robot: &str, threads: usize, rounds: &[Vec<Paired>]) -> Throughput
 }
 
 /// Runs the benchmark. `progress` gets one line per finished measurement.
-pub fn run(options: &BenchOptions, progress: &dyn Fn(&str)) -> Result<BenchReport, RunError> {
+pub fn run(options: &BenchOptions, progress: &dyn Fn(&str)) -> Result<BenchReport, BenchError> {
     let tmp = std::env::temp_dir().join(format!("gaitmap-bench-{}", std::process::id()));
     let mut single = Vec::new();
     let mut parallel = Vec::new();
@@ -366,7 +382,7 @@ pub fn run(options: &BenchOptions, progress: &dyn Fn(&str)) -> Result<BenchRepor
 }
 
 /// One worker's resident memory over a long run through the real code path.
-fn memory_trace(name: &str, evaluations: u64, dir: &Path) -> Result<MemoryTrace, RunError> {
+fn memory_trace(name: &str, evaluations: u64, dir: &Path) -> Result<MemoryTrace, BenchError> {
     let (robot, model) = compile_robot(name)?;
     let mut config = Config::default();
     config.map_elites.evaluations = evaluations;

@@ -161,8 +161,16 @@ fn a_fatal_mujoco_error_during_a_step_comes_back_as_an_error() {
         <body pos="0 0 0.1"><joint type="free"/><geom type="box" size="0.1 0.1 0.1"/></body>
         </worldbody></mujoco>"#;
     let m = Arc::new(Model::from_xml("tiny-stack", xml).unwrap());
-    let result = Simulation::new(m).and_then(|mut s| s.step(10));
-    match result {
+    let mut sim = match Simulation::new(m.clone()) {
+        Ok(sim) => sim,
+        // mj_forward in the constructor may already run out of stack.
+        Err(SimError::Runtime(message)) => {
+            assert!(message.to_lowercase().contains("stack"), "{message}");
+            return;
+        }
+        Err(other) => panic!("expected a runtime error, got {other:?}"),
+    };
+    match sim.step(10) {
         Err(SimError::Runtime(message)) => {
             assert!(
                 message.to_lowercase().contains("stack") || message.contains("memory"),
@@ -171,6 +179,23 @@ fn a_fatal_mujoco_error_during_a_step_comes_back_as_an_error() {
         }
         other => panic!("expected a runtime error, got {other:?}"),
     }
+    // The data is now unfit: further steps are refused without calling MuJoCo, and the
+    // steps that failed are not counted.
+    assert!(sim.is_poisoned());
+    assert!(sim.steps() < 10, "{} steps counted", sim.steps());
+    assert!(matches!(sim.step(1), Err(SimError::Poisoned(_))));
+    assert!(matches!(sim.forward(), Err(SimError::Poisoned(_))));
+    // A reset heals it: MuJoCo runs again from the initial state, as the first time
+    // (a step, then out of stack again).
+    let steps = sim.steps();
+    sim.reset().unwrap();
+    assert!(!sim.is_poisoned());
+    assert!(matches!(sim.step(10), Err(SimError::Runtime(_))));
+    assert_eq!(
+        sim.steps(),
+        2 * steps,
+        "the same steps complete after the reset"
+    );
 }
 
 #[test]

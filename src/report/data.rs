@@ -135,7 +135,7 @@ pub struct ArchiveCell {
 }
 
 /// Everything read from a sweep folder.
-#[derive(Debug, Clone)]
+#[derive(Debug)]
 pub struct SweepData {
     pub dir: PathBuf,
     /// One per row of summary.csv.
@@ -147,7 +147,7 @@ pub struct SweepData {
     pub grid: SampleGrid,
     pub folders: Vec<RunFolder>,
     /// Folders with a progress.csv that could not be read, and why.
-    pub unreadable: Vec<(PathBuf, String)>,
+    pub unreadable: Vec<(PathBuf, LogError)>,
     /// The sweep-level configuration file (`sweep.toml`) as written, if present.
     pub sweep_config: Option<(String, String)>,
 }
@@ -176,14 +176,9 @@ pub fn read_sweep(dir: &Path) -> Result<SweepData, ReportError> {
         .sum::<Option<u64>>();
 
     let progress_files = find_progress_files(&dir.join("runs"))?;
-    let metas: Vec<Result<Meta, String>> = progress_files
+    let metas: Vec<Result<Meta, LogError>> = progress_files
         .par_iter()
-        .map(|p| {
-            logs::read_meta(p.parent().expect("a file in a folder")).map_err(|e| match e {
-                LogError::Read { .. } => "no readable meta.json".to_string(),
-                other => other.to_string(),
-            })
-        })
+        .map(|p| logs::read_meta(p.parent().expect("a file in a folder")))
         .collect();
     let budget = metas
         .iter()
@@ -192,7 +187,7 @@ pub fn read_sweep(dir: &Path) -> Result<SweepData, ReportError> {
         .unwrap_or(PAPER_BUDGET);
     let grid = SampleGrid::new(budget);
 
-    let read: Vec<(PathBuf, Result<RunFolder, String>)> = progress_files
+    let read: Vec<(PathBuf, Result<RunFolder, LogError>)> = progress_files
         .par_iter()
         .zip(metas)
         .map(|(p, meta)| {
@@ -249,15 +244,20 @@ fn find_progress_files(runs: &Path) -> Result<Vec<PathBuf>, ReportError> {
 }
 
 /// One run's trace and final measures from its `progress.csv`, sampled at `grid`.
-fn read_folder(folder: &Path, meta: Meta, grid: &SampleGrid) -> Result<RunFolder, String> {
+fn read_folder(folder: &Path, meta: Meta, grid: &SampleGrid) -> Result<RunFolder, LogError> {
     let path = folder.join(logs::PROGRESS_FILE);
+    let invalid = |message: String| LogError::Invalid {
+        path: path.clone(),
+        what: "progress.csv",
+        message,
+    };
     let mut reader = csv::ReaderBuilder::new()
         .trim(csv::Trim::All)
         .from_path(&path)
-        .map_err(|e| format!("progress.csv: {e}"))?;
+        .map_err(|e| invalid(e.to_string()))?;
     let headers = reader
-        .byte_headers()
-        .map_err(|e| format!("progress.csv: {e}"))?
+        .headers()
+        .map_err(|e| invalid(e.to_string()))?
         .clone();
     let samples = &grid.evaluations;
     let mut trace = Trace {
@@ -272,16 +272,16 @@ fn read_folder(folder: &Path, meta: Meta, grid: &SampleGrid) -> Result<RunFolder
         reliability: 0.0,
         qd_score: 0.0,
     };
-    let mut record = csv::ByteRecord::new();
+    let mut record = csv::StringRecord::new();
     let mut rows = 0u64;
     while reader
-        .read_byte_record(&mut record)
-        .map_err(|e| format!("progress.csv: {e}"))?
+        .read_record(&mut record)
+        .map_err(|e| invalid(e.to_string()))?
     {
         rows += 1;
         let row: ProgressRow = record
             .deserialize(Some(&headers))
-            .map_err(|e| format!("progress.csv row {rows}: {e}"))?;
+            .map_err(|e| invalid(logs::row_error(&e, &headers, &record)))?;
         // Samples before this evaluation see the map as it was after the previous row.
         while trace.coverage.len() < samples.len() && samples[trace.coverage.len()] < row.evaluation
         {
@@ -290,7 +290,7 @@ fn read_folder(folder: &Path, meta: Meta, grid: &SampleGrid) -> Result<RunFolder
         }
         let measures = [row.coverage, row.precision, row.reliability, row.qd_score];
         if measures.iter().any(|v| !v.is_finite()) {
-            return Err(format!("progress.csv row {rows}: a measure is not finite"));
+            return Err(invalid(format!("row {rows}: a measure is not finite")));
         }
         last = FinalMeasures {
             evaluations: row.evaluation,
@@ -301,7 +301,7 @@ fn read_folder(folder: &Path, meta: Meta, grid: &SampleGrid) -> Result<RunFolder
         };
     }
     if rows == 0 {
-        return Err("progress.csv has no rows".into());
+        return Err(invalid("it has no rows".into()));
     }
     // Samples at or after the last evaluation: the final map carries forward.
     trace.coverage.resize(samples.len(), last.coverage);

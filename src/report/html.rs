@@ -349,7 +349,7 @@ fn runs_section(h: &mut String, data: &SweepData) {
                 h,
                 "<li><code>{}</code>: {}</li>",
                 escape(&path.display().to_string()),
-                escape(why)
+                escape(&why.to_string())
             );
         }
         h.push_str("</ul>\n");

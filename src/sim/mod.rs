@@ -3,7 +3,10 @@
 //! [`Model`] owns one compiled `mjModel` (shared read-only between threads), and
 //! [`Simulation`] owns one `mjData` stepped through `&mut self` on one thread at a time.
 //! MuJoCo's fatal errors come back as [`SimError`] through the C shim in `shim.c`; its
-//! warnings are counted per simulation. This module knows nothing about robots or gaits.
+//! warnings are counted per simulation. After a fatal error during a step the `mjData` is
+//! not fit to step (MuJoCo's stack mark was not restored): the simulation is poisoned and
+//! refuses to step or compute until [`Simulation::reset`]. This module knows nothing
+//! about robots or gaits.
 
 mod ffi;
 
@@ -19,6 +22,9 @@ pub enum SimError {
     Load { name: String, message: String },
     #[error("MuJoCo error: {0}")]
     Runtime(String),
+    /// A step or computation asked of a simulation that a MuJoCo error left unfit.
+    #[error("the simulation is unusable after an earlier MuJoCo error ({0}); reset it first")]
+    Poisoned(String),
     #[error(
         "MuJoCo library version {library} does not match the headers gaitmap was built with ({header}); rebuild gaitmap"
     )]
@@ -337,13 +343,22 @@ impl Warning {
     }
 }
 
+/// Whether a simulation's `mjData` may be stepped.
+#[derive(Debug, Clone, PartialEq)]
+enum Health {
+    Ready,
+    /// A MuJoCo error (its message) left the data unfit until a reset.
+    Poisoned(String),
+}
+
 /// One running simulation of a model: owns its `mjData`.
 #[derive(Debug)]
 pub struct Simulation {
     model: Arc<Model>,
     data: NonNull<ffi::mjData>,
-    /// Steps taken since creation (MuJoCo's own `time` goes back to 0 on a reset).
+    /// Steps completed since creation (MuJoCo's own `time` goes back to 0 on a reset).
     steps: u64,
+    health: Health,
 }
 
 // SAFETY: an mjData is plain heap memory owned by this value alone; it may move to another
@@ -373,6 +388,7 @@ impl Simulation {
             model,
             data,
             steps: 0,
+            health: Health::Ready,
         };
         sim.forward()?;
         Ok(sim)
@@ -382,10 +398,15 @@ impl Simulation {
         &self.model
     }
 
+    /// Runs a guarded shim call on this simulation's model and data; a MuJoCo error
+    /// poisons the simulation.
     fn guarded(
         &mut self,
         f: impl FnOnce(*const ffi::mjModel, *mut ffi::mjData, *mut c_char) -> c_int,
     ) -> Result<(), SimError> {
+        if let Health::Poisoned(cause) = &self.health {
+            return Err(SimError::Poisoned(cause.clone()));
+        }
         let mut err = [0 as c_char; ERR_LEN];
         let rc = f(
             self.model.ptr.as_ptr(),
@@ -395,17 +416,23 @@ impl Simulation {
         if rc == 0 {
             Ok(())
         } else {
-            Err(SimError::Runtime(message(&err)))
+            let text = message(&err);
+            self.health = Health::Poisoned(text.clone());
+            Err(SimError::Runtime(text))
         }
     }
 
-    /// Advances the simulation by `n` time steps.
+    /// Advances the simulation by `n` time steps. Only completed steps are counted.
     pub fn step(&mut self, n: u32) -> Result<(), SimError> {
         let n_c = c_int::try_from(n).unwrap_or(c_int::MAX);
+        let mut done: c_int = 0;
+        let done_ptr: *mut c_int = &mut done;
         // SAFETY: model and data are valid and belong together (data was made from this
-        // model); &mut self guarantees no other access to data during the call.
-        let r = self.guarded(|m, d, e| unsafe { ffi::gm_step(m, d, n_c, e, ERR_LEN as c_int) });
-        self.steps += u64::from(n);
+        // model); &mut self guarantees no other access to data during the call; done_ptr
+        // points at a live local.
+        let r = self
+            .guarded(|m, d, e| unsafe { ffi::gm_step(m, d, n_c, done_ptr, e, ERR_LEN as c_int) });
+        self.steps += u64::try_from(done).unwrap_or(0);
         r
     }
 
@@ -415,9 +442,17 @@ impl Simulation {
         self.guarded(|m, d, e| unsafe { ffi::gm_forward(m, d, e, ERR_LEN as c_int) })
     }
 
-    /// Resets the state to the model's initial state (MuJoCo's `mj_resetData`).
+    /// Whether a MuJoCo error left this simulation unfit to step until a reset.
+    pub fn is_poisoned(&self) -> bool {
+        matches!(self.health, Health::Poisoned(_))
+    }
+
+    /// Resets the state to the model's initial state (MuJoCo's `mj_resetData`, which
+    /// also rewinds MuJoCo's stack), and so heals a poisoned simulation.
     pub fn reset(&mut self) -> Result<(), SimError> {
-        // SAFETY: as in `step`.
+        self.health = Health::Ready;
+        // SAFETY: as in `step`; mj_resetData rewrites every field it relies on, so it is
+        // sound on data a MuJoCo error interrupted.
         self.guarded(|m, d, e| unsafe { ffi::gm_reset(m, d, e, ERR_LEN as c_int) })?;
         self.forward()
     }

@@ -1,5 +1,6 @@
 /* See shim.h. The error handler longjmps back into the guarded call that is running on
- * the same thread; only C frames lie between setjmp and longjmp. */
+ * the same thread. Only calls into MuJoCo's C engine are guarded, so only C frames lie
+ * between setjmp and longjmp; the XML loader (C++, with locks) is never guarded. */
 #include "shim.h"
 
 #include <setjmp.h>
@@ -9,8 +10,6 @@
 
 static _Thread_local jmp_buf* gm_jump = NULL;
 static _Thread_local char gm_error_msg[1024];
-static _Thread_local char gm_warning_msg[1024];
-static _Thread_local long gm_warning_count = 0;
 
 static void gm_copy(char* dst, int dst_sz, const char* src) {
   if (dst == NULL || dst_sz <= 0) return;
@@ -26,18 +25,14 @@ static void gm_error_handler(const char* msg) {
   abort();
 }
 
-static void gm_warning_handler(const char* msg) {
-  gm_copy(gm_warning_msg, (int)sizeof gm_warning_msg, msg);
-  gm_warning_count++;
-}
+/* Warnings are counted in each mjData (mjData.warning), which is what gaitmap reads; the
+ * handler only keeps MuJoCo from printing them and appending them to MUJOCO_LOG.TXT. */
+static void gm_warning_handler(const char* msg) { (void)msg; }
 
 void gm_install_handlers(void) {
   mju_user_error = gm_error_handler;
   mju_user_warning = gm_warning_handler;
 }
-
-long gm_thread_warning_count(void) { return gm_warning_count; }
-const char* gm_thread_last_warning(void) { return gm_warning_msg; }
 
 #define GM_GUARD_BEGIN(err, err_sz)                 \
   jmp_buf gm_buf;                                   \
@@ -49,49 +44,45 @@ const char* gm_thread_last_warning(void) { return gm_warning_msg; }
   }                                                 \
   gm_jump = &gm_buf;
 
+/* The same, running `on_error` (a statement) before returning from the longjmp. */
+#define GM_GUARD_BEGIN_COUNTED(err, err_sz, on_error) \
+  jmp_buf gm_buf;                                     \
+  jmp_buf* gm_prev = gm_jump;                         \
+  if (setjmp(gm_buf) != 0) {                          \
+    gm_jump = gm_prev;                                \
+    gm_copy(err, err_sz, gm_error_msg);               \
+    on_error;                                         \
+    return 1;                                         \
+  }                                                   \
+  gm_jump = &gm_buf;
+
 #define GM_GUARD_END() gm_jump = gm_prev;
 
 int gm_load_xml(const char* name, const char* xml, int xml_len, mjModel** out,
                 char* err, int err_sz) {
-  /* volatile: these are read after a longjmp back into this frame. */
-  mjVFS* volatile vfs = NULL;
+  /* Not guarded: mj_loadXML is C++ that reports its errors in err and holds a lock a
+   * longjmp would skip. An mju_error inside it (out of memory) ends the process with a
+   * message (gm_error_handler outside a guard). */
+  mjVFS* vfs = NULL;
   *out = NULL;
   gm_copy(err, err_sz, "");
-  {
-    jmp_buf gm_buf;
-    jmp_buf* gm_prev = gm_jump;
-    if (setjmp(gm_buf) != 0) {
-      gm_jump = gm_prev;
-      gm_copy(err, err_sz, gm_error_msg);
-      if (vfs != NULL) {
-        mj_deleteVFS(vfs);
-        free(vfs);
-      }
+  if (xml != NULL) {
+    vfs = (mjVFS*)malloc(sizeof(mjVFS));
+    if (vfs == NULL) {
+      gm_copy(err, err_sz, "out of memory allocating the virtual file system");
       return 1;
     }
-    gm_jump = &gm_buf;
-    if (xml != NULL) {
-      vfs = (mjVFS*)malloc(sizeof(mjVFS));
-      if (vfs == NULL) {
-        gm_jump = gm_prev;
-        gm_copy(err, err_sz, "out of memory allocating the virtual file system");
-        return 1;
-      }
-      mj_defaultVFS(vfs);
-      int rc = mj_makeEmptyFileVFS(vfs, name, xml_len);
-      if (rc != 0) {
-        gm_jump = gm_prev;
-        mj_deleteVFS(vfs);
-        free(vfs);
-        gm_copy(err, err_sz, "could not create the model's entry in MuJoCo's virtual file system");
-        return 1;
-      }
-      int idx = mj_findFileVFS(vfs, name);
-      memcpy(vfs->filedata[idx], xml, (size_t)xml_len);
+    mj_defaultVFS(vfs);
+    if (mj_makeEmptyFileVFS(vfs, name, xml_len) != 0) {
+      mj_deleteVFS(vfs);
+      free(vfs);
+      gm_copy(err, err_sz, "could not create the model's entry in MuJoCo's virtual file system");
+      return 1;
     }
-    *out = mj_loadXML(name, vfs, err, err_sz);
-    gm_jump = gm_prev;
+    int idx = mj_findFileVFS(vfs, name);
+    memcpy(vfs->filedata[idx], xml, (size_t)xml_len);
   }
+  *out = mj_loadXML(name, vfs, err, err_sz);
   if (vfs != NULL) {
     mj_deleteVFS(vfs);
     free(vfs);
@@ -111,10 +102,15 @@ int gm_make_data(const mjModel* m, mjData** out, char* err, int err_sz) {
   return 0;
 }
 
-int gm_step(const mjModel* m, mjData* d, int nstep, char* err, int err_sz) {
-  GM_GUARD_BEGIN(err, err_sz)
-  for (int i = 0; i < nstep; i++) mj_step(m, d);
+int gm_step(const mjModel* m, mjData* d, int nstep, int* done, char* err, int err_sz) {
+  /* volatile: read after a longjmp back into this frame. */
+  volatile int i = 0;
+  volatile const int n = nstep;
+  *done = 0;
+  GM_GUARD_BEGIN_COUNTED(err, err_sz, *done = i)
+  for (i = 0; i < n; i++) mj_step(m, d);
   GM_GUARD_END()
+  *done = n;
   return 0;
 }
 

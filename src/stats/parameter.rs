@@ -1,0 +1,137 @@
+//! What the statistics compare: the swept parameters (SPEC §6), how each comparison is
+//! stratified (the grouping table in [`crate::stats`]), and the measures (SPEC §5, §7).
+//! Vocabulary only; nothing is computed here.
+
+use super::RunSummary;
+
+/// A parameter of the sweep whose values are compared (SPEC §6, §7). Deserialized by its
+/// [`Parameter::name`], as `reference/paper.toml` names it.
+#[derive(
+    Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, serde::Serialize, serde::Deserialize,
+)]
+#[serde(rename_all = "lowercase")]
+pub enum Parameter {
+    Resolution,
+    Sigma,
+    Selection,
+    Bounds,
+    Mutation,
+}
+
+impl Parameter {
+    /// In the order of the tables.
+    pub const ALL: [Parameter; 5] = [
+        Parameter::Resolution,
+        Parameter::Sigma,
+        Parameter::Selection,
+        Parameter::Bounds,
+        Parameter::Mutation,
+    ];
+
+    /// The name in effects.csv (and the column of summary.csv it comes from).
+    pub fn name(self) -> &'static str {
+        match self {
+            Parameter::Resolution => "resolution",
+            Parameter::Sigma => "sigma",
+            Parameter::Selection => "selection",
+            Parameter::Bounds => "bounds",
+            Parameter::Mutation => "mutation",
+        }
+    }
+
+    /// The heading of its table, in the paper's words where it has them.
+    pub fn title(self) -> &'static str {
+        match self {
+            Parameter::Resolution => "Map resolutions",
+            Parameter::Sigma => "Mutation magnitudes σ",
+            Parameter::Selection => "Mutation types: selection",
+            Parameter::Bounds => "Mutation types: bounds",
+            Parameter::Mutation => "Mutation operators",
+        }
+    }
+
+    /// What the runs are grouped by besides the robot (see the module documentation).
+    pub fn grouped_by(self) -> &'static [Parameter] {
+        match self {
+            Parameter::Resolution => &[Parameter::Sigma],
+            Parameter::Sigma => &[Parameter::Resolution],
+            Parameter::Selection => &[Parameter::Sigma, Parameter::Resolution, Parameter::Bounds],
+            Parameter::Bounds => &[
+                Parameter::Sigma,
+                Parameter::Resolution,
+                Parameter::Selection,
+            ],
+            Parameter::Mutation => &[Parameter::Sigma, Parameter::Resolution],
+        }
+    }
+
+    /// The group description for the tables, e.g. `robot, sigma`.
+    pub fn grouping(self) -> String {
+        std::iter::once("robot")
+            .chain(self.grouped_by().iter().map(|p| p.name()))
+            .collect::<Vec<_>>()
+            .join(", ")
+    }
+
+    /// This parameter's value in `run`, as written in summary.csv.
+    pub fn value(self, run: &RunSummary) -> &str {
+        match self {
+            Parameter::Resolution => &run.resolution,
+            Parameter::Sigma => &run.sigma,
+            Parameter::Selection => run.selection(),
+            Parameter::Bounds => run.bounds(),
+            Parameter::Mutation => run.mutation.name(),
+        }
+    }
+
+    /// The numeric value that orders the table, for numeric parameters.
+    pub(super) fn number(self, run: &RunSummary) -> Option<f64> {
+        match self {
+            Parameter::Resolution => Some(f64::from(run.resolution_cells)),
+            Parameter::Sigma => Some(run.sigma_value),
+            _ => None,
+        }
+    }
+}
+
+/// What a comparison measures. Deserialized by its [`Measure::name`].
+#[derive(
+    Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, serde::Serialize, serde::Deserialize,
+)]
+#[serde(rename_all = "lowercase")]
+pub enum Measure {
+    /// Pareto delta d_ab over (precision, coverage), the paper's Table III.
+    Pareto,
+    /// Cliff's delta δ_ab on one final measure (SPEC §5).
+    Precision,
+    Coverage,
+    Reliability,
+}
+
+impl Measure {
+    /// In the order of the tables; also the order of the bootstrap kernels.
+    pub const ALL: [Measure; 4] = [
+        Measure::Pareto,
+        Measure::Precision,
+        Measure::Coverage,
+        Measure::Reliability,
+    ];
+
+    pub fn name(self) -> &'static str {
+        match self {
+            Measure::Pareto => "pareto",
+            Measure::Precision => "precision",
+            Measure::Coverage => "coverage",
+            Measure::Reliability => "reliability",
+        }
+    }
+
+    pub(super) fn scalar(self, run: &RunSummary) -> f64 {
+        match self {
+            Measure::Pareto => unreachable!("the Pareto delta is over a vector"),
+            Measure::Precision => run.precision,
+            Measure::Coverage => run.coverage,
+            Measure::Reliability => run.reliability,
+        }
+    }
+}

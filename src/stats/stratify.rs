@@ -1,0 +1,221 @@
+//! The comparisons of SPEC §7: for each parameter with at least two values, every pair of
+//! values on every measure, compared inside the parameter's groups ([`Parameter::grouping`])
+//! with equal group weights, and a stratified bootstrap interval for each. Reads nothing
+//! and writes nothing.
+
+use std::collections::BTreeMap;
+
+use rayon::prelude::*;
+
+use super::bootstrap::{GroupArms, mix, percentile_interval, stratified_bootstrap};
+use super::order::{PartialOrder, Significance};
+use super::{
+    Analysis, AnalyzeOptions, Comparison, EffectTable, Measure, Parameter, RunSummary, StatsError,
+    cliff,
+};
+
+/// All comparisons of SPEC §7 on `runs`: every pair of values of every parameter (with at
+/// least two values), every measure, stratified and bootstrapped.
+pub fn analyze(runs: &[RunSummary], options: &AnalyzeOptions) -> Result<Analysis, StatsError> {
+    if options.resamples == 0 {
+        return Err(StatsError::BadOption(
+            "--resamples must be at least 1".into(),
+        ));
+    }
+    if !(options.confidence > 0.0 && options.confidence < 1.0) {
+        return Err(StatsError::BadOption(format!(
+            "--confidence must be strictly between 0 and 1, not {}",
+            options.confidence
+        )));
+    }
+
+    // Per parameter: its values in table order and its group × value cells.
+    let layouts: Vec<(Parameter, Vec<String>, Cells)> = Parameter::ALL
+        .into_iter()
+        .map(|parameter| {
+            let values = table_values(runs, parameter);
+            let cells = cells(runs, parameter, &values);
+            (parameter, values, cells)
+        })
+        .collect();
+    // Every pair, row a = the later value, column b = the earlier one.
+    let pairs: Vec<_> = layouts
+        .iter()
+        .flat_map(|(parameter, values, cells)| {
+            (0..values.len()).flat_map(move |i| {
+                (i + 1..values.len()).map(move |j| (*parameter, j, i, values, cells))
+            })
+        })
+        .collect();
+
+    let results: Vec<Option<[Comparison; 4]>> = pairs
+        .par_iter()
+        .map(|&(parameter, a, b, values, cells)| {
+            compare(
+                runs,
+                parameter,
+                (&values[a], a),
+                (&values[b], b),
+                cells,
+                options,
+            )
+        })
+        .collect();
+
+    let mut tables = Vec::new();
+    for measure in Measure::ALL {
+        for (parameter, values, _) in &layouts {
+            if values.len() < 2 {
+                continue;
+            }
+            let comparisons: Vec<Comparison> = pairs
+                .iter()
+                .zip(&results)
+                .filter(|((p, ..), _)| p == parameter)
+                .filter_map(|(_, r)| r.as_ref())
+                .map(|r| r[Measure::ALL.iter().position(|&m| m == measure).unwrap()].clone())
+                .collect();
+            let mut significance = Significance::new(values.len());
+            let index = |v: &str| values.iter().position(|x| x == v).expect("a table value");
+            for c in comparisons.iter().filter(|c| c.significant) {
+                let (a, b) = (index(&c.a), index(&c.b));
+                if c.interval.low > 0.0 {
+                    significance.set_better(a, b);
+                } else {
+                    significance.set_better(b, a);
+                }
+            }
+            tables.push(EffectTable {
+                parameter: *parameter,
+                measure,
+                values: values.clone(),
+                comparisons,
+                order: PartialOrder::from_significance(&significance),
+            });
+        }
+    }
+    Ok(Analysis {
+        options: options.clone(),
+        runs: runs.len(),
+        tables,
+    })
+}
+
+/// Runs of each (group, value index) cell: group key = robot and the `grouped_by` values.
+type Cells = BTreeMap<Vec<String>, BTreeMap<usize, Vec<usize>>>;
+
+pub(super) fn cells(runs: &[RunSummary], parameter: Parameter, values: &[String]) -> Cells {
+    let mut cells = Cells::new();
+    for (i, run) in runs.iter().enumerate() {
+        let key = std::iter::once(run.robot.clone())
+            .chain(
+                parameter
+                    .grouped_by()
+                    .iter()
+                    .map(|g| g.value(run).to_string()),
+            )
+            .collect();
+        let value = values
+            .iter()
+            .position(|v| v == parameter.value(run))
+            .expect("values come from the runs");
+        cells
+            .entry(key)
+            .or_default()
+            .entry(value)
+            .or_default()
+            .push(i);
+    }
+    cells
+}
+
+/// Distinct values of `parameter` in table order: numeric parameters by number (then by
+/// spelling), names alphabetically.
+pub(super) fn table_values(runs: &[RunSummary], parameter: Parameter) -> Vec<String> {
+    let mut values: BTreeMap<&str, Option<f64>> = BTreeMap::new();
+    for run in runs {
+        values.insert(parameter.value(run), parameter.number(run));
+    }
+    let mut values: Vec<(&str, Option<f64>)> = values.into_iter().collect();
+    values.sort_by(|(sa, na), (sb, nb)| match (na, nb) {
+        (Some(x), Some(y)) => x.total_cmp(y).then_with(|| sa.cmp(sb)),
+        _ => sa.cmp(sb),
+    });
+    values.into_iter().map(|(s, _)| s.to_string()).collect()
+}
+
+/// Value `a` against value `b` on every measure; `None` when no group holds both.
+pub(super) fn compare(
+    runs: &[RunSummary],
+    parameter: Parameter,
+    (a, ia): (&str, usize),
+    (b, ib): (&str, usize),
+    cells: &Cells,
+    options: &AnalyzeOptions,
+) -> Option<[Comparison; 4]> {
+    let mut groups = Vec::new();
+    let mut point = [const { Vec::new() }; 4];
+    let (mut n_a, mut n_b) = (0, 0);
+    for arms in cells.values() {
+        let (Some(runs_a), Some(runs_b)) = (arms.get(&ia), arms.get(&ib)) else {
+            continue;
+        };
+        let (ra, rb): (Vec<&RunSummary>, Vec<&RunSummary>) = (
+            runs_a.iter().map(|&i| &runs[i]).collect(),
+            runs_b.iter().map(|&i| &runs[i]).collect(),
+        );
+        let mut group = GroupArms::new(ra.len(), rb.len());
+        for (k, measure) in Measure::ALL.into_iter().enumerate() {
+            let delta = if measure == Measure::Pareto {
+                let objectives = |rs: &[&RunSummary]| {
+                    rs.iter()
+                        .map(|r| [r.precision, r.coverage])
+                        .collect::<Vec<_>>()
+                };
+                let (va, vb) = (objectives(&ra), objectives(&rb));
+                group.add_pareto_delta(&va, &vb);
+                cliff::pareto_delta(&va, &vb)
+            } else {
+                let values =
+                    |rs: &[&RunSummary]| rs.iter().map(|r| measure.scalar(r)).collect::<Vec<_>>();
+                let (va, vb) = (values(&ra), values(&rb));
+                group.add_cliffs_delta(&va, &vb);
+                cliff::cliffs_delta(&va, &vb)
+            };
+            point[k].push(delta);
+        }
+        n_a += ra.len();
+        n_b += rb.len();
+        groups.push(group);
+    }
+    if groups.is_empty() {
+        return None;
+    }
+    let seed = mix(options.seed, comparison_id(parameter, a, b));
+    let distributions = stratified_bootstrap(&groups, options.resamples, seed);
+    Some(std::array::from_fn(|k| {
+        let interval = percentile_interval(&distributions[k], options.confidence);
+        Comparison {
+            parameter,
+            a: a.to_string(),
+            b: b.to_string(),
+            measure: Measure::ALL[k],
+            delta: cliff::stratified_mean(&point[k]),
+            interval,
+            significant: interval.excludes_zero(),
+            groups: groups.len(),
+            n_a,
+            n_b,
+        }
+    }))
+}
+
+/// A stable 64-bit name of a comparison (FNV-1a), so its bootstrap stream depends only on
+/// the seed and what is compared, not on which other values are in the file.
+pub(super) fn comparison_id(parameter: Parameter, a: &str, b: &str) -> u64 {
+    let mut hash: u64 = 0xcbf2_9ce4_8422_2325;
+    for byte in [parameter.name(), a, b].join("\u{1f}").bytes() {
+        hash = (hash ^ u64::from(byte)).wrapping_mul(0x0000_0100_0000_01b3);
+    }
+    hash
+}
