@@ -2,6 +2,7 @@
 //! adjusted forward speed through the centre of curvature, SE_R, the penalty and the
 //! fitness. Pure functions of the samples; no simulation here.
 
+use nalgebra::{Matrix2, Vector2};
 use serde::Serialize;
 
 /// One sample of the body reference point.
@@ -69,28 +70,16 @@ fn mean(values: impl Iterator<Item = f64>) -> f64 {
 }
 
 /// Average position and heading over a run of samples.
-fn average(samples: &[Sample]) -> ([f64; 2], f64) {
+fn average(samples: &[Sample]) -> (Vector2<f64>, f64) {
     let x = mean(samples.iter().map(|s| s.x_m));
     let y = mean(samples.iter().map(|s| s.y_m));
     let psi = mean(samples.iter().map(|s| s.yaw_rad));
-    ([x, y], psi)
+    (Vector2::new(x, y), psi)
 }
 
-fn sub(a: [f64; 2], b: [f64; 2]) -> [f64; 2] {
-    [a[0] - b[0], a[1] - b[1]]
-}
-fn dot(a: [f64; 2], b: [f64; 2]) -> f64 {
-    a[0] * b[0] + a[1] * b[1]
-}
-fn cross(a: [f64; 2], b: [f64; 2]) -> f64 {
-    a[0] * b[1] - a[1] * b[0]
-}
-fn norm(a: [f64; 2]) -> f64 {
-    a[0].hypot(a[1])
-}
 /// Unit vector to the left of heading ψ (the normal of the motion).
-fn left_normal(psi: f64) -> [f64; 2] {
-    [-psi.sin(), psi.cos()]
+fn left_normal(psi: f64) -> Vector2<f64> {
+    Vector2::new(-psi.sin(), psi.cos())
 }
 
 /// Radius, its standard error and the signed speed along the heading, SPEC §4.
@@ -100,25 +89,24 @@ fn curvature(samples: &[Sample], cfg: &BehaviourConfig) -> (f64, f64, f64) {
     let (pa, psi_a) = average(&samples[..=k]);
     let (pb, psi_b) = average(&samples[n - k..]);
     let (na, nb) = (left_normal(psi_a), left_normal(psi_b));
-    let points: Vec<[f64; 2]> = samples.iter().map(|s| [s.x_m, s.y_m]).collect();
+    let points: Vec<Vector2<f64>> = samples.iter().map(|s| Vector2::new(s.x_m, s.y_m)).collect();
 
-    // C = pa + sa·na = pb + sb·nb. Solve sa·na − sb·nb = pb − pa by Cramer's rule.
-    let det = cross(nb, na);
-    let rhs = sub(pb, pa);
-    let (sa, sb) = if det != 0.0 {
-        (cross(nb, rhs) / det, cross(na, rhs) / det)
-    } else {
-        (f64::INFINITY, f64::INFINITY)
-    };
+    // C = pa + sa·na = pb + sb·nb: solve [na −nb]·(sa, sb) = pb − pa. Parallel normals
+    // (a singular matrix) put C at infinity.
+    let solution = Matrix2::from_columns(&[na, -nb])
+        .lu()
+        .solve(&(pb - pa))
+        .filter(|s| s.iter().all(|v| v.is_finite()));
+    let (sa, sb) = solution.map_or((f64::INFINITY, f64::INFINITY), |s| (s.x, s.y));
     let side = 0.5 * (sa + sb);
     if side.is_finite() && side.abs() <= cfg.straight_radius_m {
-        let c = [pa[0] + sa * na[0], pa[1] + sa * na[1]];
-        let dist: Vec<f64> = points.iter().map(|&p| norm(sub(p, c))).collect();
+        let c = pa + na * sa;
+        let dist: Vec<f64> = points.iter().map(|p| (p - c).norm()).collect();
         let r = mean(dist.iter().copied());
         let se_r = (dist.iter().map(|d| (d - r).powi(2)).sum::<f64>() / n as f64).sqrt();
         let theta = mean(points.windows(2).map(|w| {
-            let (u, v) = (sub(w[0], c), sub(w[1], c));
-            cross(u, v).atan2(dot(u, v))
+            let (u, v) = (w[0] - c, w[1] - c);
+            u.perp(&v).atan2(u.dot(&v))
         }));
         // Moving counter-clockwise about a centre on the robot's left is moving forwards.
         let forward = r * theta * side.signum() / cfg.sample_interval_s;
@@ -128,10 +116,10 @@ fn curvature(samples: &[Sample], cfg: &BehaviourConfig) -> (f64, f64, f64) {
         // along the mean heading, and |x_i − C| − R becomes each sample's signed offset
         // along the normal, less the mean offset.
         let psi = 0.5 * (psi_a + psi_b);
-        let heading = [psi.cos(), psi.sin()];
+        let heading = Vector2::new(psi.cos(), psi.sin());
         let normal = left_normal(psi);
-        let forward = dot(sub(points[n], points[0]), heading) / (n as f64 * cfg.sample_interval_s);
-        let offsets: Vec<f64> = points.iter().map(|&p| dot(p, normal)).collect();
+        let forward = (points[n] - points[0]).dot(&heading) / (n as f64 * cfg.sample_interval_s);
+        let offsets: Vec<f64> = points.iter().map(|p| p.dot(&normal)).collect();
         let m = mean(offsets.iter().copied());
         let se_r = (offsets.iter().map(|o| (o - m).powi(2)).sum::<f64>() / n as f64).sqrt();
         (f64::INFINITY, se_r, forward)

@@ -5,6 +5,7 @@
 
 use std::sync::Arc;
 
+use nalgebra::{Quaternion, UnitQuaternion, Vector3};
 use serde::{Deserialize, Serialize};
 
 use crate::behaviour::{Behaviour, BehaviourConfig, Sample, describe, unwrap_angle};
@@ -124,18 +125,20 @@ pub struct Evaluation {
     pub unstable: bool,
 }
 
+/// The torso's orientation from MuJoCo's quaternion (w, x, y, z), already unit length.
+fn orientation(q: [f64; 4]) -> UnitQuaternion<f64> {
+    UnitQuaternion::new_unchecked(Quaternion::new(q[0], q[1], q[2], q[3]))
+}
+
 /// ZYX Euler angles (yaw, pitch, roll) of a unit quaternion (w, x, y, z).
 pub fn euler_zyx(q: [f64; 4]) -> (f64, f64, f64) {
-    let [w, x, y, z] = q;
-    let yaw = (2.0 * (w * z + x * y)).atan2(1.0 - 2.0 * (y * y + z * z));
-    let pitch = (2.0 * (w * y - z * x)).clamp(-1.0, 1.0).asin();
-    let roll = (2.0 * (w * x + y * z)).atan2(1.0 - 2.0 * (x * x + y * y));
+    let (roll, pitch, yaw) = orientation(q).euler_angles();
     (yaw, pitch, roll)
 }
 
 /// z component of the torso's up axis: cos of its angle from vertical.
 fn up_z(q: [f64; 4]) -> f64 {
-    1.0 - 2.0 * (q[1] * q[1] + q[2] * q[2])
+    (orientation(q) * Vector3::z()).z
 }
 
 /// Evaluates gaits one after the other on one live simulation.
