@@ -136,22 +136,15 @@ pub fn derive_seed(master_seed: u64, identity: &str) -> u64 {
 mod tests {
     use super::*;
 
-    fn spec(mutation: MutationOperator) -> RunSpec {
-        RunSpec {
-            robot: "robot2".into(),
-            resolution: 5,
-            sigma: 0.2,
-            mutation,
-            run: 0,
-            seed: 11,
-        }
-    }
-
     #[test]
     fn names_and_identities() {
         let s = RunSpec {
+            robot: "robot2".into(),
+            resolution: 5,
             sigma: 0.05,
-            ..spec(MutationOperator::SomeSoft)
+            mutation: MutationOperator::SomeSoft,
+            run: 0,
+            seed: 11,
         };
         assert_eq!(s.name(), "robot2-r5-some-soft-s0.05-00");
         assert_eq!(
