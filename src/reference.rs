@@ -295,15 +295,9 @@ mod tests {
     fn groupings_are_the_footnotes_and_our_stratification() {
         let r = paper();
         for p in TABLE_PARAMETERS {
-            // Our `selection` also groups by bounds, which the paper's all vs some cannot
-            // have named: it has no hard/soft column.
+            // Ours is exactly the paper's (selection pools hard and soft, as all vs some).
             let ours: Vec<&str> = std::iter::once("robot")
-                .chain(
-                    p.grouped_by()
-                        .iter()
-                        .filter(|g| **g != Parameter::Bounds)
-                        .map(|g| g.name()),
-                )
+                .chain(p.grouped_by().iter().map(|g| g.name()))
                 .collect();
             for c in r.table3_cells(p) {
                 let mut theirs: Vec<&str> = c.grouping.iter().map(String::as_str).collect();

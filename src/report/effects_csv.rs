@@ -112,15 +112,15 @@ mod tests {
         let back = read_effects(&path, runs.len()).unwrap();
         assert_eq!(back.runs, analysis.runs);
         assert_eq!(back.options.resamples, 199);
-        // Tables without any comparison (here: selection and bounds, whose halves never
-        // meet in one group) have no rows to read back.
+        // Tables without any comparison would have no rows to read back; here every
+        // parameter has two values (selection and bounds too: all-hard against some-soft).
         let compared: Vec<_> = analysis
             .tables
             .iter()
             .filter(|t| !t.comparisons.is_empty())
             .collect();
         assert_eq!(back.tables.len(), compared.len());
-        assert_eq!(compared.len(), 12);
+        assert_eq!(compared.len(), 4 * 5);
         for t in compared {
             let b = back.table(t.parameter, t.measure).unwrap();
             assert_eq!(b.values, t.values);

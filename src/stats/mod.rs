@@ -16,13 +16,14 @@
 //! | `resolution` | 5, 7, 9                                 | σ (as the paper)           |
 //! | `sigma`      | 0.05 … 0.8                              | resolution (as the paper)  |
 //! | `mutation`   | all-hard, all-soft, some-hard, some-soft| σ, resolution (as the paper) |
-//! | `selection`  | all vs some (operator name prefix)      | σ, resolution, bounds      |
-//! | `bounds`     | hard vs soft (operator name suffix)     | σ, resolution, selection   |
+//! | `selection`  | all vs some (operator's first half)     | σ, resolution (as the paper) |
+//! | `bounds`     | hard vs soft (operator's second half)   | σ, resolution              |
 //!
-//! Selection and bounds are the two halves of the operator, so each is compared between
-//! runs that differ in nothing else: the other half is part of the group, like σ and
-//! resolution for the whole operator. The paper's "mutation types" column (all vs some,
-//! grouped by σ and resolution) is our `selection`.
+//! Selection and bounds are the two halves of the operator. As in the paper's Table III
+//! (its "mutation types", all vs some, footnote *mr*: grouped by mutation magnitude and
+//! map resolution), the other half is pooled: all vs some compares hard and soft runs
+//! alike, and hard vs soft compares all and some alike. The paper's "mutation types" is
+//! our `selection`.
 
 pub mod bootstrap;
 pub mod cliff;
@@ -318,12 +319,10 @@ mod tests {
             shape(get(Parameter::Mutation, "some-soft", "all-hard")),
             (8, 24, 24)
         );
-        // Selection and bounds: the other half of the operator is part of the group.
-        assert_eq!(
-            shape(get(Parameter::Selection, "some", "all")),
-            (16, 48, 48)
-        );
-        assert_eq!(shape(get(Parameter::Bounds, "soft", "hard")), (16, 48, 48));
+        // Selection and bounds by robot × σ × resolution, as the paper: the other half of
+        // the operator is pooled (each arm holds both of its operators' runs).
+        assert_eq!(shape(get(Parameter::Selection, "some", "all")), (8, 48, 48));
+        assert_eq!(shape(get(Parameter::Bounds, "soft", "hard")), (8, 48, 48));
         // One pair each for resolution, σ, selection and bounds, six for the operators.
         assert_eq!(analysis.comparisons().count(), 4 * (1 + 1 + 1 + 1 + 6));
         // The table's delta is the equally weighted mean of the groups' exact deltas.

@@ -55,13 +55,11 @@ impl Parameter {
         match self {
             Parameter::Resolution => &[Parameter::Sigma],
             Parameter::Sigma => &[Parameter::Resolution],
-            Parameter::Selection => &[Parameter::Sigma, Parameter::Resolution, Parameter::Bounds],
-            Parameter::Bounds => &[
-                Parameter::Sigma,
-                Parameter::Resolution,
-                Parameter::Selection,
-            ],
-            Parameter::Mutation => &[Parameter::Sigma, Parameter::Resolution],
+            // As the paper's Table III groups mutation types (footnote mr): the other half
+            // of the operator is pooled.
+            Parameter::Selection | Parameter::Bounds | Parameter::Mutation => {
+                &[Parameter::Sigma, Parameter::Resolution]
+            }
         }
     }
 
