@@ -52,7 +52,7 @@ fn main() {
     let bindings = bindgen::Builder::default()
         .header("src/sim/shim.h")
         .clang_arg(format!("-I{}", include_dir.display()))
-        .allowlist_function("mj_.*|mju_.*|gm_.*")
+        .allowlist_function("mj_.*|mju_.*|mjv_.*|mjr_.*|gm_.*")
         .allowlist_type("mj.*")
         .allowlist_var("mj.*")
         .derive_default(false)

@@ -7,12 +7,12 @@
     <geom contype="1" conaffinity="0" condim="3" solref="0.02 1" friction="0.3 0.005 0.0001"/>
   </default>
   <asset>
-    <texture name="grid" type="2d" builtin="checker" width="512" height="512" rgb1="0.25 0.3 0.35" rgb2="0.35 0.4 0.45"/>
-    <material name="grid" texture="grid" texrepeat="8 8" reflectance="0.1"/>
+    <texture name="grid" type="2d" builtin="checker" width="512" height="512" rgb1="0.25 0.3 0.35" rgb2="0.35 0.4 0.45" mark="edge" markrgb="0.5 0.55 0.6"/>
+    <material name="grid" texture="grid" texuniform="true" texrepeat="2 2" reflectance="0.1"/>
   </asset>
   <worldbody>
     <light directional="true" pos="0 0 3" dir="0 0 -1"/>
-    <geom name="floor" type="plane" size="5 5 0.05" material="grid" contype="0" conaffinity="1" friction="0.3 0.005 0.0001"/>
+    <geom name="floor" type="plane" size="25 25 0.5" material="grid" contype="0" conaffinity="1" friction="0.3 0.005 0.0001"/>
     <body name="torso" pos="0 0 0.124">
       <joint name="root" type="free" limited="false" damping="0" armature="0"/>
       <geom name="segment0" type="box" pos="0.1575 0 0" size="0.1425 0.08 0.025" mass="0.6" rgba="0.85 0.45 0.1 1"/>

@@ -26,8 +26,12 @@ declare -A GROUP_PACKAGES=(
     [slurm]="slurm-wlm munge"
     # Headless Chromium for scripts/check-report.
     [report]="chromium"
+    # gaitmap render and the report's robot pictures and gait videos: OpenGL without a
+    # display or GPU (EGL with Mesa's software rasteriser; Xvfb + GLX as the fallback),
+    # and ffmpeg to encode WebM/MP4.
+    [render]="libegl1 libegl-mesa0 libgl1-mesa-dri libgl1 libglx-mesa0 libx11-6 xvfb ffmpeg"
 )
-DEFAULT_GROUPS=(build mujoco viewer python)
+DEFAULT_GROUPS=(build mujoco viewer python render)
 
 usage() {
     sed -n '2,10s/^# \{0,1\}//p' "${BASH_SOURCE[0]}"

@@ -252,13 +252,18 @@ pub fn to_mjcf(robot: &Robot) -> String {
                         .attr("width", "512")
                         .attr("height", "512")
                         .attr("rgb1", "0.25 0.3 0.35")
-                        .attr("rgb2", "0.35 0.4 0.45"),
+                        .attr("rgb2", "0.35 0.4 0.45")
+                        .attr("mark", "edge")
+                        .attr("markrgb", "0.5 0.55 0.6"),
                 )
                 .child(
+                    // Uniform: one texture (2 × 2 squares) per metre wherever the robot
+                    // walks, so 0.5 m squares measure speed and turning in the videos.
                     Element::new("material")
                         .attr("name", "grid")
                         .attr("texture", "grid")
-                        .attr("texrepeat", "8 8")
+                        .attr("texuniform", "true")
+                        .attr("texrepeat", "2 2")
                         .attr("reflectance", "0.1"),
                 ),
         )
@@ -271,11 +276,13 @@ pub fn to_mjcf(robot: &Robot) -> String {
                         .attr("dir", "0 0 -1"),
                 )
                 .child(
-                    // Planes are infinite for collisions; the size only sets how it is drawn.
+                    // Planes are infinite for collisions; the size only sets how it is
+                    // drawn: 50 m × 50 m, so a camera following the robot never sees its
+                    // edge, in quads of 0.5 m (finer ones are slow in software rendering).
                     Element::new("geom")
                         .attr("name", "floor")
                         .attr("type", "plane")
-                        .attr("size", "5 5 0.05")
+                        .attr("size", "25 25 0.5")
                         .attr("material", "grid")
                         .attr("contype", "0")
                         .attr("conaffinity", "1")

@@ -3,9 +3,13 @@
 //! [`Model`] owns one compiled `mjModel` (shared read-only between threads), and
 //! [`Simulation`] owns one `mjData` stepped through `&mut self` on one thread at a time.
 //! MuJoCo's fatal errors come back as [`SimError`] through the C shim in `shim.c`; its
-//! warnings are counted per simulation. This module knows nothing about robots or gaits.
+//! warnings are counted per simulation. [`render`] draws a simulation with MuJoCo's own
+//! renderer in an OpenGL context from [`gl`]. This module knows nothing about robots or
+//! gaits.
 
 mod ffi;
+pub mod gl;
+pub mod render;
 
 use std::ffi::{CStr, CString, c_char, c_int};
 use std::path::Path;

@@ -131,3 +131,76 @@ int gm_reset(const mjModel* m, mjData* d, char* err, int err_sz) {
   GM_GUARD_END()
   return 0;
 }
+
+int gm_make_render_context(const mjModel* m, mjrContext* con, int width, int height,
+                           int samples, int shadowsize, char* err, int err_sz) {
+  /* volatile: read after a longjmp back into this frame. */
+  mjModel* volatile copy = NULL;
+  gm_copy(err, err_sz, "");
+  jmp_buf gm_buf;
+  jmp_buf* gm_prev = gm_jump;
+  if (setjmp(gm_buf) != 0) {
+    gm_jump = gm_prev;
+    gm_copy(err, err_sz, gm_error_msg);
+    if (copy != NULL) mj_deleteModel(copy);
+    return 1;
+  }
+  gm_jump = &gm_buf;
+  copy = mj_copyModel(NULL, m);
+  copy->vis.global.offwidth = width;
+  copy->vis.global.offheight = height;
+  copy->vis.quality.offsamples = samples;
+  copy->vis.quality.shadowsize = shadowsize;
+  mjr_makeContext(copy, con, mjFONTSCALE_150);
+  mjr_setBuffer(mjFB_OFFSCREEN, con);
+  gm_jump = gm_prev;
+  mj_deleteModel(copy);
+  if (con->currentBuffer != mjFB_OFFSCREEN) {
+    mjr_freeContext(con);
+    gm_copy(err, err_sz, "the offscreen framebuffer is not available");
+    return 1;
+  }
+  return 0;
+}
+
+int gm_free_render_context(mjrContext* con, char* err, int err_sz) {
+  GM_GUARD_BEGIN(err, err_sz)
+  mjr_freeContext(con);
+  GM_GUARD_END()
+  return 0;
+}
+
+int gm_make_scene(const mjModel* m, mjvScene* scn, int maxgeom, char* err, int err_sz) {
+  GM_GUARD_BEGIN(err, err_sz)
+  mjv_makeScene(m, scn, maxgeom);
+  GM_GUARD_END()
+  return 0;
+}
+
+int gm_update_scene(const mjModel* m, mjData* d, const mjvOption* opt, mjvCamera* cam,
+                    mjvScene* scn, char* err, int err_sz) {
+  GM_GUARD_BEGIN(err, err_sz)
+  mjv_updateScene(m, d, opt, NULL, cam, mjCAT_ALL, scn);
+  GM_GUARD_END()
+  return 0;
+}
+
+int gm_render_offscreen(mjvScene* scn, const mjrContext* con, int width, int height,
+                        const char* overlay, unsigned char* rgb, char* err, int err_sz) {
+  mjrRect viewport = {0, 0, width, height};
+  GM_GUARD_BEGIN(err, err_sz)
+  mjr_render(viewport, scn, con);
+  if (overlay != NULL && overlay[0] != '\0') {
+    mjr_overlay(mjFONT_NORMAL, mjGRID_TOPLEFT, viewport, overlay, NULL, con);
+  }
+  mjr_readPixels(rgb, NULL, viewport, con);
+  GM_GUARD_END()
+  int gl_error = mjr_getError();
+  if (gl_error != 0) {
+    char msg[64];
+    snprintf(msg, sizeof msg, "OpenGL error 0x%x while rendering", gl_error);
+    gm_copy(err, err_sz, msg);
+    return 1;
+  }
+  return 0;
+}

@@ -18,6 +18,21 @@ int gm_step(const mjModel* m, mjData* d, int nstep, char* err, int err_sz);
 int gm_forward(const mjModel* m, mjData* d, char* err, int err_sz);
 int gm_reset(const mjModel* m, mjData* d, char* err, int err_sz);
 
+/* Renderer (mjv_/mjr_), called with an OpenGL context current on this thread. */
+/* mjr_makeContext on a copy of m whose offscreen buffer is width x height with `samples`
+ * multisamples and whose shadow map is shadowsize square, then selects the offscreen
+ * buffer. The context needs no model after this. */
+int gm_make_render_context(const mjModel* m, mjrContext* con, int width, int height,
+                           int samples, int shadowsize, char* err, int err_sz);
+int gm_free_render_context(mjrContext* con, char* err, int err_sz);
+int gm_make_scene(const mjModel* m, mjvScene* scn, int maxgeom, char* err, int err_sz);
+int gm_update_scene(const mjModel* m, mjData* d, const mjvOption* opt, mjvCamera* cam,
+                    mjvScene* scn, char* err, int err_sz);
+/* Renders scn into the offscreen buffer at width x height, draws `overlay` (may be NULL)
+ * in the top-left corner, and reads the pixels back (RGB, bottom row first). */
+int gm_render_offscreen(mjvScene* scn, const mjrContext* con, int width, int height,
+                        const char* overlay, unsigned char* rgb, char* err, int err_sz);
+
 /* Number of warnings MuJoCo reported through mju_warning on this thread, and the last. */
 long gm_thread_warning_count(void);
 const char* gm_thread_last_warning(void);
