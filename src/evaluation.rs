@@ -184,6 +184,11 @@ impl Evaluator {
         })
     }
 
+    /// The evaluation protocol's timing.
+    pub fn config(&self) -> &EvaluationConfig {
+        &self.cfg
+    }
+
     pub fn genome_len(&self) -> usize {
         self.controller.genome_len()
     }
@@ -238,6 +243,18 @@ impl Evaluator {
 
     /// Runs one evaluation of `genome` from wherever the previous one left the robot.
     pub fn evaluate(&mut self, genome: &[f64]) -> Result<Evaluation, EvalError> {
+        self.evaluate_observed(genome, |_, _| {})
+    }
+
+    /// [`Evaluator::evaluate`], with `observer` shown the simulation after every physics
+    /// step, with the number of steps of this evaluation done so far (1 ..= steps of an
+    /// evaluation). The observer only reads, so the evaluation is the same bit for bit;
+    /// this is how a gait is filmed exactly as it was evaluated.
+    pub fn evaluate_observed(
+        &mut self,
+        genome: &[f64],
+        mut observer: impl FnMut(&Simulation, u32),
+    ) -> Result<Evaluation, EvalError> {
         let gait = self.controller.gait(&self.robot_name, genome)?;
         self.sim.clear_warnings();
         self.trace.clear();
@@ -250,6 +267,7 @@ impl Evaluator {
             gait.set_points(f64::from(k) * self.dt_s, self.sim.ctrl_mut());
             self.sim.step(1)?;
             let done = k + 1;
+            observer(&self.sim, done);
             if done >= pre && (done - pre).is_multiple_of(self.steps_per_sample) && done > 0 {
                 self.record();
             }

@@ -18,6 +18,7 @@ pub mod logs;
 pub mod morphology;
 pub mod mutation;
 pub mod probe;
+pub mod render;
 pub mod report;
 pub mod run;
 pub mod sim;

@@ -36,6 +36,8 @@ enum Command {
     Analyze(commands::analyze::Args),
     /// Figures (SVG, PNG) and an HTML page of a sweep: DIR/report/index.html
     Report(commands::report::Args),
+    /// A picture of a robot or a video of a gait, drawn offscreen by MuJoCo's renderer
+    Render(commands::render::Args),
 }
 
 fn main() {
@@ -56,6 +58,7 @@ fn main() {
         Command::Bench(a) => commands::bench::run(a),
         Command::Analyze(a) => commands::analyze::run(a),
         Command::Report(a) => commands::report::run(a),
+        Command::Render(a) => commands::render::run(a),
     };
     if let Err(e) = result {
         eprintln!("gaitmap: error: {e:#}");

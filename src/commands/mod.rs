@@ -8,6 +8,7 @@ pub mod genome;
 pub mod merge;
 pub mod models;
 pub mod probe;
+pub mod render;
 pub mod report;
 pub mod run;
 pub mod sweep;

@@ -1,0 +1,280 @@
+//! Pictures of the robots and films of their gaits, drawn with MuJoCo's own renderer
+//! ([`crate::sim::render`]) and written as PNG, WebM or MP4 ([`video`]).
+//!
+//! A still shows a robot standing (the neutral gait, all set points 0, after it settled
+//! for one period). A film shows evaluations of one gait exactly as
+//! [`Evaluator::evaluate`] simulates them from the standing pose: the evaluator steps, and
+//! an observer renders the simulation after the steps that fall on a frame. The camera
+//! follows the torso's planar position (smoothly, so the gait's sway does not shake the
+//! picture) with a fixed world azimuth, so turning shows against the floor's grid; a disc
+//! and an arrow mark the start position and heading, and a line traces the torso's path.
+//!
+//! This module does not choose which gaits to film (the command and the report do) and
+//! does not print.
+
+pub mod elites;
+pub mod video;
+
+use std::sync::Arc;
+
+use crate::evaluation::{EvalError, Evaluation, Evaluator};
+use crate::morphology::Robot;
+use crate::sim::render::{Camera, Decor, Frame, RenderError, Renderer};
+use crate::sim::{SimError, Simulation};
+
+pub use crate::sim::gl::{GL_PACKAGES, GlError, GlPlatform};
+pub use crate::sim::render::RenderSettings;
+
+/// Physics steps between two points of the drawn torso path.
+const TRAIL_EVERY_STEPS: u32 = 8;
+/// Time constant of the camera's follow, s.
+const FOLLOW_TIME_S: f64 = 0.6;
+/// Height the camera looks at, m (about the torso's).
+const LOOKAT_HEIGHT_M: f64 = 0.1;
+
+#[derive(Debug, thiserror::Error)]
+pub enum FilmError {
+    #[error(transparent)]
+    Render(#[from] RenderError),
+    #[error(transparent)]
+    Eval(#[from] EvalError),
+    #[error(transparent)]
+    Sim(#[from] SimError),
+    #[error(transparent)]
+    Video(#[from] video::VideoError),
+    #[error("frame rate {0} is not between 1 and 120 frames per second")]
+    FrameRate(u32),
+}
+
+/// How a film is made.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FilmSettings {
+    pub frames_per_s: u32,
+    /// Consecutive evaluations of the gait (each 1 s pre-evaluation + 4 s sampled).
+    pub evaluations: u32,
+    /// Write the time and the phase of the evaluation into the picture.
+    pub overlay: bool,
+}
+
+impl Default for FilmSettings {
+    fn default() -> Self {
+        FilmSettings {
+            frames_per_s: 30,
+            evaluations: 1,
+            overlay: true,
+        }
+    }
+}
+
+/// The camera of stills and films: 3/4 view from the robot's front left, looking down.
+fn camera(lookat: [f64; 2], robot: &Robot) -> Camera {
+    Camera {
+        lookat_m: [lookat[0], lookat[1], LOOKAT_HEIGHT_M],
+        distance_m: 1.5 + 1.2 * robot_length_m(robot),
+        azimuth_deg: 225.0,
+        elevation_deg: -28.0,
+    }
+}
+
+/// The trunk's length, m (what the picture must hold).
+fn robot_length_m(robot: &Robot) -> f64 {
+    robot.segments.iter().map(|s| s.length_m).sum()
+}
+
+/// The torso's planar position and heading.
+fn torso_pose(sim: &Simulation, torso: usize) -> ([f64; 2], f64) {
+    let p = sim.body_position(torso);
+    let (yaw, _, _) = crate::evaluation::euler_zyx(sim.body_quaternion(torso));
+    ([p[0], p[1]], yaw)
+}
+
+const START_RGBA: [f32; 4] = [0.9, 0.15, 0.15, 1.0];
+const PATH_RGBA: [f32; 4] = [1.0, 0.85, 0.1, 1.0];
+const SAMPLE_RGBA: [f32; 4] = [0.1, 0.6, 1.0, 1.0];
+
+/// The start marker: a disc at the start position and an arrow along the start heading.
+fn start_marker(start: [f64; 2], heading_rad: f64, out: &mut Vec<Decor>) {
+    out.push(Decor::Disc {
+        centre_m: [start[0], start[1], 0.002],
+        radius_m: 0.05,
+        height_m: 0.004,
+        rgba: START_RGBA,
+    });
+    let (s, c) = heading_rad.sin_cos();
+    out.push(Decor::Arrow {
+        from_m: [start[0], start[1], 0.004],
+        to_m: [start[0] + 0.35 * c, start[1] + 0.35 * s, 0.004],
+        radius_m: 0.012,
+        rgba: START_RGBA,
+    });
+}
+
+/// A still of `robot` standing: the neutral gait after one period of settling.
+pub fn still(
+    renderer: &mut Renderer,
+    robot: &Robot,
+    sim: &mut Simulation,
+) -> Result<Frame, FilmError> {
+    let torso = sim.model().body_id("torso")?;
+    sim.reset()?;
+    sim.ctrl_mut().fill(0.0);
+    let steps = (1.0 / sim.model().timestep_s()).round() as u32;
+    sim.step(steps)?;
+    let (at, _) = torso_pose(sim, torso);
+    let mut cam = camera(at, robot);
+    cam.distance_m *= 0.75;
+    Ok(renderer.render(sim, &cam, &[], "")?)
+}
+
+/// What a film showed: the evaluations as the evaluator computed them, and the frames.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Film {
+    pub evaluations: Vec<Evaluation>,
+    pub frames: u64,
+    pub duration_s: f64,
+}
+
+/// Films `settings.evaluations` consecutive evaluations of `genome` from the standing
+/// pose (the evaluator is reset first) and hands every frame to `on_frame` in order.
+/// Returns the evaluations, identical to what [`Evaluator::evaluate`] returns for them.
+pub fn film(
+    renderer: &mut Renderer,
+    robot: &Robot,
+    evaluator: &mut Evaluator,
+    genome: &[f64],
+    settings: &FilmSettings,
+    mut on_frame: impl FnMut(&Frame) -> Result<(), FilmError>,
+) -> Result<Film, FilmError> {
+    if !(1..=120).contains(&settings.frames_per_s) {
+        return Err(FilmError::FrameRate(settings.frames_per_s));
+    }
+    evaluator.reset()?;
+    let sim = evaluator.simulation();
+    let model = Arc::clone(sim.model());
+    let torso = model.body_id("torso")?;
+    let dt_s = model.timestep_s();
+    let steps_per_evaluation = evaluator.config().steps_per_evaluation(dt_s)?;
+
+    let timing = *evaluator.config();
+    let steps_per_period = (timing.period_s / dt_s).round() as u64;
+    let pre_steps = steps_per_period * u64::from(timing.pre_evaluation_periods);
+    let sample_steps = steps_per_period / u64::from(timing.samples_per_period);
+    let sampled_periods = u64::from(timing.evaluation_periods);
+    let total_steps = steps_per_evaluation * u64::from(settings.evaluations);
+    let duration_s = total_steps as f64 * dt_s;
+    let frames = (duration_s * f64::from(settings.frames_per_s)).round() as u64;
+    // Frame i shows the state at the step nearest to i / fps.
+    let step_of_frame =
+        |i: u64| ((i as f64 / f64::from(settings.frames_per_s)) / dt_s).round() as u64;
+
+    let (start, heading) = torso_pose(sim, torso);
+    let mut fixed = Vec::new();
+    start_marker(start, heading, &mut fixed);
+    let mut state = FilmState {
+        lookat: start,
+        path: vec![start],
+        samples: Vec::new(),
+        next_frame: 0,
+        error: None,
+    };
+    let mut draw = |state: &mut FilmState, sim: &Simulation, step: u64| {
+        let mut decor = fixed.clone();
+        let z = 0.003;
+        for w in state.path.windows(2) {
+            decor.push(Decor::Segment {
+                from_m: [w[0][0], w[0][1], z],
+                to_m: [w[1][0], w[1][1], z],
+                radius_m: 0.006,
+                rgba: PATH_RGBA,
+            });
+        }
+        for s in &state.samples {
+            decor.push(Decor::Sphere {
+                centre_m: [s[0], s[1], z],
+                radius_m: 0.014,
+                rgba: SAMPLE_RGBA,
+            });
+        }
+        let overlay = if settings.overlay {
+            let evaluation = (step / steps_per_evaluation).min(u64::from(settings.evaluations) - 1);
+            let in_evaluation = step - evaluation * steps_per_evaluation;
+            let phase = if in_evaluation < pre_steps {
+                "pre-evaluation".to_string()
+            } else {
+                let period =
+                    ((in_evaluation - pre_steps) / steps_per_period).min(sampled_periods - 1);
+                format!("sampled period {} of {sampled_periods}", period + 1)
+            };
+            format!(
+                "{}   t = {:.2} s   evaluation {}   {phase}",
+                robot.name,
+                step as f64 * dt_s,
+                evaluation + 1
+            )
+        } else {
+            String::new()
+        };
+        let cam = camera(state.lookat, robot);
+        match renderer.render(sim, &cam, &decor, &overlay) {
+            Ok(frame) => {
+                if let Err(e) = on_frame(&frame) {
+                    state.error = Some(e);
+                }
+            }
+            Err(e) => state.error = Some(e.into()),
+        }
+    };
+    let alpha = (dt_s / FOLLOW_TIME_S).min(1.0);
+    let mut step_frames = |state: &mut FilmState, sim: &Simulation, step: u64| {
+        while state.error.is_none()
+            && state.next_frame < frames
+            && step_of_frame(state.next_frame) == step
+        {
+            draw(state, sim, step);
+            state.next_frame += 1;
+        }
+    };
+    step_frames(&mut state, evaluator.simulation(), 0);
+
+    let mut evaluations = Vec::with_capacity(settings.evaluations as usize);
+    for e in 0..u64::from(settings.evaluations) {
+        let base = e * steps_per_evaluation;
+        let evaluation = evaluator.evaluate_observed(genome, |sim, done| {
+            let step = base + u64::from(done);
+            let (at, _) = torso_pose(sim, torso);
+            for (l, a) in state.lookat.iter_mut().zip(at) {
+                *l += alpha * (a - *l);
+            }
+            if u64::from(done) % u64::from(TRAIL_EVERY_STEPS) == 0 {
+                state.path.push(at);
+            }
+            let in_evaluation = u64::from(done);
+            if in_evaluation >= pre_steps
+                && (in_evaluation - pre_steps).is_multiple_of(sample_steps)
+            {
+                state.samples.push(at);
+            }
+            step_frames(&mut state, sim, step);
+        })?;
+        evaluations.push(evaluation);
+        if let Some(e) = state.error.take() {
+            return Err(e);
+        }
+    }
+    if let Some(e) = state.error.take() {
+        return Err(e);
+    }
+    Ok(Film {
+        evaluations,
+        frames: state.next_frame,
+        duration_s: state.next_frame as f64 / f64::from(settings.frames_per_s),
+    })
+}
+
+struct FilmState {
+    lookat: [f64; 2],
+    path: Vec<[f64; 2]>,
+    samples: Vec<[f64; 2]>,
+    next_frame: u64,
+    error: Option<FilmError>,
+}

@@ -1,0 +1,444 @@
+//! Writing rendered frames: one PNG, numbered PNG frames, or a WebM (VP9) or MP4 (H.264)
+//! video encoded by Debian's `ffmpeg`, which reads raw RGB frames on a pipe. The format
+//! follows the output's file extension. Every output is written under a temporary name and
+//! renamed when complete, so a failed or interrupted render leaves no half-written file.
+
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use std::process::{Child, ChildStdin, Command, Stdio};
+
+use crate::sim::render::Frame;
+
+#[derive(Debug, thiserror::Error)]
+pub enum VideoError {
+    #[error(
+        "cannot tell the format of {}: use .png (a picture, or frames with a %04d pattern), .webm or .mp4",
+        .0.display()
+    )]
+    UnknownFormat(PathBuf),
+    #[error("{} holds one picture, but this is a video of many frames: use .webm, .mp4 or a numbered pattern such as frames/%04d.png", .0.display())]
+    NotAVideo(PathBuf),
+    #[error("{} is a video format, but a still is one picture: use .png", .0.display())]
+    NotAPicture(PathBuf),
+    #[error("ffmpeg is needed to write {}: install the Debian package ffmpeg (bash scripts/setup.sh does)", .0.display())]
+    NoFfmpeg(PathBuf),
+    #[error("ffmpeg failed writing {}: {message}", path.display())]
+    Ffmpeg { path: PathBuf, message: String },
+    #[error("cannot write {}: {source}", path.display())]
+    Write {
+        path: PathBuf,
+        source: std::io::Error,
+    },
+    #[error("cannot encode {} as PNG: {message}", path.display())]
+    Png { path: PathBuf, message: String },
+}
+
+/// What an output path asks for.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum OutputFormat {
+    /// One picture.
+    Png,
+    /// Numbered pictures: the path with a printf-style `%d`/`%0Nd` for the frame number.
+    PngFrames,
+    WebM,
+    Mp4,
+}
+
+impl OutputFormat {
+    pub fn of(path: &Path) -> Result<OutputFormat, VideoError> {
+        let ext = path
+            .extension()
+            .map(|e| e.to_string_lossy().to_ascii_lowercase());
+        match ext.as_deref() {
+            Some("png") if frame_pattern(path).is_some() => Ok(OutputFormat::PngFrames),
+            Some("png") => Ok(OutputFormat::Png),
+            Some("webm") => Ok(OutputFormat::WebM),
+            Some("mp4") => Ok(OutputFormat::Mp4),
+            _ => Err(VideoError::UnknownFormat(path.to_path_buf())),
+        }
+    }
+
+    pub fn is_video(&self) -> bool {
+        matches!(self, OutputFormat::WebM | OutputFormat::Mp4)
+    }
+}
+
+/// The `%d` / `%0Nd` in a file name: (prefix, digits, suffix).
+fn frame_pattern(path: &Path) -> Option<(String, usize, String)> {
+    let s = path.to_str()?;
+    let start = s.rfind('%')?;
+    let rest = &s[start + 1..];
+    let end = rest.find('d')?;
+    let width = &rest[..end];
+    let digits = if width.is_empty() {
+        0
+    } else if width.starts_with('0') && width.bytes().all(|b| b.is_ascii_digit()) {
+        width.parse().ok()?
+    } else {
+        return None;
+    };
+    Some((s[..start].to_string(), digits, rest[end + 1..].to_string()))
+}
+
+/// A temporary name beside `path` (host and pid in it, as in [`crate::fsutil`]).
+fn temporary(path: &Path, suffix: &str) -> PathBuf {
+    let name = path
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    path.with_file_name(format!(
+        ".{name}.tmp-{}-{}{suffix}",
+        crate::logs::host_name(),
+        std::process::id()
+    ))
+}
+
+/// Encodes RGB pixels as a PNG file's bytes.
+pub fn png_bytes(frame: &Frame) -> Result<Vec<u8>, png::EncodingError> {
+    let mut out = Vec::new();
+    {
+        let mut encoder = png::Encoder::new(&mut out, frame.width, frame.height);
+        encoder.set_color(png::ColorType::Rgb);
+        encoder.set_depth(png::BitDepth::Eight);
+        let mut writer = encoder.write_header()?;
+        writer.write_image_data(&frame.rgb)?;
+    }
+    Ok(out)
+}
+
+/// Writes one picture as PNG, atomically.
+pub fn write_png(path: &Path, frame: &Frame) -> Result<(), VideoError> {
+    match OutputFormat::of(path)? {
+        OutputFormat::Png => {}
+        OutputFormat::PngFrames => {}
+        _ => return Err(VideoError::NotAPicture(path.to_path_buf())),
+    }
+    let bytes = png_bytes(frame).map_err(|e| VideoError::Png {
+        path: path.to_path_buf(),
+        message: e.to_string(),
+    })?;
+    crate::fsutil::write_atomically(path, &bytes).map_err(|source| VideoError::Write {
+        path: path.to_path_buf(),
+        source,
+    })
+}
+
+/// Encoder settings for a video.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct VideoSettings {
+    pub frames_per_s: u32,
+    /// Constant-quality level for the encoder (VP9: 0–63, H.264: 0–51; lower is better).
+    pub quality: Option<u32>,
+}
+
+/// What was written.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Written {
+    pub path: PathBuf,
+    pub frames: u64,
+    pub bytes: u64,
+}
+
+enum Sink {
+    Frames {
+        pattern: (String, usize, String),
+        written: Vec<PathBuf>,
+    },
+    Ffmpeg {
+        child: Child,
+        stdin: Option<ChildStdin>,
+        stderr_file: PathBuf,
+        temporary: PathBuf,
+    },
+}
+
+/// A video being written, frame by frame. Dropped before [`VideoWriter::finish`], it
+/// stops the encoder and removes what it wrote.
+pub struct VideoWriter {
+    path: PathBuf,
+    sink: Sink,
+    size: Option<(u32, u32)>,
+    frames: u64,
+    finished: bool,
+}
+
+impl VideoWriter {
+    /// Starts writing a video (WebM, MP4 or numbered PNG frames) of `width` × `height`.
+    pub fn create(
+        path: &Path,
+        width: u32,
+        height: u32,
+        settings: VideoSettings,
+    ) -> Result<VideoWriter, VideoError> {
+        let format = OutputFormat::of(path)?;
+        let sink = match format {
+            OutputFormat::Png => return Err(VideoError::NotAVideo(path.to_path_buf())),
+            OutputFormat::PngFrames => Sink::Frames {
+                pattern: frame_pattern(path).expect("checked by OutputFormat::of"),
+                written: Vec::new(),
+            },
+            OutputFormat::WebM | OutputFormat::Mp4 => {
+                spawn_ffmpeg(path, &format, width, height, settings)?
+            }
+        };
+        Ok(VideoWriter {
+            path: path.to_path_buf(),
+            sink,
+            size: Some((width, height)),
+            frames: 0,
+            finished: false,
+        })
+    }
+
+    pub fn push(&mut self, frame: &Frame) -> Result<(), VideoError> {
+        if self.size != Some((frame.width, frame.height)) {
+            return Err(VideoError::Ffmpeg {
+                path: self.path.clone(),
+                message: format!(
+                    "frame {} is {} × {}, not the video's size",
+                    self.frames, frame.width, frame.height
+                ),
+            });
+        }
+        match &mut self.sink {
+            Sink::Frames { pattern, written } => {
+                let (prefix, digits, suffix) = pattern;
+                let path = PathBuf::from(format!(
+                    "{prefix}{:0width$}{suffix}",
+                    self.frames,
+                    width = *digits
+                ));
+                write_png(&path, frame)?;
+                written.push(path);
+            }
+            Sink::Ffmpeg { stdin, .. } => {
+                let pipe = stdin.as_mut().expect("open until finish");
+                if let Err(e) = pipe.write_all(&frame.rgb) {
+                    return Err(self.ffmpeg_failed(Some(e)));
+                }
+            }
+        }
+        self.frames += 1;
+        Ok(())
+    }
+
+    fn ffmpeg_failed(&mut self, cause: Option<std::io::Error>) -> VideoError {
+        let message = match &mut self.sink {
+            Sink::Ffmpeg {
+                child,
+                stdin,
+                stderr_file,
+                ..
+            } => {
+                drop(stdin.take());
+                let _ = child.wait();
+                let log = std::fs::read_to_string(&*stderr_file).unwrap_or_default();
+                let last = log.lines().rev().find(|l| !l.trim().is_empty());
+                match (last, cause) {
+                    (Some(l), _) => l.trim().to_string(),
+                    (None, Some(e)) => e.to_string(),
+                    (None, None) => "exited with an error".into(),
+                }
+            }
+            Sink::Frames { .. } => "no encoder".into(),
+        };
+        VideoError::Ffmpeg {
+            path: self.path.clone(),
+            message,
+        }
+    }
+
+    /// Finishes the video and moves it to its name.
+    pub fn finish(mut self) -> Result<Written, VideoError> {
+        let path = self.path.clone();
+        let frames = self.frames;
+        let bytes = match &mut self.sink {
+            Sink::Frames { written, .. } => {
+                let bytes = written
+                    .iter()
+                    .map(|p| std::fs::metadata(p).map(|m| m.len()).unwrap_or(0))
+                    .sum();
+                self.finished = true;
+                bytes
+            }
+            Sink::Ffmpeg {
+                child,
+                stdin,
+                temporary,
+                ..
+            } => {
+                drop(stdin.take());
+                let status = child.wait().map_err(|source| VideoError::Write {
+                    path: path.clone(),
+                    source,
+                })?;
+                if !status.success() {
+                    return Err(self.ffmpeg_failed(None));
+                }
+                std::fs::rename(&*temporary, &path).map_err(|source| VideoError::Write {
+                    path: path.clone(),
+                    source,
+                })?;
+                self.finished = true;
+                std::fs::metadata(&path).map(|m| m.len()).unwrap_or(0)
+            }
+        };
+        Ok(Written {
+            path,
+            frames,
+            bytes,
+        })
+    }
+}
+
+impl Drop for VideoWriter {
+    fn drop(&mut self) {
+        match &mut self.sink {
+            Sink::Ffmpeg {
+                child,
+                stdin,
+                stderr_file,
+                temporary,
+            } => {
+                if !self.finished {
+                    drop(stdin.take());
+                    let _ = child.kill();
+                    let _ = child.wait();
+                    let _ = std::fs::remove_file(&*temporary);
+                }
+                let _ = std::fs::remove_file(&*stderr_file);
+            }
+            Sink::Frames { written, .. } => {
+                if !self.finished {
+                    for p in written.iter() {
+                        let _ = std::fs::remove_file(p);
+                    }
+                }
+            }
+        }
+    }
+}
+
+fn spawn_ffmpeg(
+    path: &Path,
+    format: &OutputFormat,
+    width: u32,
+    height: u32,
+    settings: VideoSettings,
+) -> Result<Sink, VideoError> {
+    let temporary = temporary(path, "");
+    let stderr_file = temporary.with_extension("log");
+    let size = format!("{width}x{height}");
+    let rate = settings.frames_per_s.to_string();
+    let mut args: Vec<String> = [
+        "-hide_banner",
+        "-nostdin",
+        "-loglevel",
+        "error",
+        "-y",
+        "-f",
+        "rawvideo",
+        "-pix_fmt",
+        "rgb24",
+        "-s",
+        &size,
+        "-r",
+        &rate,
+        "-i",
+        "pipe:0",
+        "-an",
+        "-pix_fmt",
+        "yuv420p",
+    ]
+    .iter()
+    .map(|s| s.to_string())
+    .collect();
+    let codec: &[&str] = match format {
+        // Realtime VP9: fast on two cores, and small for a floor, a grid and a robot.
+        OutputFormat::WebM => &[
+            "-c:v",
+            "libvpx-vp9",
+            "-deadline",
+            "realtime",
+            "-cpu-used",
+            "8",
+            "-row-mt",
+            "1",
+            "-b:v",
+            "0",
+            "-f",
+            "webm",
+        ],
+        OutputFormat::Mp4 => &[
+            "-c:v",
+            "libx264",
+            "-preset",
+            "veryfast",
+            "-movflags",
+            "+faststart",
+            "-f",
+            "mp4",
+        ],
+        _ => unreachable!("only videos go through ffmpeg"),
+    };
+    args.extend(codec.iter().map(|s| s.to_string()));
+    let quality = settings.quality.unwrap_or(match format {
+        OutputFormat::WebM => 36,
+        _ => 23,
+    });
+    args.extend(["-crf".to_string(), quality.to_string()]);
+    args.push(temporary.to_string_lossy().into_owned());
+    let stderr = std::fs::File::create(&stderr_file).map_err(|source| VideoError::Write {
+        path: path.to_path_buf(),
+        source,
+    })?;
+    let mut child = match Command::new("ffmpeg")
+        .args(&args)
+        .stdin(Stdio::piped())
+        .stdout(Stdio::null())
+        .stderr(stderr)
+        .spawn()
+    {
+        Ok(c) => c,
+        Err(e) => {
+            let _ = std::fs::remove_file(&stderr_file);
+            return Err(if e.kind() == std::io::ErrorKind::NotFound {
+                VideoError::NoFfmpeg(path.to_path_buf())
+            } else {
+                VideoError::Write {
+                    path: path.to_path_buf(),
+                    source: e,
+                }
+            });
+        }
+    };
+    let stdin = child.stdin.take();
+    Ok(Sink::Ffmpeg {
+        child,
+        stdin,
+        stderr_file,
+        temporary,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_format_follows_the_extension() {
+        let of = |s: &str| OutputFormat::of(Path::new(s));
+        assert_eq!(of("a/robot.png").unwrap(), OutputFormat::Png);
+        assert_eq!(of("frames/%04d.png").unwrap(), OutputFormat::PngFrames);
+        assert_eq!(of("f-%d.PNG").unwrap(), OutputFormat::PngFrames);
+        assert_eq!(of("gait.webm").unwrap(), OutputFormat::WebM);
+        assert_eq!(of("gait.mp4").unwrap(), OutputFormat::Mp4);
+        assert!(matches!(of("gait.gif"), Err(VideoError::UnknownFormat(_))));
+        assert!(matches!(of("gait"), Err(VideoError::UnknownFormat(_))));
+        assert_eq!(
+            frame_pattern(Path::new("out/g-%05d.png")),
+            Some(("out/g-".into(), 5, ".png".into()))
+        );
+        assert_eq!(frame_pattern(Path::new("100%.png")), None);
+    }
+}
