@@ -3,22 +3,34 @@
 
 use std::path::PathBuf;
 
-use crate::report::{self, AnalysisSource};
+use crate::report::{self, AnalysisSource, ReportOptions};
 
 /// Reads DIR/summary.csv, DIR/runs/*/ and DIR/effects.csv; writes DIR/report/index.html
 /// with every figure beside it as SVG and PNG.
 #[derive(Debug, clap::Args)]
 #[command(after_help = "Examples:\n  \
     gaitmap report runs/paper            # then open runs/paper/report/index.html\n  \
-    scripts/check-report runs/paper      # screenshot the page in headless Chromium")]
+    gaitmap report runs/paper --no-media # no robot pictures or gait videos (no OpenGL needed)\n  \
+    scripts/check-report runs/paper      # screenshot the page in headless Chromium, play its videos\n\n\
+The page shows a picture of each robot and, for each robot's best final map, videos of up to\n\
+25 of its fittest elites (50 MB in all), rendered in parallel with MuJoCo's renderer (see\n\
+`gaitmap render --help`); a click on a filled cell plays its video.")]
 pub struct Args {
     /// Sweep folder holding summary.csv (and runs/, effects.csv), e.g. runs/paper
     pub dir: PathBuf,
+    /// Leave out the robot pictures and the elites' videos
+    #[arg(long)]
+    pub no_media: bool,
 }
 
 pub fn run(args: &Args) -> anyhow::Result<()> {
     // ReportError messages already name the file and the problem.
-    let summary = report::write_report(&args.dir)?;
+    let options = if args.no_media {
+        ReportOptions { media: None }
+    } else {
+        ReportOptions::default()
+    };
+    let summary = report::write_report_with(&args.dir, &options)?;
     if let AnalysisSource::Computed { reason } = &summary.analysis {
         eprintln!("note: {reason}");
     }
@@ -26,6 +38,20 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         eprintln!(
             "note: {} run folders could not be read (listed on the page)",
             summary.unreadable_folders
+        );
+    }
+    let media = &summary.media;
+    if let Some(why) = &media.unavailable {
+        eprintln!("note: pictures and videos left out: {why}");
+    }
+    if !args.no_media && media.unavailable.is_none() {
+        eprintln!(
+            "media: {} robot pictures, {} videos ({} frames, {:.1} MB) in {:.1} s",
+            media.stills.len(),
+            media.maps.iter().map(|m| m.videos.len()).sum::<usize>(),
+            media.frames,
+            media.total_bytes as f64 / 1e6,
+            media.wall_s
         );
     }
     eprintln!(

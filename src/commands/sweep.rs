@@ -105,6 +105,9 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         None => {
             print!("{}", sweep::render_summary(&report, &out));
             if let Some(r) = &report.report {
+                if let Some(why) = &r.media.unavailable {
+                    eprintln!("note: report without pictures and videos: {why}");
+                }
                 println!("report: {}", r.index.display());
             }
         }

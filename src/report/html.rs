@@ -1,8 +1,10 @@
-//! The report page, `index.html`: one self-contained document (inline CSS, no scripts,
-//! images by relative path) with the figures, the effect-size tables in the layout of the
-//! paper's Table III (significant deltas in bold, the partial order beneath), the run
-//! counts, the configuration and the versions. Only formatting; every number comes from
-//! [`super::data`] or the analysis.
+//! The report page, `index.html`: one self-contained document (inline CSS, one small
+//! inline script, images and videos by relative path) with the robots' pictures, the
+//! figures, the effect-size tables in the layout of the paper's Table III (significant
+//! deltas in bold, the partial order beneath), the run counts, the configuration and the
+//! versions. The final maps are clickable: a filled cell with a video plays it beside the
+//! map (without scripts the cell links to the video file). Only formatting; every number
+//! comes from [`super::data`], the analysis or [`super::media`].
 
 use std::collections::{BTreeMap, BTreeSet};
 use std::fmt::Write;
@@ -10,6 +12,7 @@ use std::fmt::Write;
 use super::AnalysisSource;
 use super::data::SweepData;
 use super::figures::{FigureFile, FigureKind, robots, values_in_order};
+use super::media::{MapVideos, Media};
 use crate::stats::order::Notation;
 use crate::stats::{Analysis, EffectTable, Measure, Parameter};
 
@@ -19,6 +22,7 @@ pub struct Page<'a> {
     pub analysis: &'a Analysis,
     pub source: &'a AnalysisSource,
     pub figures: &'a [FigureFile],
+    pub media: &'a Media,
 }
 
 /// Escapes text for HTML content and attribute values.
@@ -58,6 +62,37 @@ td .ci { display: block; font-size: 0.82em; color: #555; }
 pre { background: #f7f7f7; border: 1px solid #e4e4e4; padding: 0.8em; overflow-x: auto;
       font-size: 0.85em; }
 .grid2 { display: grid; grid-template-columns: 1fr 1fr; gap: 0 1.5em; }
+.robots { display: flex; flex-wrap: wrap; gap: 1em; }
+.robots figure { margin: 0.5em 0; }
+.map-player { display: flex; flex-wrap: wrap; gap: 1.5em; align-items: flex-start; margin: 1.5em 0; }
+.map-player figure { margin: 0; flex: 1 1 480px; max-width: 820px; }
+.map { position: relative; display: inline-block; max-width: 100%; }
+.map img { display: block; }
+.map a.cell { position: absolute; box-sizing: border-box; border: 2px solid transparent; }
+.map a.cell:hover { border-color: #fff; }
+.map a.cell.selected { border: 3px solid #e8341c; }
+.player { flex: 0 1 480px; }
+.player video { width: 100%; height: auto; background: #333; display: block; }
+.player .elite { font-size: 0.9em; min-height: 3.5em; }
+";
+
+/// Plays a clicked cell's video in the player beside its map, with its numbers.
+const SCRIPT: &str = "
+document.querySelectorAll('.map-player').forEach(function (box) {
+  var video = box.querySelector('video');
+  var text = box.querySelector('.elite');
+  box.querySelectorAll('a.cell').forEach(function (cell) {
+    cell.addEventListener('click', function (event) {
+      event.preventDefault();
+      box.querySelectorAll('a.cell.selected').forEach(function (c) { c.classList.remove('selected'); });
+      cell.classList.add('selected');
+      video.src = cell.getAttribute('href');
+      video.dataset.cell = cell.dataset.cell;
+      text.textContent = cell.dataset.info;
+      video.play().catch(function () {});
+    });
+  });
+});
 ";
 
 /// The whole page.
@@ -81,11 +116,12 @@ pub fn render_page(page: &Page) -> String {
         data.folders.len()
     );
     h.push_str(
-        "<nav><a href=\"#boxplots\">Box plots</a><a href=\"#coverage-precision\">Coverage and \
+        "<nav><a href=\"#robots\">Robots</a><a href=\"#boxplots\">Box plots</a><a href=\"#coverage-precision\">Coverage and \
          precision</a><a href=\"#effects\">Effect sizes</a><a href=\"#archives\">Final maps</a>\
          <a href=\"#runs\">Runs</a><a href=\"#configuration\">Configuration and versions</a></nav>\n",
     );
 
+    robots_section(&mut h, page.media);
     figure_section(
         &mut h,
         page.figures,
@@ -108,21 +144,10 @@ pub fn render_page(page: &Page) -> String {
         },
     );
     effects_section(&mut h, page);
-    figure_section(
-        &mut h,
-        page.figures,
-        FigureKind::Archive,
-        "archives",
-        "Final maps of the best runs",
-        if data.folders.is_empty() {
-            "<p class=\"note\">No run folders found: no maps to show.</p>"
-        } else {
-            ""
-        },
-    );
+    maps_section(&mut h, page);
     runs_section(&mut h, data);
     configuration_section(&mut h, data);
-    h.push_str("</body>\n</html>\n");
+    let _ = write!(h, "<script>{SCRIPT}</script>\n</body>\n</html>\n");
     h
 }
 
@@ -147,6 +172,204 @@ fn figure_section(
     if grid {
         h.push_str("</div>\n");
     }
+}
+
+fn robots_section(h: &mut String, media: &Media) {
+    let _ = writeln!(h, "<h2 id=\"robots\">Robots</h2>");
+    if let Some(why) = &media.unavailable {
+        let _ = writeln!(
+            h,
+            "<p class=\"note\">Pictures and videos are left out: {}</p>",
+            escape(why)
+        );
+    }
+    if media.stills.is_empty() {
+        if media.unavailable.is_none() {
+            h.push_str("<p class=\"note\">No robot pictures in this report.</p>\n");
+        }
+        return;
+    }
+    h.push_str(
+        "<p class=\"note\">Each robot standing (all set points 0), drawn by MuJoCo's renderer.</p>\n<div class=\"robots\">\n",
+    );
+    for s in &media.stills {
+        let _ = writeln!(
+            h,
+            "<figure><img src=\"{file}\" width=\"{w}\" height=\"{hh}\" alt=\"{robot} standing\">\
+             <figcaption>{robot}</figcaption></figure>",
+            file = escape(&s.file),
+            w = s.size.0,
+            hh = s.size.1,
+            robot = escape(&s.robot)
+        );
+    }
+    h.push_str("</div>\n");
+}
+
+fn maps_section(h: &mut String, page: &Page) {
+    let _ = writeln!(h, "<h2 id=\"archives\">Final maps of the best runs</h2>");
+    let maps: Vec<&FigureFile> = page
+        .figures
+        .iter()
+        .filter(|f| f.kind == FigureKind::Archive)
+        .collect();
+    if page.data.folders.is_empty() {
+        h.push_str("<p class=\"note\">No run folders found: no maps to show.</p>");
+    }
+    let media = page.media;
+    if media.maps.iter().any(|m| !m.videos.is_empty()) {
+        let limits = media.limits.unwrap_or_default();
+        let _ = writeln!(
+            h,
+            "<p class=\"note\">Click a filled cell to play its elite's gait: one evaluation \
+             (1 s pre-evaluation, then 4 sampled periods; blue dots mark the samples) replayed \
+             from the standing pose, so its descriptors may differ from those the elite had in \
+             the run, where it started from wherever the previous gait left the robot. The red \
+             disc and arrow mark the start position and heading, the yellow line the torso's \
+             path; squares are 0.5 m. At most {} videos per robot (the fittest) and {} MB in \
+             all; this report holds {} videos, {:.1} MB ({} × {}, {} frames/s, drawn with {} in \
+             {:.0} s).</p>",
+            limits.videos_per_robot,
+            limits.total_bytes / 1_000_000,
+            media.maps.iter().map(|m| m.videos.len()).sum::<usize>(),
+            media.total_bytes as f64 / 1e6,
+            limits.video.width,
+            limits.video.height,
+            limits.frames_per_s,
+            escape(&media.platform),
+            media.wall_s
+        );
+    }
+    for f in maps {
+        let videos = f.map.as_ref().and_then(|g| {
+            media
+                .maps
+                .iter()
+                .find(|m| m.robot == g.robot)
+                .map(|m| (g, m))
+        });
+        match videos {
+            Some((geometry, m)) if !m.videos.is_empty() => map_player(h, f, geometry, m),
+            _ => {
+                figure(h, f);
+                if let Some((_, m)) = videos {
+                    left_out(h, m);
+                }
+            }
+        }
+    }
+}
+
+fn map_player(
+    h: &mut String,
+    f: &FigureFile,
+    geometry: &super::figures::MapGeometry,
+    m: &MapVideos,
+) {
+    let id = format!("player-{}", f.stem);
+    let _ = writeln!(
+        h,
+        "<div class=\"map-player\" id=\"{}\">\n<figure id=\"{stem}\"><div class=\"map\"><img src=\"{png}\" width=\"{w}\" height=\"{hh}\" alt=\"{alt}\">",
+        escape(&id),
+        stem = escape(&f.stem),
+        png = escape(&f.png()),
+        w = f.size.0,
+        hh = f.size.1,
+        alt = escape(&f.caption)
+    );
+    let [left, top, right, bottom] = geometry.grid;
+    let r = geometry.resolution.max(1) as f64;
+    let (cw, ch) = ((right - left) / r, (bottom - top) / r);
+    for v in &m.videos {
+        let e = &v.elite;
+        let x = left + e.turn_index as f64 * cw;
+        // Forward speed grows upwards; pixel rows grow downwards.
+        let y = bottom - (e.forward_index as f64 + 1.0) * ch;
+        let info = format!(
+            "{} cell {} (turn rate cell {}, forward speed cell {}). In the run: b_T = {:.3} rad/s,              b_F = {:.3} m/s, fitness {:.3}. This replay from standing: b_T = {:.3} rad/s,              b_F = {:.3} m/s, fitness {:.3}. Video {:.2} s, {} frames.",
+            m.robot,
+            e.cell,
+            e.turn_index,
+            e.forward_index,
+            e.turn_rate,
+            e.forward_speed,
+            e.fitness,
+            v.replay_turn_rate,
+            v.replay_forward_speed,
+            v.replay_fitness,
+            v.duration_s,
+            v.frames
+        );
+        let _ = writeln!(
+            h,
+            "<a class=\"cell\" href=\"{file}\" data-cell=\"{cell}\" data-info=\"{info}\" title=\"{info}\" \
+             style=\"left:{:.3}%;top:{:.3}%;width:{:.3}%;height:{:.3}%\"></a>",
+            100.0 * x,
+            100.0 * y,
+            100.0 * cw,
+            100.0 * ch,
+            file = escape(&v.file),
+            cell = e.cell,
+            info = escape(&info)
+        );
+    }
+    let _ = writeln!(
+        h,
+        "</div><figcaption>{alt} Cells with a white edge under the pointer have a video. \
+         <a href=\"{svg}\">SVG</a> · <a href=\"{png}\">PNG</a></figcaption></figure>",
+        alt = escape(&f.caption),
+        svg = escape(&f.svg()),
+        png = escape(&f.png())
+    );
+    let _ = writeln!(
+        h,
+        "<div class=\"player\"><video controls muted loop playsinline preload=\"none\" width=\"480\" height=\"360\"></video>\
+         <p class=\"elite\">{} videos of {} filled cells of {}'s map (runs/{}): click a cell.</p>",
+        m.videos.len(),
+        m.filled,
+        escape(&m.robot),
+        escape(&m.run)
+    );
+    h.push_str("<ul class=\"note\">\n");
+    for v in &m.videos {
+        let _ = writeln!(
+            h,
+            "<li><a href=\"{}\" data-duration=\"{:.3}\">cell {}</a>: fitness {:.3} in the run</li>",
+            escape(&v.file),
+            v.duration_s,
+            v.elite.cell,
+            v.elite.fitness
+        );
+    }
+    h.push_str("</ul>\n");
+    left_out(h, m);
+    h.push_str("</div>\n</div>\n");
+}
+
+/// The filled cells without a video, and why.
+fn left_out(h: &mut String, m: &MapVideos) {
+    if m.left_out.is_empty() {
+        return;
+    }
+    let mut reasons: BTreeMap<&str, Vec<String>> = BTreeMap::new();
+    for (cell, why) in &m.left_out {
+        let cell = if *cell == usize::MAX {
+            "all".to_string()
+        } else {
+            cell.to_string()
+        };
+        reasons.entry(why.as_str()).or_default().push(cell);
+    }
+    let _ = write!(
+        h,
+        "<p class=\"note\">Left out of {}'s videos: ",
+        escape(&m.robot)
+    );
+    let parts: Vec<String> = reasons
+        .iter()
+        .map(|(why, cells)| format!("cells {} ({})", cells.join(", "), escape(why)))
+        .collect();
+    let _ = writeln!(h, "{}.</p>", parts.join("; "));
 }
 
 fn signed(x: f64) -> String {

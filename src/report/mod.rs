@@ -14,6 +14,7 @@ pub mod data;
 pub mod effects_csv;
 pub mod figures;
 pub mod html;
+pub mod media;
 pub mod plot;
 
 use std::path::{Path, PathBuf};
@@ -62,6 +63,21 @@ pub enum AnalysisSource {
     Computed { reason: String },
 }
 
+/// What goes into a report besides the figures and tables.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ReportOptions {
+    /// Robot pictures and elite videos within these limits; None: none.
+    pub media: Option<media::MediaLimits>,
+}
+
+impl Default for ReportOptions {
+    fn default() -> Self {
+        ReportOptions {
+            media: Some(media::MediaLimits::default()),
+        }
+    }
+}
+
 /// What [`write_report`] wrote.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ReportSummary {
@@ -75,13 +91,22 @@ pub struct ReportSummary {
     /// Run folders that could not be read (named on the page).
     pub unreadable_folders: usize,
     pub analysis: AnalysisSource,
+    pub media: media::Media,
 }
 
 /// Writes `dir/report/index.html` and its figures for the sweep folder `dir` (which must
 /// hold `summary.csv`; `runs/*/` and `effects.csv` are used when present). Every file is
 /// written atomically; figures of an earlier report that this one does not make are left
-/// alone.
+/// alone. With the default [`ReportOptions`]: robot pictures and elite videos too.
 pub fn write_report(dir: &Path) -> Result<ReportSummary, ReportError> {
+    write_report_with(dir, &ReportOptions::default())
+}
+
+/// [`write_report`] with the media chosen by `options`.
+pub fn write_report_with(
+    dir: &Path,
+    options: &ReportOptions,
+) -> Result<ReportSummary, ReportError> {
     let data = data::read_sweep(dir)?;
     let (analysis, source) = load_analysis(dir, &data.runs)?;
     let out = dir.join(REPORT_DIR);
@@ -90,11 +115,23 @@ pub fn write_report(dir: &Path) -> Result<ReportSummary, ReportError> {
         source,
     })?;
     let figures = figures::write_figures(&data, &analysis, &out)?;
+    let media = match &options.media {
+        Some(limits) => {
+            let robots = figures::robots(&data.runs);
+            let best: Vec<(String, &data::RunFolder)> = robots
+                .iter()
+                .filter_map(|r| figures::best_run(&data.folders, r).map(|f| (r.clone(), f)))
+                .collect();
+            media::write_media(&robots, &best, &out, limits)
+        }
+        None => media::Media::default(),
+    };
     let page = html::render_page(&html::Page {
         data: &data,
         analysis: &analysis,
         source: &source,
         figures: &figures,
+        media: &media,
     });
     let index = out.join(INDEX_FILE);
     crate::fsutil::write_atomically(&index, page.as_bytes()).map_err(|source| {
@@ -110,6 +147,7 @@ pub fn write_report(dir: &Path) -> Result<ReportSummary, ReportError> {
         run_folders: data.folders.len(),
         unreadable_folders: data.unreadable.len(),
         analysis: source,
+        media,
     })
 }
 

@@ -185,6 +185,8 @@ impl<'p> Renderer<'p> {
                 height as c_int,
                 settings.samples.min(16) as c_int,
                 settings.shadow_size.clamp(64, 8192) as c_int,
+                // Text about as high a share of the picture at any size.
+                if width < 600 { 100 } else { 150 },
                 e,
                 ERR_LEN as c_int,
             )

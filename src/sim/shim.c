@@ -133,7 +133,8 @@ int gm_reset(const mjModel* m, mjData* d, char* err, int err_sz) {
 }
 
 int gm_make_render_context(const mjModel* m, mjrContext* con, int width, int height,
-                           int samples, int shadowsize, char* err, int err_sz) {
+                           int samples, int shadowsize, int fontscale, char* err,
+                           int err_sz) {
   /* volatile: read after a longjmp back into this frame. */
   mjModel* volatile copy = NULL;
   gm_copy(err, err_sz, "");
@@ -151,7 +152,7 @@ int gm_make_render_context(const mjModel* m, mjrContext* con, int width, int hei
   copy->vis.global.offheight = height;
   copy->vis.quality.offsamples = samples;
   copy->vis.quality.shadowsize = shadowsize;
-  mjr_makeContext(copy, con, mjFONTSCALE_150);
+  mjr_makeContext(copy, con, fontscale);
   mjr_setBuffer(mjFB_OFFSCREEN, con);
   gm_jump = gm_prev;
   mj_deleteModel(copy);

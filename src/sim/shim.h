@@ -20,10 +20,11 @@ int gm_reset(const mjModel* m, mjData* d, char* err, int err_sz);
 
 /* Renderer (mjv_/mjr_), called with an OpenGL context current on this thread. */
 /* mjr_makeContext on a copy of m whose offscreen buffer is width x height with `samples`
- * multisamples and whose shadow map is shadowsize square, then selects the offscreen
- * buffer. The context needs no model after this. */
+ * multisamples and whose shadow map is shadowsize square, with fonts at fontscale %,
+ * then selects the offscreen buffer. The context needs no model after this. */
 int gm_make_render_context(const mjModel* m, mjrContext* con, int width, int height,
-                           int samples, int shadowsize, char* err, int err_sz);
+                           int samples, int shadowsize, int fontscale, char* err,
+                           int err_sz);
 int gm_free_render_context(mjrContext* con, char* err, int err_sz);
 int gm_make_scene(const mjModel* m, mjvScene* scn, int maxgeom, char* err, int err_sz);
 int gm_update_scene(const mjModel* m, mjData* d, const mjvOption* opt, mjvCamera* cam,

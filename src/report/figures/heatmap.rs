@@ -1,5 +1,9 @@
 //! The final map of one run as a heat map: turn rate × forward speed, one square per cell
 //! of the r × r grid, coloured by the elite's fitness, empty cells grey, with a colour bar.
+//! Drawing records where the grid lies in the picture ([`ArchiveHeatMap::grid_pixels`]),
+//! so the page can lay clickable cells over it.
+
+use std::sync::OnceLock;
 
 use plotters::coord::Shift;
 use plotters::prelude::*;
@@ -12,12 +16,15 @@ use crate::report::plot::{
 
 #[derive(Debug, Clone)]
 pub struct ArchiveHeatMap {
+    pub robot: String,
     pub title: String,
     pub subtitle: String,
     pub resolution: usize,
     pub turn_rate_extent: [f64; 2],
     pub forward_speed_extent: [f64; 2],
     pub cells: Vec<ArchiveCell>,
+    /// The grid's pixel rectangle (left, top, right, bottom), set when drawn.
+    pub grid_pixels: OnceLock<[i32; 4]>,
 }
 
 const WIDTH: u32 = 820;
@@ -67,6 +74,9 @@ impl Plot for ArchiveHeatMap {
             .label_style(text(TICK))
             .axis_desc_style(text(LABEL))
             .draw()?;
+        let (left, top) = chart.backend_coord(&(t0, f1));
+        let (right, bottom) = chart.backend_coord(&(t1, f0));
+        let _ = self.grid_pixels.set([left, top, right, bottom]);
         let (dt, df) = ((t1 - t0) / r as f64, (f1 - f0) / r as f64);
         let corner = |i: usize, j: usize| (t0 + i as f64 * dt, f0 + j as f64 * df);
         let mut filled = vec![None; r * r];

@@ -12,6 +12,7 @@ pub mod heatmap;
 
 use std::collections::{BTreeMap, BTreeSet};
 use std::path::Path;
+use std::sync::OnceLock;
 
 use rayon::prelude::*;
 
@@ -43,6 +44,17 @@ pub struct FigureFile {
     pub caption: String,
     /// Width and height in pixels (of the PNG; the SVG's user units).
     pub size: (u32, u32),
+    /// For a final map: the robot and where its r × r grid lies in the picture, as
+    /// fractions of the width and height (left, top, right, bottom).
+    pub map: Option<MapGeometry>,
+}
+
+/// Where a heat map's grid is, for laying clickable cells over the picture.
+#[derive(Debug, Clone, PartialEq)]
+pub struct MapGeometry {
+    pub robot: String,
+    pub resolution: usize,
+    pub grid: [f64; 4],
 }
 
 impl FigureFile {
@@ -118,6 +130,7 @@ pub fn write_figures(
                     plots.runs
                 ),
                 size: (0, 0),
+                map: None,
             },
             Figure::BoxPlots(plots),
         ));
@@ -144,6 +157,7 @@ pub fn write_figures(
                     data.grid.budget
                 ),
                 size: (0, 0),
+                map: None,
             },
             Figure::CoveragePrecision(plot),
         ));
@@ -164,6 +178,7 @@ pub fn write_figures(
                         (plot.confidence * 1000.0).round() / 10.0
                     ),
                     size: (0, 0),
+                    map: None,
                 },
                 Figure::EffectSizes(plot),
             ));
@@ -191,8 +206,10 @@ pub fn write_figures(
                     best.identity.describe()
                 ),
                 size: (0, 0),
+                map: None,
             },
             Figure::Archive(ArchiveHeatMap {
+                robot: robot.clone(),
                 title: format!("{robot}: final map of the best run"),
                 subtitle: format!(
                     "{}; G = {:.3}, C = {:.3}, P = {:.3}, QD-score {:.2} after {} evaluations",
@@ -207,6 +224,7 @@ pub fn write_figures(
                 turn_rate_extent: best.turn_rate_extent,
                 forward_speed_extent: best.forward_speed_extent,
                 cells,
+                grid_pixels: OnceLock::new(),
             }),
         ));
     }
@@ -222,9 +240,26 @@ pub fn write_figures(
         .collect::<Result<Vec<()>, ReportError>>()?;
     Ok(figures
         .into_iter()
-        .map(|(file, figure)| FigureFile {
-            size: figure.size(),
-            ..file
+        .map(|(file, figure)| {
+            let (w, h) = figure.size();
+            let map = match &figure {
+                Figure::Archive(p) => p.grid_pixels.get().map(|&[l, t, r, b]| MapGeometry {
+                    robot: p.robot.clone(),
+                    resolution: p.resolution,
+                    grid: [
+                        f64::from(l) / f64::from(w),
+                        f64::from(t) / f64::from(h),
+                        f64::from(r) / f64::from(w),
+                        f64::from(b) / f64::from(h),
+                    ],
+                }),
+                _ => None,
+            };
+            FigureFile {
+                size: (w, h),
+                map,
+                ..file
+            }
         })
         .collect())
 }
@@ -374,7 +409,7 @@ fn mean_trace(folders: &[&RunFolder]) -> Vec<Point> {
 
 /// The run of `robot` with the highest final reliability, then QD-score, that left an
 /// archive.csv.
-fn best_run<'a>(folders: &'a [RunFolder], robot: &str) -> Option<&'a RunFolder> {
+pub(crate) fn best_run<'a>(folders: &'a [RunFolder], robot: &str) -> Option<&'a RunFolder> {
     folders
         .iter()
         .filter(|f| f.identity.robot == robot && f.path.join("archive.csv").is_file())

@@ -1,0 +1,393 @@
+//! The report's pictures and videos (`DIR/report/media/`): a still of every robot of the
+//! sweep, and, for each robot's best final map (the one the heat maps show), a video of
+//! the elites' gaits replayed from the standing pose, drawn with [`crate::render`] in
+//! parallel (one GL context per worker thread).
+//!
+//! What a report holds is bounded ([`MediaLimits`]): the fittest elites of a map up to a
+//! number per robot, then the whole set cut to a total size, dropping the least fit
+//! first; the page names what was left out. When no OpenGL or no ffmpeg is available the
+//! report is still written, without media, and says why and what to install.
+
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+use std::time::Instant;
+
+use rayon::prelude::*;
+
+use super::data::RunFolder;
+use crate::evaluation::Evaluator;
+use crate::morphology::{robot, to_mjcf};
+use crate::render::elites::{Elite, read_run};
+use crate::render::video::{VideoSettings, VideoWriter, write_png};
+use crate::render::{FilmSettings, GlPlatform, RenderSettings, film, still};
+use crate::sim::render::Renderer;
+use crate::sim::{Model, Simulation};
+
+/// The folder inside the report folder that holds the media.
+pub const MEDIA_DIR: &str = "media";
+
+/// How much a report may hold, and how its videos are made.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct MediaLimits {
+    pub videos_per_robot: usize,
+    pub total_bytes: u64,
+    pub video: RenderSettings,
+    pub frames_per_s: u32,
+    pub still: RenderSettings,
+}
+
+impl Default for MediaLimits {
+    fn default() -> Self {
+        MediaLimits {
+            videos_per_robot: 25,
+            total_bytes: 50_000_000,
+            video: RenderSettings {
+                width: 480,
+                height: 360,
+                samples: 0,
+                ..RenderSettings::default()
+            },
+            frames_per_s: 25,
+            still: RenderSettings {
+                width: 480,
+                height: 360,
+                samples: 4,
+                ..RenderSettings::default()
+            },
+        }
+    }
+}
+
+/// A robot's picture.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Still {
+    pub robot: String,
+    /// Path relative to the page.
+    pub file: String,
+    pub size: (u32, u32),
+}
+
+/// One elite's video.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CellVideo {
+    /// The elite as the run's archive holds it (descriptors from its evaluation in the run).
+    pub elite: Elite,
+    /// Its descriptors and fitness in the filmed evaluation, from the standing pose.
+    pub replay_turn_rate: f64,
+    pub replay_forward_speed: f64,
+    pub replay_fitness: f64,
+    pub file: String,
+    pub bytes: u64,
+    pub frames: u64,
+    pub duration_s: f64,
+}
+
+/// The videos of one robot's best map.
+#[derive(Debug, Clone, PartialEq)]
+pub struct MapVideos {
+    pub robot: String,
+    /// The run folder's name.
+    pub run: String,
+    pub filled: usize,
+    pub videos: Vec<CellVideo>,
+    /// Filled cells without a video, with the reason.
+    pub left_out: Vec<(usize, String)>,
+}
+
+/// Everything the media part of the page needs.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Media {
+    pub stills: Vec<Still>,
+    pub maps: Vec<MapVideos>,
+    /// Why there are no media at all (no GL, no ffmpeg), one line.
+    pub unavailable: Option<String>,
+    /// Which GL platform drew them.
+    pub platform: String,
+    pub total_bytes: u64,
+    pub frames: u64,
+    pub wall_s: f64,
+    pub limits: Option<MediaLimits>,
+}
+
+enum Job {
+    Still {
+        robot: String,
+    },
+    Video {
+        robot: String,
+        elite: Elite,
+        settings: Box<crate::config::RunSettings>,
+    },
+}
+
+enum Done {
+    Still(Still),
+    Video(String, CellVideo),
+}
+
+fn file_safe(s: &str) -> String {
+    s.chars()
+        .map(|c| {
+            if c.is_ascii_alphanumeric() || c == '-' {
+                c
+            } else {
+                '_'
+            }
+        })
+        .collect()
+}
+
+/// Renders the media of a report into `out/media/` for `robots` and their best runs.
+/// Never fails: what could not be made is left out and said why.
+pub fn write_media(
+    robots: &[String],
+    best: &[(String, &RunFolder)],
+    out: &Path,
+    limits: &MediaLimits,
+) -> Media {
+    let clock = Instant::now();
+    let mut media = Media {
+        limits: Some(*limits),
+        ..Media::default()
+    };
+    let dir = out.join(MEDIA_DIR);
+    let platform = match GlPlatform::open() {
+        Ok(p) => p,
+        Err(e) => {
+            media.unavailable = Some(e.to_string());
+            return media;
+        }
+    };
+    if let Err(e) = std::fs::create_dir_all(&dir) {
+        media.unavailable = Some(format!("cannot create {}: {e}", dir.display()));
+        return media;
+    }
+    media.platform = platform.description();
+
+    let mut jobs: Vec<Job> = robots
+        .iter()
+        .filter(|r| robot(r).is_some())
+        .map(|r| Job::Still { robot: r.clone() })
+        .collect();
+    for (name, folder) in best {
+        let mut map = MapVideos {
+            robot: name.clone(),
+            run: folder
+                .path
+                .file_name()
+                .map(|n| n.to_string_lossy().into_owned())
+                .unwrap_or_default(),
+            filled: 0,
+            videos: Vec::new(),
+            left_out: Vec::new(),
+        };
+        match read_run(&folder.path) {
+            Err(e) => map.left_out.push((usize::MAX, e.to_string())),
+            Ok(run) => {
+                map.filled = run.elites.len();
+                let mut elites = run.elites.clone();
+                // The fittest first; ties by cell.
+                elites.sort_by(|a, b| b.fitness.total_cmp(&a.fitness).then(a.cell.cmp(&b.cell)));
+                for (rank, elite) in elites.into_iter().enumerate() {
+                    if rank < limits.videos_per_robot {
+                        jobs.push(Job::Video {
+                            robot: name.clone(),
+                            elite,
+                            settings: Box::new(run.settings.clone()),
+                        });
+                    } else {
+                        map.left_out.push((
+                            elite.cell,
+                            format!("beyond the {} fittest", limits.videos_per_robot),
+                        ));
+                    }
+                }
+            }
+        }
+        media.maps.push(map);
+    }
+
+    let results: Vec<JobResult> = jobs
+        .par_iter()
+        .map(|job| make(job, &platform, &dir, limits))
+        .collect();
+    for result in results {
+        match result {
+            Ok(Done::Still(s)) => media.stills.push(s),
+            Ok(Done::Video(robot, v)) => {
+                if let Some(m) = media.maps.iter_mut().find(|m| m.robot == robot) {
+                    media.frames += v.frames;
+                    m.videos.push(v);
+                }
+            }
+            Err((Some((robot, cell)), why)) => {
+                if let Some(m) = media.maps.iter_mut().find(|m| m.robot == robot) {
+                    m.left_out.push((cell, why));
+                }
+            }
+            Err((None, why)) => {
+                media.unavailable.get_or_insert(why);
+            }
+        }
+    }
+
+    // The size bound: drop the least fit videos of all maps until the rest fits.
+    let mut total: u64 = media.stills.iter().map(|s| file_size(&dir, &s.file)).sum();
+    total += media
+        .maps
+        .iter()
+        .flat_map(|m| &m.videos)
+        .map(|v| v.bytes)
+        .sum::<u64>();
+    while total > limits.total_bytes {
+        let Some((m, i)) = media
+            .maps
+            .iter()
+            .enumerate()
+            .flat_map(|(m, map)| map.videos.iter().enumerate().map(move |(i, v)| (m, i, v)))
+            .min_by(|a, b| a.2.elite.fitness.total_cmp(&b.2.elite.fitness))
+            .map(|(m, i, _)| (m, i))
+        else {
+            break;
+        };
+        let v = media.maps[m].videos.remove(i);
+        let _ = std::fs::remove_file(dir.join(Path::new(&v.file).file_name().unwrap_or_default()));
+        total -= v.bytes;
+        media.maps[m].left_out.push((
+            v.elite.cell,
+            format!("the report's {} MB bound", limits.total_bytes / 1_000_000),
+        ));
+    }
+    media.total_bytes = total;
+    for m in &mut media.maps {
+        m.videos.sort_by_key(|v| v.elite.cell);
+        m.left_out.sort();
+    }
+    remove_stale(&dir, &media);
+    media.wall_s = clock.elapsed().as_secs_f64();
+    media
+}
+
+fn file_size(dir: &Path, file: &str) -> u64 {
+    let name = Path::new(file).file_name().unwrap_or_default();
+    std::fs::metadata(dir.join(name)).map_or(0, |m| m.len())
+}
+
+/// Removes media of an earlier report that this one does not show, so the folder holds
+/// what the page says.
+fn remove_stale(dir: &Path, media: &Media) {
+    let keep: std::collections::BTreeSet<PathBuf> = media
+        .stills
+        .iter()
+        .map(|s| s.file.clone())
+        .chain(
+            media
+                .maps
+                .iter()
+                .flat_map(|m| m.videos.iter().map(|v| v.file.clone())),
+        )
+        .filter_map(|f| Path::new(&f).file_name().map(PathBuf::from))
+        .collect();
+    let Ok(entries) = std::fs::read_dir(dir) else {
+        return;
+    };
+    for entry in entries.flatten() {
+        let name = PathBuf::from(entry.file_name());
+        let ours = name.extension().is_some_and(|e| e == "webm" || e == "png");
+        if ours && !keep.contains(&name) {
+            let _ = std::fs::remove_file(entry.path());
+        }
+    }
+}
+
+/// A finished job, or what failed: for one elite's video (robot, cell), or for the whole
+/// report (None: no ffmpeg, no robot picture), with the message.
+type JobResult = Result<Done, (Option<(String, usize)>, String)>;
+
+fn make(job: &Job, platform: &GlPlatform, dir: &Path, limits: &MediaLimits) -> JobResult {
+    match job {
+        Job::Still { robot: name } => {
+            let fail = |e: String| (None, format!("{name}'s picture: {e}"));
+            let r = robot(name).ok_or_else(|| fail("unknown robot".into()))?;
+            let model =
+                Arc::new(Model::from_xml(r.name, &to_mjcf(&r)).map_err(|e| fail(e.to_string()))?);
+            let mut renderer =
+                Renderer::new(platform, &model, limits.still).map_err(|e| fail(e.to_string()))?;
+            let mut sim = Simulation::new(model).map_err(|e| fail(e.to_string()))?;
+            let frame = still(&mut renderer, &r, &mut sim).map_err(|e| fail(e.to_string()))?;
+            let file = format!("robot-{}.png", file_safe(name));
+            write_png(&dir.join(&file), &frame).map_err(|e| fail(e.to_string()))?;
+            Ok(Done::Still(Still {
+                robot: name.clone(),
+                file: format!("{MEDIA_DIR}/{file}"),
+                size: (frame.width, frame.height),
+            }))
+        }
+        Job::Video {
+            robot: name,
+            elite,
+            settings,
+        } => {
+            let fail = |e: String| (Some((name.clone(), elite.cell)), e);
+            let r = robot(name).ok_or_else(|| fail("unknown robot".into()))?;
+            let model =
+                Arc::new(Model::from_xml(r.name, &to_mjcf(&r)).map_err(|e| fail(e.to_string()))?);
+            let mut renderer =
+                Renderer::new(platform, &model, limits.video).map_err(|e| fail(e.to_string()))?;
+            let mut evaluator = Evaluator::new(
+                &r,
+                model,
+                settings.evaluation,
+                settings.behaviour.behaviour_config(&settings.evaluation),
+            )
+            .map_err(|e| fail(e.to_string()))?;
+            let file = format!("{}-cell{}.webm", file_safe(name), elite.cell);
+            let path = dir.join(&file);
+            let mut writer = VideoWriter::create(
+                &path,
+                limits.video.width,
+                limits.video.height,
+                VideoSettings {
+                    frames_per_s: limits.frames_per_s,
+                    quality: None,
+                },
+            )
+            .map_err(|e| {
+                // No ffmpeg means no video at all: say so once for the whole report.
+                if matches!(e, crate::render::video::VideoError::NoFfmpeg(_)) {
+                    (None, e.to_string())
+                } else {
+                    fail(e.to_string())
+                }
+            })?;
+            let made = film(
+                &mut renderer,
+                &r,
+                &mut evaluator,
+                &elite.genome,
+                &FilmSettings {
+                    frames_per_s: limits.frames_per_s,
+                    evaluations: 1,
+                    overlay: true,
+                },
+                |frame| Ok(writer.push(frame)?),
+            )
+            .map_err(|e| fail(e.to_string()))?;
+            let written = writer.finish().map_err(|e| fail(e.to_string()))?;
+            let replay = made.evaluations[0].behaviour;
+            Ok(Done::Video(
+                name.clone(),
+                CellVideo {
+                    elite: elite.clone(),
+                    replay_turn_rate: replay.turn_rate,
+                    replay_forward_speed: replay.forward_speed,
+                    replay_fitness: replay.fitness,
+                    file: format!("{MEDIA_DIR}/{file}"),
+                    bytes: written.bytes,
+                    frames: written.frames,
+                    duration_s: made.duration_s,
+                },
+            ))
+        }
+    }
+}
