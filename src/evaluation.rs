@@ -392,6 +392,33 @@ mod tests {
     }
 
     #[test]
+    fn an_observer_sees_every_step_and_changes_nothing() {
+        let r = robot("robot3").unwrap();
+        let genome: Vec<f64> = (0..r.genome_len())
+            .map(|i| ((i * 37 % 11) as f64 / 5.0) - 1.0)
+            .collect();
+        let mut plain = evaluator(&r);
+        let mut observed = evaluator(&r);
+        let mut seen = Vec::new();
+        for _ in 0..2 {
+            let a = plain.evaluate(&genome).unwrap();
+            seen.clear();
+            let b = observed
+                .evaluate_observed(&genome, |sim, done| seen.push((done, sim.steps())))
+                .unwrap();
+            assert_eq!(a, b);
+            assert_eq!(plain.trace(), observed.trace());
+        }
+        assert_eq!(seen.len(), 640);
+        assert_eq!(
+            seen[0],
+            (1, 641),
+            "after the first step of the second evaluation"
+        );
+        assert_eq!(seen[639], (640, 1280));
+    }
+
+    #[test]
     fn an_exploding_simulation_is_flagged_unstable_and_the_run_goes_on() {
         // Servos far too stiff for the time step, with no damping: the explicit position
         // gain blows the state up until MuJoCo reports BADQACC and resets it.

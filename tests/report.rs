@@ -188,7 +188,7 @@ fn assert_page_is_complete(out: &Path) -> String {
         !html.contains("http://") && !html.contains("https://"),
         "offline page"
     );
-    assert!(!html.contains("<script"), "no scripts");
+    assert!(!html.contains("<script src"), "no script files");
     let referenced: BTreeSet<String> = attribute_values(&html, "src")
         .into_iter()
         .chain(
@@ -205,8 +205,13 @@ fn assert_page_is_complete(out: &Path) -> String {
             .len();
         assert!(len > 0, "{file} is empty");
     }
-    // Every image has its SVG twin, and the files are what they say.
+    // Every figure has its SVG twin, and the files are what they say.
     for png in attribute_values(&html, "src") {
+        if png.starts_with("media/") {
+            let bytes = std::fs::read(out.join(&png)).unwrap();
+            assert_eq!(&bytes[..8], b"\x89PNG\r\n\x1a\n", "{png}");
+            continue;
+        }
         let stem = png.strip_suffix(".png").expect("images are PNG");
         assert!(
             referenced.contains(&format!("{stem}.svg")),
@@ -258,6 +263,22 @@ fn write_report_on_a_synthetic_sweep_references_only_existing_figures() {
     }
 
     let html = assert_page_is_complete(&out);
+    // A picture of each robot; the synthetic archives hold no genomes, so no videos, and
+    // the page says why.
+    assert_eq!(summary.media.unavailable, None, "OpenGL for rendering");
+    let stills: Vec<&str> = summary
+        .media
+        .stills
+        .iter()
+        .map(|s| s.robot.as_str())
+        .collect();
+    assert_eq!(stills, ["robot2", "robot3"]);
+    assert!(html.contains("id=\"robots\"") && html.contains("media/robot-robot2.png"));
+    assert!(summary.media.maps.iter().all(|m| m.videos.is_empty()));
+    assert!(
+        html.contains("Left out of robot2's videos"),
+        "says what was left out"
+    );
     // σ = 0.4 beats 0.05 on coverage in every group: significant, bold, ordered.
     assert!(html.contains("<b>"), "significant deltas in bold");
     assert!(

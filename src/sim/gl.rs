@@ -23,13 +23,13 @@ use std::process::{Child, Command, Stdio};
 use std::ptr;
 
 /// The Debian packages that provide what this module loads.
-pub const GL_PACKAGES: &str = "libegl1 libegl-mesa0 libgl1-mesa-dri (or xvfb libgl1 libglx-mesa0)";
+pub const GL_PACKAGES: &str = "libegl1 libegl-mesa0 libgl1-mesa-dri, or xvfb libgl1 libglx-mesa0";
 
 /// Why no GL context could be had. Each message is one line and names what to install.
 #[derive(Debug, thiserror::Error, Clone, PartialEq)]
 pub enum GlError {
     #[error(
-        "no OpenGL for rendering: {egl}; {glx}. Install the Debian packages {GL_PACKAGES} (bash scripts/setup.sh does)"
+        "no OpenGL for rendering: {egl}; {glx}. install the Debian packages {GL_PACKAGES} (`bash scripts/setup.sh` installs them)"
     )]
     Unavailable { egl: String, glx: String },
     #[error("GAITMAP_GL={0:?} is not one of egl, glx, auto")]
