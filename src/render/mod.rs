@@ -5,9 +5,10 @@
 //! for one period). A film shows evaluations of one gait exactly as
 //! [`Evaluator::evaluate`] simulates them from the standing pose: the evaluator steps, and
 //! an observer renders the simulation after the steps that fall on a frame. The camera
-//! follows the torso's planar position (smoothly, so the gait's sway does not shake the
+//! follows the robot's planar position (smoothly, so the gait's sway does not shake the
 //! picture) with a fixed world azimuth, so turning shows against the floor's grid; a disc
-//! and an arrow mark the start position and heading, and a line traces the torso's path.
+//! and an arrow mark the start position and heading, a line traces the path of the torso
+//! reference point and dots mark its samples (SPEC §3).
 //!
 //! This module does not choose which gaits to film (the command and the report do) and
 //! does not print.
@@ -81,6 +82,20 @@ fn robot_length_m(robot: &Robot) -> f64 {
     robot.segments.iter().map(|s| s.length_m).sum()
 }
 
+/// Where the robot is, for framing it: the mean planar position of its bodies (the torso
+/// reference point can sit at one end of the trunk).
+fn centre(sim: &Simulation) -> [f64; 2] {
+    let n = sim.model().nbody();
+    let mut c = [0.0; 2];
+    for b in 1..n {
+        let p = sim.body_position(b);
+        c[0] += p[0];
+        c[1] += p[1];
+    }
+    let k = (n.max(2) - 1) as f64;
+    [c[0] / k, c[1] / k]
+}
+
 /// The torso's planar position and heading.
 fn torso_pose(sim: &Simulation, torso: usize) -> ([f64; 2], f64) {
     let p = sim.body_position(torso);
@@ -115,14 +130,12 @@ pub fn still(
     robot: &Robot,
     sim: &mut Simulation,
 ) -> Result<Frame, FilmError> {
-    let torso = sim.model().body_id("torso")?;
     sim.reset()?;
     sim.ctrl_mut().fill(0.0);
     let steps = (1.0 / sim.model().timestep_s()).round() as u32;
     sim.step(steps)?;
-    let (at, _) = torso_pose(sim, torso);
-    let mut cam = camera(at, robot);
-    cam.distance_m *= 0.75;
+    let mut cam = camera(centre(sim), robot);
+    cam.distance_m *= 0.6;
     Ok(renderer.render(sim, &cam, &[], "")?)
 }
 
@@ -171,7 +184,7 @@ pub fn film(
     let mut fixed = Vec::new();
     start_marker(start, heading, &mut fixed);
     let mut state = FilmState {
-        lookat: start,
+        lookat: centre(sim),
         path: vec![start],
         samples: Vec::new(),
         next_frame: 0,
@@ -242,7 +255,7 @@ pub fn film(
         let evaluation = evaluator.evaluate_observed(genome, |sim, done| {
             let step = base + u64::from(done);
             let (at, _) = torso_pose(sim, torso);
-            for (l, a) in state.lookat.iter_mut().zip(at) {
+            for (l, a) in state.lookat.iter_mut().zip(centre(sim)) {
                 *l += alpha * (a - *l);
             }
             if u64::from(done) % u64::from(TRAIL_EVERY_STEPS) == 0 {

@@ -29,7 +29,7 @@ pub const GL_PACKAGES: &str = "libegl1 libegl-mesa0 libgl1-mesa-dri, or xvfb lib
 #[derive(Debug, thiserror::Error, Clone, PartialEq)]
 pub enum GlError {
     #[error(
-        "no OpenGL for rendering: {egl}; {glx}. install the Debian packages {GL_PACKAGES} (`bash scripts/setup.sh` installs them)"
+        "no OpenGL for rendering ({egl}; {glx}): install the Debian packages {GL_PACKAGES} (`bash scripts/setup.sh` installs them)"
     )]
     Unavailable { egl: String, glx: String },
     #[error("GAITMAP_GL={0:?} is not one of egl, glx, auto")]
