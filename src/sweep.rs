@@ -409,6 +409,8 @@ pub struct SweepOptions {
     /// Only this share of the runs; the summary, statistics and report are then left to
     /// `gaitmap merge`.
     pub shard: Option<Shard>,
+    /// What the report holds besides figures and tables (robot pictures, elite videos).
+    pub report: crate::report::ReportOptions,
 }
 
 /// What a sweep did.
@@ -583,7 +585,7 @@ pub fn execute(config: &Config, options: &SweepOptions) -> Result<SweepReport, S
         finished,
         analysis,
         report,
-    } = conclude(config, out)?;
+    } = conclude(config, out, &options.report)?;
     Ok(SweepReport {
         skipped,
         made,
@@ -604,13 +606,17 @@ struct Conclusion {
 
 /// Writes the whole-sweep outputs from the finished run folders: `summary.csv`, the
 /// statistics and the report.
-fn conclude(config: &Config, out: &Path) -> Result<Conclusion, SweepError> {
+fn conclude(
+    config: &Config,
+    out: &Path,
+    report: &crate::report::ReportOptions,
+) -> Result<Conclusion, SweepError> {
     let finished = rebuild_summary(config, out)?;
     let analysis = analyze(config, out, &finished)?;
     let report = if finished.is_empty() {
         None
     } else {
-        Some(crate::report::write_report(out)?)
+        Some(crate::report::write_report_with(out, report)?)
     };
     Ok(Conclusion {
         finished,
@@ -631,7 +637,11 @@ pub struct Merge {
 
 /// Rebuilds the whole-sweep outputs of `out` from its finished run folders (whichever
 /// machines made them) and lists the runs still missing.
-pub fn merge(config: &Config, out: &Path) -> Result<Merge, SweepError> {
+pub fn merge(
+    config: &Config,
+    out: &Path,
+    report: &crate::report::ReportOptions,
+) -> Result<Merge, SweepError> {
     config.validate()?;
     check_writable(out)?;
     let settings = config.run_settings();
@@ -649,7 +659,7 @@ pub fn merge(config: &Config, out: &Path) -> Result<Merge, SweepError> {
         finished,
         analysis,
         report,
-    } = conclude(config, out)?;
+    } = conclude(config, out, report)?;
     Ok(Merge {
         finished,
         missing,

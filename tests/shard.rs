@@ -67,6 +67,7 @@ fn sweep_args<'a>(config: &'a Path, out: &'a Path) -> Vec<&'a str> {
         config.to_str().unwrap(),
         "--out",
         out.to_str().unwrap(),
+        "--no-media",
     ]
 }
 
@@ -131,7 +132,10 @@ fn the_union_of_three_shards_is_the_unsharded_sweep() {
         assert!(!sharded.join("summary.csv").exists());
     }
     assert_eq!(counts, [4, 8, 12], "each shard adds its own 4 runs");
-    let merge = ok(gaitmap(&["merge", sharded.to_str().unwrap()], &[]));
+    let merge = ok(gaitmap(
+        &["merge", sharded.to_str().unwrap(), "--no-media"],
+        &[],
+    ));
     assert!(String::from_utf8_lossy(&merge.stdout).contains("12 of 12 runs finished"));
     assert_same(&results(&whole), &results(&sharded));
     for name in ["effects.csv", "report/index.html"] {
@@ -164,7 +168,7 @@ fn a_killed_shard_resubmitted_completes_the_same_sweep() {
     let _ = child.kill();
     let _ = child.wait();
     // Merging now names the missing runs and says how to finish them.
-    let partial = gaitmap(&["merge", out.to_str().unwrap()], &[]);
+    let partial = gaitmap(&["merge", out.to_str().unwrap(), "--no-media"], &[]);
     if partial.status.code() == Some(3) {
         let text = String::from_utf8_lossy(&partial.stdout);
         assert!(
@@ -183,7 +187,10 @@ fn a_killed_shard_resubmitted_completes_the_same_sweep() {
             ("SLURM_ARRAY_TASK_COUNT", "3"),
         ],
     ));
-    ok(gaitmap(&["merge", out.to_str().unwrap()], &[]));
+    ok(gaitmap(
+        &["merge", out.to_str().unwrap(), "--no-media"],
+        &[],
+    ));
     assert_same(&results(&whole), &results(&out));
 }
 

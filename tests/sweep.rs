@@ -34,13 +34,19 @@ fn write_config(dir: &Path, text: &str) -> PathBuf {
     path
 }
 
+/// A sweep whose report has no pictures or videos (those are checked in one test).
 fn sweep(config: &Path, out: &Path, threads: usize) -> Output {
+    sweep_with(config, out, threads, &["--no-media"])
+}
+
+fn sweep_with(config: &Path, out: &Path, threads: usize, extra: &[&str]) -> Output {
     let o = Command::new(BIN)
         .args(["sweep", "--quiet", "--config"])
         .arg(config)
         .arg("--out")
         .arg(out)
         .args(["--threads", &threads.to_string()])
+        .args(extra)
         .output()
         .unwrap();
     assert!(
@@ -105,7 +111,7 @@ fn thread_count_does_not_change_results() {
     let tmp = tempfile::tempdir().unwrap();
     let config = write_config(tmp.path(), TINY);
     let (one, two) = (tmp.path().join("one"), tmp.path().join("two"));
-    let printed = sweep(&config, &one, 1);
+    let printed = sweep_with(&config, &one, 1, &[]);
     sweep(&config, &two, 2);
     let a = summary_without_wall(&one);
     assert_eq!(a.len(), 8);
@@ -122,6 +128,26 @@ fn thread_count_does_not_change_results() {
     }
     // The sweep ends with the analysis and a printed summary.
     assert!(one.join("effects.md").is_file());
+    // Its report shows the robot and plays the elites of its best map.
+    let page = std::fs::read_to_string(one.join("report/index.html")).unwrap();
+    assert!(
+        page.contains("media/robot-robot2.png"),
+        "a picture of the robot"
+    );
+    let videos: Vec<&str> = page
+        .split("href=\"")
+        .skip(1)
+        .filter_map(|s| s.split('"').next())
+        .filter(|h| h.ends_with(".webm"))
+        .collect();
+    assert!(!videos.is_empty(), "clickable cells with videos");
+    for v in videos {
+        assert!(
+            one.join("report").join(v).metadata().unwrap().len() > 1000,
+            "{v}"
+        );
+    }
+    assert!(!two.join("report/media").exists(), "--no-media");
     let stdout = String::from_utf8_lossy(&printed.stdout);
     assert!(stdout.contains("8 runs finished"), "{stdout}");
     assert!(stdout.contains("precision"), "{stdout}");

@@ -21,6 +21,9 @@ pub struct Args {
     /// The sweep's configuration [default: DIR/sweep.toml]
     #[arg(long)]
     pub config: Option<PathBuf>,
+    /// A report without the robots' pictures and the elites' videos (no OpenGL needed)
+    #[arg(long)]
+    pub no_media: bool,
 }
 
 /// Exit status when the sweep is not complete.
@@ -39,7 +42,8 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         );
     }
     let config = Config::from_file(&config_path)?;
-    let merge = sweep::merge(&config, &args.dir).context("merging the sweep")?;
+    let report = crate::report::ReportOptions::with_media(!args.no_media);
+    let merge = sweep::merge(&config, &args.dir, &report).context("merging the sweep")?;
     let total = merge.finished.len() + merge.missing.len();
     println!(
         "merge: {} of {total} runs finished; {}",
@@ -47,6 +51,9 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         args.dir.join("summary.csv").display()
     );
     if let Some(r) = &merge.report {
+        if let Some(why) = &r.media.unavailable {
+            eprintln!("note: report without pictures and videos: {why}");
+        }
         println!("report: {}", r.index.display());
     }
     if merge.missing.is_empty() {

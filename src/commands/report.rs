@@ -25,11 +25,7 @@ pub struct Args {
 
 pub fn run(args: &Args) -> anyhow::Result<()> {
     // ReportError messages already name the file and the problem.
-    let options = if args.no_media {
-        ReportOptions { media: None }
-    } else {
-        ReportOptions::default()
-    };
+    let options = ReportOptions::with_media(!args.no_media);
     let summary = report::write_report_with(&args.dir, &options)?;
     if let AnalysisSource::Computed { reason } = &summary.analysis {
         eprintln!("note: {reason}");

@@ -47,6 +47,9 @@ pub struct Args {
     /// GAITMAP_SHARD_COUNT) are used when set
     #[arg(long, value_name = "i/n")]
     pub shard: Option<String>,
+    /// A report without the robots' pictures and the elites' videos (no OpenGL needed)
+    #[arg(long)]
+    pub no_media: bool,
 }
 
 pub fn run(args: &Args) -> anyhow::Result<()> {
@@ -91,6 +94,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         threads: args.threads,
         quiet: args.quiet,
         shard,
+        report: crate::report::ReportOptions::with_media(!args.no_media),
     };
     let report = sweep::execute(&config, &options)?;
     match report.shard {

@@ -72,8 +72,15 @@ pub struct ReportOptions {
 
 impl Default for ReportOptions {
     fn default() -> Self {
+        ReportOptions::with_media(true)
+    }
+}
+
+impl ReportOptions {
+    /// With the default media limits, or without media.
+    pub fn with_media(media: bool) -> ReportOptions {
         ReportOptions {
-            media: Some(media::MediaLimits::default()),
+            media: media.then(media::MediaLimits::default),
         }
     }
 }
