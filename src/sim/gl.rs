@@ -21,6 +21,7 @@ use std::ffi::{CStr, c_char, c_int, c_uint, c_ulong, c_void};
 use std::marker::PhantomData;
 use std::process::{Child, Command, Stdio};
 use std::ptr;
+use std::sync::OnceLock;
 
 /// The Debian packages that provide what this module loads.
 pub const GL_PACKAGES: &str = "libegl1 libegl-mesa0 libgl1-mesa-dri, or xvfb libgl1 libglx-mesa0";
@@ -278,11 +279,19 @@ impl Egl {
     }
 }
 
-impl Drop for Egl {
-    fn drop(&mut self) {
-        // SAFETY: every GlContext holds an Arc of its platform, so none is alive now.
-        unsafe { (self.api.terminate)(self.display) };
-    }
+// SAFETY: an EGL display and config are process-wide handles that EGL allows on any
+// thread; the function table holds plain pointers into a library that is never unloaded.
+unsafe impl Send for Egl {}
+// SAFETY: as above; nothing in it is mutated after `open`.
+unsafe impl Sync for Egl {}
+
+/// The process's EGL display, initialised once and never terminated: EGL hands every
+/// caller the same display, so terminating it for one platform value would pull it from
+/// under the contexts of another (two reports rendering at once, as tests do).
+static EGL: OnceLock<Result<Egl, String>> = OnceLock::new();
+
+fn egl() -> Result<&'static Egl, String> {
+    EGL.get_or_init(Egl::open).as_ref().map_err(Clone::clone)
 }
 
 // ---------------------------------------------------------------- GLX
@@ -541,7 +550,7 @@ impl GlxThreadContext {
 // ---------------------------------------------------------------- platform and context
 
 enum Backend {
-    Egl(Egl),
+    Egl(&'static Egl),
     Glx(Glx),
 }
 
@@ -550,9 +559,9 @@ pub struct GlPlatform {
     backend: Backend,
 }
 
-// SAFETY: an EGL display and its config are process-wide handles that EGL allows on any
-// thread; the GLX side holds only the libraries, the display name and the Xvfb child, and
-// every thread opens its own X connection. The function tables are plain pointers.
+// SAFETY: the EGL side is the process-wide display (Send + Sync above); the GLX side holds
+// only the libraries, the display name and the Xvfb child, and every thread opens its own
+// X connection. The function tables are plain pointers.
 unsafe impl Send for GlPlatform {}
 // SAFETY: as above; nothing in the platform is mutated after `open`.
 unsafe impl Sync for GlPlatform {}
@@ -575,7 +584,7 @@ impl GlPlatform {
         let skipped = |what: &str| format!("{what}: not tried (GAITMAP_GL)");
         let egl = match choice {
             GlChoice::Glx => Err(skipped("EGL")),
-            _ => Egl::open(),
+            _ => egl(),
         };
         let egl = match egl {
             Ok(e) => {
