@@ -375,3 +375,35 @@ fn bad_input_is_a_one_line_error_and_writes_nothing() {
     assert!(stderr.contains("(in the run: turn rate"), "{stderr}");
     assert_eq!(probe(&best).1, 25);
 }
+
+#[test]
+fn without_egl_an_xvfb_of_our_own_renders_the_same_robot() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("glx.png");
+    let run = Command::new(env!("CARGO_BIN_EXE_gaitmap"))
+        .args([
+            "render", "--robot", "robot3", "--width", "320", "--height", "240",
+        ])
+        .arg("--out")
+        .arg(&out)
+        .env("GAITMAP_GL", "glx")
+        .env_remove("DISPLAY")
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&run.stderr);
+    assert!(run.status.success(), "{stderr}");
+    assert!(stderr.contains("Xvfb started by gaitmap"), "{stderr}");
+    let decoder = png::Decoder::new(std::io::BufReader::new(std::fs::File::open(&out).unwrap()));
+    let mut reader = decoder.read_info().unwrap();
+    let mut rgb = vec![0; reader.output_buffer_size().unwrap()];
+    let info = reader.next_frame(&mut rgb).unwrap();
+    let frame = Frame {
+        width: info.width,
+        height: info.height,
+        rgb,
+    };
+    assert!(
+        share(&frame, is_trunk) > 0.01,
+        "the trunk is drawn under GLX too"
+    );
+}
