@@ -187,6 +187,11 @@ impl Evaluator {
         })
     }
 
+    /// The evaluation protocol's timing.
+    pub fn config(&self) -> &EvaluationConfig {
+        &self.cfg
+    }
+
     pub fn genome_len(&self) -> usize {
         self.controller.genome_len()
     }
@@ -241,6 +246,18 @@ impl Evaluator {
 
     /// Runs one evaluation of `genome` from wherever the previous one left the robot.
     pub fn evaluate(&mut self, genome: &[f64]) -> Result<Evaluation, EvalError> {
+        self.evaluate_observed(genome, |_, _| {})
+    }
+
+    /// [`Evaluator::evaluate`], with `observer` shown the simulation after every physics
+    /// step, with the number of steps of this evaluation done so far (1 ..= steps of an
+    /// evaluation). The observer only reads, so the evaluation is the same bit for bit;
+    /// this is how a gait is filmed exactly as it was evaluated.
+    pub fn evaluate_observed(
+        &mut self,
+        genome: &[f64],
+        mut observer: impl FnMut(&Simulation, u32),
+    ) -> Result<Evaluation, EvalError> {
         let gait = self.controller.gait(&self.robot_name, genome)?;
         self.sim.clear_warnings();
         self.trace.clear();
@@ -253,6 +270,7 @@ impl Evaluator {
             gait.set_points(f64::from(k) * self.dt_s, self.sim.ctrl_mut());
             self.sim.step(1)?;
             let done = k + 1;
+            observer(&self.sim, done);
             if done >= pre && (done - pre).is_multiple_of(self.steps_per_sample) && done > 0 {
                 self.record();
             }
@@ -374,6 +392,33 @@ mod tests {
         // The next evaluation continues the clock (no reset between gaits).
         ev.evaluate(&neutral_genome(&r)).unwrap();
         assert_eq!(ev.trace()[0].t, 6.0);
+    }
+
+    #[test]
+    fn an_observer_sees_every_step_and_changes_nothing() {
+        let r = robot("robot3").unwrap();
+        let genome: Vec<f64> = (0..r.genome_len())
+            .map(|i| ((i * 37 % 11) as f64 / 5.0) - 1.0)
+            .collect();
+        let mut plain = evaluator(&r);
+        let mut observed = evaluator(&r);
+        let mut seen = Vec::new();
+        for _ in 0..2 {
+            let a = plain.evaluate(&genome).unwrap();
+            seen.clear();
+            let b = observed
+                .evaluate_observed(&genome, |sim, done| seen.push((done, sim.steps())))
+                .unwrap();
+            assert_eq!(a, b);
+            assert_eq!(plain.trace(), observed.trace());
+        }
+        assert_eq!(seen.len(), 640);
+        assert_eq!(
+            seen[0],
+            (1, 641),
+            "after the first step of the second evaluation"
+        );
+        assert_eq!(seen[639], (640, 1280));
     }
 
     #[test]

@@ -22,6 +22,7 @@ pub mod mutation;
 pub mod probe;
 pub mod provenance;
 pub mod reference;
+pub mod render;
 pub mod report;
 pub mod run;
 pub mod sim;

@@ -51,6 +51,9 @@ pub struct Args {
     /// GAITMAP_SHARD_COUNT) are used when set
     #[arg(long, value_name = "i/n")]
     pub shard: Option<String>,
+    /// A report without the robots' pictures and the elites' videos (no OpenGL needed)
+    #[arg(long)]
+    pub no_media: bool,
 }
 
 pub fn run(args: &Args) -> anyhow::Result<()> {
@@ -94,6 +97,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         out: out.clone(),
         threads: args.threads,
         shard,
+        report: crate::report::ReportOptions::with_media(!args.no_media),
     };
     let progress = Progress::new(args.quiet);
     let result = sweep::execute(&config, &options, &|event| progress.event(event));
@@ -122,6 +126,9 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         None => {
             print!("{}", sweep::render_summary(&report, &out));
             if let Some(r) = &report.report {
+                if let Some(why) = &r.media.unavailable {
+                    eprintln!("note: report without pictures and videos: {why}");
+                }
                 println!("report: {}", r.index.display());
             }
         }
