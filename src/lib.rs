@@ -11,6 +11,7 @@ pub mod archive;
 pub mod behaviour;
 pub mod bench;
 pub mod commands;
+pub mod compare;
 pub mod config;
 pub mod controller;
 pub mod evaluation;

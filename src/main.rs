@@ -34,6 +34,8 @@ enum Command {
     Merge(commands::merge::Args),
     /// Effect-size tables (Cliff's delta, Pareto delta, bootstrap CIs) from a sweep's summary.csv
     Analyze(commands::analyze::Args),
+    /// A sweep's Table III and robot3 medians beside the paper's
+    Compare(commands::compare::Args),
     /// Figures (SVG, PNG) and an HTML page of a sweep: DIR/report/index.html
     Report(commands::report::Args),
     /// A picture of a robot or a video of a gait, drawn offscreen by MuJoCo's renderer
@@ -57,6 +59,7 @@ fn main() {
         Command::Merge(a) => commands::merge::run(a),
         Command::Bench(a) => commands::bench::run(a),
         Command::Analyze(a) => commands::analyze::run(a),
+        Command::Compare(a) => commands::compare::run(a),
         Command::Report(a) => commands::report::run(a),
         Command::Render(a) => commands::render::run(a),
     };

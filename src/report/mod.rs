@@ -11,7 +11,6 @@
 
 pub mod attainment;
 pub mod data;
-pub mod effects_csv;
 pub mod figures;
 pub mod html;
 pub mod media;
@@ -19,7 +18,7 @@ pub mod plot;
 
 use std::path::{Path, PathBuf};
 
-use crate::stats::{self, AnalyzeOptions, StatsError};
+use crate::stats::StatsError;
 use figures::FigureFile;
 
 /// The folder inside the sweep folder that the report is written to.
@@ -53,15 +52,7 @@ pub enum ReportError {
     Plot { figure: String, message: String },
 }
 
-/// Where the effect sizes on the page come from.
-#[derive(Debug, Clone, PartialEq)]
-pub enum AnalysisSource {
-    /// `DIR/effects.csv`, as `gaitmap analyze` wrote it.
-    File(PathBuf),
-    /// Computed for the page with these options, because effects.csv was missing or
-    /// older than summary.csv.
-    Computed { reason: String },
-}
+pub use crate::stats::AnalysisSource;
 
 /// What goes into a report besides the figures and tables.
 #[derive(Debug, Clone, PartialEq)]
@@ -115,7 +106,7 @@ pub fn write_report_with(
     options: &ReportOptions,
 ) -> Result<ReportSummary, ReportError> {
     let data = data::read_sweep(dir)?;
-    let (analysis, source) = load_analysis(dir, &data.runs)?;
+    let (analysis, source) = crate::stats::load_analysis(dir, &data.runs)?;
     let out = dir.join(REPORT_DIR);
     std::fs::create_dir_all(&out).map_err(|source| ReportError::Write {
         path: out.clone(),
@@ -156,38 +147,4 @@ pub fn write_report_with(
         analysis: source,
         media,
     })
-}
-
-/// effects.csv when it is at least as new as summary.csv, else a fresh analysis.
-fn load_analysis(
-    dir: &Path,
-    runs: &[stats::RunSummary],
-) -> Result<(stats::Analysis, AnalysisSource), ReportError> {
-    let effects = dir.join("effects.csv");
-    let modified = |p: &Path| std::fs::metadata(p).and_then(|m| m.modified()).ok();
-    let reason = match (
-        modified(&effects),
-        modified(&dir.join(crate::logs::SUMMARY_FILE)),
-    ) {
-        (None, _) => "effects.csv is missing".to_string(),
-        (Some(e), Some(s)) if e < s => "effects.csv is older than summary.csv".to_string(),
-        _ => {
-            let analysis = effects_csv::read_effects(&effects, runs.len())?;
-            return Ok((analysis, AnalysisSource::File(effects)));
-        }
-    };
-    let options = AnalyzeOptions::default();
-    let analysis = stats::analyze(runs, &options)?;
-    Ok((
-        analysis,
-        AnalysisSource::Computed {
-            reason: format!(
-                "{reason}; computed for this page with B = {}, {} % intervals, seed {} \
-                 (run `gaitmap analyze` to write the tables)",
-                options.resamples,
-                options.confidence * 100.0,
-                options.seed
-            ),
-        },
-    ))
 }

@@ -27,6 +27,7 @@
 
 pub mod bootstrap;
 pub mod cliff;
+mod effects_file;
 pub mod order;
 mod parameter;
 mod stratify;
@@ -36,6 +37,7 @@ pub mod table;
 use std::path::{Path, PathBuf};
 
 use bootstrap::Interval;
+pub use effects_file::{AnalysisSource, load_analysis, read_effects};
 use order::PartialOrder;
 pub use parameter::{Measure, Parameter};
 pub use stratify::analyze;
@@ -158,6 +160,17 @@ impl Analysis {
             .iter()
             .find(|t| t.parameter == parameter && t.measure == measure)
     }
+}
+
+/// Parameter values in table order: numbers ascending (then by spelling), anything else
+/// alphabetically after them.
+pub fn sort_values(values: &mut [String]) {
+    values.sort_by(|a, b| match (a.parse::<f64>(), b.parse::<f64>()) {
+        (Ok(x), Ok(y)) => x.total_cmp(&y).then_with(|| a.cmp(b)),
+        (Ok(_), Err(_)) => std::cmp::Ordering::Less,
+        (Err(_), Ok(_)) => std::cmp::Ordering::Greater,
+        _ => a.cmp(b),
+    });
 }
 
 /// The outputs [`analyze_dir`] writes next to `summary.csv`.

@@ -282,18 +282,8 @@ pub fn values_in_order(runs: &[RunSummary], parameter: Parameter) -> Vec<String>
         .collect::<BTreeSet<_>>()
         .into_iter()
         .collect();
-    sort_values(&mut values);
+    crate::stats::sort_values(&mut values);
     values
-}
-
-/// Numbers ascending (then by spelling), anything else alphabetically after them.
-pub fn sort_values(values: &mut [String]) {
-    values.sort_by(|a, b| match (a.parse::<f64>(), b.parse::<f64>()) {
-        (Ok(x), Ok(y)) => x.total_cmp(&y).then_with(|| a.cmp(b)),
-        (Ok(_), Err(_)) => std::cmp::Ordering::Less,
-        (Err(_), Ok(_)) => std::cmp::Ordering::Greater,
-        _ => a.cmp(b),
-    });
 }
 
 /// A name usable in a file name.
@@ -498,7 +488,7 @@ mod tests {
             .iter()
             .map(|s| s.to_string())
             .collect();
-        sort_values(&mut v);
+        crate::stats::sort_values(&mut v);
         assert_eq!(v, ["0.05", "0.10", "0.4", "0.8", "all-hard", "some-soft"]);
         assert_eq!(file_safe("robot 2/x"), "robot_2_x");
     }

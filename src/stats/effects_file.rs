@@ -1,19 +1,67 @@
-//! Reading `effects.csv` (written by [`crate::stats::render_csv`]) back into an
-//! [`Analysis`], so the page shows exactly the tables `gaitmap analyze` made, with the
-//! partial orders derived from their significant pairs as [`crate::stats`] derives them.
+//! Reading `effects.csv` (written by [`crate::stats::render_csv`], one
+//! [`EffectRow`] per comparison) back into an [`Analysis`], with the partial orders
+//! derived from its significant pairs as the analysis derives them; and choosing between
+//! the file and a fresh analysis ([`load_analysis`]), for the report and the comparison
+//! with the paper.
 
 use std::collections::BTreeMap;
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
-use super::ReportError;
-use super::figures::sort_values;
-use crate::stats::order::{PartialOrder, Significance};
-use crate::stats::table::EffectRow;
-use crate::stats::{Analysis, AnalyzeOptions, Comparison, EffectTable, Measure, Parameter};
+use super::order::{PartialOrder, Significance};
+use super::table::EffectRow;
+use super::{
+    Analysis, AnalyzeOptions, Comparison, EffectTable, Measure, Parameter, RunSummary, StatsError,
+    analyze, sort_values,
+};
+
+/// Where an analysis comes from.
+#[derive(Debug, Clone, PartialEq)]
+pub enum AnalysisSource {
+    /// `DIR/effects.csv`, as `gaitmap analyze` wrote it.
+    File(PathBuf),
+    /// Computed on the spot with these options, because effects.csv was missing or
+    /// older than summary.csv.
+    Computed { reason: String },
+}
+
+/// `dir/effects.csv` when it is at least as new as `dir/summary.csv` (whose rows are
+/// `runs`), else a fresh analysis with the default options (nothing is written).
+pub fn load_analysis(
+    dir: &Path,
+    runs: &[RunSummary],
+) -> Result<(Analysis, AnalysisSource), StatsError> {
+    let effects = dir.join(super::OUTPUT_FILES[0]);
+    let modified = |p: &Path| std::fs::metadata(p).and_then(|m| m.modified()).ok();
+    let reason = match (
+        modified(&effects),
+        modified(&dir.join(crate::logs::SUMMARY_FILE)),
+    ) {
+        (None, _) => "effects.csv is missing".to_string(),
+        (Some(e), Some(s)) if e < s => "effects.csv is older than summary.csv".to_string(),
+        _ => {
+            let analysis = read_effects(&effects, runs.len())?;
+            return Ok((analysis, AnalysisSource::File(effects)));
+        }
+    };
+    let options = AnalyzeOptions::default();
+    let analysis = analyze(runs, &options)?;
+    Ok((
+        analysis,
+        AnalysisSource::Computed {
+            reason: format!(
+                "{reason}; computed here with B = {}, {} % intervals, seed {} \
+                 (run `gaitmap analyze` to write the tables)",
+                options.resamples,
+                options.confidence * 100.0,
+                options.seed
+            ),
+        },
+    ))
+}
 
 /// Parses `path`; `runs` is the number of runs in the summary it was made from.
-pub fn read_effects(path: &Path, runs: usize) -> Result<Analysis, ReportError> {
-    let csv_error = |source| ReportError::Csv {
+pub fn read_effects(path: &Path, runs: usize) -> Result<Analysis, StatsError> {
+    let csv_error = |source| StatsError::Csv {
         path: path.to_path_buf(),
         source,
     };
@@ -26,13 +74,13 @@ pub fn read_effects(path: &Path, runs: usize) -> Result<Analysis, ReportError> {
     let mut tables: BTreeMap<(Measure, Parameter), Vec<Comparison>> = BTreeMap::new();
     for record in reader.records() {
         let record = record.map_err(csv_error)?;
-        let row: EffectRow =
-            record
-                .deserialize(Some(&headers))
-                .map_err(|e| ReportError::Invalid {
-                    path: path.to_path_buf(),
-                    message: crate::logs::row_error(&e, &headers, &record),
-                })?;
+        let row: EffectRow = record.deserialize(Some(&headers)).map_err(|e| {
+            StatsError::Log(crate::logs::LogError::Invalid {
+                path: path.to_path_buf(),
+                what: "effects.csv",
+                message: crate::logs::row_error(&e, &headers, &record),
+            })
+        })?;
         options.confidence = row.confidence;
         options.resamples = row.resamples;
         tables
@@ -80,12 +128,12 @@ pub fn read_effects(path: &Path, runs: usize) -> Result<Analysis, ReportError> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::stats::{RunSummary, analyze, render_csv};
+    use crate::stats::render_csv;
 
     #[test]
     fn effects_csv_reads_back_as_the_analysis_that_wrote_it() {
         let mut runs = Vec::new();
-        for i in 0..36 {
+        for i in 0..36u32 {
             let x = f64::from(i);
             let (resolution, sigma) =
                 ([5u32, 7, 9][i as usize % 3], ["0.1", "0.4"][i as usize % 2]);

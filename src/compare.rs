@@ -1,0 +1,583 @@
+//! Our results against the paper's: its Table III (Pareto deltas, SPEC §7) cell by cell
+//! beside ours, the orders beneath it side by side, and robot3's final medians beside the
+//! ones read off its box-plot figure ([`crate::reference`]). Only what both have is
+//! compared, and how our sweep is smaller than the paper's is stated with it.
+//!
+//! This module compares results it is given; it runs nothing and writes nothing (the
+//! command and the report render it).
+
+use std::collections::{BTreeMap, BTreeSet};
+use std::fmt::Write;
+use std::path::Path;
+
+use serde::Serialize;
+
+use crate::logs::{self, SummaryRow};
+use crate::reference::{Reference, TableCell};
+use crate::stats::order::Notation;
+use crate::stats::{self, Analysis, AnalysisSource, Measure, Parameter, RunSummary, StatsError};
+
+/// The sub-tables of Table III, in the paper's order.
+pub const TABLE_PARAMETERS: [Parameter; 3] = [
+    Parameter::Resolution,
+    Parameter::Selection,
+    Parameter::Sigma,
+];
+
+/// The measures of the box-plot figure.
+pub const BOX_MEASURES: [Measure; 3] =
+    [Measure::Coverage, Measure::Reliability, Measure::Precision];
+
+/// The robot whose box plots the paper shows.
+pub const BOX_ROBOT: &str = "robot3";
+
+/// How big a sweep is, against the paper's.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct SweepSize {
+    pub runs: usize,
+    pub robots: Vec<String>,
+    pub sigmas: Vec<String>,
+    pub resolutions: Vec<String>,
+    pub mutations: Vec<String>,
+    /// Fewest and most runs of one robot × σ × resolution × operator combination.
+    pub runs_per_combination: [usize; 2],
+    /// The largest evaluation count of a run (its budget, unless every run stopped early).
+    pub evaluations: Option<u64>,
+}
+
+/// One cell of Table III beside ours.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct CellComparison {
+    pub parameter: Parameter,
+    pub a: String,
+    pub b: String,
+    pub paper_delta: f64,
+    pub paper_half_width: f64,
+    pub paper_significant: bool,
+    /// Our delta and interval, when our sweep has both values.
+    pub ours: Option<OurCell>,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct OurCell {
+    pub delta: f64,
+    pub low: f64,
+    pub high: f64,
+    pub significant: bool,
+    pub sign_agrees: bool,
+    pub significance_agrees: bool,
+    /// The paper's delta lies inside our interval.
+    pub paper_inside: bool,
+}
+
+/// An order beneath Table III, theirs and ours.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct OrderComparison {
+    pub parameter: Parameter,
+    pub paper: String,
+    pub ours: Option<String>,
+}
+
+/// A robot3 box-plot median beside ours.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct MedianComparison {
+    pub measure: Measure,
+    pub parameter: Parameter,
+    pub value: String,
+    pub paper: f64,
+    /// Our median and the number of runs it is over, when we have such runs.
+    pub ours: Option<(f64, usize)>,
+}
+
+/// Everything [`compare`] found.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct PaperComparison {
+    pub size: SweepSize,
+    /// Where our sweep is smaller than the paper's, one sentence each.
+    pub smaller: Vec<String>,
+    pub cells: Vec<CellComparison>,
+    pub orders: Vec<OrderComparison>,
+    pub medians: Vec<MedianComparison>,
+    /// Cells compared, and those agreeing in sign and significance.
+    pub compared: usize,
+    pub agreeing: usize,
+    /// Where our effect sizes come from.
+    pub analysis: String,
+}
+
+impl PaperComparison {
+    /// `k/n cells agree in sign and significance (of the paper's m)`.
+    pub fn summary_line(&self) -> String {
+        let mut s = format!(
+            "{}/{} cells agree in sign and significance",
+            self.agreeing, self.compared
+        );
+        if self.compared < self.cells.len() {
+            let _ = write!(
+                s,
+                " ({} of the paper's {} cells have both values in this sweep)",
+                self.compared,
+                self.cells.len()
+            );
+        }
+        s
+    }
+}
+
+fn distinct(rows: &[SummaryRow], f: impl Fn(&SummaryRow) -> String) -> Vec<String> {
+    let mut v: Vec<String> = rows
+        .iter()
+        .map(f)
+        .collect::<BTreeSet<_>>()
+        .into_iter()
+        .collect();
+    stats::sort_values(&mut v);
+    v
+}
+
+/// The size of the sweep whose summary rows are `rows`.
+pub fn sweep_size(rows: &[SummaryRow]) -> SweepSize {
+    let mut combos: BTreeMap<(String, String, u32, String), usize> = BTreeMap::new();
+    for r in rows {
+        *combos
+            .entry((
+                r.robot.clone(),
+                r.sigma.to_string(),
+                r.resolution,
+                r.mutation.to_string(),
+            ))
+            .or_default() += 1;
+    }
+    SweepSize {
+        runs: rows.len(),
+        robots: distinct(rows, |r| r.robot.clone()),
+        sigmas: distinct(rows, |r| r.sigma.to_string()),
+        resolutions: distinct(rows, |r| r.resolution.to_string()),
+        mutations: distinct(rows, |r| r.mutation.to_string()),
+        runs_per_combination: [
+            combos.values().copied().min().unwrap_or(0),
+            combos.values().copied().max().unwrap_or(0),
+        ],
+        evaluations: rows.iter().filter_map(|r| r.evaluations).max(),
+    }
+}
+
+/// The ways `size` falls short of the paper's setup (Table I; σ as in its results).
+fn smaller(size: &SweepSize, reference: &Reference) -> Vec<String> {
+    let setup = &reference.setup;
+    let mut out = Vec::new();
+    let paper_robots: Vec<String> = setup.robots.iter().map(|r| r.name.clone()).collect();
+    let paper_sigmas: Vec<String> = reference
+        .table3_values(Parameter::Sigma)
+        .iter()
+        .map(|s| s.to_string())
+        .collect();
+    let paper_resolutions: Vec<String> = setup.resolutions.iter().map(u32::to_string).collect();
+    for (what, ours, theirs) in [
+        ("robots", &size.robots, &paper_robots),
+        ("σ values", &size.sigmas, &paper_sigmas),
+        ("resolutions", &size.resolutions, &paper_resolutions),
+    ] {
+        let missing: Vec<&str> = theirs
+            .iter()
+            .filter(|v| !ours.contains(v))
+            .map(String::as_str)
+            .collect();
+        if !missing.is_empty() {
+            out.push(format!(
+                "{what}: {} of the paper's {} (missing {})",
+                theirs.len() - missing.len(),
+                theirs.len(),
+                missing.join(", ")
+            ));
+        }
+    }
+    if size.mutations.len() < 4 {
+        out.push(format!(
+            "mutation operators: {} of 4 ({})",
+            size.mutations.len(),
+            size.mutations.join(", ")
+        ));
+    }
+    let paper_runs = setup.runs_per_combination as usize;
+    if size.runs_per_combination[0] < paper_runs {
+        out.push(format!(
+            "runs per combination: {}–{} instead of {paper_runs}",
+            size.runs_per_combination[0], size.runs_per_combination[1]
+        ));
+    }
+    if let Some(e) = size.evaluations
+        && e < u64::from(setup.evaluations)
+    {
+        out.push(format!(
+            "evaluations per run: {e} instead of {}",
+            setup.evaluations
+        ));
+    }
+    out
+}
+
+fn cell(paper: &TableCell, analysis: &Analysis) -> CellComparison {
+    let ours = analysis
+        .table(paper.parameter, Measure::Pareto)
+        .and_then(|t| t.cell(&paper.a, &paper.b))
+        .map(|c| OurCell {
+            delta: c.delta,
+            low: c.interval.low,
+            high: c.interval.high,
+            significant: c.significant,
+            sign_agrees: c.delta.signum() == paper.delta.signum(),
+            significance_agrees: c.significant == paper.bold,
+            paper_inside: c.interval.low <= paper.delta && paper.delta <= c.interval.high,
+        });
+    CellComparison {
+        parameter: paper.parameter,
+        a: paper.a.clone(),
+        b: paper.b.clone(),
+        paper_delta: paper.delta,
+        paper_half_width: paper.half_width,
+        paper_significant: paper.bold,
+        ours,
+    }
+}
+
+fn median(mut v: Vec<f64>) -> Option<f64> {
+    if v.is_empty() {
+        return None;
+    }
+    v.sort_by(f64::total_cmp);
+    let n = v.len();
+    Some(if n % 2 == 1 {
+        v[n / 2]
+    } else {
+        0.5 * (v[n / 2 - 1] + v[n / 2])
+    })
+}
+
+fn measure_of(run: &RunSummary, m: Measure) -> f64 {
+    match m {
+        Measure::Coverage => run.coverage,
+        Measure::Reliability => run.reliability,
+        Measure::Precision => run.precision,
+        Measure::Pareto => unreachable!("the box plots have no Pareto panel"),
+    }
+}
+
+/// Compares the analysis of `runs` (whose summary rows are `rows`) with the paper.
+pub fn compare(
+    rows: &[SummaryRow],
+    runs: &[RunSummary],
+    analysis: &Analysis,
+    analysis_source: &str,
+    reference: &Reference,
+) -> PaperComparison {
+    let size = sweep_size(rows);
+    let cells: Vec<CellComparison> = reference.table3.iter().map(|c| cell(c, analysis)).collect();
+    let compared = cells.iter().filter(|c| c.ours.is_some()).count();
+    let agreeing = cells
+        .iter()
+        .filter_map(|c| c.ours.as_ref())
+        .filter(|o| o.sign_agrees && o.significance_agrees)
+        .count();
+    let orders = TABLE_PARAMETERS
+        .iter()
+        .filter_map(|&p| {
+            let paper = reference.order(p)?.text.clone();
+            let ours = analysis
+                .table(p, Measure::Pareto)
+                .map(|t| t.order.render(&t.values, Notation::Unicode));
+            Some(OrderComparison {
+                parameter: p,
+                paper,
+                ours,
+            })
+        })
+        .collect();
+    let robot3: Vec<&RunSummary> = runs.iter().filter(|r| r.robot == BOX_ROBOT).collect();
+    let medians = reference
+        .robot3_boxplot
+        .iter()
+        .map(|b| {
+            let values: Vec<f64> = robot3
+                .iter()
+                .filter(|r| b.parameter.value(r) == b.value)
+                .map(|r| measure_of(r, b.measure))
+                .collect();
+            let n = values.len();
+            MedianComparison {
+                measure: b.measure,
+                parameter: b.parameter,
+                value: b.value.clone(),
+                paper: b.median,
+                ours: median(values).map(|m| (m, n)),
+            }
+        })
+        .collect();
+    PaperComparison {
+        smaller: smaller(&size, reference),
+        size,
+        cells,
+        orders,
+        medians,
+        compared,
+        agreeing,
+        analysis: analysis_source.to_string(),
+    }
+}
+
+/// [`compare`] on a sweep folder: its summary.csv and its effect sizes (effects.csv when
+/// current, else computed in memory).
+pub fn compare_dir(dir: &Path, reference: &Reference) -> Result<PaperComparison, StatsError> {
+    let path = dir.join(logs::SUMMARY_FILE);
+    let rows = logs::read_summary(&path)?;
+    let runs = stats::read_summary(&path)?;
+    let (analysis, source) = stats::load_analysis(dir, &runs)?;
+    let source = match source {
+        AnalysisSource::File(p) => p.display().to_string(),
+        AnalysisSource::Computed { reason } => reason,
+    };
+    Ok(compare(&rows, &runs, &analysis, &source, reference))
+}
+
+/// `+0.123` with a real minus sign.
+fn signed(x: f64) -> String {
+    let s = format!("{x:+.3}");
+    s.replacen('-', "−", 1)
+}
+
+fn yes(b: bool) -> &'static str {
+    if b { "yes" } else { "no" }
+}
+
+/// The comparison as text for a terminal (or a Markdown file).
+pub fn render_text(c: &PaperComparison) -> String {
+    let mut s = String::new();
+    let size = &c.size;
+    let _ = writeln!(
+        s,
+        "Against the paper (Samuelsen & Glette, Table III and robot3's box plots)\n\
+         This sweep: {} runs; robots {}; σ {}; resolutions {}; operators {}; {}–{} runs per \
+         combination; {} evaluations per run.",
+        size.runs,
+        size.robots.join(", "),
+        size.sigmas.join(", "),
+        size.resolutions.join(", "),
+        size.mutations.join(", "),
+        size.runs_per_combination[0],
+        size.runs_per_combination[1],
+        size.evaluations
+            .map_or_else(|| "unknown".to_string(), |e| e.to_string())
+    );
+    if c.smaller.is_empty() {
+        s.push_str("It has the paper's full size (4 robots × 5 σ × 3 resolutions × 4 operators × 12 runs × 20 000 evaluations).\n");
+    } else {
+        let _ = writeln!(s, "Smaller than the paper's: {}.", c.smaller.join("; "));
+    }
+    let _ = writeln!(s, "Effect sizes: {}.", c.analysis);
+    let _ = writeln!(
+        s,
+        "\nTable III, Pareto delta d_ab (paper: printed value ± half-width; ours: delta [99 % interval])"
+    );
+    let _ = writeln!(
+        s,
+        "{:<11} {:>5} {:>5}  {:>17} {:>4}  {:>24} {:>4}  {:>5} {:>6} {:>7}",
+        "parameter", "a", "b", "paper", "sig", "ours", "sig", "sign", "signif", "inside"
+    );
+    for cell in &c.cells {
+        let paper = format!(
+            "{} ± {:.3}",
+            signed(cell.paper_delta),
+            cell.paper_half_width
+        );
+        let (ours, sig, sign, signif, inside) = match &cell.ours {
+            Some(o) => (
+                format!(
+                    "{} [{}, {}]",
+                    signed(o.delta),
+                    signed(o.low),
+                    signed(o.high)
+                ),
+                yes(o.significant),
+                yes(o.sign_agrees),
+                yes(o.significance_agrees),
+                yes(o.paper_inside),
+            ),
+            None => ("not in this sweep".into(), "", "", "", ""),
+        };
+        let _ = writeln!(
+            s,
+            "{:<11} {:>5} {:>5}  {paper:>17} {:>4}  {ours:>24} {sig:>4}  {sign:>5} {signif:>6} {inside:>7}",
+            cell.parameter.name(),
+            cell.a,
+            cell.b,
+            yes(cell.paper_significant)
+        );
+    }
+    let _ = writeln!(s, "\n{}", c.summary_line());
+    let _ = writeln!(s, "\nOrders (paper | ours):");
+    for o in &c.orders {
+        let ours = match &o.ours {
+            Some(x) if x.is_empty() => "no significant difference".to_string(),
+            Some(x) => x.clone(),
+            None => "not in this sweep".into(),
+        };
+        let _ = writeln!(s, "  {:<11} {} | {ours}", o.parameter.name(), o.paper);
+    }
+    let _ = writeln!(
+        s,
+        "\n{BOX_ROBOT}'s final medians (paper, read off its box plots | ours, runs):"
+    );
+    let _ = writeln!(
+        s,
+        "{:<11} {:>6}  {:>19}  {:>19}  {:>19}",
+        "parameter", "value", "coverage", "reliability", "precision"
+    );
+    let mut keys: Vec<(Parameter, String)> = Vec::new();
+    for m in &c.medians {
+        let k = (m.parameter, m.value.clone());
+        if !keys.contains(&k) {
+            keys.push(k);
+        }
+    }
+    for (p, v) in keys {
+        let mut line = format!("{:<11} {v:>6}", p.name());
+        for measure in BOX_MEASURES {
+            let m = c
+                .medians
+                .iter()
+                .find(|m| m.parameter == p && m.value == v && m.measure == measure);
+            let text = match m {
+                Some(MedianComparison {
+                    paper,
+                    ours: Some((o, n)),
+                    ..
+                }) => format!("{paper:.3} | {o:.3} ({n})"),
+                Some(MedianComparison { paper, .. }) => format!("{paper:.3} | –"),
+                None => String::new(),
+            };
+            let _ = write!(line, "  {text:>19}");
+        }
+        let _ = writeln!(s, "{line}");
+    }
+    s
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::reference::paper;
+    use crate::stats::{AnalyzeOptions, analyze};
+
+    /// A synthetic sweep whose σ effect follows the paper's (0.4 best, 0.05 worst) and
+    /// whose resolutions and operators do not matter.
+    fn runs() -> (Vec<SummaryRow>, Vec<RunSummary>) {
+        let mut rows = Vec::new();
+        let mut k = 0.0f64;
+        for robot in ["robot2", "robot3"] {
+            for sigma in [0.05, 0.4] {
+                for resolution in [5u32, 7] {
+                    for mutation in ["all-hard", "some-soft"] {
+                        for run in 0..4u32 {
+                            k += 1.0;
+                            let noise = (k * 0.37).sin() * 0.01;
+                            let coverage = if sigma > 0.1 { 0.4 } else { 0.2 } + noise;
+                            // Equal precision: a higher coverage then dominates.
+                            let precision = 4.0;
+                            rows.push(SummaryRow {
+                                robot: robot.into(),
+                                resolution,
+                                mutation: mutation.parse().unwrap(),
+                                sigma,
+                                run: Some(run),
+                                seed: Some(1),
+                                evaluations: Some(1000),
+                                stop_reason: None,
+                                precision,
+                                coverage,
+                                reliability: precision * coverage,
+                                qd_score: None,
+                                max_fitness: None,
+                                unstable_evaluations: None,
+                                wall_s: None,
+                            });
+                        }
+                    }
+                }
+            }
+        }
+        let runs = rows
+            .iter()
+            .enumerate()
+            .map(|(i, r)| RunSummary::from_row(r, Path::new("s"), i).unwrap())
+            .collect();
+        (rows, runs)
+    }
+
+    #[test]
+    fn only_what_exists_is_compared_and_the_shortfall_is_named() {
+        let (rows, runs) = runs();
+        let options = AnalyzeOptions {
+            resamples: 199,
+            ..Default::default()
+        };
+        let analysis = analyze(&runs, &options).unwrap();
+        let c = compare(&rows, &runs, &analysis, "test", &paper());
+        // Of the paper's 14 cells: 5 vs 7 (resolution), some vs all, 0.4 vs 0.05.
+        assert_eq!(c.cells.len(), 14);
+        assert_eq!(c.compared, 3);
+        let sigma = c
+            .cells
+            .iter()
+            .find(|x| x.parameter == Parameter::Sigma && x.a == "0.4" && x.b == "0.05")
+            .unwrap();
+        let ours = sigma.ours.as_ref().unwrap();
+        // Every 0.4 run covers more than every 0.05 run: d = +1, significant, as the
+        // paper's +0.337 (significant) in sign and significance but not in size.
+        assert_eq!(ours.delta, 1.0);
+        assert!(ours.significant && ours.sign_agrees && ours.significance_agrees);
+        assert!(!ours.paper_inside);
+        let missing = c
+            .cells
+            .iter()
+            .find(|x| x.parameter == Parameter::Resolution && x.a == "9")
+            .unwrap();
+        assert!(missing.ours.is_none());
+        for needle in [
+            "robots: 2 of the paper's 4",
+            "σ values: 2 of the paper's 5",
+            "runs per combination: 4–4 instead of 12",
+            "evaluations per run: 1000 instead of 20000",
+            "mutation operators: 2 of 4",
+        ] {
+            assert!(
+                c.smaller.iter().any(|s| s.contains(needle)),
+                "{needle}: {:?}",
+                c.smaller
+            );
+        }
+        assert!(
+            c.summary_line()
+                .starts_with(&format!("{}/3 cells agree", c.agreeing))
+        );
+        // robot3's medians: coverage at σ 0.4 is 0.4 ± 0.01 over its 16 runs.
+        let m = c
+            .medians
+            .iter()
+            .find(|m| {
+                m.measure == Measure::Coverage
+                    && m.parameter == Parameter::Sigma
+                    && m.value == "0.4"
+            })
+            .unwrap();
+        let (median, n) = m.ours.unwrap();
+        assert_eq!(n, 16);
+        assert!((median - 0.4).abs() < 0.011, "{median}");
+        assert!((m.paper - 0.36).abs() < 1e-3);
+        let text = render_text(&c);
+        assert!(text.contains("not in this sweep"), "{text}");
+        assert!(
+            text.contains("cells agree in sign and significance"),
+            "{text}"
+        );
+    }
+}
