@@ -16,6 +16,41 @@ pub struct Sample {
     pub height_m: f64,
 }
 
+/// How b_T = Σ Δψᵢ / Δt reads its Δt (SPEC §4, an open point of the paper).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, serde::Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum TurnRateReading {
+    /// Δt is the whole sampled time N·Δt: the physical average turn rate (SPEC's default).
+    #[default]
+    Average,
+    /// Δt is the sample interval, as in b_F = RΘ/Δt: N = 16 × the average rate.
+    Literal,
+}
+
+impl TurnRateReading {
+    pub const NAMES: [&'static str; 2] = ["average", "literal"];
+
+    pub fn name(self) -> &'static str {
+        match self {
+            TurnRateReading::Average => "average",
+            TurnRateReading::Literal => "literal",
+        }
+    }
+}
+
+impl std::str::FromStr for TurnRateReading {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        match s {
+            "average" => Ok(TurnRateReading::Average),
+            "literal" => Ok(TurnRateReading::Literal),
+            _ => Err(format!(
+                "unknown turn-rate reading {s:?} (known: average, literal)"
+            )),
+        }
+    }
+}
+
 /// Parameters of the descriptors that the configuration may change.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, serde::Deserialize)]
 pub struct BehaviourConfig {
@@ -32,6 +67,8 @@ pub struct BehaviourConfig {
     pub height_scale_m: f64,
     /// Fitness = max(0, −fitness_scale · log10(penalty)).
     pub fitness_scale: f64,
+    /// The Δt of b_T.
+    pub turn_rate_reading: TurnRateReading,
 }
 
 impl Default for BehaviourConfig {
@@ -43,6 +80,7 @@ impl Default for BehaviourConfig {
             se_r_weight: 10.0,
             height_scale_m: 0.05,
             fitness_scale: 5.0,
+            turn_rate_reading: TurnRateReading::Average,
         }
     }
 }
@@ -133,7 +171,11 @@ pub fn describe(samples: &[Sample], cfg: &BehaviourConfig) -> Behaviour {
         "an evaluation has at least three samples"
     );
     let n = samples.len() - 1;
-    let turn_rate = (samples[n].yaw_rad - samples[0].yaw_rad) / (n as f64 * cfg.sample_interval_s);
+    let elapsed_s = match cfg.turn_rate_reading {
+        TurnRateReading::Average => n as f64 * cfg.sample_interval_s,
+        TurnRateReading::Literal => cfg.sample_interval_s,
+    };
+    let turn_rate = (samples[n].yaw_rad - samples[0].yaw_rad) / elapsed_s;
     let (radius, se_r, forward_speed) = curvature(samples, cfg);
     let mean_abs_pitch = mean(samples.iter().map(|s| s.pitch_rad.abs()));
     let mean_height = mean(samples.iter().map(|s| s.height_m));
@@ -224,6 +266,23 @@ mod tests {
             assert_abs_diff_eq!(b.forward_speed, v, epsilon = 1e-12);
             assert_abs_diff_eq!(b.se_r, 0.0, epsilon = 1e-12);
         }
+    }
+
+    #[test]
+    fn the_literal_reading_divides_by_one_sample_interval() {
+        // 1.2 rad/s for 4 s is 4.8 rad; read literally, 4.8 rad / 0.25 s = 19.2 rad/s.
+        let literal = BehaviourConfig {
+            turn_rate_reading: TurnRateReading::Literal,
+            ..cfg()
+        };
+        let average = describe(&arc(0.2, 1.2, 0.3, 0.0), &cfg());
+        let b = describe(&arc(0.2, 1.2, 0.3, 0.0), &literal);
+        assert_abs_diff_eq!(b.turn_rate, 19.2, epsilon = 1e-9);
+        assert_abs_diff_eq!(average.turn_rate, 1.2, epsilon = 1e-12);
+        assert_eq!(b.forward_speed, average.forward_speed);
+        assert_eq!(b.fitness, average.fitness);
+        assert_eq!("literal".parse(), Ok(TurnRateReading::Literal));
+        assert!("sum".parse::<TurnRateReading>().is_err());
     }
 
     #[test]

@@ -10,7 +10,7 @@ use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
 
-use crate::behaviour::BehaviourConfig;
+use crate::behaviour::{BehaviourConfig, TurnRateReading};
 use crate::evaluation::EvaluationConfig;
 use crate::morphology::ROBOT_NAMES;
 use crate::mutation::MutationOperator;
@@ -59,6 +59,9 @@ pub struct BehaviourSettings {
     pub height_scale_m: f64,
     /// Fitness = max(0, −fitness_scale · log10(penalty)).
     pub fitness_scale: f64,
+    /// The Δt of b_T = Σ Δψᵢ/Δt: "average" (the whole sampled time, SPEC's reading) or
+    /// "literal" (the sample interval, as in b_F; 16 × larger).
+    pub turn_rate_reading: TurnRateReading,
 }
 
 impl Default for BehaviourSettings {
@@ -69,6 +72,7 @@ impl Default for BehaviourSettings {
             se_r_weight: b.se_r_weight,
             height_scale_m: b.height_scale_m,
             fitness_scale: b.fitness_scale,
+            turn_rate_reading: b.turn_rate_reading,
         }
     }
 }
@@ -81,6 +85,7 @@ impl BehaviourSettings {
             se_r_weight: self.se_r_weight,
             height_scale_m: self.height_scale_m,
             fitness_scale: self.fitness_scale,
+            turn_rate_reading: self.turn_rate_reading,
             ..BehaviourConfig::default()
         })
     }
