@@ -103,6 +103,9 @@ pub struct PaperComparison {
     pub agreeing: usize,
     /// Where our effect sizes come from.
     pub analysis: String,
+    /// Set when the paper's σ 0.05 was compared with this sweep's σ 0.01 (its Table I
+    /// prints 0.01, its results say 0.05): one sentence.
+    pub sigma_reading: Option<String>,
 }
 
 impl PaperComparison {
@@ -170,7 +173,7 @@ fn smaller(size: &SweepSize, reference: &Reference) -> Vec<String> {
     let paper_sigmas: Vec<String> = reference
         .table3_values(Parameter::Sigma)
         .iter()
-        .map(|s| s.to_string())
+        .map(|s| our_value(Parameter::Sigma, s, &size.sigmas).to_string())
         .collect();
     let paper_resolutions: Vec<String> = setup.resolutions.iter().map(u32::to_string).collect();
     for (what, ours, theirs) in [
@@ -217,10 +220,32 @@ fn smaller(size: &SweepSize, reference: &Reference) -> Vec<String> {
     out
 }
 
-fn cell(paper: &TableCell, analysis: &Analysis) -> CellComparison {
+/// The σ that the paper's results call 0.05 and its Table I prints as 0.01.
+const PAPER_SIGMA: &str = "0.05";
+const PRINTED_SIGMA: &str = "0.01";
+
+/// This sweep's name for the paper's value `value` of `parameter`: itself, except that a
+/// sweep with σ 0.01 and without σ 0.05 (the σ list of the paper's Table I as printed)
+/// has its 0.01 compared with the paper's 0.05.
+fn our_value<'a>(parameter: Parameter, value: &'a str, sigmas: &[String]) -> &'a str {
+    let has = |v: &str| sigmas.iter().any(|s| s == v);
+    if parameter == Parameter::Sigma
+        && value == PAPER_SIGMA
+        && !has(PAPER_SIGMA)
+        && has(PRINTED_SIGMA)
+    {
+        PRINTED_SIGMA
+    } else {
+        value
+    }
+}
+
+fn cell(paper: &TableCell, analysis: &Analysis, sigmas: &[String]) -> CellComparison {
+    let a = our_value(paper.parameter, &paper.a, sigmas);
+    let b = our_value(paper.parameter, &paper.b, sigmas);
     let ours = analysis
         .table(paper.parameter, Measure::Pareto)
-        .and_then(|t| t.cell(&paper.a, &paper.b))
+        .and_then(|t| t.cell(a, b))
         .map(|c| OurCell {
             delta: c.delta,
             low: c.interval.low,
@@ -272,7 +297,19 @@ pub fn compare(
     reference: &Reference,
 ) -> PaperComparison {
     let size = sweep_size(rows);
-    let cells: Vec<CellComparison> = reference.table3.iter().map(|c| cell(c, analysis)).collect();
+    let sigmas = &size.sigmas;
+    let cells: Vec<CellComparison> = reference
+        .table3
+        .iter()
+        .map(|c| cell(c, analysis, sigmas))
+        .collect();
+    let sigma_reading =
+        (our_value(Parameter::Sigma, PAPER_SIGMA, sigmas) == PRINTED_SIGMA).then(|| {
+            format!(
+                "the paper's σ {PAPER_SIGMA} (its results) is compared with this sweep's σ \
+                 {PRINTED_SIGMA} (its Table I as printed)"
+            )
+        });
     let compared = cells.iter().filter(|c| c.ours.is_some()).count();
     let agreeing = cells
         .iter()
@@ -298,9 +335,10 @@ pub fn compare(
         .robot3_boxplot
         .iter()
         .map(|b| {
+            let value = our_value(b.parameter, &b.value, sigmas);
             let values: Vec<f64> = robot3
                 .iter()
-                .filter(|r| b.parameter.value(r) == b.value)
+                .filter(|r| b.parameter.value(r) == value)
                 .map(|r| measure_of(r, b.measure))
                 .collect();
             let n = values.len();
@@ -322,6 +360,7 @@ pub fn compare(
         compared,
         agreeing,
         analysis: analysis_source.to_string(),
+        sigma_reading,
     }
 }
 
@@ -374,6 +413,9 @@ pub fn render_text(c: &PaperComparison) -> String {
         let _ = writeln!(s, "Smaller than the paper's: {}.", c.smaller.join("; "));
     }
     let _ = writeln!(s, "Effect sizes: {}.", c.analysis);
+    if let Some(note) = &c.sigma_reading {
+        let _ = writeln!(s, "σ: {note}.");
+    }
     let _ = writeln!(
         s,
         "\nTable III, Pareto delta d_ab (paper: printed value ± half-width; ours: delta [99 % interval])"
@@ -471,10 +513,14 @@ mod tests {
     /// A synthetic sweep whose σ effect follows the paper's (0.4 best, 0.05 worst) and
     /// whose resolutions and operators do not matter.
     fn runs() -> (Vec<SummaryRow>, Vec<RunSummary>) {
+        runs_with_sigmas([0.05, 0.4])
+    }
+
+    fn runs_with_sigmas(sigmas: [f64; 2]) -> (Vec<SummaryRow>, Vec<RunSummary>) {
         let mut rows = Vec::new();
         let mut k = 0.0f64;
         for robot in ["robot2", "robot3"] {
-            for sigma in [0.05, 0.4] {
+            for sigma in sigmas {
                 for resolution in [5u32, 7] {
                     for mutation in ["all-hard", "some-soft"] {
                         for run in 0..4u32 {
@@ -578,6 +624,37 @@ mod tests {
         assert!(
             text.contains("cells agree in sign and significance"),
             "{text}"
+        );
+    }
+
+    #[test]
+    fn a_sweep_with_the_printed_sigma_001_is_compared_as_the_papers_005() {
+        let options = AnalyzeOptions {
+            resamples: 199,
+            ..Default::default()
+        };
+        let (rows, runs) = runs_with_sigmas([0.01, 0.4]);
+        let analysis = analyze(&runs, &options).unwrap();
+        let c = compare(&rows, &runs, &analysis, "test", &paper());
+        let sigma = c
+            .cells
+            .iter()
+            .find(|x| x.parameter == Parameter::Sigma && x.a == "0.4" && x.b == "0.05")
+            .unwrap();
+        assert_eq!(sigma.ours.as_ref().map(|o| o.delta), Some(1.0));
+        assert!(c.sigma_reading.as_deref().unwrap().contains("0.01"));
+        assert!(
+            !c.smaller.iter().any(|s| s.contains("missing 0.05")),
+            "{:?}",
+            c.smaller
+        );
+        assert!(render_text(&c).contains("σ: the paper's σ 0.05"));
+        // With 0.05 itself present nothing is renamed.
+        let (rows, with_005) = super::tests::runs();
+        let analysis = analyze(&with_005, &options).unwrap();
+        assert_eq!(
+            compare(&rows, &with_005, &analysis, "test", &paper()).sigma_reading,
+            None
         );
     }
 }

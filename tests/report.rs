@@ -292,6 +292,13 @@ fn write_report_on_a_synthetic_sweep_references_only_existing_figures() {
         "the order beneath the table"
     );
     assert!(html.contains("Map resolutions"));
+    // Against the paper: its Table III cell 0.4 vs 0.05 (bold), a summary line, and the
+    // shortfall of this small sweep named.
+    assert!(html.contains("id=\"paper\""));
+    assert!(html.contains("<b>+0.337 ± 0.0"), "the paper's cell, bold");
+    assert!(html.contains("cells agree in sign and significance"));
+    assert!(html.contains("Smaller than the paper's"));
+    assert!(html.contains("robot3's final medians"));
     // Counts, configuration and versions.
     assert!(html.contains("48 finished runs"));
     assert!(html.contains("3.3.0"), "MuJoCo version of the runs");

@@ -13,6 +13,7 @@ use super::AnalysisSource;
 use super::data::SweepData;
 use super::figures::{FigureFile, FigureKind, robots, values_in_order};
 use super::media::{MapVideos, Media};
+use crate::compare::{BOX_MEASURES, BOX_ROBOT, PaperComparison};
 use crate::stats::order::Notation;
 use crate::stats::{Analysis, EffectTable, Measure, Parameter};
 
@@ -23,6 +24,8 @@ pub struct Page<'a> {
     pub source: &'a AnalysisSource,
     pub figures: &'a [FigureFile],
     pub media: &'a Media,
+    /// The sweep against the paper's Table III and robot3's box plots.
+    pub paper: &'a PaperComparison,
 }
 
 /// Escapes text for HTML content and attribute values.
@@ -117,7 +120,7 @@ pub fn render_page(page: &Page) -> String {
     );
     h.push_str(
         "<nav><a href=\"#robots\">Robots</a><a href=\"#boxplots\">Box plots</a><a href=\"#coverage-precision\">Coverage and \
-         precision</a><a href=\"#effects\">Effect sizes</a><a href=\"#archives\">Final maps</a>\
+         precision</a><a href=\"#effects\">Effect sizes</a><a href=\"#paper\">Against the paper</a><a href=\"#archives\">Final maps</a>\
          <a href=\"#runs\">Runs</a><a href=\"#configuration\">Configuration and versions</a></nav>\n",
     );
 
@@ -144,6 +147,7 @@ pub fn render_page(page: &Page) -> String {
         },
     );
     effects_section(&mut h, page);
+    paper_section(&mut h, page.paper);
     maps_section(&mut h, page);
     runs_section(&mut h, data);
     configuration_section(&mut h, data);
@@ -426,6 +430,136 @@ fn effects_section(h: &mut String, page: &Page) {
             figure(h, f);
         }
     }
+}
+
+fn yes(b: bool) -> &'static str {
+    if b { "yes" } else { "no" }
+}
+
+/// Our Table III beside the paper's, cell by cell, the orders, robot3's medians.
+fn paper_section(h: &mut String, c: &PaperComparison) {
+    let _ = writeln!(h, "<h2 id=\"paper\">Against the paper</h2>");
+    let size = &c.size;
+    let _ = writeln!(
+        h,
+        "<p class=\"note\">The paper's Table III (Pareto deltas with the half-widths of their \
+         99 % intervals, bold when significant) beside this sweep's, and robot3's final \
+         medians read off the paper's box plots (see <code>reference/README.md</code>). This \
+         sweep: {} runs, {}–{} per combination, {} evaluations per run. {}</p>",
+        size.runs,
+        size.runs_per_combination[0],
+        size.runs_per_combination[1],
+        size.evaluations
+            .map_or_else(|| "unknown".to_string(), |e| e.to_string()),
+        if c.smaller.is_empty() {
+            "It has the paper's full size.".to_string()
+        } else {
+            format!(
+                "<b>Smaller than the paper's</b>: {}; only what both have is compared.",
+                escape(&c.smaller.join("; "))
+            )
+        }
+    );
+    if let Some(note) = &c.sigma_reading {
+        let _ = writeln!(h, "<p class=\"note\">σ: {}.</p>", escape(note));
+    }
+    let _ = writeln!(
+        h,
+        "<p><b>{}</b>.</p>\n<table>\n<tr><th>parameter</th><th>a</th><th>b</th>\
+         <th>paper d<sub>ab</sub></th><th>ours d<sub>ab</sub> [interval]</th>\
+         <th>sign agrees</th><th>significance agrees</th><th>paper's value in our interval</th></tr>",
+        escape(&c.summary_line())
+    );
+    for cell in &c.cells {
+        let paper = format!(
+            "{} ± {:.3}",
+            signed(cell.paper_delta),
+            cell.paper_half_width
+        );
+        let paper = if cell.paper_significant {
+            format!("<b>{paper}</b>")
+        } else {
+            paper
+        };
+        let _ = write!(
+            h,
+            "<tr><td class=\"left\">{}</td><td>{}</td><td>{}</td><td>{paper}</td>",
+            escape(cell.parameter.title()),
+            escape(&cell.a),
+            escape(&cell.b)
+        );
+        match &cell.ours {
+            Some(o) => {
+                let delta = signed(o.delta);
+                let delta = if o.significant {
+                    format!("<b>{delta}</b>")
+                } else {
+                    delta
+                };
+                let _ = writeln!(
+                    h,
+                    "<td>{delta} [{}, {}]</td><td>{}</td><td>{}</td><td>{}</td></tr>",
+                    signed(o.low),
+                    signed(o.high),
+                    yes(o.sign_agrees),
+                    yes(o.significance_agrees),
+                    yes(o.paper_inside)
+                );
+            }
+            None => h.push_str("<td colspan=\"4\" class=\"note\">not in this sweep</td></tr>\n"),
+        }
+    }
+    h.push_str("</table>\n<h3>Orders</h3>\n<table>\n<tr><th>parameter</th><th>paper</th><th>ours</th></tr>\n");
+    for o in &c.orders {
+        let ours = match &o.ours {
+            Some(x) if x.is_empty() => "no significant difference".to_string(),
+            Some(x) => x.clone(),
+            None => "not in this sweep".into(),
+        };
+        let _ = writeln!(
+            h,
+            "<tr><td class=\"left\">{}</td><td>{}</td><td>{}</td></tr>",
+            escape(o.parameter.title()),
+            escape(&o.paper),
+            escape(&ours)
+        );
+    }
+    let _ = writeln!(
+        h,
+        "</table>\n<h3>{BOX_ROBOT}'s final medians</h3>\n<table>\n<tr><th>parameter</th><th>value</th>"
+    );
+    for m in BOX_MEASURES {
+        let _ = write!(h, "<th>{} paper | ours (runs)</th>", m.name());
+    }
+    h.push_str("</tr>\n");
+    let mut keys: Vec<(Parameter, &str)> = Vec::new();
+    for m in &c.medians {
+        if !keys.contains(&(m.parameter, m.value.as_str())) {
+            keys.push((m.parameter, m.value.as_str()));
+        }
+    }
+    for (p, v) in keys {
+        let _ = write!(
+            h,
+            "<tr><td class=\"left\">{}</td><td>{}</td>",
+            escape(p.title()),
+            escape(v)
+        );
+        for measure in BOX_MEASURES {
+            let cell = c
+                .medians
+                .iter()
+                .find(|m| m.parameter == p && m.value == v && m.measure == measure)
+                .map(|m| match m.ours {
+                    Some((o, n)) => format!("{:.3} | {o:.3} ({n})", m.paper),
+                    None => format!("{:.3} | –", m.paper),
+                })
+                .unwrap_or_default();
+            let _ = write!(h, "<td>{cell}</td>");
+        }
+        h.push_str("</tr>\n");
+    }
+    h.push_str("</table>\n");
 }
 
 /// One figure: the PNG (drawn with the bundled font), linking to the SVG.

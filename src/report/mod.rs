@@ -113,6 +113,19 @@ pub fn write_report_with(
         source,
     })?;
     let figures = figures::write_figures(&data, &analysis, &out)?;
+    let summary_rows = crate::logs::read_summary(&dir.join(crate::logs::SUMMARY_FILE))
+        .map_err(StatsError::from)?;
+    let source_text = match &source {
+        AnalysisSource::File(p) => p.display().to_string(),
+        AnalysisSource::Computed { reason } => reason.clone(),
+    };
+    let paper = crate::compare::compare(
+        &summary_rows,
+        &data.runs,
+        &analysis,
+        &source_text,
+        &crate::reference::paper(),
+    );
     let media = match &options.media {
         Some(limits) => {
             let robots = figures::robots(&data.runs);
@@ -130,6 +143,7 @@ pub fn write_report_with(
         source: &source,
         figures: &figures,
         media: &media,
+        paper: &paper,
     });
     let index = out.join(INDEX_FILE);
     crate::fsutil::write_atomically(&index, page.as_bytes()).map_err(|source| {
