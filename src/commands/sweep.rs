@@ -14,6 +14,7 @@ use crate::sweep::{self, Preset, Shard, SweepError, SweepEvent, SweepOptions};
 #[command(after_help = "Examples:\n  \
     gaitmap sweep                                   # quick preset into results/sweep-quick\n  \
     gaitmap sweep --preset paper --dry-run          # list the paper's 2880 runs and their cost\n  \
+    gaitmap sweep --preset reproduce --out results/reproduce   # 2880 runs × 5000 evaluations\n  \
     gaitmap sweep --preset paper --out results/paper --threads 32\n  \
     gaitmap sweep --config configs/example.toml --runs 2 --evaluations 200\n\n\
     gaitmap sweep --preset paper --out /shared/paper --shard 3/100   # one share of many

@@ -8,10 +8,10 @@ use crate::identity::RunSpec;
 /// `gaitmap bench` (release build) on the 2-core development machine. Used by `--dry-run`
 /// to project core-hours; `gaitmap bench` measures them on your machine.
 pub const MEASURED_STEPS_PER_S: [(&str, f64); 4] = [
-    ("robot2", 73_500.0),
-    ("robot3", 61_800.0),
-    ("robot4", 63_000.0),
-    ("robot5", 46_800.0),
+    ("robot2", 88_000.0),
+    ("robot3", 76_600.0),
+    ("robot4", 57_200.0),
+    ("robot5", 53_400.0),
 ];
 
 pub fn steps_per_s(robot: &str) -> f64 {

@@ -12,6 +12,10 @@ pub enum Preset {
     /// Every factor varied at two values (robot, σ, resolution) or four (operators), 3
     /// runs each, 800 evaluations: under ten minutes on two cores.
     Quick,
+    /// The paper's full factorial (4 robots × 5 σ × 3 resolutions × 4 operators) with its
+    /// 12 runs, but 5 000 evaluations instead of 20 000: a quarter of the paper's cost,
+    /// overnight on an 8-core workstation or within the hour on 64 cores.
+    Reproduce,
     /// SPEC §6 in full: 4 robots × 5 σ × 3 resolutions × 4 operators × 12 runs × 20 000
     /// evaluations.
     Paper,
@@ -21,12 +25,16 @@ impl Preset {
     pub fn name(self) -> &'static str {
         match self {
             Preset::Quick => "quick",
+            Preset::Reproduce => "reproduce",
             Preset::Paper => "paper",
         }
     }
 
     pub fn config(self) -> Config {
         let mut c = Config::default();
+        if self == Preset::Reproduce {
+            c.map_elites.evaluations = REPRODUCE_EVALUATIONS;
+        }
         if self == Preset::Quick {
             c.sweep.robots = vec!["robot2".into(), "robot3".into()];
             c.sweep.sigmas = vec![0.1, 0.4];
@@ -42,6 +50,9 @@ impl Preset {
 
 /// Evaluations per run of the quick preset.
 pub const QUICK_EVALUATIONS: u64 = 800;
+
+/// Evaluations per run of the reproduce preset (one of the paper's trace marks).
+pub const REPRODUCE_EVALUATIONS: u64 = 5_000;
 
 /// Every run of the sweep in its fixed order: robot, σ, resolution, operator, run index
 /// (each in the order the configuration lists them).

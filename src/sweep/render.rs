@@ -113,7 +113,7 @@ pub fn render_dry_run(config: &Config, out: &Path) -> Result<String, SweepError>
     let _ = writeln!(
         s,
         "\n{} runs ({} finished) × {} evaluations = {} evaluations, {} physics steps;\n\
-         projected {:.2} core-hours ({} wall on {cores} free cores) at the \
+         projected {:.2} core-hours ({} wall on {cores} free cores, {} on 8, {} on 64) at the \
          measured single-core rates in steps/s ({}; release build on the 2-core \
          development machine, see sweep::MEASURED_STEPS_PER_S).\n\
          Output: {}",
@@ -124,6 +124,8 @@ pub fn render_dry_run(config: &Config, out: &Path) -> Result<String, SweepError>
         p.physics_steps,
         p.core_hours,
         duration(p.core_hours * 3600.0 / cores as f64),
+        duration(p.core_hours * 3600.0 / 8.0),
+        duration(p.core_hours * 3600.0 / 64.0),
         rate.join(", "),
         out.display()
     );
