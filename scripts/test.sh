@@ -2,7 +2,8 @@
 # The project's test command (also what .ci/run runs): checks that the module graph flows
 # one way (scripts/module-graph), builds the release binary, runs
 # every cargo test in release mode, checks that models/ matches the generator, checks the
-# models in MuJoCo >= 3, makes a small sweep and checks its report in headless Chromium,
+# models in MuJoCo >= 3, makes a small sweep, checks its report in headless Chromium and
+# recomputes its Pareto deltas by brute force (scripts/check-stratified-delta),
 # and runs the sweep as a Slurm job array on a one-node cluster (scripts/test-slurm).
 # Expects the system packages from scripts/setup.sh; installs the optional groups the
 # last two steps need (report: chromium; slurm: slurm-wlm, munge) itself.
@@ -36,6 +37,9 @@ step "small sweep, then scripts/check-report on its report"
 bash scripts/setup.sh --with report
 target/release/gaitmap sweep --quiet --runs 2 --evaluations 60 --out target/ci-sweep | head -n 1
 bash scripts/check-report target/ci-sweep
+for parameter in resolution sigma selection bounds mutation; do
+    python3 scripts/check-stratified-delta target/ci-sweep --parameter "$parameter" | tail -n 1
+done
 
 step "scripts/test-slurm"
 bash scripts/test-slurm
