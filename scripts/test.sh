@@ -34,7 +34,7 @@ bash scripts/check-mujoco3
 
 step "small sweep, then scripts/check-report on its report"
 bash scripts/setup.sh --with report
-target/release/gaitmap sweep --quiet --runs 2 --evaluations 60 --out target/ci-sweep | head -n 1
+target/release/gaitmap sweep --quiet --runs 2 --evaluations 60 --allow-short-budget --out target/ci-sweep | head -n 1
 bash scripts/check-report target/ci-sweep
 
 step "scripts/test-slurm"

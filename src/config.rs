@@ -15,6 +15,20 @@ use crate::evaluation::EvaluationConfig;
 use crate::morphology::ROBOT_NAMES;
 use crate::mutation::MutationOperator;
 
+/// The largest evaluation budget of a run: 500 × the paper's 20 000, about a core-day of
+/// robot2 (10⁷ × 640 steps at ~74 000 steps/s). Anything larger cannot be meant.
+pub const MAX_EVALUATIONS: u64 = 10_000_000;
+/// The finest map: 1 000 × 1 000 cells (the archive holds r² cells).
+pub const MAX_RESOLUTION: u32 = 1_000;
+/// Runs per combination of a sweep.
+pub const MAX_RUNS: u32 = 10_000;
+/// Bootstrap resamples of an analysis.
+pub const MAX_RESAMPLES: usize = 10_000_000;
+/// Periods of one evaluation (pre-evaluation and sampled), and the period's length, s:
+/// an evaluation keeps its samples in memory.
+pub const MAX_PERIODS: u32 = 1_000;
+pub const MAX_PERIOD_S: f64 = 60.0;
+
 /// Bad configuration: named, one line, before any work starts.
 #[derive(Debug, thiserror::Error)]
 pub enum ConfigError {
@@ -29,8 +43,12 @@ pub enum ConfigError {
     UnknownRobot(String),
     #[error("sigma must be a positive finite number, not {0}")]
     BadSigma(f64),
-    #[error("resolution must be at least 1, not {0}")]
+    #[error("resolution must be between 1 and {MAX_RESOLUTION}, not {0}")]
     BadResolution(u32),
+    #[error(
+        "sweep.{list} lists {value} twice: every entry makes its own runs, so each may appear once"
+    )]
+    Duplicate { list: &'static str, value: String },
     #[error("{0}")]
     Invalid(String),
 }
@@ -148,11 +166,34 @@ impl RunSettings {
                 "the evaluation budget must be at least 1".into(),
             ));
         }
+        check_evaluations(m.evaluations)?;
+        if m.initial_population == 0 {
+            return Err(ConfigError::Invalid(
+                "map_elites.initial_population must be at least 1 (MAP-Elites starts from it)"
+                    .into(),
+            ));
+        }
         let e = &self.evaluation;
-        if !(e.period_s.is_finite() && e.period_s > 0.0) {
+        if !(e.period_s.is_finite() && e.period_s > 0.0 && e.period_s <= MAX_PERIOD_S) {
             return Err(ConfigError::Invalid(format!(
-                "evaluation.period_s must be positive, not {}",
+                "evaluation.period_s must be positive and at most {MAX_PERIOD_S} s, not {}",
                 e.period_s
+            )));
+        }
+        for (name, n) in [
+            ("pre_evaluation_periods", e.pre_evaluation_periods),
+            ("evaluation_periods", e.evaluation_periods),
+        ] {
+            if n > MAX_PERIODS {
+                return Err(ConfigError::Invalid(format!(
+                    "evaluation.{name} must be at most {MAX_PERIODS}, not {n}"
+                )));
+            }
+        }
+        if !(e.tilt_limit_deg > 0.0 && e.tilt_limit_deg <= 90.0) {
+            return Err(ConfigError::Invalid(format!(
+                "evaluation.tilt_limit_deg must be in (0, 90] degrees from vertical, not {}",
+                e.tilt_limit_deg
             )));
         }
         if e.evaluation_periods == 0 || e.samples_per_period == 0 {
@@ -166,6 +207,20 @@ impl RunSettings {
                     .into(),
             ));
         }
+        // Every evaluation of every robot counts steps: a period must be a whole number
+        // of each robot's time steps, and a sample interval too (SPEC §3).
+        for name in ROBOT_NAMES {
+            let Some(robot) = crate::morphology::robot(name) else {
+                continue;
+            };
+            if e.steps_per_evaluation(robot.timestep_s).is_err() {
+                return Err(ConfigError::Invalid(format!(
+                    "evaluation.period_s = {} s with samples_per_period = {} is not a whole \
+                     number of {name}'s {} s time steps per sample",
+                    e.period_s, e.samples_per_period, robot.timestep_s
+                )));
+            }
+        }
         let b = &self.behaviour;
         if !(b.height_scale_m > 0.0 && b.straight_radius_m >= 0.0) {
             return Err(ConfigError::Invalid(
@@ -173,8 +228,45 @@ impl RunSettings {
                     .into(),
             ));
         }
+        for (name, value) in [
+            ("fitness_scale", b.fitness_scale),
+            ("se_r_weight", b.se_r_weight),
+        ] {
+            if !(value.is_finite() && value > 0.0) {
+                return Err(ConfigError::Invalid(format!(
+                    "behaviour.{name} must be a positive number, not {value}"
+                )));
+            }
+        }
         Ok(())
     }
+
+    /// Refuses a budget that ends before the initial population does, unless
+    /// `allow_short_budget`: then every genome is an initial one and σ and the operator
+    /// change nothing (a test or a timing may mean it; an experiment does not).
+    pub fn check_budget(&self, allow_short_budget: bool) -> Result<(), ConfigError> {
+        let m = &self.map_elites;
+        if m.evaluations < m.initial_population && !allow_short_budget {
+            return Err(ConfigError::Invalid(format!(
+                "map_elites.evaluations ({}) is below map_elites.initial_population ({}): \
+                 σ and the operator would change nothing; pass --allow-short-budget if \
+                 that is meant",
+                m.evaluations, m.initial_population
+            )));
+        }
+        Ok(())
+    }
+}
+
+/// An evaluation budget a run could use: at most [`MAX_EVALUATIONS`].
+pub fn check_evaluations(evaluations: u64) -> Result<(), ConfigError> {
+    if evaluations > MAX_EVALUATIONS {
+        return Err(ConfigError::Invalid(format!(
+            "map_elites.evaluations (--evaluations) must be at most {MAX_EVALUATIONS} \
+             (about a core-day per run), not {evaluations}"
+        )));
+    }
+    Ok(())
 }
 
 /// Which runs a sweep makes (SPEC §6) and how it is analysed (SPEC §7).
@@ -195,6 +287,9 @@ pub struct SweepConfig {
     pub confidence: f64,
     /// Seed of the analysis' bootstrap.
     pub analysis_seed: u64,
+    /// A comparison with fewer runs of a value in one of its groups is insufficient
+    /// data, never significant (see [`crate::stats`], "Enough data").
+    pub min_runs_per_arm: usize,
 }
 
 impl Default for SweepConfig {
@@ -210,6 +305,7 @@ impl Default for SweepConfig {
             resamples: 9_999,
             confidence: 0.99,
             analysis_seed: 1,
+            min_runs_per_arm: 3,
         }
     }
 }
@@ -237,9 +333,27 @@ impl SweepConfig {
                 "sweep.{name} is empty: the sweep would make no runs"
             )));
         }
-        if self.resamples == 0 || !(self.confidence > 0.0 && self.confidence < 1.0) {
+        check_unique("robots", &self.robots, |r| r.clone())?;
+        check_unique("sigmas", &self.sigmas, |s| s.to_string())?;
+        check_unique("resolutions", &self.resolutions, |r| r.to_string())?;
+        check_unique("mutations", &self.mutations, |m| m.to_string())?;
+        if self.runs > MAX_RUNS {
+            return Err(ConfigError::Invalid(format!(
+                "sweep.runs (--runs) must be at most {MAX_RUNS}, not {}",
+                self.runs
+            )));
+        }
+        if self.resamples == 0
+            || self.resamples > MAX_RESAMPLES
+            || !(self.confidence > 0.0 && self.confidence < 1.0)
+        {
+            return Err(ConfigError::Invalid(format!(
+                "sweep.resamples must be in 1..={MAX_RESAMPLES} and sweep.confidence in (0, 1)"
+            )));
+        }
+        if self.min_runs_per_arm == 0 {
             return Err(ConfigError::Invalid(
-                "sweep.resamples must be ≥ 1 and sweep.confidence in (0, 1)".into(),
+                "sweep.min_runs_per_arm must be at least 1".into(),
             ));
         }
         Ok(())
@@ -309,8 +423,25 @@ pub fn check_sigma(sigma: f64) -> Result<(), ConfigError> {
     }
 }
 
+/// Each entry of a sweep list once: a repeated entry would plan the same runs twice,
+/// into the same folders.
+fn check_unique<T>(
+    list: &'static str,
+    items: &[T],
+    key: impl Fn(&T) -> String,
+) -> Result<(), ConfigError> {
+    let mut seen = std::collections::BTreeSet::new();
+    for item in items {
+        let k = key(item);
+        if !seen.insert(k.clone()) {
+            return Err(ConfigError::Duplicate { list, value: k });
+        }
+    }
+    Ok(())
+}
+
 pub fn check_resolution(r: u32) -> Result<(), ConfigError> {
-    if r >= 1 {
+    if (1..=MAX_RESOLUTION).contains(&r) {
         Ok(())
     } else {
         Err(ConfigError::BadResolution(r))
@@ -374,6 +505,98 @@ mod tests {
         let mut c = Config::default();
         c.map_elites.turn_rate_extent = [1.0, 1.0];
         assert!(c.validate().is_err());
+    }
+
+    /// The error of `c` (which must be invalid) names `needle`, on one line.
+    fn refused(c: &Config, needle: &str) {
+        let msg = c.validate().expect_err(needle).to_string();
+        assert!(msg.contains(needle), "{msg} lacks {needle}");
+        assert!(!msg.contains('\n'), "{msg}");
+    }
+
+    #[test]
+    fn duplicate_list_entries_are_refused() {
+        let mut c = Config::default();
+        c.sweep.robots = vec!["robot2".into(), "robot2".into()];
+        refused(&c, "sweep.robots lists robot2 twice");
+        let mut c = Config::default();
+        c.sweep.sigmas = vec![0.1, 0.4, 0.10];
+        refused(&c, "sweep.sigmas lists 0.1 twice");
+        let mut c = Config::default();
+        c.sweep.resolutions = vec![5, 7, 5];
+        refused(&c, "sweep.resolutions lists 5 twice");
+        let mut c = Config::default();
+        c.sweep.mutations = vec![MutationOperator::SomeSoft, MutationOperator::SomeSoft];
+        refused(&c, "sweep.mutations lists some-soft twice");
+    }
+
+    #[test]
+    fn counts_are_bounded_by_what_a_run_could_use() {
+        let mut c = Config::default();
+        c.map_elites.evaluations = u64::MAX;
+        refused(&c, "at most 10000000");
+        c.map_elites.evaluations = MAX_EVALUATIONS;
+        c.validate().unwrap();
+        let mut c = Config::default();
+        c.sweep.resolutions = vec![u32::MAX];
+        refused(&c, "resolution");
+        let mut c = Config::default();
+        c.sweep.runs = u32::MAX;
+        refused(&c, "sweep.runs");
+        let mut c = Config::default();
+        c.sweep.resamples = usize::MAX;
+        refused(&c, "sweep.resamples");
+        let mut c = Config::default();
+        c.evaluation.evaluation_periods = u32::MAX;
+        refused(&c, "evaluation.evaluation_periods");
+    }
+
+    #[test]
+    fn values_outside_their_meaning_are_refused() {
+        for tilt in [0.0, -5.0, 90.5, 200.0, f64::NAN] {
+            let mut c = Config::default();
+            c.evaluation.tilt_limit_deg = tilt;
+            refused(&c, "tilt_limit_deg");
+        }
+        let mut c = Config::default();
+        c.evaluation.tilt_limit_deg = 90.0;
+        c.validate().unwrap();
+        let mut c = Config::default();
+        c.behaviour.fitness_scale = -5.0;
+        refused(&c, "behaviour.fitness_scale");
+        let mut c = Config::default();
+        c.map_elites.initial_population = 0;
+        refused(&c, "initial_population");
+        let mut c = Config::default();
+        c.sweep.min_runs_per_arm = 0;
+        refused(&c, "min_runs_per_arm");
+    }
+
+    #[test]
+    fn a_period_of_fractional_time_steps_is_refused_before_any_run() {
+        let mut c = Config::default();
+        c.evaluation.period_s = 1.003;
+        refused(&c, "evaluation.period_s = 1.003 s");
+        // 0.5 s is 64 steps, 16 per sample: fine.
+        c.evaluation.period_s = 0.5;
+        c.validate().unwrap();
+        // 1 s is 128 steps, not a multiple of 3 samples.
+        c.evaluation.period_s = 1.0;
+        c.evaluation.samples_per_period = 3;
+        refused(&c, "samples_per_period = 3");
+    }
+
+    #[test]
+    fn a_budget_below_the_initial_population_needs_permission() {
+        let mut c = Config::default();
+        c.map_elites.evaluations = 60;
+        c.validate().unwrap();
+        let settings = c.run_settings();
+        let msg = settings.check_budget(false).unwrap_err().to_string();
+        assert!(msg.contains("evaluations (60)") && msg.contains("--allow-short-budget"));
+        settings.check_budget(true).unwrap();
+        c.map_elites.evaluations = 100;
+        c.run_settings().check_budget(false).unwrap();
     }
 
     #[test]

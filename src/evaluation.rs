@@ -346,7 +346,8 @@ pub fn evaluate_repeatedly(
     evaluations: usize,
 ) -> Result<(Vec<Evaluation>, Vec<TraceRow>), EvalError> {
     evaluator.reset()?;
-    let mut results = Vec::with_capacity(evaluations);
+    // Grown as evaluations come: `evaluations` may be a user's number.
+    let mut results = Vec::new();
     let mut rows = Vec::new();
     for e in 0..evaluations {
         results.push(evaluator.evaluate(genome)?);

@@ -64,7 +64,21 @@ fn main() {
         Command::Render(a) => commands::render::run(a),
     };
     if let Err(e) = result {
-        eprintln!("gaitmap: error: {e:#}");
+        eprintln!("gaitmap: error: {}", one_report(&e));
         std::process::exit(1);
     }
+}
+
+/// The error and its causes on one line, each said once: a message that already quotes
+/// its cause (`cannot write X: No space left on device`) is not followed by it again.
+fn one_report(e: &anyhow::Error) -> String {
+    let mut line = e.to_string();
+    for cause in e.chain().skip(1) {
+        let cause = cause.to_string();
+        if !line.contains(&cause) {
+            line.push_str(": ");
+            line.push_str(&cause);
+        }
+    }
+    line
 }

@@ -61,6 +61,27 @@ pub fn rfc3339(t: SystemTime) -> String {
     )
 }
 
+/// Whether process `pid` exists on this machine (signal 0 probes without sending
+/// anything; a process of another user answers EPERM and counts as alive).
+pub fn process_alive(pid: u32) -> bool {
+    let Ok(pid) = libc::pid_t::try_from(pid) else {
+        return false;
+    };
+    if pid <= 0 {
+        return false;
+    }
+    // SAFETY: kill with signal 0 performs only the existence and permission checks.
+    let r = unsafe { libc::kill(pid, 0) };
+    r == 0 || std::io::Error::last_os_error().raw_os_error() == Some(libc::EPERM)
+}
+
+/// Seconds since the Unix epoch, now.
+pub fn unix_time_s() -> u64 {
+    SystemTime::now()
+        .duration_since(SystemTime::UNIX_EPOCH)
+        .map_or(0, |d| d.as_secs())
+}
+
 /// The process's peak resident set size (VmHWM in /proc/self/status), KiB, on Linux.
 pub fn peak_rss_kib() -> Option<u64> {
     proc_status_kib("VmHWM:")
@@ -87,5 +108,17 @@ mod tests {
         assert_eq!(rfc3339(at(0)), "1970-01-01T00:00:00Z");
         assert_eq!(rfc3339(at(951_782_400)), "2000-02-29T00:00:00Z");
         assert_eq!(rfc3339(at(1_714_564_800)), "2024-05-01T12:00:00Z");
+    }
+
+    #[test]
+    fn this_process_is_alive_and_a_reaped_child_is_not() {
+        assert!(process_alive(std::process::id()));
+        let mut child = std::process::Command::new("true").spawn().unwrap();
+        let pid = child.id();
+        child.wait().unwrap();
+        // Reaped: the pid is free (until the kernel hands it out again, which takes a
+        // full turn of the pid space).
+        assert!(!process_alive(pid));
+        assert!(!process_alive(0));
     }
 }

@@ -162,7 +162,7 @@ fn analyze_finds_a_strong_effect_and_writes_all_tables() {
         assert!((-1.0..=1.0).contains(&d));
         assert_eq!(
             &r[col("significant")] == "true",
-            lo > 0.0 || hi < 0.0,
+            (lo > 0.0 || hi < 0.0) && r[col("insufficient_data")].is_empty(),
             "{r:?}"
         );
     }

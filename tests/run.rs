@@ -36,6 +36,7 @@ fn one_run_writes_its_folder() {
         "some-hard",
         "--evaluations",
         "25",
+        "--allow-short-budget",
         "--seed",
         "5",
         "--out",
@@ -56,7 +57,14 @@ fn one_run_writes_its_folder() {
     assert_eq!(done["run"]["resolution"], 7);
     assert_eq!(done["evaluations"], 25);
     // A finished run is never overwritten.
-    let again = gaitmap(&["run", "--evaluations", "25", "--out", out.to_str().unwrap()]);
+    let again = gaitmap(&[
+        "run",
+        "--evaluations",
+        "25",
+        "--allow-short-budget",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
     assert_one_line_error(&again, "already holds");
 }
 
@@ -145,6 +153,7 @@ fn peak_rss_after(evaluations: u32, dir: &Path) -> u64 {
         "all-soft",
         "--evaluations",
         &evaluations.to_string(),
+        "--allow-short-budget",
         "--out",
         out.to_str().unwrap(),
     ]);

@@ -28,6 +28,11 @@ pub struct Args {
     /// Seed of the bootstrap (same seed, same intervals), e.g. --seed 7
     #[arg(long, default_value_t = AnalyzeOptions::default().seed)]
     pub seed: u64,
+
+    /// Fewest runs of each value in every group for a comparison to count; with fewer it
+    /// is "insufficient data", never significant
+    #[arg(long, default_value_t = AnalyzeOptions::default().min_runs_per_arm)]
+    pub min_runs: usize,
 }
 
 pub fn run(args: &Args) -> anyhow::Result<()> {
@@ -35,10 +40,14 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         resamples: args.resamples,
         confidence: args.confidence,
         seed: args.seed,
+        min_runs_per_arm: args.min_runs,
     };
     // StatsError messages already name the file and the problem.
     let analysis = stats::analyze_dir(&args.dir, &options)?;
     print!("{}", stats::render_markdown(&analysis));
+    if analysis.tables.is_empty() {
+        eprintln!("note: {}", stats::table::no_tables_reason(&analysis));
+    }
     let written: Vec<String> = stats::OUTPUT_FILES
         .iter()
         .map(|f| args.dir.join(f).display().to_string())

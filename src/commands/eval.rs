@@ -7,7 +7,8 @@ use std::sync::Arc;
 use anyhow::{Context, bail};
 use serde::Serialize;
 
-use crate::evaluation::{EvaluationConfig, Evaluator, TraceRow, evaluate_repeatedly};
+use crate::evaluation::{EvaluationConfig, Evaluator, TraceRow};
+use crate::fsutil::AtomicFile;
 use crate::morphology::{ROBOT_NAMES, Robot, robot, to_mjcf};
 use crate::sim::Model;
 
@@ -26,9 +27,11 @@ pub struct Args {
     /// Draw the genome the way the initial population does, from this seed
     #[arg(long)]
     pub random: Option<u64>,
-    /// Consecutive evaluations of the same gait, without resetting in between
-    #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u32).range(1..))]
-    pub evaluations: u32,
+    /// Consecutive evaluations of the same gait, without resetting in between (at most
+    /// 10000000, a run's largest budget)
+    #[arg(long, default_value_t = 1,
+          value_parser = clap::value_parser!(u64).range(1..=crate::config::MAX_EVALUATIONS))]
+    pub evaluations: u64,
     /// Write every sample as CSV (evaluation, sample, t, x, y, z, yaw, pitch, roll, qw, qx, qy, qz)
     #[arg(long)]
     pub trace: Option<PathBuf>,
@@ -85,11 +88,26 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         EvaluationConfig::default(),
         Default::default(),
     )?;
-    let (results, rows) = evaluate_repeatedly(&mut evaluator, &genome, args.evaluations as usize)?;
-    if let Some(path) = &args.trace {
-        write_trace(path, &rows)?;
-    }
-    for evaluation in results {
+    // Streamed, evaluation by evaluation: memory does not grow with --evaluations.
+    let mut trace = match &args.trace {
+        Some(path) => Some((
+            csv::Writer::from_writer(
+                AtomicFile::create(path)
+                    .with_context(|| format!("cannot write trace {}", path.display()))?,
+            ),
+            path,
+        )),
+        None => None,
+    };
+    evaluator.reset()?;
+    for e in 0..args.evaluations {
+        let evaluation = evaluator.evaluate(&genome)?;
+        if let Some((w, _)) = &mut trace {
+            for (i, p) in evaluator.trace().iter().enumerate() {
+                w.serialize(TraceRow::new(e as usize, i, p))
+                    .context("writing a trace row")?;
+            }
+        }
         let line = Line {
             genome: &genome,
             evaluation,
@@ -99,18 +117,13 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
             serde_json::to_string(&line).context("serialising the evaluation")?
         );
     }
-    Ok(())
-}
-
-/// Writes trace rows as CSV, atomically.
-pub fn write_trace(path: &Path, rows: &[TraceRow]) -> anyhow::Result<()> {
-    let mut w = csv::Writer::from_writer(Vec::new());
-    for r in rows {
-        w.serialize(r).context("serialising a trace row")?;
+    if let Some((w, path)) = trace {
+        w.into_inner()
+            .map_err(|e| e.into_error())
+            .and_then(AtomicFile::commit)
+            .with_context(|| format!("cannot write trace {}", path.display()))?;
     }
-    let bytes = w.into_inner().context("finishing the trace")?;
-    crate::fsutil::write_atomically(path, &bytes)
-        .with_context(|| format!("cannot write trace {}", path.display()))
+    Ok(())
 }
 
 /// A genome drawn as the initial population draws one (SPEC §5): the neutral genome

@@ -5,8 +5,6 @@
 
 use std::path::PathBuf;
 
-use anyhow::Context;
-
 use crate::config::Config;
 use crate::sweep;
 
@@ -43,7 +41,8 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     }
     let config = Config::from_file(&config_path)?;
     let report = crate::report::ReportOptions::with_media(!args.no_media);
-    let merge = sweep::merge(&config, &args.dir, &report).context("merging the sweep")?;
+    // The library's messages name the folder and the reason on one line.
+    let merge = sweep::merge(&config, &args.dir, &report)?;
     let total = merge.finished.len() + merge.missing.len();
     println!(
         "merge: {} of {total} runs finished; {}",
@@ -60,8 +59,11 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         return Ok(());
     }
     println!("missing or unfinished ({}):", merge.missing.len());
-    for (_, spec) in &merge.missing {
-        println!("  {}", spec.name());
+    for (_, spec, damaged) in &merge.missing {
+        match damaged {
+            Some(why) => println!("  {} (damaged: {why}; it will be redone)", spec.name()),
+            None => println!("  {}", spec.name()),
+        }
     }
     println!(
         "finish them with (resumes, skipping finished runs):\n  gaitmap sweep --config {} --out {}",

@@ -12,4 +12,5 @@ pub mod probe;
 pub mod render;
 pub mod report;
 pub mod run;
+pub mod signals;
 pub mod sweep;

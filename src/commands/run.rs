@@ -42,6 +42,10 @@ pub struct Args {
     /// Output folder
     #[arg(long, default_value = "results/run")]
     pub out: PathBuf,
+    /// Accept a budget below the initial population (then σ and the operator change
+    /// nothing; for tests and timings)
+    #[arg(long)]
+    pub allow_short_budget: bool,
 }
 
 pub fn run(args: &Args) -> anyhow::Result<()> {
@@ -54,6 +58,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     }
     let settings = config.run_settings();
     settings.validate()?;
+    settings.check_budget(args.allow_short_budget)?;
     let mutation: MutationOperator = args.mutation.parse()?;
     let identity = identity(&args.robot, args.sigma, args.resolution, mutation, 0);
     let spec = RunSpec {
@@ -68,7 +73,11 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     };
     spec.validate()?;
     prepare(&args.out, &spec, &settings)?;
+    // One writer per folder, as in a sweep.
+    let claims = crate::sweep::claim::Claims::start();
+    let _claim = claims.acquire(&args.out)?;
     let (robot, model) = compile_robot(&spec.robot)?;
+    super::signals::end_with_resume_hint("the run is incomplete", &super::signals::this_command());
     eprintln!(
         "run {} (seed {}), {} evaluations into {}",
         spec.name(),

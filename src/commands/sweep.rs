@@ -54,6 +54,10 @@ pub struct Args {
     /// A report without the robots' pictures and the elites' videos (no OpenGL needed)
     #[arg(long)]
     pub no_media: bool,
+    /// Accept a budget below the initial population (then σ and the operator change
+    /// nothing; for tests and timings)
+    #[arg(long)]
+    pub allow_short_budget: bool,
 }
 
 pub fn run(args: &Args) -> anyhow::Result<()> {
@@ -81,24 +85,41 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         anyhow::bail!("--threads must be at least 1");
     }
     config.validate()?;
+    config
+        .run_settings()
+        .check_budget(args.allow_short_budget)?;
     let out = args
         .out
         .clone()
         .unwrap_or_else(|| PathBuf::from(format!("results/sweep-{label}")));
-    if args.dry_run {
-        print!("{}", sweep::render_dry_run(&config, &out)?);
-        return Ok(());
-    }
+    // Before the dry run, which must refuse whatever the real run refuses.
     let shard = match &args.shard {
         Some(s) => Some(s.parse::<Shard>()?),
         None => Shard::from_env(|name| std::env::var(name).ok())?,
     };
+    if args.dry_run {
+        print!("{}", sweep::render_dry_run(&config, &out)?);
+        if let Some(shard) = shard {
+            let share = sweep::plan(&config)
+                .iter()
+                .enumerate()
+                .filter(|(i, _)| shard.contains(*i))
+                .count();
+            println!("shard {shard}: {share} of these runs");
+        }
+        return Ok(());
+    }
     let options = SweepOptions {
         out: out.clone(),
         threads: args.threads,
         shard,
         report: crate::report::ReportOptions::with_media(!args.no_media),
+        allow_short_budget: args.allow_short_budget,
     };
+    super::signals::end_with_resume_hint(
+        "finished runs are kept, the others will be redone",
+        &super::signals::this_command(),
+    );
     let progress = Progress::new(args.quiet);
     let result = sweep::execute(&config, &options, &|event| progress.event(event));
     progress.finish();
@@ -166,10 +187,25 @@ impl Progress {
     }
 
     fn event(&self, event: SweepEvent) {
+        // Runs not made as planned are said even when quiet: they are not progress.
+        let say = |line: String| match self.bar.get() {
+            Some(bar) => bar.println(line),
+            None => eprintln!("{line}"),
+        };
+        match event {
+            SweepEvent::RunDamaged { run, why } => {
+                return say(format!("damaged {}: {why}; it will be redone", run.name()));
+            }
+            SweepEvent::RunSkipped { run, why, .. } => {
+                say(format!("skipped {}: {why}", run.name()));
+            }
+            _ => {}
+        }
         if self.quiet {
             return;
         }
         match event {
+            SweepEvent::RunDamaged { .. } => {}
             SweepEvent::Started { runs, evaluations } => {
                 self.total.store(evaluations, Ordering::Relaxed);
                 self.runs_total.store(runs, Ordering::Relaxed);
@@ -187,6 +223,12 @@ impl Progress {
                 }
             }
             SweepEvent::Evaluation => self.add(1, true),
+            SweepEvent::RunSkipped {
+                unused_evaluations, ..
+            } => {
+                self.runs_done.fetch_add(1, Ordering::Relaxed);
+                self.add(unused_evaluations, false);
+            }
             SweepEvent::RunEnded {
                 run,
                 failed,

@@ -4,9 +4,11 @@
 //! file and renamed when the run ends), `archive.csv` (the final map), `meta.json`
 //! (resolved configuration, versions, host, times) and `done.json`, the completion marker,
 //! written last. Every file appears under its final name only when complete, and
-//! `done.json` records the others' sizes, so a folder is finished exactly when its marker
-//! reads back and agrees with the files beside it ([`Done::read_valid`]). The sweep's
-//! `summary.csv` is rebuilt from the markers ([`write_summary`]).
+//! `done.json` records the others' sizes and BLAKE3 hashes and a hash of its own values,
+//! so a folder is finished exactly when its marker reads back and agrees with itself and
+//! with the files beside it ([`Done::read_valid`]); a same-size change of any file (bit
+//! rot, a bad copy) makes the run *damaged*, to be redone. The sweep's `summary.csv` is
+//! rebuilt from the markers ([`write_summary`]).
 //!
 //! Each file format has one typed definition here — [`ProgressRow`], [`ArchiveRow`],
 //! [`Meta`], [`Done`], [`SummaryRow`] — used by the writers and by every reader (resume,
@@ -452,6 +454,14 @@ pub struct Done {
     pub wall_s: f64,
     /// Byte sizes of progress.csv, archive.csv and meta.json.
     pub file_bytes: [u64; 3],
+    /// BLAKE3 of progress.csv, archive.csv and meta.json, hex (absent in markers written
+    /// before hashes were recorded: those are checked by size only).
+    #[serde(default)]
+    pub file_blake3: Option<[String; 3]>,
+    /// BLAKE3 of this marker's JSON with this field absent, hex: a changed value of the
+    /// marker itself (a digit of `precision`) is caught too.
+    #[serde(default)]
+    pub marker_blake3: Option<String>,
 }
 
 /// What [`Done::read_valid`] found in a run folder.
@@ -459,13 +469,20 @@ pub struct Done {
 pub enum Completion {
     /// A valid marker for the expected run and settings.
     Finished(Box<Done>),
-    /// No folder, or no readable, consistent marker: the run must be (re)done.
+    /// No folder, or no marker: the run must be done.
     Unfinished,
+    /// A marker that does not agree with itself or with the files beside it: the run
+    /// must be redone. Says what disagrees.
+    Damaged(String),
     /// A valid marker for a run of this name made with another seed or other settings.
     OtherSettings,
 }
 
 const LOGGED_FILES: [&str; 3] = [PROGRESS_FILE, ARCHIVE_FILE, META_FILE];
+
+/// The seal of `done.json` as serde_json writes it, before and after sealing.
+const SEAL_KEY: &str = "\"marker_blake3\": ";
+const UNSEALED: &str = "\"marker_blake3\": null";
 
 fn file_bytes(dir: &Path) -> Option<[u64; 3]> {
     let mut sizes = [0; 3];
@@ -473,6 +490,21 @@ fn file_bytes(dir: &Path) -> Option<[u64; 3]> {
         *s = std::fs::metadata(dir.join(name)).ok()?.len();
     }
     Some(sizes)
+}
+
+/// BLAKE3 of a file, hex, read in a streaming fashion (memory does not grow with it).
+pub fn file_blake3(path: &Path) -> std::io::Result<String> {
+    let mut hasher = blake3::Hasher::new();
+    hasher.update_reader(File::open(path)?)?;
+    Ok(hasher.finalize().to_hex().to_string())
+}
+
+fn logged_hashes(dir: &Path) -> std::io::Result<[String; 3]> {
+    let mut hashes: [String; 3] = Default::default();
+    for (h, name) in hashes.iter_mut().zip(LOGGED_FILES) {
+        *h = file_blake3(&dir.join(name))?;
+    }
+    Ok(hashes)
 }
 
 impl Done {
@@ -486,6 +518,10 @@ impl Done {
         let file_bytes = file_bytes(dir).ok_or_else(|| LogError::Read {
             path: dir.to_path_buf(),
             source: std::io::Error::other("a log file is missing"),
+        })?;
+        let file_blake3 = logged_hashes(dir).map_err(|source| LogError::Read {
+            path: dir.to_path_buf(),
+            source,
         })?;
         let m = &outcome.measures;
         Ok(Done {
@@ -502,28 +538,74 @@ impl Done {
             physics_steps: outcome.physics_steps,
             wall_s,
             file_bytes,
+            file_blake3: Some(file_blake3),
+            marker_blake3: None,
         })
     }
 
-    pub fn write(&self, dir: &Path) -> Result<(), LogError> {
-        let text = serde_json::to_string_pretty(self).expect("marker serialises");
-        atomically(&dir.join(DONE_FILE), format!("{text}\n").as_bytes())
+    /// The marker's text as written before sealing: its JSON with `marker_blake3` null.
+    fn unsealed_text(&self) -> String {
+        let unsealed = Done {
+            marker_blake3: None,
+            ..self.clone()
+        };
+        let text = serde_json::to_string_pretty(&unsealed).expect("marker serialises");
+        format!("{text}\n")
     }
 
-    /// Whether `dir` holds the finished run `spec` made with `settings`.
+    /// Writes `done.json`, sealed with the hash of its own text: the BLAKE3 of the text
+    /// with `"marker_blake3": null` goes in that place. The hash is of the text, not of
+    /// values parsed back, so it does not depend on how a reader parses floats.
+    pub fn write(&self, dir: &Path) -> Result<(), LogError> {
+        let text = self.unsealed_text();
+        let hash = blake3::hash(text.as_bytes()).to_hex().to_string();
+        let sealed = text.replacen(UNSEALED, &format!("{SEAL_KEY}\"{hash}\""), 1);
+        atomically(&dir.join(DONE_FILE), sealed.as_bytes())
+    }
+
+    /// Whether `dir` holds the finished run `spec` made with `settings`: the marker
+    /// reads back, its own hash holds, it names this run and settings, and every logged
+    /// file has the recorded size and hash (hashing reads the files: the cost of
+    /// verifying, measured in the README).
     pub fn read_valid(dir: &Path, spec: &RunSpec, settings: &RunSettings) -> Completion {
         let Ok(text) = std::fs::read_to_string(dir.join(DONE_FILE)) else {
             return Completion::Unfinished;
         };
-        let Ok(done) = serde_json::from_str::<Done>(&text) else {
-            return Completion::Unfinished;
+        let damaged = |why: String| Completion::Damaged(why);
+        let done = match serde_json::from_str::<Done>(&text) {
+            Ok(d) => d,
+            Err(e) => return damaged(format!("done.json does not read back ({e})")),
         };
-        if file_bytes(dir) != Some(done.file_bytes) {
-            return Completion::Unfinished;
+        if let Some(recorded) = &done.marker_blake3 {
+            let unsealed = text.replacen(&format!("{SEAL_KEY}\"{recorded}\""), UNSEALED, 1);
+            if blake3::hash(unsealed.as_bytes()).to_hex().as_str() != recorded {
+                return damaged("done.json's values differ from its own hash".into());
+            }
+        }
+        for (i, name) in LOGGED_FILES.iter().enumerate() {
+            let size = match std::fs::metadata(dir.join(name)) {
+                Ok(m) => m.len(),
+                Err(_) => return damaged(format!("{name} is missing")),
+            };
+            if size != done.file_bytes[i] {
+                return damaged(format!(
+                    "{name} has {size} bytes, done.json recorded {}",
+                    done.file_bytes[i]
+                ));
+            }
         }
         // A whole run of another seed or configuration is never silently replaced.
         if done.run != *spec || done.settings != *settings {
             return Completion::OtherSettings;
+        }
+        if let Some(hashes) = &done.file_blake3 {
+            for (name, recorded) in LOGGED_FILES.iter().zip(hashes) {
+                match file_blake3(&dir.join(name)) {
+                    Ok(h) if h == *recorded => {}
+                    Ok(_) => return damaged(format!("{name} differs from its hash in done.json")),
+                    Err(e) => return damaged(format!("{name} cannot be read ({e})")),
+                }
+            }
         }
         Completion::Finished(Box::new(done))
     }

@@ -13,7 +13,6 @@ use super::AnalysisSource;
 use super::data::SweepData;
 use super::figures::{FigureFile, FigureKind, robots, values_in_order};
 use super::media::{MapVideos, Media};
-use crate::stats::order::Notation;
 use crate::stats::{Analysis, EffectTable, Measure, Parameter};
 
 /// What the page is made of.
@@ -56,6 +55,7 @@ th, td { border: 1px solid #ccc; padding: 0.25em 0.6em; text-align: center; }
 th { background: #f4f4f4; }
 td.left, th.left { text-align: left; }
 td .ci { display: block; font-size: 0.82em; color: #555; }
+td.insufficient { color: #888; font-style: italic; }
 .order { margin: 0.2em 0 1.2em; }
 .tables { display: flex; flex-wrap: wrap; gap: 0 2.5em; }
 .note { color: #555; font-size: 0.9em; }
@@ -396,14 +396,19 @@ fn effects_section(h: &mut String, page: &Page) {
         "<p class=\"note\">{source} Row a against column b; a delta &gt; 0 means a tends to be \
          better. Beneath each delta its {} % stratified percentile bootstrap interval \
          (B = {}); <b>bold</b> when the interval excludes 0. The order beneath a table is the \
-         partial order the significant pairs imply.</p>",
+         partial order the significant pairs imply. A comparison needs at least {} runs of \
+         each value in every group; with fewer (or with an interval that cannot vary) it is \
+         marked † <i>insufficient data</i>, never significant, and its reason is given \
+         beneath the table.</p>",
         (a.options.confidence * 1000.0).round() / 10.0,
-        a.options.resamples
+        a.options.resamples,
+        a.options.min_runs_per_arm
     );
     if a.tables.is_empty() {
-        h.push_str(
-            "<p class=\"note\">No parameter has two values with runs in a common group: no \
-             comparisons.</p>\n",
+        let _ = writeln!(
+            h,
+            "<p class=\"note\">{}</p>",
+            escape(&crate::stats::table::no_tables_reason(a))
         );
     }
     for measure in Measure::ALL {
@@ -473,9 +478,16 @@ fn effect_table(h: &mut String, t: &EffectTable) {
                     } else {
                         delta
                     };
+                    let (class, mark) = match &c.insufficient_data {
+                        Some(why) => (
+                            format!(" class=\"insufficient\" title=\"{}\"", escape(why)),
+                            " †",
+                        ),
+                        None => (String::new(), ""),
+                    };
                     let _ = write!(
                         h,
-                        "<td>{delta}<span class=\"ci\">[{}, {}]</span></td>",
+                        "<td{class}>{delta}{mark}<span class=\"ci\">[{}, {}]</span></td>",
                         signed(c.interval.low),
                         signed(c.interval.high)
                     );
@@ -485,12 +497,19 @@ fn effect_table(h: &mut String, t: &EffectTable) {
         h.push_str("</tr>\n");
     }
     h.push_str("</table>\n");
-    let order = t.order.render(&t.values, Notation::Unicode);
-    if order.is_empty() {
-        h.push_str("<p class=\"order\">Order: none (no significant difference)</p></div>\n");
-    } else {
-        let _ = writeln!(h, "<p class=\"order\">Order: {}</p></div>", escape(&order));
+    for (why, n) in t.insufficient_reasons() {
+        let _ = writeln!(
+            h,
+            "<p class=\"note\">† insufficient data ({n} of {}), never significant: {}</p>",
+            t.comparisons.len(),
+            escape(&why)
+        );
     }
+    let _ = writeln!(
+        h,
+        "<p class=\"order\">Order: {}</p></div>",
+        escape(&t.order_line())
+    );
 }
 
 fn runs_section(h: &mut String, data: &SweepData) {

@@ -83,6 +83,7 @@ pub fn read_effects(path: &Path, runs: usize) -> Result<Analysis, StatsError> {
         })?;
         options.confidence = row.confidence;
         options.resamples = row.resamples;
+        options.min_runs_per_arm = row.min_runs_per_arm;
         tables
             .entry((row.measure, row.parameter))
             .or_default()
@@ -122,6 +123,7 @@ pub fn read_effects(path: &Path, runs: usize) -> Result<Analysis, StatsError> {
         options,
         runs,
         tables,
+        single_values: Vec::new(),
     })
 }
 

@@ -24,6 +24,16 @@
 //! map resolution), the other half is pooled: all vs some compares hard and soft runs
 //! alike, and hard vs soft compares all and some alike. The paper's "mutation types" is
 //! our `selection`.
+//!
+//! # Enough data
+//! A comparison needs at least [`MIN_RUNS_PER_ARM`] runs of each value in every group it
+//! uses (configurable: `--min-runs`, `sweep.min_runs_per_arm`). With fewer, the
+//! bootstrap cannot vary the small cells (one run per arm always resamples to itself,
+//! so the interval shrinks to a point and any nonzero delta would "exclude 0"); such a
+//! comparison is reported as *insufficient data*, with the reason, and is never
+//! significant: not in the tables, the orders, the figures or the report. As a second
+//! guard, a zero-width interval at a delta other than ±1 (complete separation) is
+//! insufficient data too, whatever the counts.
 
 pub mod bootstrap;
 pub mod cliff;
@@ -78,9 +88,20 @@ pub enum StatsError {
         value: String,
         expected: &'static str,
     },
+    #[error("{}, line {line}: the run of line {first} again ({run}); a run may be listed once", path.display())]
+    DuplicateRun {
+        path: PathBuf,
+        line: usize,
+        first: usize,
+        run: String,
+    },
     #[error("invalid option: {0}")]
     BadOption(String),
 }
+
+/// The fewest runs of each value in every group for a comparison to count (see the
+/// module documentation, "Enough data").
+pub const MIN_RUNS_PER_ARM: usize = 3;
 
 /// Settings of the bootstrap (SPEC §7 defaults).
 #[derive(Debug, Clone, PartialEq)]
@@ -91,6 +112,8 @@ pub struct AnalyzeOptions {
     pub confidence: f64,
     /// Seed of the bootstrap; each comparison derives its own stream from it.
     pub seed: u64,
+    /// Fewer runs of one value in one group make a comparison insufficient data.
+    pub min_runs_per_arm: usize,
 }
 
 impl Default for AnalyzeOptions {
@@ -99,6 +122,7 @@ impl Default for AnalyzeOptions {
             resamples: 9_999,
             confidence: 0.99,
             seed: 1,
+            min_runs_per_arm: MIN_RUNS_PER_ARM,
         }
     }
 }
@@ -114,13 +138,18 @@ pub struct Comparison {
     pub delta: f64,
     /// Percentile interval and quartiles of the bootstrap distribution.
     pub interval: Interval,
-    /// The interval excludes 0.
+    /// The interval excludes 0 and the data suffice (`insufficient_data` is `None`).
     pub significant: bool,
     /// Groups holding runs of both values (the others cannot contribute).
     pub groups: usize,
     /// Runs of `a` and of `b` in those groups.
     pub n_a: usize,
     pub n_b: usize,
+    /// The fewest runs of one value in one of those groups (0: not known, from an
+    /// `effects.csv` written before it was recorded).
+    pub fewest_runs_per_arm: usize,
+    /// Why this comparison cannot be significant, when the data do not suffice.
+    pub insufficient_data: Option<String>,
 }
 
 /// The comparisons of one parameter on one measure: the lower triangle of a table.
@@ -140,6 +169,56 @@ impl EffectTable {
     pub fn cell(&self, a: &str, b: &str) -> Option<&Comparison> {
         self.comparisons.iter().find(|c| c.a == a && c.b == b)
     }
+
+    /// The distinct reasons of this table's comparisons with insufficient data, and how
+    /// many comparisons each covers.
+    pub fn insufficient_reasons(&self) -> Vec<(String, usize)> {
+        let mut reasons: Vec<(String, usize)> = Vec::new();
+        for why in self
+            .comparisons
+            .iter()
+            .filter_map(|c| c.insufficient_data.as_ref())
+        {
+            match reasons.iter_mut().find(|(r, _)| r == why) {
+                Some((_, n)) => *n += 1,
+                None => reasons.push((why.clone(), 1)),
+            }
+        }
+        reasons
+    }
+
+    /// What to write when the order is empty, or after it when some comparisons had
+    /// too little data: `None` for a complete order with enough data everywhere.
+    pub fn order_note(&self) -> Option<String> {
+        let insufficient: usize = self.insufficient_reasons().iter().map(|(_, n)| n).sum();
+        let total = self.comparisons.len();
+        match (self.order.is_empty(), insufficient) {
+            (true, 0) => Some("none (no significant difference)".into()),
+            (true, n) if n == total => Some(format!(
+                "none: insufficient data in every comparison ({})",
+                self.insufficient_reasons()[0].0
+            )),
+            (true, n) => Some(format!(
+                "none (no significant difference; {n} of {total} comparisons have \
+                 insufficient data)"
+            )),
+            (false, 0) => None,
+            (false, n) => Some(format!(
+                "{n} of {total} comparisons have insufficient data and are left out"
+            )),
+        }
+    }
+
+    /// The order line beneath a table, in Unicode: the order and any note.
+    pub fn order_line(&self) -> String {
+        let order = self.order.render(&self.values, order::Notation::Unicode);
+        match (order.is_empty(), self.order_note()) {
+            (true, Some(note)) => note,
+            (true, None) => "none".into(),
+            (false, None) => order,
+            (false, Some(note)) => format!("{order} ({note})"),
+        }
+    }
 }
 
 /// The result of [`analyze`]: every table, parameter by parameter within each measure.
@@ -148,6 +227,9 @@ pub struct Analysis {
     pub options: AnalyzeOptions,
     pub runs: usize,
     pub tables: Vec<EffectTable>,
+    /// Parameters with a single value among the runs, as `name value` (they have no
+    /// table); empty when read back from `effects.csv`.
+    pub single_values: Vec<String>,
 }
 
 impl Analysis {
@@ -259,12 +341,12 @@ mod tests {
         for i in 0..9 {
             let x = f64::from(i) * 0.01;
             runs.push(run("r", 5, "0.1", "all-hard", 1.0 + x, 0.1 + x));
-        }
-        runs.push(run("r", 7, "0.1", "all-hard", 0.5, 0.05));
-        runs.push(run("r", 5, "0.4", "all-hard", 11.0, 0.9));
-        for i in 0..9 {
-            let x = f64::from(i) * 0.01;
             runs.push(run("r", 7, "0.4", "all-hard", 10.0 + x, 0.5 + x));
+        }
+        for i in 0..3 {
+            let x = f64::from(i) * 0.01;
+            runs.push(run("r", 7, "0.1", "all-hard", 0.5 + x, 0.05 + x));
+            runs.push(run("r", 5, "0.4", "all-hard", 11.0 + x, 0.9 + x));
         }
         let pooled: Vec<f64> = runs
             .iter()
@@ -277,7 +359,7 @@ mod tests {
             .map(|r| r.precision)
             .collect();
         assert!(
-            cliff::cliffs_delta(&pooled, &fives) > 0.5,
+            cliff::cliffs_delta(&pooled, &fives) > 0.1,
             "the trap is set"
         );
 
@@ -288,7 +370,9 @@ mod tests {
             assert_eq!(c.delta, -1.0, "{measure:?}");
             assert_eq!((c.interval.low, c.interval.high), (-1.0, -1.0));
             assert!(c.significant);
-            assert_eq!((c.groups, c.n_a, c.n_b), (2, 10, 10));
+            assert_eq!(c.insufficient_data, None);
+            assert_eq!((c.groups, c.n_a, c.n_b), (2, 12, 12));
+            assert_eq!(c.fewest_runs_per_arm, 3);
             let labels = table.values.clone();
             assert_eq!(
                 table.order.render(&labels, order::Notation::Unicode),
@@ -371,6 +455,154 @@ mod tests {
         assert_eq!((c.groups, c.n_a, c.n_b), (1, 1, 1));
         assert!(analysis.table(Parameter::Sigma, Measure::Pareto).is_none());
         assert_eq!(analysis.tables.len(), 4); // resolution only, on four measures
+    }
+
+    /// One run per value in each of three σ groups, resolution 5 always better: the
+    /// bootstrap can only resample each run to itself, so the interval is the point
+    /// [−1, −1] and used to be "significant".
+    fn one_run_per_arm() -> Vec<RunSummary> {
+        ["0.1", "0.2", "0.4"]
+            .iter()
+            .flat_map(|&sigma| {
+                [
+                    run("r", 5, sigma, "all-hard", 2.0, 0.5),
+                    run("r", 7, sigma, "all-hard", 1.0, 0.4),
+                ]
+            })
+            .collect()
+    }
+
+    #[test]
+    fn one_run_per_arm_is_insufficient_data_and_never_significant() {
+        let analysis = analyze(&one_run_per_arm(), &quick()).unwrap();
+        assert!(!analysis.tables.is_empty());
+        for t in &analysis.tables {
+            assert!(t.order.is_empty(), "{:?}", t.parameter);
+            for c in &t.comparisons {
+                if t.parameter == Parameter::Resolution {
+                    assert_eq!((c.interval.low, c.interval.high), (-1.0, -1.0));
+                }
+                assert!(!c.significant, "{c:?}");
+                assert_eq!(c.fewest_runs_per_arm, 1);
+                let why = c.insufficient_data.as_deref().unwrap();
+                assert!(why.contains("fewer than 3 runs"), "{why}");
+            }
+            assert!(
+                t.order_line().starts_with("none: insufficient data"),
+                "{}",
+                t.order_line()
+            );
+        }
+        let md = render_markdown(&analysis);
+        assert!(
+            !md.contains("**+") && !md.contains("**-"),
+            "nothing in bold: {md}"
+        );
+        assert!(md.contains("[-1.000, -1.000] †"), "{md}");
+        assert!(
+            md.contains("† insufficient data (1 of 1): fewer than 3 runs"),
+            "{md}"
+        );
+        assert!(md.contains("Order: none: insufficient data"), "{md}");
+        let tex = render_latex(&analysis);
+        assert!(!tex.contains("mathbf"), "{tex}");
+        assert!(tex.contains(r"-1.000^{\dagger}"), "{tex}");
+        // effects.csv keeps the reason, and reading it back keeps the verdict.
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("effects.csv");
+        std::fs::write(&path, render_csv(&analysis)).unwrap();
+        let csv = std::fs::read_to_string(&path).unwrap();
+        assert!(csv.contains(",false,") && !csv.contains(",true,"), "{csv}");
+        assert!(csv.contains("fewer than 3 runs"), "{csv}");
+        let back = read_effects(&path, 6).unwrap();
+        for t in &analysis.tables {
+            let b = back.table(t.parameter, t.measure).unwrap();
+            assert_eq!(b.comparisons, t.comparisons);
+            assert!(b.order.is_empty());
+        }
+    }
+
+    #[test]
+    fn a_row_marked_insufficient_is_never_significant_when_read_back() {
+        // A hand-edited or foreign effects.csv saying "true" beside a reason.
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("effects.csv");
+        let analysis = analyze(&one_run_per_arm(), &quick()).unwrap();
+        let csv = render_csv(&analysis).replace(",false,", ",true,");
+        std::fs::write(&path, csv).unwrap();
+        let back = read_effects(&path, 6).unwrap();
+        assert!(back.comparisons().all(|c| !c.significant));
+        assert!(back.tables.iter().all(|t| t.order.is_empty()));
+    }
+
+    #[test]
+    fn the_minimum_is_an_option_and_the_config_default_agrees() {
+        let lenient = AnalyzeOptions {
+            min_runs_per_arm: 1,
+            ..quick()
+        };
+        let analysis = analyze(&one_run_per_arm(), &lenient).unwrap();
+        // Complete separation at ±1 with enough runs by this option counts.
+        let resolution = analysis
+            .tables
+            .iter()
+            .filter(|t| t.parameter == Parameter::Resolution);
+        assert!(
+            resolution
+                .flat_map(|t| &t.comparisons)
+                .all(|c| c.significant)
+        );
+        assert_eq!(
+            crate::config::SweepConfig::default().min_runs_per_arm,
+            MIN_RUNS_PER_ARM
+        );
+        let zero = AnalyzeOptions {
+            min_runs_per_arm: 0,
+            ..quick()
+        };
+        assert!(matches!(
+            analyze(&one_run_per_arm(), &zero),
+            Err(StatsError::BadOption(_))
+        ));
+    }
+
+    #[test]
+    fn a_point_interval_away_from_plus_or_minus_one_is_insufficient_data() {
+        use bootstrap::Interval;
+        let point = Interval {
+            low: 0.5,
+            high: 0.5,
+            q25: 0.5,
+            q75: 0.5,
+        };
+        let options = quick();
+        assert!(insufficient_data(5, 0.5, &point, &options).is_some());
+        let separated = Interval {
+            low: 1.0,
+            high: 1.0,
+            q25: 1.0,
+            q75: 1.0,
+        };
+        assert_eq!(insufficient_data(5, 1.0, &separated, &options), None);
+        assert!(insufficient_data(2, 1.0, &separated, &options).is_some());
+    }
+
+    #[test]
+    fn single_values_say_why_there_are_no_tables() {
+        let runs = vec![
+            run("r", 5, "0.1", "all-hard", 1.0, 0.5),
+            run("r", 5, "0.1", "all-hard", 2.0, 0.4),
+        ];
+        let analysis = analyze(&runs, &quick()).unwrap();
+        assert!(analysis.tables.is_empty());
+        let md = render_markdown(&analysis);
+        assert!(
+            md.contains(
+                "every compared parameter has a single value in these 2 runs \
+                 (resolution 5, sigma 0.1, selection all, bounds hard, mutation all-hard)"
+            ),
+            "{md}"
+        );
     }
 
     #[test]

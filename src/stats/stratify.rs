@@ -28,6 +28,11 @@ pub fn analyze(runs: &[RunSummary], options: &AnalyzeOptions) -> Result<Analysis
             options.confidence
         )));
     }
+    if options.min_runs_per_arm == 0 {
+        return Err(StatsError::BadOption(
+            "--min-runs must be at least 1".into(),
+        ));
+    }
 
     // Per parameter: its values in table order and its group × value cells.
     let layouts: Vec<(Parameter, Vec<String>, Cells)> = Parameter::ALL
@@ -94,10 +99,16 @@ pub fn analyze(runs: &[RunSummary], options: &AnalyzeOptions) -> Result<Analysis
             });
         }
     }
+    let single_values = layouts
+        .iter()
+        .filter(|(_, values, _)| values.len() == 1)
+        .map(|(parameter, values, _)| format!("{} {}", parameter.name(), values[0]))
+        .collect();
     Ok(Analysis {
         options: options.clone(),
         runs: runs.len(),
         tables,
+        single_values,
     })
 }
 
@@ -156,6 +167,7 @@ pub(super) fn compare(
     let mut groups = Vec::new();
     let mut point = [const { Vec::new() }; 4];
     let (mut n_a, mut n_b) = (0, 0);
+    let mut fewest = usize::MAX;
     for arms in cells.values() {
         let (Some(runs_a), Some(runs_b)) = (arms.get(&ia), arms.get(&ib)) else {
             continue;
@@ -186,6 +198,7 @@ pub(super) fn compare(
         }
         n_a += ra.len();
         n_b += rb.len();
+        fewest = fewest.min(ra.len()).min(rb.len());
         groups.push(group);
     }
     if groups.is_empty() {
@@ -195,19 +208,48 @@ pub(super) fn compare(
     let distributions = stratified_bootstrap(&groups, options.resamples, seed);
     Some(std::array::from_fn(|k| {
         let interval = percentile_interval(&distributions[k], options.confidence);
+        let delta = cliff::stratified_mean(&point[k]);
+        let insufficient_data = insufficient_data(fewest, delta, &interval, options);
         Comparison {
             parameter,
             a: a.to_string(),
             b: b.to_string(),
             measure: Measure::ALL[k],
-            delta: cliff::stratified_mean(&point[k]),
+            delta,
             interval,
-            significant: interval.excludes_zero(),
+            significant: insufficient_data.is_none() && interval.excludes_zero(),
             groups: groups.len(),
             n_a,
             n_b,
+            fewest_runs_per_arm: fewest,
+            insufficient_data,
         }
     }))
+}
+
+/// Why a comparison whose smallest group arm holds `fewest` runs cannot be significant
+/// (the rule of the module documentation of [`crate::stats`], "Enough data"), if it
+/// cannot.
+pub(super) fn insufficient_data(
+    fewest: usize,
+    delta: f64,
+    interval: &super::bootstrap::Interval,
+    options: &AnalyzeOptions,
+) -> Option<String> {
+    if fewest < options.min_runs_per_arm {
+        return Some(format!(
+            "fewer than {} runs of a value in a group (fewest: {fewest})",
+            options.min_runs_per_arm
+        ));
+    }
+    // Complete separation (every resample at ±1) is a real point interval; any other
+    // point interval away from 0 means the resamples could not vary.
+    if interval.low == interval.high && interval.excludes_zero() && delta.abs() < 1.0 {
+        return Some(format!(
+            "zero-width bootstrap interval at {delta:+.3}: the resamples cannot vary"
+        ));
+    }
+    None
 }
 
 /// A stable 64-bit name of a comparison (FNV-1a), so its bootstrap stream depends only on

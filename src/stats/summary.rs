@@ -99,10 +99,55 @@ fn from_rows(rows: &[SummaryRow], path: &Path) -> Result<Vec<RunSummary>, StatsE
         });
     }
     // Line 1 is the header.
-    rows.iter()
+    let runs = rows
+        .iter()
         .enumerate()
         .map(|(i, row)| RunSummary::from_row(row, path, i + 2))
-        .collect()
+        .collect::<Result<Vec<_>, _>>()?;
+    refuse_duplicates(rows, path)?;
+    Ok(runs)
+}
+
+/// A run counted twice doubles its weight in every comparison (a merge of overlapping
+/// copies, a summary concatenated twice). A run is its parameters and its run index, or
+/// its seed when the summary has no run column; without either, rows cannot be told
+/// apart and are taken as they are.
+fn refuse_duplicates(rows: &[SummaryRow], path: &Path) -> Result<(), StatsError> {
+    let mut seen = std::collections::HashMap::new();
+    for (i, row) in rows.iter().enumerate() {
+        let Some(id) = row
+            .run
+            .map(u64::from)
+            .map(|r| (0u8, r))
+            .or(row.seed.map(|s| (1, s)))
+        else {
+            continue;
+        };
+        let key = (
+            row.robot.as_str(),
+            row.resolution,
+            row.mutation,
+            row.sigma.to_bits(),
+            id,
+        );
+        if let Some(first) = seen.insert(key, i + 2) {
+            return Err(StatsError::DuplicateRun {
+                path: path.to_path_buf(),
+                line: i + 2,
+                first,
+                run: format!(
+                    "{} r{} {} σ {} {} {}",
+                    row.robot,
+                    row.resolution,
+                    row.mutation,
+                    row.sigma,
+                    if id.0 == 0 { "run" } else { "seed" },
+                    id.1
+                ),
+            });
+        }
+    }
+    Ok(())
 }
 
 #[cfg(test)]
@@ -185,6 +230,22 @@ mod tests {
             let msg = err.to_string();
             assert!(msg.contains("line 2") && msg.contains(column), "{msg}");
         }
+    }
+
+    #[test]
+    fn a_run_listed_twice_is_refused_with_both_lines() {
+        let row = "robot3,7,some-soft,0.4,2,99,20000,budget,1.5,0.25,0.375,1,1,1,1";
+        let other = row.replace(",2,99,", ",3,100,");
+        let text = format!("{HEADER}\n{row}\n{other}\n{row}\n");
+        let err = parse(&text).unwrap_err();
+        assert!(matches!(err, StatsError::DuplicateRun { .. }), "{err:?}");
+        let msg = err.to_string();
+        assert!(msg.contains("line 4") && msg.contains("line 2"), "{msg}");
+        assert!(msg.contains("robot3 r7 some-soft σ 0.4 run 2"), "{msg}");
+        // Without run and seed columns rows cannot be told apart: accepted.
+        let text = "robot,resolution,mutation,sigma,precision,coverage,reliability\n\
+                    r,5,all-hard,0.1,1,1,1\nr,5,all-hard,0.1,1,1,1\n";
+        assert_eq!(parse(text).unwrap().len(), 2);
     }
 
     #[test]

@@ -1,6 +1,7 @@
 //! Writing an [`Analysis`]: `effects.csv` (one row per comparison), and the effect-size
 //! tables in Markdown and LaTeX in the layout of the paper's Table III — lower triangle,
-//! row a against column b, significant deltas in bold, the implied order beneath. Only
+//! row a against column b, significant deltas in bold, the implied order beneath. A
+//! comparison with insufficient data is marked † and its reason follows the table. Only
 //! formatting; every number comes from the analysis.
 
 use std::fmt::Write;
@@ -37,6 +38,15 @@ pub struct EffectRow {
     #[serde(serialize_with = "format::float")]
     pub confidence: f64,
     pub resamples: usize,
+    /// The fewest runs of one value in one group (absent in older files: 0).
+    #[serde(default)]
+    pub fewest_runs_per_arm: usize,
+    /// The analysis' minimum of runs per value and group (absent in older files: 0).
+    #[serde(default)]
+    pub min_runs_per_arm: usize,
+    /// Empty when the data suffice; else why the comparison cannot be significant.
+    #[serde(default)]
+    pub insufficient_data: Option<String>,
 }
 
 impl EffectRow {
@@ -59,6 +69,9 @@ impl EffectRow {
             grouped_by: c.parameter.grouping().replace(", ", "+"),
             confidence: options.confidence,
             resamples: options.resamples,
+            fewest_runs_per_arm: c.fewest_runs_per_arm,
+            min_runs_per_arm: options.min_runs_per_arm,
+            insufficient_data: c.insufficient_data.clone(),
         }
     }
 
@@ -76,10 +89,13 @@ impl EffectRow {
                 q25: self.q25,
                 q75: self.q75,
             },
-            significant: self.significant,
+            // A row marked insufficient is never significant, whatever its flag says.
+            significant: self.significant && self.insufficient_data.is_none(),
             groups: self.groups,
             n_a: self.n_a,
             n_b: self.n_b,
+            fewest_runs_per_arm: self.fewest_runs_per_arm,
+            insufficient_data: self.insufficient_data.clone(),
         }
     }
 }
@@ -121,12 +137,17 @@ pub fn render_markdown(analysis: &Analysis) -> String {
         md,
         "{} runs. Row a against column b: a delta > 0 means a tends to be better. \
          Intervals: {} % stratified percentile bootstrap, B = {}, seed {}; \
-         **bold** when the interval excludes 0.",
+         **bold** when the interval excludes 0. † insufficient data (fewer than {} runs of \
+         a value in some group, or an interval that cannot vary): never significant.",
         analysis.runs,
         percent(o.confidence),
         o.resamples,
-        o.seed
+        o.seed,
+        o.min_runs_per_arm
     );
+    if analysis.tables.is_empty() {
+        let _ = writeln!(md, "\n{}", no_tables_reason(analysis));
+    }
     let mut last_measure = None;
     for table in &analysis.tables {
         if last_measure != Some(table.measure) {
@@ -160,12 +181,27 @@ fn markdown_table(md: &mut String, t: &EffectTable) {
             .collect();
         let _ = writeln!(md, "| {a} | {} |", cells.join(" | "));
     }
-    let labels: Vec<String> = t.values.clone();
-    let order = t.order.render(&labels, Notation::Unicode);
-    if order.is_empty() {
-        let _ = writeln!(md, "\nOrder: none (no significant difference)");
+    for (why, n) in t.insufficient_reasons() {
+        let _ = writeln!(
+            md,
+            "\n† insufficient data ({n} of {}): {why}",
+            t.comparisons.len()
+        );
+    }
+    let _ = writeln!(md, "\nOrder: {}", t.order_line());
+}
+
+/// Why an analysis has no tables, for the reader of an empty `effects.md`.
+pub fn no_tables_reason(analysis: &Analysis) -> String {
+    if analysis.single_values.is_empty() {
+        "No comparisons: no parameter has two values with runs in a common group.".into()
     } else {
-        let _ = writeln!(md, "\nOrder: {order}");
+        format!(
+            "No comparisons: every compared parameter has a single value in these {} runs ({}); \
+             a table needs two.",
+            analysis.runs,
+            analysis.single_values.join(", ")
+        )
     }
 }
 
@@ -176,8 +212,13 @@ fn markdown_cell(c: &Comparison) -> String {
     } else {
         delta
     };
+    let mark = if c.insufficient_data.is_some() {
+        " †"
+    } else {
+        ""
+    };
     format!(
-        "{delta} [{}, {}]",
+        "{delta} [{}, {}]{mark}",
         signed(c.interval.low),
         signed(c.interval.high)
     )
@@ -295,6 +336,15 @@ fn latex_table(tex: &mut String, t: &EffectTable, last: bool) {
     if !order.is_empty() {
         let _ = write!(tex, " \\\\\n${order}$");
     }
+    for (why, n) in t.insufficient_reasons() {
+        let _ = write!(
+            tex,
+            " \\\\\n{{\\footnotesize $^\\dagger$ insufficient data ({n} of {}), never \
+             significant: {}}}",
+            t.comparisons.len(),
+            latex_text(&why)
+        );
+    }
     if last {
         let _ = writeln!(tex);
     } else {
@@ -309,8 +359,13 @@ fn latex_cell(c: &Comparison) -> String {
     } else {
         delta
     };
+    let mark = if c.insufficient_data.is_some() {
+        "^{\\dagger}"
+    } else {
+        ""
+    };
     format!(
-        "\\hspace{{-6pt}}$\\begin{{array}}{{c}}{delta} \\\\ \\lbrack {}, {} \\rbrack\\end{{array}}\\hspace{{-6pt}}$",
+        "\\hspace{{-6pt}}$\\begin{{array}}{{c}}{delta}{mark} \\\\ \\lbrack {}, {} \\rbrack\\end{{array}}\\hspace{{-6pt}}$",
         signed(c.interval.low),
         signed(c.interval.high)
     )
@@ -342,6 +397,8 @@ mod tests {
             groups: 20,
             n_a: 960,
             n_b: 960,
+            fewest_runs_per_arm: 48,
+            insufficient_data: None,
         };
         let mut s = Significance::new(3);
         s.set_better(0, 1);
@@ -361,6 +418,7 @@ mod tests {
                 ],
                 order: PartialOrder::from_significance(&s),
             }],
+            single_values: Vec::new(),
         }
     }
 
@@ -415,7 +473,8 @@ mod tests {
         assert_eq!(
             lines.next().unwrap(),
             "parameter,a,b,measure,delta,ci_low,ci_high,q25,q75,significant,groups,n_a,n_b,\
-             grouped_by,confidence,resamples"
+             grouped_by,confidence,resamples,fewest_runs_per_arm,min_runs_per_arm,\
+             insufficient_data"
         );
         let first: Vec<&str> = lines.next().unwrap().split(',').collect();
         assert_eq!(&first[..4], ["resolution", "7", "5", "pareto"]);

@@ -8,6 +8,7 @@
 //! there are is [`plan`]'s business, the loop itself is [`crate::run`]'s, and what is
 //! printed is the command's (it sees [`SweepEvent`]s).
 
+pub mod claim;
 mod cost;
 mod plan;
 mod render;
@@ -31,14 +32,38 @@ use crate::morphology::Robot;
 use crate::run::{self, RunError, compile_robot};
 use crate::sim::Model;
 use crate::stats::{self, AnalyzeOptions, StatsError};
+use claim::{ClaimError, Claims};
 
 /// A run of the sweep that failed, and why.
 #[derive(Debug, thiserror::Error)]
 #[error("{}: {source}", run.name())]
 pub struct RunFailed {
     pub run: RunSpec,
-    #[source]
-    pub source: RunError,
+    pub source: WorkError,
+}
+
+/// Why one run of a sweep could not be made.
+#[derive(Debug, thiserror::Error)]
+pub enum WorkError {
+    #[error(transparent)]
+    Run(#[from] RunError),
+    #[error(transparent)]
+    Claim(#[from] ClaimError),
+    #[error("cannot clear {} for the run: {source}", path.display())]
+    Clear {
+        path: PathBuf,
+        source: std::io::Error,
+    },
+    #[error(
+        "{} now holds a finished run made with other settings or seed (another sweep on this folder?); left as it is",
+        path.display()
+    )]
+    OtherSettings { path: PathBuf },
+    #[error(
+        "{} was taken over by another process while this one ran ({}); its files may be mixed: redo it",
+        path.display(), holder
+    )]
+    ClaimLost { path: PathBuf, holder: String },
 }
 
 #[derive(Debug, thiserror::Error)]
@@ -61,6 +86,11 @@ pub enum SweepError {
         path.display()
     )]
     OtherSettings { path: PathBuf },
+    #[error(
+        "{} does not hold this configuration's sweep: {reason}; nothing was written (wrong --config?)",
+        path.display()
+    )]
+    NotThisSweep { path: PathBuf, reason: String },
     #[error("cannot build a pool of {threads} threads: {message}")]
     Pool { threads: usize, message: String },
     #[error(transparent)]
@@ -72,6 +102,16 @@ pub enum SweepError {
     RunsFailed {
         total: usize,
         failures: Vec<RunFailed>,
+    },
+    /// Runs skipped because another live process holds them; everything else is done.
+    #[error(
+        "{} of {total} runs are being made by another process and were skipped (first: {}); run the same command again when it has finished",
+        held.len(), held[0]
+    )]
+    Held {
+        total: usize,
+        /// One line per skipped run, naming its holder.
+        held: Vec<String>,
     },
 }
 
@@ -89,6 +129,15 @@ pub enum SweepEvent<'a> {
         failed: bool,
         unused_evaluations: u64,
     },
+    /// A finished run's files disagree with its marker: it is redone. `why` says what.
+    RunDamaged { run: &'a RunSpec, why: &'a str },
+    /// A run was not made here: another process holds it, or finished it meanwhile.
+    /// `why` is one line naming the holder.
+    RunSkipped {
+        run: &'a RunSpec,
+        why: &'a str,
+        unused_evaluations: u64,
+    },
 }
 
 /// How to carry out a sweep.
@@ -102,6 +151,8 @@ pub struct SweepOptions {
     pub shard: Option<Shard>,
     /// What the report holds besides figures and tables (robot pictures, elite videos).
     pub report: crate::report::ReportOptions,
+    /// Accept a budget below the initial population ([`crate::config::RunSettings::check_budget`]).
+    pub allow_short_budget: bool,
 }
 
 /// What a sweep did.
@@ -130,21 +181,51 @@ struct Prepared {
     robots: BTreeMap<String, (Robot, std::sync::Arc<Model>)>,
 }
 
-fn prepare(config: &Config, out: &Path, shard: Option<Shard>) -> Result<Prepared, SweepError> {
+fn prepare(
+    config: &Config,
+    options: &SweepOptions,
+    on_event: &(dyn Fn(SweepEvent) + Sync),
+) -> Result<Prepared, SweepError> {
+    let (out, shard) = (options.out.as_path(), options.shard);
     config.validate()?;
+    config
+        .run_settings()
+        .check_budget(options.allow_short_budget)?;
     check_writable(out)?;
-    let settings = config.run_settings();
+    // What a killed process of this host left behind at the top (the report step's
+    // temporary files); run folders are cleared when claimed.
+    for dir in [
+        out.to_path_buf(),
+        out.join("report"),
+        out.join("report/media"),
+    ] {
+        crate::fsutil::remove_stale_temporaries(&dir);
+    }
     let runs = plan(config);
+    let in_scope: Vec<usize> = (0..runs.len())
+        .filter(|&i| shard.is_none_or(|s| s.contains(i)))
+        .collect();
     let mut pending = Vec::new();
-    for (i, spec) in runs.iter().enumerate() {
-        if shard.is_some_and(|s| !s.contains(i)) {
-            continue;
-        }
-        let dir = run_dir(out, spec);
-        match Done::read_valid(&dir, spec, &settings) {
+    for (i, completion) in in_scope
+        .iter()
+        .zip(completions(config, out, &runs, &in_scope))
+    {
+        let spec = &runs[*i];
+        match completion {
             Completion::Finished(_) => {}
-            Completion::Unfinished => pending.push(i),
-            Completion::OtherSettings => return Err(SweepError::OtherSettings { path: dir }),
+            Completion::Unfinished => pending.push(*i),
+            Completion::Damaged(why) => {
+                on_event(SweepEvent::RunDamaged {
+                    run: spec,
+                    why: &why,
+                });
+                pending.push(*i);
+            }
+            Completion::OtherSettings => {
+                return Err(SweepError::OtherSettings {
+                    path: run_dir(out, spec),
+                });
+            }
         }
     }
     let mut robots = BTreeMap::new();
@@ -169,7 +250,7 @@ pub fn execute(
 ) -> Result<SweepReport, SweepError> {
     let clock = Instant::now();
     let out = &options.out;
-    let prepared = prepare(config, out, options.shard)?;
+    let prepared = prepare(config, options, on_event)?;
     let settings = config.run_settings();
     let text = format!(
         "# The resolved configuration of this sweep (gaitmap {}).\n{}",
@@ -198,7 +279,8 @@ pub fn execute(
             threads,
             message: e.to_string(),
         })?;
-    let results: Vec<Result<Done, RunFailed>> = pool.install(|| {
+    let claims = Claims::start();
+    let results: Vec<Worked> = pool.install(|| {
         prepared
             .pending
             .par_iter()
@@ -206,59 +288,91 @@ pub fn execute(
                 let spec = &prepared.runs[i];
                 let (robot, model) = &prepared.robots[&spec.robot];
                 let dir = run_dir(out, spec);
-                let result = (|| -> Result<Done, RunError> {
-                    let folder_error = |source| LogError::Write {
+                let result = make_run(spec, &settings, &dir, &claims, &|claim| {
+                    claim.clear_folder().map_err(|source| WorkError::Clear {
                         path: dir.clone(),
                         source,
-                    };
-                    if dir.exists() {
-                        std::fs::remove_dir_all(&dir).map_err(folder_error)?;
-                    }
-                    std::fs::create_dir_all(&dir).map_err(folder_error)?;
-                    run::run_in_dir(spec, &settings, robot, model.clone(), &dir, &|_| {
-                        on_event(SweepEvent::Evaluation)
-                    })
-                })();
-                on_event(SweepEvent::RunEnded {
-                    run: spec,
-                    failed: result.is_err(),
-                    unused_evaluations: result
-                        .as_ref()
-                        .map_or(0, |d| budget.saturating_sub(d.evaluations)),
+                    })?;
+                    Ok(run::run_in_dir(
+                        spec,
+                        &settings,
+                        robot,
+                        model.clone(),
+                        &dir,
+                        &|_| on_event(SweepEvent::Evaluation),
+                    )?)
                 });
-                result.map_err(|source| RunFailed {
-                    run: spec.clone(),
-                    source,
-                })
+                match &result {
+                    Worked::Made(d) => on_event(SweepEvent::RunEnded {
+                        run: spec,
+                        failed: false,
+                        unused_evaluations: budget.saturating_sub(d.evaluations),
+                    }),
+                    Worked::Failed(_) => on_event(SweepEvent::RunEnded {
+                        run: spec,
+                        failed: true,
+                        unused_evaluations: 0,
+                    }),
+                    Worked::Held(why) => on_event(SweepEvent::RunSkipped {
+                        run: spec,
+                        why,
+                        unused_evaluations: budget,
+                    }),
+                    Worked::FinishedMeanwhile => on_event(SweepEvent::RunSkipped {
+                        run: spec,
+                        why: "finished by another process meanwhile",
+                        unused_evaluations: budget,
+                    }),
+                }
+                result
             })
             .collect()
     });
-    let made = results.iter().filter(|r| r.is_ok()).count();
-    let failures: Vec<RunFailed> = results.into_iter().filter_map(Result::err).collect();
+    drop(claims);
+    let made = results
+        .iter()
+        .filter(|r| matches!(r, Worked::Made(_)))
+        .count();
+    let mut failures = Vec::new();
+    let mut held = Vec::new();
+    for (&i, r) in prepared.pending.iter().zip(results) {
+        let spec = &prepared.runs[i];
+        match r {
+            Worked::Failed(source) => failures.push(RunFailed {
+                run: spec.clone(),
+                source,
+            }),
+            Worked::Held(why) => held.push(format!("{}: {why}", spec.name())),
+            Worked::Made(_) | Worked::FinishedMeanwhile => {}
+        }
+    }
     if !failures.is_empty() {
         return Err(SweepError::RunsFailed {
             total: prepared.runs.len(),
             failures,
         });
     }
+    if !held.is_empty() {
+        return Err(SweepError::Held {
+            total: prepared.runs.len(),
+            held,
+        });
+    }
     let in_scope = (0..prepared.runs.len())
         .filter(|&i| options.shard.is_none_or(|s| s.contains(i)))
         .count();
-    let skipped = in_scope - prepared.pending.len();
+    let skipped = in_scope - made;
     if options.shard.is_some() {
         // Other shards may still be running: the whole-sweep outputs wait for the merge.
-        let settings = config.run_settings();
-        let finished = prepared
-            .runs
-            .iter()
-            .enumerate()
-            .filter(|(i, _)| options.shard.is_some_and(|s| s.contains(*i)))
-            .filter_map(
-                |(_, spec)| match Done::read_valid(&run_dir(out, spec), spec, &settings) {
-                    Completion::Finished(d) => Some(*d),
-                    _ => None,
-                },
-            )
+        let in_shard: Vec<usize> = (0..prepared.runs.len())
+            .filter(|&i| options.shard.is_some_and(|s| s.contains(i)))
+            .collect();
+        let finished = completions(config, out, &prepared.runs, &in_shard)
+            .into_iter()
+            .filter_map(|c| match c {
+                Completion::Finished(d) => Some(*d),
+                _ => None,
+            })
             .collect();
         return Ok(SweepReport {
             skipped,
@@ -270,11 +384,19 @@ pub fn execute(
             wall_s: clock.elapsed().as_secs_f64(),
         });
     }
+    let all: Vec<usize> = (0..prepared.runs.len()).collect();
+    let finished = completions(config, out, &prepared.runs, &all)
+        .into_iter()
+        .filter_map(|c| match c {
+            Completion::Finished(d) => Some(*d),
+            _ => None,
+        })
+        .collect();
     let Conclusion {
         finished,
         analysis,
         report,
-    } = conclude(config, out, &options.report)?;
+    } = conclude(config, out, finished, &options.report)?;
     Ok(SweepReport {
         skipped,
         made,
@@ -286,6 +408,60 @@ pub fn execute(
     })
 }
 
+/// What became of one pending run.
+enum Worked {
+    Made(Box<Done>),
+    Failed(WorkError),
+    /// Another live process holds it: one line naming the holder.
+    Held(String),
+    /// Another process finished it between the plan and the claim.
+    FinishedMeanwhile,
+}
+
+/// Makes one run under its claim: claims the folder (or leaves it to its live holder),
+/// looks again whether it is finished (another process may have finished it since the
+/// plan was made), lets `work` clear and fill it, and releases the claim. A folder is
+/// never cleared without the claim, and never when it holds a finished run.
+fn make_run(
+    spec: &RunSpec,
+    settings: &crate::config::RunSettings,
+    dir: &Path,
+    claims: &Claims,
+    work: &dyn Fn(&claim::Claim) -> Result<Done, WorkError>,
+) -> Worked {
+    let claim = match claims.acquire(dir) {
+        Ok(c) => c,
+        Err(ClaimError::Held { holder, .. }) => {
+            return Worked::Held(format!("held by {}", holder.describe()));
+        }
+        Err(e) => return Worked::Failed(e.into()),
+    };
+    match Done::read_valid(dir, spec, settings) {
+        Completion::Finished(_) => return Worked::FinishedMeanwhile,
+        Completion::OtherSettings => {
+            return Worked::Failed(WorkError::OtherSettings {
+                path: dir.to_path_buf(),
+            });
+        }
+        Completion::Unfinished | Completion::Damaged(_) => {}
+    }
+    let result = work(&claim);
+    if claim.is_lost() {
+        let holder = std::fs::read_to_string(dir.join(claim::CLAIM_FILE))
+            .ok()
+            .and_then(|t| serde_json::from_str::<claim::Holder>(&t).ok())
+            .map_or_else(|| "unknown".into(), |h| h.describe());
+        return Worked::Failed(WorkError::ClaimLost {
+            path: dir.to_path_buf(),
+            holder,
+        });
+    }
+    match result {
+        Ok(done) => Worked::Made(Box::new(done)),
+        Err(e) => Worked::Failed(e),
+    }
+}
+
 /// The whole-sweep outputs: the finished runs, their statistics and the report.
 struct Conclusion {
     finished: Vec<Done>,
@@ -293,15 +469,37 @@ struct Conclusion {
     report: Option<crate::report::ReportSummary>,
 }
 
-/// Writes the whole-sweep outputs from the finished run folders: `summary.csv`, the
-/// statistics and the report.
+/// What each of the runs `indices` of `runs` (the plan) is on disk, verified in
+/// parallel (verifying hashes every logged file).
+fn completions(
+    config: &Config,
+    out: &Path,
+    runs: &[RunSpec],
+    indices: &[usize],
+) -> Vec<Completion> {
+    let settings = config.run_settings();
+    indices
+        .par_iter()
+        .map(|&i| Done::read_valid(&run_dir(out, &runs[i]), &runs[i], &settings))
+        .collect()
+}
+
+/// Writes the whole-sweep outputs from the finished runs, all three together:
+/// `summary.csv`, the statistics (or none, when nothing varies: old tables would describe
+/// other runs) and the report.
 fn conclude(
     config: &Config,
     out: &Path,
+    finished: Vec<Done>,
     report: &crate::report::ReportOptions,
 ) -> Result<Conclusion, SweepError> {
-    let finished = rebuild_summary(config, out)?;
+    logs::write_summary(out, &finished.iter().collect::<Vec<_>>())?;
     let analysis = analyze(config, out, &finished)?;
+    if analysis.is_none() {
+        for name in stats::OUTPUT_FILES {
+            let _ = std::fs::remove_file(out.join(name));
+        }
+    }
     let report = if finished.is_empty() {
         None
     } else {
@@ -318,14 +516,20 @@ fn conclude(
 #[derive(Debug)]
 pub struct Merge {
     pub finished: Vec<Done>,
-    /// Runs of the plan without a valid completion marker, with their plan index.
-    pub missing: Vec<(usize, RunSpec)>,
+    /// Runs of the plan without a valid completion marker, with their plan index and,
+    /// for a damaged one, what is wrong with it.
+    pub missing: Vec<(usize, RunSpec, Option<String>)>,
     pub analysis: Option<stats::Analysis>,
     pub report: Option<crate::report::ReportSummary>,
 }
 
 /// Rebuilds the whole-sweep outputs of `out` from its finished run folders (whichever
 /// machines made them) and lists the runs still missing.
+///
+/// Nothing is written unless the folder is this configuration's sweep: a run folder
+/// finished with other settings or seed, finished run folders that are not runs of this
+/// plan, or no finished run of it at all, make merge refuse with one line and leave
+/// `summary.csv`, `effects.*` and `report/` as they were.
 pub fn merge(
     config: &Config,
     out: &Path,
@@ -333,44 +537,67 @@ pub fn merge(
 ) -> Result<Merge, SweepError> {
     config.validate()?;
     check_writable(out)?;
-    let settings = config.run_settings();
-    let missing = plan(config)
+    let runs = plan(config);
+    let all: Vec<usize> = (0..runs.len()).collect();
+    let mut finished = Vec::new();
+    let mut missing = Vec::new();
+    for (i, completion) in completions(config, out, &runs, &all)
         .into_iter()
         .enumerate()
-        .filter(|(_, spec)| {
-            !matches!(
-                Done::read_valid(&run_dir(out, spec), spec, &settings),
-                Completion::Finished(_)
-            )
-        })
+    {
+        match completion {
+            Completion::Finished(d) => finished.push(*d),
+            Completion::Unfinished => missing.push((i, runs[i].clone(), None)),
+            Completion::Damaged(why) => missing.push((i, runs[i].clone(), Some(why))),
+            Completion::OtherSettings => {
+                return Err(SweepError::NotThisSweep {
+                    path: out.to_path_buf(),
+                    reason: format!(
+                        "{} was made with other settings or seed",
+                        run_dir(out, &runs[i]).display()
+                    ),
+                });
+            }
+        }
+    }
+    let names: BTreeSet<String> = runs.iter().map(RunSpec::name).collect();
+    let foreign: Vec<String> = std::fs::read_dir(out.join("runs"))
+        .into_iter()
+        .flatten()
+        .flatten()
+        .filter(|e| e.path().join(logs::DONE_FILE).is_file())
+        .map(|e| e.file_name().to_string_lossy().into_owned())
+        .filter(|name| !names.contains(name))
         .collect();
+    if let Some(first) = foreign.first() {
+        return Err(SweepError::NotThisSweep {
+            path: out.to_path_buf(),
+            reason: format!(
+                "{} finished run folders are not runs of this configuration (e.g. runs/{first})",
+                foreign.len()
+            ),
+        });
+    }
+    if finished.is_empty() {
+        return Err(SweepError::NotThisSweep {
+            path: out.to_path_buf(),
+            reason: format!(
+                "none of the {} runs of this configuration is finished",
+                runs.len()
+            ),
+        });
+    }
     let Conclusion {
         finished,
         analysis,
         report,
-    } = conclude(config, out, report)?;
+    } = conclude(config, out, finished, report)?;
     Ok(Merge {
         finished,
         missing,
         analysis,
         report,
     })
-}
-
-/// Rewrites `out/summary.csv` from the valid markers of the plan's runs, in plan order.
-pub fn rebuild_summary(config: &Config, out: &Path) -> Result<Vec<Done>, SweepError> {
-    let settings = config.run_settings();
-    let finished: Vec<Done> = plan(config)
-        .iter()
-        .filter_map(
-            |spec| match Done::read_valid(&run_dir(out, spec), spec, &settings) {
-                Completion::Finished(d) => Some(*d),
-                _ => None,
-            },
-        )
-        .collect();
-    logs::write_summary(out, &finished.iter().collect::<Vec<_>>())?;
-    Ok(finished)
 }
 
 /// The statistics of SPEC §7 over the finished runs, when a compared parameter has at
@@ -392,6 +619,7 @@ fn analyze(
         resamples: config.sweep.resamples,
         confidence: config.sweep.confidence,
         seed: config.sweep.analysis_seed,
+        min_runs_per_arm: config.sweep.min_runs_per_arm,
     };
     Ok(Some(stats::analyze_dir(out, &options)?))
 }

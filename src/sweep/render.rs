@@ -63,14 +63,7 @@ pub fn render_summary(report: &SweepReport, out: &Path) -> String {
             out.join("effects.md").display()
         );
         for t in &a.tables {
-            let order = t
-                .order
-                .render(&t.values, crate::stats::order::Notation::Unicode);
-            let order = if order.is_empty() {
-                "no significant difference".to_string()
-            } else {
-                order
-            };
+            let order = t.order_line();
             let _ = writeln!(
                 s,
                 "  {:<12} {:<11} {order}",
@@ -96,10 +89,11 @@ pub fn render_dry_run(config: &Config, out: &Path) -> Result<String, SweepError>
         let status = match Done::read_valid(&run_dir(out, spec), spec, &settings) {
             Completion::Finished(_) => {
                 finished += 1;
-                "finished"
+                "finished".to_string()
             }
-            Completion::Unfinished => "to do",
-            Completion::OtherSettings => "CONFLICT: other settings",
+            Completion::Unfinished => "to do".to_string(),
+            Completion::Damaged(why) => format!("DAMAGED, to redo: {why}"),
+            Completion::OtherSettings => "CONFLICT: other settings".to_string(),
         };
         let _ = writeln!(s, "{:<40} {:>20}  {status}", spec.name(), spec.seed);
     }

@@ -2,7 +2,8 @@
 //! per column b of each effect-size table, one coloured line per row value a; the thin
 //! line is the confidence interval of the delta, the thick one the central 50 % of the
 //! bootstrap distribution, the tick the delta itself. A thin line that misses the zero
-//! line is a significant difference.
+//! line is a significant difference, unless the comparison has insufficient data: then
+//! its lines are grey and its label says so.
 
 use plotters::coord::Shift;
 use plotters::prelude::*;
@@ -23,6 +24,8 @@ pub struct IntervalLine {
     pub q25: f64,
     pub q75: f64,
     pub significant: bool,
+    /// Too few runs to be significant (drawn grey, labelled).
+    pub insufficient_data: bool,
 }
 
 /// The comparisons against one column value b.
@@ -166,7 +169,11 @@ impl Plot for EffectIntervals {
                     BLACK.stroke_width(1),
                 )))?;
                 for (line, &y) in row.lines.iter().zip(lines) {
-                    let colour = plot::value_colour(line.colour_index);
+                    let colour = if line.insufficient_data {
+                        GREY
+                    } else {
+                        plot::value_colour(line.colour_index)
+                    };
                     chart.draw_series([
                         PathElement::new(
                             vec![(line.low, y), (line.high, y)],
@@ -183,7 +190,9 @@ impl Plot for EffectIntervals {
                         BLACK.stroke_width(2),
                     ))?;
                     let (hx, _) = chart.backend_coord(&(line.high, y));
-                    let label = if line.significant {
+                    let label = if line.insufficient_data {
+                        format!("a = {} (insufficient data)", line.a)
+                    } else if line.significant {
                         format!("a = {} *", line.a)
                     } else {
                         format!("a = {}", line.a)

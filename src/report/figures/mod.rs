@@ -173,7 +173,8 @@ pub fn write_figures(
                         "Graphical representation of the effect sizes ({}). Each row is a \
                          column b of the tables; colour and label give a. Thin lines: {} % \
                          bootstrap interval; thick lines: the central 50 %; a thin line that \
-                         misses the zero line marks a significant difference.",
+                         misses the zero line marks a significant difference; grey lines \
+                         labelled \"insufficient data\" have too few runs to count.",
                         plot.measure,
                         (plot.confidence * 1000.0).round() / 10.0
                     ),
@@ -445,6 +446,7 @@ fn effect_intervals(analysis: &Analysis, measure: Measure) -> Option<EffectInter
                                 q25: c.interval.q25,
                                 q75: c.interval.q75,
                                 significant: c.significant,
+                                insufficient_data: c.insufficient_data.is_some(),
                             })
                         })
                         .collect();

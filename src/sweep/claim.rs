@@ -1,0 +1,491 @@
+//! One writer per run folder: before a process touches a run folder it claims it, by
+//! creating `claim.json` in it atomically (a hard link of a complete temporary file, which
+//! fails when the name exists, on local disks and on NFS alike, where `flock` may not
+//! reach across nodes). The claim names its holder (host, pid, start) and carries a
+//! heartbeat that a thread of the holding process renews every [`HEARTBEAT_INTERVAL`]
+//! while the run is worked on; it is removed when the run ends.
+//!
+//! A claim held by someone else is *live* unless it is stale: its holder is a process of
+//! this host that no longer exists (or has this process's pid without being one of its
+//! claims), or its heartbeat is older than [`STALE_AFTER`] (a holder on another node that
+//! died with it). A stale claim is taken over: renamed away atomically (so of two takers
+//! exactly one gets it), then claimed anew. A live claim is never touched and neither is
+//! its folder.
+//!
+//! This module decides who may write a folder; what is written there is the run's
+//! business, and which runs there are the plan's.
+
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+use std::sync::mpsc::{self, RecvTimeoutError};
+use std::sync::{Arc, Mutex};
+use std::time::Duration;
+
+use serde::{Deserialize, Serialize};
+
+use crate::provenance::{host_name, process_alive, rfc3339, unix_time_s};
+
+/// The claim's name inside a run folder.
+pub const CLAIM_FILE: &str = "claim.json";
+/// How often a holder renews its claims' heartbeats.
+pub const HEARTBEAT_INTERVAL: Duration = Duration::from_secs(30);
+/// A heartbeat older than this means the holder is gone (20 missed beats: generous for
+/// clock skew between nodes and for a file system that stalls).
+pub const STALE_AFTER: Duration = Duration::from_secs(600);
+
+/// Who holds a run folder: `claim.json`.
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
+pub struct Holder {
+    pub host: String,
+    pub pid: u32,
+    /// RFC 3339 UTC, for people.
+    pub started: String,
+    /// Seconds since the Unix epoch of the last renewal.
+    pub heartbeat_unix_s: u64,
+    /// Tells this holder's claims from an earlier process of the same host and pid.
+    pub token: String,
+}
+
+impl Holder {
+    fn new(token: String) -> Holder {
+        Holder {
+            host: host_name(),
+            pid: std::process::id(),
+            started: rfc3339(std::time::SystemTime::now()),
+            heartbeat_unix_s: unix_time_s(),
+            token,
+        }
+    }
+
+    /// `host pid N since T, heartbeat S s ago`, for one-line messages.
+    pub fn describe(&self) -> String {
+        format!(
+            "{} pid {} since {}, heartbeat {} s ago",
+            self.host,
+            self.pid,
+            self.started,
+            unix_time_s().saturating_sub(self.heartbeat_unix_s)
+        )
+    }
+
+    /// Whether this claim no longer protects anything (see the module documentation).
+    /// `alive` answers for pids of this host; `now_s` is the current Unix time.
+    pub fn is_stale(&self, this_host: &str, now_s: u64, alive: impl Fn(u32) -> bool) -> bool {
+        if self.host == this_host && (self.pid == std::process::id() || !alive(self.pid)) {
+            return true;
+        }
+        now_s.saturating_sub(self.heartbeat_unix_s) > STALE_AFTER.as_secs()
+    }
+}
+
+#[derive(Debug, thiserror::Error)]
+pub enum ClaimError {
+    #[error("{} is being made by another process ({})", dir.display(), holder.describe())]
+    Held { dir: PathBuf, holder: Holder },
+    #[error("cannot claim {}", dir.display())]
+    Io {
+        dir: PathBuf,
+        #[source]
+        source: std::io::Error,
+    },
+}
+
+/// The claims of this process, with the thread that renews their heartbeats. Dropping it
+/// stops the thread.
+pub struct Claims {
+    held: Arc<Mutex<BTreeMap<PathBuf, Holder>>>,
+    stop: Option<mpsc::Sender<()>>,
+    beat: Option<std::thread::JoinHandle<()>>,
+}
+
+impl Claims {
+    /// No claims yet; the heartbeat thread starts.
+    pub fn start() -> Claims {
+        Self::with_interval(HEARTBEAT_INTERVAL)
+    }
+
+    fn with_interval(interval: Duration) -> Claims {
+        let held: Arc<Mutex<BTreeMap<PathBuf, Holder>>> = Arc::default();
+        let (stop, stopped) = mpsc::channel::<()>();
+        let beating = Arc::clone(&held);
+        let beat = std::thread::Builder::new()
+            .name("gaitmap-heartbeat".into())
+            .spawn(move || {
+                while let Err(RecvTimeoutError::Timeout) = stopped.recv_timeout(interval) {
+                    let mut held = beating.lock().unwrap_or_else(|e| e.into_inner());
+                    for (dir, holder) in held.iter_mut() {
+                        // Renew only a claim that is still ours; a lost one is noticed by
+                        // its owner ([`Claim::is_lost`]).
+                        if read_holder(dir).is_some_and(|h| h.token == holder.token) {
+                            holder.heartbeat_unix_s = unix_time_s();
+                            let _ = write_holder(&dir.join(CLAIM_FILE), holder);
+                        }
+                    }
+                }
+            })
+            .ok();
+        Claims {
+            held,
+            stop: Some(stop),
+            beat,
+        }
+    }
+
+    /// Claims `dir` (created if needed) for this process, taking over a stale claim.
+    pub fn acquire(&self, dir: &Path) -> Result<Claim<'_>, ClaimError> {
+        let io = |source| ClaimError::Io {
+            dir: dir.to_path_buf(),
+            source,
+        };
+        std::fs::create_dir_all(dir).map_err(io)?;
+        let path = dir.join(CLAIM_FILE);
+        let me = Holder::new(new_token());
+        // Each turn either claims, finds a live holder, or removes one stale claim; a
+        // few turns settle any race between takers.
+        for _ in 0..4 {
+            match create_exclusively(&path, &me) {
+                Ok(()) => {
+                    self.lock().insert(dir.to_path_buf(), me.clone());
+                    return Ok(Claim {
+                        claims: self,
+                        dir: dir.to_path_buf(),
+                        token: me.token,
+                    });
+                }
+                Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists => {}
+                Err(e) => return Err(io(e)),
+            }
+            let Some(holder) = read_holder(dir) else {
+                // Unreadable: being written by a holder without hard links, or damaged.
+                // Only its age can tell.
+                if file_age(&path).is_some_and(|age| age > STALE_AFTER) {
+                    take_over(dir, None).map_err(io)?;
+                    continue;
+                }
+                return Err(ClaimError::Held {
+                    dir: dir.to_path_buf(),
+                    holder: Holder {
+                        host: "unknown (claim.json unreadable)".into(),
+                        pid: 0,
+                        started: "?".into(),
+                        heartbeat_unix_s: unix_time_s(),
+                        token: String::new(),
+                    },
+                });
+            };
+            // Our own pid in a claim is a leftover of an earlier process, unless it is
+            // one of this process's claims (another worker of ours holds the run).
+            let ours = self
+                .lock()
+                .get(dir)
+                .is_some_and(|h| h.token == holder.token);
+            if ours || !holder.is_stale(&me.host, unix_time_s(), process_alive) {
+                return Err(ClaimError::Held {
+                    dir: dir.to_path_buf(),
+                    holder,
+                });
+            }
+            take_over(dir, Some(&holder.token)).map_err(io)?;
+        }
+        Err(io(std::io::Error::other(
+            "other processes keep claiming it; try again",
+        )))
+    }
+
+    fn lock(&self) -> std::sync::MutexGuard<'_, BTreeMap<PathBuf, Holder>> {
+        self.held.lock().unwrap_or_else(|e| e.into_inner())
+    }
+}
+
+impl Drop for Claims {
+    fn drop(&mut self) {
+        drop(self.stop.take());
+        if let Some(beat) = self.beat.take() {
+            let _ = beat.join();
+        }
+    }
+}
+
+/// A held claim; dropping it releases the folder (removes `claim.json` if it is still
+/// this claim's).
+pub struct Claim<'a> {
+    claims: &'a Claims,
+    dir: PathBuf,
+    token: String,
+}
+
+impl Claim<'_> {
+    /// Whether someone else has taken this claim over (this process stalled for longer
+    /// than [`STALE_AFTER`]): then the folder's files may be theirs.
+    pub fn is_lost(&self) -> bool {
+        read_holder(&self.dir).is_none_or(|h| h.token != self.token)
+    }
+
+    /// Removes everything in the folder except the claim: what an earlier, interrupted
+    /// writer left (partial logs, temporary files).
+    pub fn clear_folder(&self) -> std::io::Result<()> {
+        for entry in std::fs::read_dir(&self.dir)? {
+            let entry = entry?;
+            if entry.file_name() == CLAIM_FILE {
+                continue;
+            }
+            if entry.file_type()?.is_dir() {
+                std::fs::remove_dir_all(entry.path())?;
+            } else {
+                std::fs::remove_file(entry.path())?;
+            }
+        }
+        Ok(())
+    }
+}
+
+impl Drop for Claim<'_> {
+    fn drop(&mut self) {
+        self.claims.lock().remove(&self.dir);
+        if !self.is_lost() {
+            let _ = std::fs::remove_file(self.dir.join(CLAIM_FILE));
+        }
+    }
+}
+
+fn new_token() -> String {
+    use std::sync::atomic::{AtomicU64, Ordering};
+    static COUNTER: AtomicU64 = AtomicU64::new(0);
+    let nanos = std::time::SystemTime::now()
+        .duration_since(std::time::SystemTime::UNIX_EPOCH)
+        .map_or(0, |d| d.as_nanos());
+    format!(
+        "{}-{nanos:x}-{}",
+        std::process::id(),
+        COUNTER.fetch_add(1, Ordering::Relaxed)
+    )
+}
+
+fn holder_json(holder: &Holder) -> String {
+    format!(
+        "{}\n",
+        serde_json::to_string_pretty(holder).expect("a holder serialises")
+    )
+}
+
+/// Writes the claim whole under a temporary name, then links it to `path`: the link
+/// fails with `AlreadyExists` when `path` exists, and a reader never sees a partial
+/// claim. File systems without hard links get an exclusive create instead.
+fn create_exclusively(path: &Path, holder: &Holder) -> std::io::Result<()> {
+    // Named by the token: unique even among this process's workers and its heartbeat.
+    let tmp = path.with_file_name(format!(".{CLAIM_FILE}.new-{}", holder.token));
+    std::fs::write(&tmp, holder_json(holder))?;
+    let linked = std::fs::hard_link(&tmp, path);
+    let _ = std::fs::remove_file(&tmp);
+    match linked {
+        Err(e) if e.kind() != std::io::ErrorKind::AlreadyExists => {
+            use std::io::Write;
+            let mut file = std::fs::OpenOptions::new()
+                .write(true)
+                .create_new(true)
+                .open(path)?;
+            file.write_all(holder_json(holder).as_bytes())?;
+            file.sync_all()
+        }
+        other => other,
+    }
+}
+
+fn write_holder(path: &Path, holder: &Holder) -> std::io::Result<()> {
+    crate::fsutil::write_atomically(path, holder_json(holder).as_bytes())
+}
+
+fn read_holder(dir: &Path) -> Option<Holder> {
+    let text = std::fs::read_to_string(dir.join(CLAIM_FILE)).ok()?;
+    serde_json::from_str(&text).ok()
+}
+
+fn file_age(path: &Path) -> Option<Duration> {
+    std::fs::metadata(path)
+        .ok()?
+        .modified()
+        .ok()?
+        .elapsed()
+        .ok()
+}
+
+/// Moves the stale claim (with token `stale`, or unreadable: `None`) out of the way. The
+/// rename is atomic: of several takers one moves it. If what was moved is not the claim
+/// judged stale (another taker already replaced it by a fresh one), it is put back.
+fn take_over(dir: &Path, stale: Option<&str>) -> std::io::Result<()> {
+    let path = dir.join(CLAIM_FILE);
+    let aside = dir.join(format!(".claim.json.stale-{}", new_token()));
+    match std::fs::rename(&path, &aside) {
+        Ok(()) => {}
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(()),
+        Err(e) => return Err(e),
+    }
+    let moved = std::fs::read_to_string(&aside)
+        .ok()
+        .and_then(|t| serde_json::from_str::<Holder>(&t).ok());
+    let same = match (stale, &moved) {
+        (Some(token), Some(h)) => h.token == token,
+        (None, None) => true,
+        _ => false,
+    };
+    if !same {
+        // Back under its name unless yet another claim is there now.
+        let _ = std::fs::hard_link(&aside, &path);
+    }
+    std::fs::remove_file(&aside)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn holder(host: &str, pid: u32, heartbeat_unix_s: u64) -> Holder {
+        Holder {
+            host: host.into(),
+            pid,
+            started: "2024-01-01T00:00:00Z".into(),
+            heartbeat_unix_s,
+            token: "t".into(),
+        }
+    }
+
+    #[test]
+    fn staleness_follows_the_documented_rule() {
+        let now = 1_000_000;
+        let alive = |pid: u32| pid == 42;
+        // This host: a live pid holds, a dead one does not; our own pid is a leftover.
+        assert!(!holder("me", 42, now).is_stale("me", now, alive));
+        assert!(holder("me", 43, now).is_stale("me", now, alive));
+        assert!(holder("me", std::process::id(), now).is_stale("me", now, |_| true));
+        // Another host: only the heartbeat tells.
+        let fresh = now - STALE_AFTER.as_secs();
+        assert!(!holder("other", 43, fresh).is_stale("me", now, alive));
+        assert!(holder("other", 43, fresh - 1).is_stale("me", now, alive));
+        // A live pid on this host with an old heartbeat (a hung process) is stale too.
+        assert!(holder("me", 42, fresh - 1).is_stale("me", now, alive));
+    }
+
+    #[test]
+    fn a_claim_is_exclusive_and_released_on_drop() {
+        let tmp = tempfile::tempdir().unwrap();
+        let dir = tmp.path().join("run");
+        let claims = Claims::start();
+        let claim = claims.acquire(&dir).unwrap();
+        let on_disk = read_holder(&dir).unwrap();
+        assert_eq!(
+            (on_disk.host.as_str(), on_disk.pid),
+            (host_name().as_str(), std::process::id())
+        );
+        assert!(!claim.is_lost());
+        // The same process again (another worker): a live claim it holds.
+        let err = claims.acquire(&dir).err().expect("held");
+        assert!(matches!(err, ClaimError::Held { .. }), "{err}");
+        assert!(err.to_string().contains("being made by another process"));
+        drop(claim);
+        assert!(!dir.join(CLAIM_FILE).exists());
+        drop(claims.acquire(&dir).unwrap());
+        // No temporary files are left beside it.
+        let names: Vec<_> = std::fs::read_dir(&dir).unwrap().collect();
+        assert!(names.is_empty(), "{names:?}");
+    }
+
+    #[test]
+    fn a_live_claim_of_another_process_is_refused_and_left_alone() {
+        let tmp = tempfile::tempdir().unwrap();
+        let dir = tmp.path().join("run");
+        std::fs::create_dir_all(&dir).unwrap();
+        // pid 1 exists on every Linux machine and is never us.
+        let other = Holder {
+            pid: 1,
+            ..Holder::new("theirs".into())
+        };
+        std::fs::write(dir.join(CLAIM_FILE), holder_json(&other)).unwrap();
+        std::fs::write(dir.join("progress.csv"), "theirs").unwrap();
+        let claims = Claims::start();
+        let err = claims.acquire(&dir).err().expect("held");
+        let msg = err.to_string();
+        assert!(
+            msg.contains(&format!("{} pid 1 since", host_name())),
+            "{msg}"
+        );
+        assert_eq!(read_holder(&dir).unwrap(), other);
+        assert_eq!(
+            std::fs::read_to_string(dir.join("progress.csv")).unwrap(),
+            "theirs"
+        );
+    }
+
+    #[test]
+    fn stale_claims_are_taken_over() {
+        let tmp = tempfile::tempdir().unwrap();
+        let claims = Claims::start();
+        let mut child = std::process::Command::new("true").spawn().unwrap();
+        let dead = child.id();
+        child.wait().unwrap();
+        let cases = [
+            Holder {
+                pid: dead,
+                ..Holder::new("dead pid".into())
+            },
+            Holder {
+                host: "another-node".into(),
+                heartbeat_unix_s: unix_time_s() - STALE_AFTER.as_secs() - 5,
+                ..Holder::new("silent node".into())
+            },
+        ];
+        for (i, stale) in cases.iter().enumerate() {
+            let dir = tmp.path().join(format!("run{i}"));
+            std::fs::create_dir_all(&dir).unwrap();
+            std::fs::write(dir.join(CLAIM_FILE), holder_json(stale)).unwrap();
+            let claim = claims.acquire(&dir).unwrap();
+            let now = read_holder(&dir).unwrap();
+            assert_eq!(now.pid, std::process::id(), "{}", stale.token);
+            assert_ne!(now.token, stale.token);
+            drop(claim);
+        }
+        // A live claim on another node with a fresh heartbeat is not.
+        let dir = tmp.path().join("live");
+        std::fs::create_dir_all(&dir).unwrap();
+        let live = Holder {
+            host: "another-node".into(),
+            ..Holder::new("live".into())
+        };
+        std::fs::write(dir.join(CLAIM_FILE), holder_json(&live)).unwrap();
+        assert!(claims.acquire(&dir).is_err());
+        assert_eq!(read_holder(&dir).unwrap(), live);
+    }
+
+    #[test]
+    fn the_heartbeat_renews_a_held_claim() {
+        let tmp = tempfile::tempdir().unwrap();
+        let dir = tmp.path().join("run");
+        let claims = Claims::with_interval(Duration::from_millis(1));
+        let _claim = claims.acquire(&dir).unwrap();
+        // Age the claim on disk; the heartbeat thread brings it back to now (waits on
+        // the outcome, not on a time).
+        let mut old = read_holder(&dir).unwrap();
+        old.heartbeat_unix_s = 5;
+        let aged = dir.join("aged");
+        std::fs::write(&aged, holder_json(&old)).unwrap();
+        std::fs::rename(&aged, dir.join(CLAIM_FILE)).unwrap();
+        while read_holder(&dir).is_none_or(|h| h.heartbeat_unix_s == 5) {
+            std::thread::yield_now();
+        }
+    }
+
+    #[test]
+    fn a_claim_taken_over_is_noticed_and_not_released() {
+        let tmp = tempfile::tempdir().unwrap();
+        let dir = tmp.path().join("run");
+        let claims = Claims::start(); // no beat during the test
+        let claim = claims.acquire(&dir).unwrap();
+        let theirs = Holder {
+            host: "another-node".into(),
+            ..Holder::new("theirs".into())
+        };
+        std::fs::write(dir.join(CLAIM_FILE), holder_json(&theirs)).unwrap();
+        assert!(claim.is_lost());
+        drop(claim);
+        assert_eq!(read_holder(&dir).unwrap(), theirs);
+    }
+}

@@ -1,0 +1,649 @@
+//! Issue 14 as whole-program tests: one writer per run folder (claims; two sweeps on one
+//! folder at once), damaged files found by their hashes, a merge that refuses the wrong
+//! configuration without touching anything, signals that say how to resume, validation
+//! that refuses on one line, stale temporary files cleaned at the next start. No test
+//! waits for a time: concurrent cases check what holds whatever the interleaving.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output, Stdio};
+
+use gaitmap::config::Config;
+use gaitmap::logs::{Completion, Done};
+use gaitmap::sweep::{plan, run_dir};
+
+const BIN: &str = env!("CARGO_BIN_EXE_gaitmap");
+
+/// 1 robot × 2 σ × 1 resolution × 2 operators × 2 runs = 8 runs of 30 evaluations.
+const TINY: &str = r#"
+[map_elites]
+evaluations = 30
+initial_population = 10
+
+[sweep]
+robots = ["robot2"]
+sigmas = [0.2, 0.8]
+resolutions = [5]
+mutations = ["all-hard", "some-soft"]
+runs = 2
+resamples = 99
+"#;
+
+fn write_config(dir: &Path, name: &str, text: &str) -> PathBuf {
+    let path = dir.join(name);
+    std::fs::write(&path, text).unwrap();
+    path
+}
+
+fn gaitmap(args: &[&str]) -> Output {
+    Command::new(BIN).args(args).output().unwrap()
+}
+
+fn sweep(config: &Path, out: &Path) -> Output {
+    Command::new(BIN)
+        .args([
+            "sweep",
+            "--quiet",
+            "--no-media",
+            "--threads",
+            "2",
+            "--config",
+        ])
+        .arg(config)
+        .arg("--out")
+        .arg(out)
+        .output()
+        .unwrap()
+}
+
+fn ok(o: Output) -> Output {
+    assert!(
+        o.status.success(),
+        "failed: {}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    o
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+fn assert_one_line_error(o: &Output, needle: &str) {
+    let err = stderr(o);
+    assert_eq!(o.status.code(), Some(1), "{needle}: {err}");
+    assert_eq!(err.lines().count(), 1, "{needle}: {err}");
+    assert!(err.starts_with("gaitmap: error: "), "{err}");
+    assert!(err.contains(needle), "{err:?} lacks {needle:?}");
+    assert!(!err.contains("panicked"), "{err}");
+}
+
+fn config(text: &str) -> Config {
+    Config::from_toml(text, Path::new("x.toml")).unwrap()
+}
+
+/// Every file of a run folder, by name.
+fn folder(dir: &Path) -> Vec<(String, Vec<u8>)> {
+    let mut files: Vec<(String, Vec<u8>)> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| {
+            let e = e.unwrap();
+            (
+                e.file_name().to_string_lossy().into_owned(),
+                std::fs::read(e.path()).unwrap(),
+            )
+        })
+        .collect();
+    files.sort();
+    files
+}
+
+#[test]
+fn two_sweeps_on_one_folder_never_mix_their_files() {
+    let tmp = tempfile::tempdir().unwrap();
+    let a = write_config(tmp.path(), "a.toml", &format!("{TINY}master_seed = 1\n"));
+    let b = write_config(tmp.path(), "b.toml", &format!("{TINY}master_seed = 2\n"));
+    let out = tmp.path().join("out");
+    let spawn = |config: &Path| {
+        Command::new(BIN)
+            .args([
+                "sweep",
+                "--quiet",
+                "--no-media",
+                "--threads",
+                "2",
+                "--config",
+            ])
+            .arg(config)
+            .arg("--out")
+            .arg(&out)
+            .stdout(Stdio::null())
+            .stderr(Stdio::piped())
+            .spawn()
+            .unwrap()
+    };
+    let (first, second) = (spawn(&a), spawn(&b));
+    let outcomes = [
+        first.wait_with_output().unwrap(),
+        second.wait_with_output().unwrap(),
+    ];
+    // Each sweep either finished, or stopped for a reason that names the other: a run it
+    // found held, or finished with other settings. Never a missing file.
+    for o in &outcomes {
+        let err = stderr(o);
+        assert!(
+            o.status.success()
+                || err.contains("being made by another process")
+                || err.contains("other settings or seed"),
+            "{err}"
+        );
+        assert!(!err.contains("No such file"), "{err}");
+    }
+    // Every run folder is wholly one sweep's: its marker is valid for exactly one of the
+    // two configurations, and its files agree with it (sizes and hashes).
+    let (ca, cb) = (
+        config(&format!("{TINY}master_seed = 1\n")),
+        config(&format!("{TINY}master_seed = 2\n")),
+    );
+    let mut finished = 0;
+    for (spec_a, spec_b) in plan(&ca).iter().zip(plan(&cb).iter()) {
+        let dir = run_dir(&out, spec_a);
+        assert_eq!(dir, run_dir(&out, spec_b), "same run names");
+        if !dir.join("done.json").exists() {
+            continue;
+        }
+        let valid_a = Done::read_valid(&dir, spec_a, &ca.run_settings());
+        let valid_b = Done::read_valid(&dir, spec_b, &cb.run_settings());
+        let done = match (valid_a, valid_b) {
+            (Completion::Finished(d), Completion::OtherSettings)
+            | (Completion::OtherSettings, Completion::Finished(d)) => d,
+            other => panic!("{}: {other:?}", dir.display()),
+        };
+        let meta: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(dir.join("meta.json")).unwrap()).unwrap();
+        assert_eq!(meta["run"]["seed"].as_u64(), Some(done.run.seed));
+        let progress = std::fs::read_to_string(dir.join("progress.csv")).unwrap();
+        assert_eq!(progress.lines().count() as u64, done.evaluations + 1);
+        let names: Vec<String> = folder(&dir).into_iter().map(|(n, _)| n).collect();
+        assert_eq!(
+            names,
+            ["archive.csv", "done.json", "meta.json", "progress.csv"]
+        );
+        finished += 1;
+    }
+    assert!(finished > 0);
+    // Whoever stopped can finish its own sweep in its own folder; the folder here stays
+    // as it is: a run of the other seed is refused, not replaced.
+    let before: Vec<_> = plan(&ca)
+        .iter()
+        .map(|s| folder(&run_dir(&out, s)))
+        .collect();
+    let again = [sweep(&a, &out), sweep(&b, &out)];
+    assert!(again.iter().any(|o| !o.status.success()));
+    let after: Vec<_> = plan(&ca)
+        .iter()
+        .map(|s| folder(&run_dir(&out, s)))
+        .collect();
+    for (x, y) in before.iter().zip(&after) {
+        if x.iter().any(|(n, _)| n == "done.json") {
+            assert_eq!(x, y, "a finished folder was touched");
+        }
+    }
+}
+
+#[test]
+fn a_run_held_by_a_live_process_is_skipped_and_left_alone() {
+    let tmp = tempfile::tempdir().unwrap();
+    let config = write_config(tmp.path(), "tiny.toml", TINY);
+    let out = tmp.path().join("out");
+    let runs = plan(&self::config(TINY));
+    // A live holder on this host: pid 1 always exists and is never us.
+    let held = run_dir(&out, &runs[3]);
+    std::fs::create_dir_all(&held).unwrap();
+    let host = gaitmap::provenance::host_name();
+    let claim = format!(
+        "{{\"host\": \"{host}\", \"pid\": 1, \"started\": \"2024-01-01T00:00:00Z\", \
+         \"heartbeat_unix_s\": {}, \"token\": \"other\"}}\n",
+        gaitmap::provenance::unix_time_s()
+    );
+    std::fs::write(held.join("claim.json"), &claim).unwrap();
+    std::fs::write(held.join("progress.csv"), "someone else's").unwrap();
+
+    let o = sweep(&config, &out);
+    assert_eq!(o.status.code(), Some(1));
+    let err = stderr(&o);
+    assert!(
+        err.contains(&format!("{host} pid 1 since")),
+        "names the holder: {err}"
+    );
+    assert!(err.contains(&runs[3].name()), "{err}");
+    assert!(err.contains("run the same command again"), "{err}");
+    assert_eq!(
+        std::fs::read_to_string(held.join("progress.csv")).unwrap(),
+        "someone else's",
+        "a held folder is never cleared"
+    );
+    assert_eq!(
+        std::fs::read_to_string(held.join("claim.json")).unwrap(),
+        claim
+    );
+    // The other seven runs are finished and their claims released.
+    let settings = self::config(TINY).run_settings();
+    for (i, spec) in runs.iter().enumerate().filter(|(i, _)| *i != 3) {
+        let dir = run_dir(&out, spec);
+        assert!(
+            matches!(
+                Done::read_valid(&dir, spec, &settings),
+                Completion::Finished(_)
+            ),
+            "run {i}"
+        );
+        assert!(!dir.join("claim.json").exists(), "run {i}");
+    }
+    // When the holder is gone (a dead pid of this host), its claim is taken over.
+    let mut child = Command::new("true").spawn().unwrap();
+    let dead = child.id();
+    child.wait().unwrap();
+    std::fs::write(
+        held.join("claim.json"),
+        claim.replace("\"pid\": 1,", &format!("\"pid\": {dead},")),
+    )
+    .unwrap();
+    let o = ok(sweep(&config, &out));
+    assert!(String::from_utf8_lossy(&o.stdout).contains("8 runs finished"));
+    assert!(!held.join("claim.json").exists());
+}
+
+#[test]
+fn a_same_size_change_is_found_by_resume_and_merge() {
+    let tmp = tempfile::tempdir().unwrap();
+    let config = write_config(tmp.path(), "tiny.toml", TINY);
+    let out = tmp.path().join("out");
+    ok(sweep(&config, &out));
+    let runs = plan(&self::config(TINY));
+    let settings = self::config(TINY).run_settings();
+    let want = folder(&run_dir(&out, &runs[2]));
+
+    // Flip one digit of progress.csv (same size), of archive.csv, of done.json's values
+    // (its wall time).
+    let flip = |path: &Path| {
+        let mut bytes = std::fs::read(path).unwrap();
+        let text = String::from_utf8_lossy(&bytes).into_owned();
+        let at = match text.find("\"wall_s\": ") {
+            // The last digit of the number.
+            Some(i) => i + text[i..].find(',').unwrap() - 1,
+            None => bytes.iter().rposition(|b| b.is_ascii_digit()).unwrap(),
+        };
+        assert!(bytes[at].is_ascii_digit());
+        bytes[at] = if bytes[at] == b'7' { b'3' } else { b'7' };
+        std::fs::write(path, bytes).unwrap();
+    };
+    let damaged = [
+        (runs[2].clone(), "progress.csv"),
+        (runs[5].clone(), "archive.csv"),
+        (runs[6].clone(), "done.json"),
+    ];
+    for (spec, file) in &damaged {
+        let path = run_dir(&out, spec).join(file);
+        let size = std::fs::metadata(&path).unwrap().len();
+        flip(&path);
+        assert_eq!(std::fs::metadata(&path).unwrap().len(), size);
+        let c = Done::read_valid(&run_dir(&out, spec), spec, &settings);
+        assert!(
+            matches!(&c, Completion::Damaged(why) if why.contains(file)),
+            "{c:?}"
+        );
+    }
+    // merge reports them as damaged, to be redone.
+    let m = gaitmap(&["merge", out.to_str().unwrap(), "--no-media"]);
+    assert_eq!(m.status.code(), Some(3), "{}", stderr(&m));
+    let text = String::from_utf8_lossy(&m.stdout);
+    assert!(text.contains("5 of 8 runs finished"), "{text}");
+    for (spec, file) in &damaged {
+        assert!(
+            text.contains(&format!("{} (damaged: {file}", spec.name())),
+            "{text}"
+        );
+    }
+    // resume says so and redoes them, to the same files as before.
+    let o = ok(sweep(&config, &out));
+    let err = stderr(&o);
+    for (spec, _) in &damaged {
+        assert!(err.contains(&format!("damaged {}", spec.name())), "{err}");
+    }
+    assert_eq!(folder(&run_dir(&out, &runs[2])).len(), want.len());
+    for ((name, bytes), (want_name, want_bytes)) in
+        folder(&run_dir(&out, &runs[2])).iter().zip(&want)
+    {
+        assert_eq!(name, want_name);
+        if name == "progress.csv" || name == "archive.csv" {
+            assert_eq!(bytes, want_bytes, "{name}");
+        }
+    }
+    for (spec, _) in &damaged {
+        assert!(matches!(
+            Done::read_valid(&run_dir(&out, spec), spec, &settings),
+            Completion::Finished(_)
+        ));
+    }
+}
+
+#[test]
+fn merge_with_the_wrong_config_refuses_and_touches_nothing() {
+    let tmp = tempfile::tempdir().unwrap();
+    let config = write_config(tmp.path(), "tiny.toml", TINY);
+    let out = tmp.path().join("out");
+    ok(sweep(&config, &out));
+    let outputs = [
+        "summary.csv",
+        "effects.csv",
+        "effects.md",
+        "effects.tex",
+        "report/index.html",
+    ];
+    let before: Vec<Vec<u8>> = outputs
+        .iter()
+        .map(|f| std::fs::read(out.join(f)).unwrap())
+        .collect();
+    for (name, text, reason) in [
+        (
+            "seed.toml",
+            format!("{TINY}master_seed = 9\n"),
+            "made with other settings or seed",
+        ),
+        (
+            "robots.toml",
+            TINY.replace("[\"robot2\"]", "[\"robot3\"]"),
+            "are not runs of this configuration",
+        ),
+    ] {
+        let wrong = write_config(tmp.path(), name, &text);
+        let o = gaitmap(&[
+            "merge",
+            out.to_str().unwrap(),
+            "--no-media",
+            "--config",
+            wrong.to_str().unwrap(),
+        ]);
+        assert_one_line_error(&o, reason);
+        assert!(stderr(&o).contains("nothing was written"), "{}", stderr(&o));
+        assert!(
+            !String::from_utf8_lossy(&o.stdout).contains("gaitmap sweep"),
+            "no resume hint"
+        );
+        for (f, want) in outputs.iter().zip(&before) {
+            assert_eq!(&std::fs::read(out.join(f)).unwrap(), want, "{f} changed");
+        }
+    }
+    // The right one still merges.
+    let m = ok(gaitmap(&["merge", out.to_str().unwrap(), "--no-media"]));
+    assert!(String::from_utf8_lossy(&m.stdout).contains("8 of 8 runs finished"));
+}
+
+#[test]
+fn sigterm_ends_a_sweep_with_a_line_saying_how_to_resume() {
+    let tmp = tempfile::tempdir().unwrap();
+    let config = write_config(
+        tmp.path(),
+        "slow.toml",
+        &TINY.replace("evaluations = 30", "evaluations = 300"),
+    );
+    let out = tmp.path().join("out");
+    let child = Command::new(BIN)
+        .args(["sweep", "--no-media", "--threads", "1", "--config"])
+        .arg(&config)
+        .arg("--out")
+        .arg(&out)
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    // Wait for the work to have started (an outcome, not a time): a claimed run folder.
+    let first = run_dir(&out, &plan(&self::config(TINY))[0]);
+    while !first.join("claim.json").exists() {
+        std::thread::yield_now();
+    }
+    // SAFETY: signalling our own child.
+    unsafe {
+        libc::kill(child.id() as libc::pid_t, libc::SIGTERM);
+    }
+    let o = child.wait_with_output().unwrap();
+    assert_eq!(o.status.code(), Some(128 + libc::SIGTERM));
+    let err = stderr(&o);
+    let last = err.lines().last().unwrap();
+    assert!(last.starts_with("gaitmap: interrupted;"), "{err}");
+    assert!(
+        last.contains("resume with: gaitmap sweep --no-media"),
+        "{err}"
+    );
+    assert!(
+        err.contains("\ngaitmap: interrupted"),
+        "the progress line is ended: {err}"
+    );
+    // The next start takes over the dead process's claim and finishes.
+    let o = ok(sweep(&config, &out));
+    assert!(String::from_utf8_lossy(&o.stdout).contains("8 runs finished"));
+}
+
+#[test]
+fn stale_temporary_files_are_removed_at_the_next_start() {
+    let tmp = tempfile::tempdir().unwrap();
+    let config = write_config(tmp.path(), "tiny.toml", TINY);
+    let out = tmp.path().join("out");
+    ok(sweep(&config, &out));
+    let host = gaitmap::provenance::host_name();
+    let mut child = Command::new("true").spawn().unwrap();
+    let dead = child.id();
+    child.wait().unwrap();
+    let leftovers = [
+        out.join(format!(".summary.csv.tmp-{host}-{dead}")),
+        out.join(format!("report/.index.html.tmp-{host}-{dead}")),
+    ];
+    for f in &leftovers {
+        std::fs::write(f, "half").unwrap();
+    }
+    ok(sweep(&config, &out));
+    for f in &leftovers {
+        assert!(!f.exists(), "{}", f.display());
+    }
+}
+
+#[test]
+fn bad_configurations_are_refused_on_one_line_before_any_work() {
+    let tmp = tempfile::tempdir().unwrap();
+    let out = tmp.path().join("never");
+    let o = out.to_str().unwrap();
+    let cases = [
+        (
+            TINY.replace("[\"robot2\"]", "[\"robot2\", \"robot2\"]"),
+            "sweep.robots lists robot2 twice",
+        ),
+        (
+            TINY.replace("[0.2, 0.8]", "[0.2, 0.20]"),
+            "sweep.sigmas lists 0.2 twice",
+        ),
+        (
+            TINY.replace("[5]", "[5, 7, 5]"),
+            "sweep.resolutions lists 5 twice",
+        ),
+        (
+            TINY.replace(
+                "[\"all-hard\", \"some-soft\"]",
+                "[\"all-hard\", \"all-hard\"]",
+            ),
+            "sweep.mutations lists all-hard twice",
+        ),
+        (
+            format!("{TINY}\n[evaluation]\ntilt_limit_deg = 0.0\n"),
+            "tilt_limit_deg",
+        ),
+        (
+            format!("{TINY}\n[evaluation]\ntilt_limit_deg = 200.0\n"),
+            "tilt_limit_deg",
+        ),
+        (
+            format!("{TINY}\n[evaluation]\nperiod_s = 1.003\n"),
+            "evaluation.period_s = 1.003 s",
+        ),
+        (
+            format!("{TINY}\n[behaviour]\nfitness_scale = -5.0\n"),
+            "behaviour.fitness_scale",
+        ),
+        (
+            TINY.replace("initial_population = 10", "initial_population = 0"),
+            "initial_population",
+        ),
+        (
+            TINY.replace("initial_population = 10", "initial_population = 50"),
+            "--allow-short-budget",
+        ),
+    ];
+    for (text, needle) in cases {
+        let config = write_config(tmp.path(), "bad.toml", &text);
+        let c = config.to_str().unwrap();
+        assert_one_line_error(&gaitmap(&["sweep", "--config", c, "--out", o]), needle);
+        assert_one_line_error(
+            &gaitmap(&["sweep", "--config", c, "--out", o, "--dry-run"]),
+            needle,
+        );
+        assert!(!out.exists(), "{needle}: created the output folder");
+    }
+    // The short budget is accepted when asked for.
+    let config = write_config(
+        tmp.path(),
+        "short.toml",
+        &TINY.replace("initial_population = 10", "initial_population = 50"),
+    );
+    let c = config.to_str().unwrap();
+    ok(gaitmap(&[
+        "sweep",
+        "--config",
+        c,
+        "--out",
+        o,
+        "--dry-run",
+        "--allow-short-budget",
+    ]));
+}
+
+#[test]
+fn huge_counts_are_refused_without_allocating() {
+    let tmp = tempfile::tempdir().unwrap();
+    let out = tmp.path().join("never");
+    let o = out.to_str().unwrap();
+    assert_one_line_error(
+        &gaitmap(&["run", "--evaluations", "18446744073709551615", "--out", o]),
+        "at most 10000000",
+    );
+    assert_one_line_error(
+        &gaitmap(&["run", "--resolution", "4294967295", "--out", o]),
+        "resolution",
+    );
+    assert_one_line_error(
+        &gaitmap(&["sweep", "--evaluations", "18446744073709551615", "--out", o]),
+        "at most 10000000",
+    );
+    // clap's own one-line message (and its usage hint) for eval's bound.
+    let e = gaitmap(&[
+        "eval",
+        "--robot",
+        "robot2",
+        "--random",
+        "1",
+        "--evaluations",
+        "4294967295",
+    ]);
+    assert_eq!(e.status.code(), Some(2));
+    let err = stderr(&e);
+    assert!(
+        err.contains("10000000") && !err.contains("panicked"),
+        "{err}"
+    );
+    assert!(!out.exists());
+}
+
+#[test]
+fn the_dry_run_checks_the_shard_too() {
+    let tmp = tempfile::tempdir().unwrap();
+    let o = tmp.path().join("never");
+    let o = o.to_str().unwrap();
+    for bad in ["4/4", "1/0", "x"] {
+        assert_one_line_error(
+            &gaitmap(&["sweep", "--dry-run", "--shard", bad, "--out", o]),
+            "--shard",
+        );
+    }
+    let fine = ok(gaitmap(&[
+        "sweep",
+        "--dry-run",
+        "--shard",
+        "1/4",
+        "--out",
+        o,
+    ]));
+    assert!(String::from_utf8_lossy(&fine.stdout).contains("shard 1/4: 24 of these runs"));
+}
+
+#[test]
+fn an_os_error_is_said_once() {
+    let o = gaitmap(&["sweep", "--dry-run", "--out", "/dev/null/x"]);
+    // The dry run writes nothing; the real one must create the folder.
+    assert!(o.status.success(), "{}", stderr(&o));
+    let o = gaitmap(&["sweep", "--runs", "1", "--out", "/dev/null/x"]);
+    let err = stderr(&o);
+    assert_eq!(o.status.code(), Some(1), "{err}");
+    assert_eq!(err.matches("os error").count(), 1, "{err}");
+}
+
+#[test]
+fn analyze_refuses_a_run_listed_twice() {
+    let dir = tempfile::tempdir().unwrap();
+    let header = "robot,resolution,mutation,sigma,run,seed,evaluations,stop_reason,\
+                  precision,coverage,reliability,qd_score,max_fitness,unstable_evaluations,wall_s";
+    let row = "robot3,7,some-soft,0.4,2,99,20000,budget,1.5,0.25,0.375,18.4,3.0,1,12.5";
+    let other = "robot3,5,some-soft,0.4,2,98,20000,budget,1.5,0.25,0.375,18.4,3.0,1,12.5";
+    std::fs::write(
+        dir.path().join("summary.csv"),
+        format!("{header}\n{row}\n{other}\n{row}\n"),
+    )
+    .unwrap();
+    let o = gaitmap(&["analyze", dir.path().to_str().unwrap(), "--resamples", "99"]);
+    assert_one_line_error(&o, "line 4: the run of line 2 again");
+    assert!(!dir.path().join("effects.csv").exists());
+}
+
+#[test]
+fn one_run_per_combination_is_insufficient_data_everywhere() {
+    // --runs 1: every comparison holds one run per value in each group.
+    let tmp = tempfile::tempdir().unwrap();
+    let config = write_config(
+        tmp.path(),
+        "one.toml",
+        &TINY.replace("runs = 2", "runs = 1"),
+    );
+    let out = tmp.path().join("out");
+    let o = ok(sweep(&config, &out));
+    let effects = std::fs::read_to_string(out.join("effects.csv")).unwrap();
+    let mut rows = csv::Reader::from_reader(effects.as_bytes());
+    let header = rows.headers().unwrap().clone();
+    let col = |n: &str| header.iter().position(|h| h == n).unwrap();
+    let mut count = 0;
+    for r in rows.records() {
+        let r = r.unwrap();
+        assert_eq!(&r[col("significant")], "false", "{r:?}");
+        assert!(
+            r[col("insufficient_data")].contains("fewer than 3 runs"),
+            "{r:?}"
+        );
+        count += 1;
+    }
+    assert!(count > 0);
+    let md = std::fs::read_to_string(out.join("effects.md")).unwrap();
+    assert!(!md.contains("**+") && !md.contains("**-"), "{md}");
+    assert!(md.contains("Order: none: insufficient data"), "{md}");
+    let html = std::fs::read_to_string(out.join("report/index.html")).unwrap();
+    assert!(!html.contains("<td><b>"), "nothing bold in the report");
+    assert!(html.contains("insufficient data"), "the report says why");
+    let stdout = String::from_utf8_lossy(&o.stdout);
+    assert!(stdout.contains("none: insufficient data"), "{stdout}");
+    assert!(!stdout.contains(" ≻ "), "no order printed: {stdout}");
+}
