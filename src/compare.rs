@@ -64,6 +64,8 @@ pub struct OurCell {
     pub low: f64,
     pub high: f64,
     pub significant: bool,
+    /// Why our comparison cannot be significant (too few runs), if so.
+    pub insufficient_data: Option<String>,
     pub sign_agrees: bool,
     pub significance_agrees: bool,
     /// The paper's delta lies inside our interval.
@@ -251,6 +253,7 @@ fn cell(paper: &TableCell, analysis: &Analysis, sigmas: &[String]) -> CellCompar
             low: c.interval.low,
             high: c.interval.high,
             significant: c.significant,
+            insufficient_data: c.insufficient_data.clone(),
             sign_agrees: c.delta.signum() == paper.delta.signum(),
             significance_agrees: c.significant == paper.bold,
             paper_inside: c.interval.low <= paper.delta && paper.delta <= c.interval.high,
@@ -439,7 +442,11 @@ pub fn render_text(c: &PaperComparison) -> String {
                     signed(o.low),
                     signed(o.high)
                 ),
-                yes(o.significant),
+                if o.insufficient_data.is_some() {
+                    "n/a†"
+                } else {
+                    yes(o.significant)
+                },
                 yes(o.sign_agrees),
                 yes(o.significance_agrees),
                 yes(o.paper_inside),
@@ -454,6 +461,14 @@ pub fn render_text(c: &PaperComparison) -> String {
             cell.b,
             yes(cell.paper_significant)
         );
+    }
+    let reasons: BTreeSet<&str> = c
+        .cells
+        .iter()
+        .filter_map(|x| x.ours.as_ref()?.insufficient_data.as_deref())
+        .collect();
+    for why in reasons {
+        let _ = writeln!(s, "† insufficient data, never significant: {why}");
     }
     let _ = writeln!(s, "\n{}", c.summary_line());
     let _ = writeln!(s, "\nOrders (paper | ours):");
