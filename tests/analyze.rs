@@ -239,3 +239,85 @@ fn malformed_summaries_fail_with_a_one_line_error() {
     assert_eq!(out.status.code(), Some(1));
     assert!(String::from_utf8_lossy(&out.stderr).contains("--confidence"));
 }
+
+/// A sweep whose σ verdict reverses with the budget: up to evaluation 400 every σ 0.1 run
+/// has the larger map (coverage 0.3 against 0.1, equal precision), from evaluation 401 on
+/// every σ 0.4 run (0.6 against 0.3). One robot, one resolution, one operator, 4 runs each,
+/// 1 000 evaluations; progress.csv rows written out by hand (the measures only change
+/// at evaluation 401).
+fn write_reversing_sweep(dir: &Path) {
+    let mut summary = format!("{HEADER}\n");
+    for (sigma, before, after) in [("0.1", 0.3, 0.3), ("0.4", 0.1, 0.6)] {
+        for run in 0..4u32 {
+            let name = format!("robot2-r5-all-hard-s{sigma}-{run:02}");
+            let folder = dir.join("runs").join(name);
+            std::fs::create_dir_all(&folder).unwrap();
+            let mut progress = String::from(
+                "evaluation,coverage,precision,reliability,qd_score,fitness,turn_rate,\
+                 forward_speed,cell,inserted,tilted,unstable\n",
+            );
+            for e in 1..=1000u32 {
+                // A tiny per-run offset keeps runs distinct but never crosses the gap.
+                let c = if e <= 400 { before } else { after } + f64::from(run) * 0.001;
+                progress.push_str(&format!(
+                    "{e},{c},4,{},{},1,0,0,3,1,0,0\n",
+                    4.0 * c,
+                    4.0 * c * 25.0
+                ));
+            }
+            std::fs::write(folder.join("progress.csv"), progress).unwrap();
+            let c = after + f64::from(run) * 0.001;
+            summary.push_str(&format!(
+                "robot2,5,all-hard,{sigma},{run},{run},1000,budget,4,{c},{},1,1,0,1.0\n",
+                4.0 * c
+            ));
+        }
+    }
+    std::fs::write(dir.join("summary.csv"), summary).unwrap();
+}
+
+#[test]
+fn analyze_at_marks_reads_the_maps_after_each_budget_and_names_the_reversal() {
+    let tmp = tempfile::tempdir().unwrap();
+    write_reversing_sweep(tmp.path());
+    let dir = tmp.path().to_str().unwrap();
+    let o = gaitmap(&[
+        "analyze",
+        dir,
+        "--at",
+        "350,400,401,final",
+        "--resamples",
+        "999",
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let text = std::fs::read_to_string(tmp.path().join("effects-at.csv")).unwrap();
+    let mut reader = csv::Reader::from_reader(text.as_bytes());
+    let header = reader.headers().unwrap().clone();
+    let rows: Vec<csv::StringRecord> = reader.records().map(Result::unwrap).collect();
+    // Pareto and coverage: 0.4 vs 0.1 is −1 (every pair) up to 400, +1 from 401 on.
+    for measure in ["pareto", "coverage"] {
+        for (at, want) in [("350", "-1"), ("400", "-1"), ("401", "1"), ("final", "1")] {
+            let r = row(
+                &rows,
+                &header,
+                &[("at", at), ("parameter", "sigma"), ("measure", measure)],
+            );
+            let col = |n: &str| header.iter().position(|h| h == n).unwrap();
+            assert_eq!(&r[col("delta")], want, "{measure} at {at}");
+            assert_eq!(&r[col("significant")], "true", "{measure} at {at}");
+        }
+    }
+    // Precision is equal everywhere: delta 0, never significant.
+    let stdout = String::from_utf8_lossy(&o.stdout);
+    assert!(
+        stdout.contains("sigma 0.4 vs 0.1 (pareto) reverses (significant both times, opposite signs) from 400 (-1.000) to 401 (+1.000)"),
+        "{stdout}"
+    );
+    assert_eq!(stdout.matches("reverses").count(), 1, "{stdout}");
+    // A bad list is a one-line error.
+    let o = gaitmap(&["analyze", dir, "--at", "350,oops"]);
+    assert!(!o.status.success());
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(err.contains("\"oops\" is not an evaluation count"), "{err}");
+    assert_eq!(err.trim().lines().count(), 1, "{err}");
+}

@@ -11,7 +11,8 @@ use crate::stats::{self, AnalyzeOptions};
 #[command(after_help = "Examples:\n  \
     gaitmap analyze runs/paper\n  \
     gaitmap analyze runs/paper --resamples 999 --seed 7      # quick look\n  \
-    gaitmap analyze runs/paper --confidence 0.95")]
+    gaitmap analyze runs/paper --confidence 0.95\n  \
+    gaitmap analyze runs/paper --at 350,1250,5000,final     # the tables after each budget")]
 pub struct Args {
     /// Sweep folder holding summary.csv, e.g. runs/paper; the tables are written there too
     pub dir: PathBuf,
@@ -33,6 +34,13 @@ pub struct Args {
     /// is "insufficient data", never significant
     #[arg(long, default_value_t = AnalyzeOptions::default().min_runs_per_arm)]
     pub min_runs: usize,
+
+    /// Instead of the final tables: the same tables from the maps after each of these
+    /// evaluation counts (read from every run's progress.csv; `final` = after the last
+    /// evaluation), written to DIR/effects-at.csv and DIR/effects-at.md with the verdicts
+    /// that change, e.g. --at 350,1250,5000,final
+    #[arg(long, value_name = "LIST")]
+    pub at: Option<String>,
 }
 
 pub fn run(args: &Args) -> anyhow::Result<()> {
@@ -42,6 +50,26 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         seed: args.seed,
         min_runs_per_arm: args.min_runs,
     };
+    if let Some(list) = &args.at {
+        let marks = stats::budget::parse_marks(list)?;
+        eprintln!(
+            "analyze: the tables after {} evaluations, from {}/runs/*/progress.csv",
+            marks
+                .iter()
+                .map(|m| m.name())
+                .collect::<Vec<_>>()
+                .join(", "),
+            args.dir.display()
+        );
+        let budget = stats::budget::analyze_dir_at(&args.dir, &marks, &options)?;
+        print!("{}", stats::budget::render_markdown(&budget));
+        eprintln!(
+            "wrote {}, {}",
+            args.dir.join(stats::budget::EFFECTS_AT_FILE).display(),
+            args.dir.join(stats::budget::EFFECTS_AT_MARKDOWN).display()
+        );
+        return Ok(());
+    }
     // StatsError messages already name the file and the problem.
     let analysis = stats::analyze_dir(&args.dir, &options)?;
     print!("{}", stats::render_markdown(&analysis));

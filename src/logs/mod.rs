@@ -36,6 +36,8 @@ pub const ARCHIVE_FILE: &str = "archive.csv";
 pub const META_FILE: &str = "meta.json";
 pub const DONE_FILE: &str = "done.json";
 pub const SUMMARY_FILE: &str = "summary.csv";
+/// The folder of a sweep that holds one folder per run.
+pub const RUNS_DIR: &str = "runs";
 /// The streamed progress log's name until the run ends.
 const PROGRESS_PARTIAL: &str = ".progress.csv.partial";
 
@@ -181,6 +183,24 @@ pub struct SummaryRow {
     pub unstable_evaluations: Option<u64>,
     #[serde(default, serialize_with = "format::option_millis")]
     pub wall_s: Option<f64>,
+}
+
+impl SummaryRow {
+    /// The name of the run's folder under `runs/` (as [`RunSpec::name`]), when the row has
+    /// its run index.
+    pub fn run_name(&self) -> Option<String> {
+        Some(
+            RunSpec {
+                robot: self.robot.clone(),
+                resolution: self.resolution,
+                sigma: self.sigma,
+                mutation: self.mutation,
+                run: self.run?,
+                seed: self.seed.unwrap_or(0),
+            }
+            .name(),
+        )
+    }
 }
 
 fn write_err(path: &Path) -> impl FnOnce(std::io::Error) -> LogError + '_ {
@@ -352,6 +372,90 @@ fn read_or_invalid(path: &Path, what: &'static str, e: csv::Error) -> LogError {
             message: e.to_string(),
         }
     }
+}
+
+/// The map's measures after some evaluation of a run, from a `progress.csv` row.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct MapMeasures {
+    /// The evaluation of the row (0: before the first, an empty map).
+    pub evaluations: u64,
+    pub coverage: f64,
+    pub precision: f64,
+    pub reliability: f64,
+    pub qd_score: f64,
+}
+
+impl MapMeasures {
+    /// The map before the first evaluation.
+    pub const EMPTY: MapMeasures = MapMeasures {
+        evaluations: 0,
+        coverage: 0.0,
+        precision: 0.0,
+        reliability: 0.0,
+        qd_score: 0.0,
+    };
+}
+
+/// A run's map after each of some evaluation counts, and after its last row.
+#[derive(Debug, Clone, PartialEq)]
+pub struct MeasuresAt {
+    /// One per requested mark, in its order.
+    pub at: Vec<MapMeasures>,
+    pub last: MapMeasures,
+}
+
+/// Streams `dir/progress.csv` once (memory independent of its length) and returns the map
+/// after each of `marks` evaluations (ascending): the state after the last row whose
+/// evaluation is at most the mark. A run that ended before a mark keeps its final map.
+pub fn read_measures_at(dir: &Path, marks: &[u64]) -> Result<MeasuresAt, LogError> {
+    debug_assert!(marks.windows(2).all(|w| w[0] <= w[1]), "marks ascending");
+    let path = dir.join(PROGRESS_FILE);
+    let invalid = |message: String| LogError::Invalid {
+        path: path.clone(),
+        what: "progress.csv",
+        message,
+    };
+    let mut reader = csv::ReaderBuilder::new()
+        .trim(csv::Trim::All)
+        .from_path(&path)
+        .map_err(|e| invalid(e.to_string()))?;
+    let headers = reader
+        .headers()
+        .map_err(|e| invalid(e.to_string()))?
+        .clone();
+    let mut at = Vec::with_capacity(marks.len());
+    let mut last = MapMeasures::EMPTY;
+    let mut record = csv::StringRecord::new();
+    let mut rows = 0u64;
+    while reader
+        .read_record(&mut record)
+        .map_err(|e| invalid(e.to_string()))?
+    {
+        rows += 1;
+        let row: ProgressRow = record
+            .deserialize(Some(&headers))
+            .map_err(|e| invalid(row_error(&e, &headers, &record)))?;
+        // Marks before this evaluation see the map as it was after the previous row.
+        while at.len() < marks.len() && marks[at.len()] < row.evaluation {
+            at.push(last);
+        }
+        let measures = [row.coverage, row.precision, row.reliability, row.qd_score];
+        if measures.iter().any(|v| !v.is_finite()) {
+            return Err(invalid(format!("row {rows}: a measure is not finite")));
+        }
+        last = MapMeasures {
+            evaluations: row.evaluation,
+            coverage: row.coverage,
+            precision: row.precision,
+            reliability: row.reliability,
+            qd_score: row.qd_score,
+        };
+    }
+    if rows == 0 {
+        return Err(invalid("it has no rows".into()));
+    }
+    at.resize(marks.len(), last);
+    Ok(MeasuresAt { at, last })
 }
 
 /// Why a CSV row does not deserialise, in words for people: its line and, by header

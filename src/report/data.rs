@@ -14,7 +14,7 @@ use rayon::prelude::*;
 
 use super::ReportError;
 use crate::identity::RunSpec;
-use crate::logs::{self, LogError, Meta, ProgressRow};
+use crate::logs::{self, LogError, Meta};
 use crate::stats::{self, Parameter, RunSummary};
 
 /// The paper's budget, against which the marks of the traces are placed (SPEC §8).
@@ -98,14 +98,7 @@ pub struct Trace {
 }
 
 /// The state after a run's last evaluation, from its last `progress.csv` row.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct FinalMeasures {
-    pub evaluations: u64,
-    pub coverage: f64,
-    pub precision: f64,
-    pub reliability: f64,
-    pub qd_score: f64,
-}
+pub type FinalMeasures = logs::MapMeasures;
 
 /// A run folder under `DIR/runs/`.
 #[derive(Debug, Clone, PartialEq)]
@@ -245,67 +238,12 @@ fn find_progress_files(runs: &Path) -> Result<Vec<PathBuf>, ReportError> {
 
 /// One run's trace and final measures from its `progress.csv`, sampled at `grid`.
 fn read_folder(folder: &Path, meta: Meta, grid: &SampleGrid) -> Result<RunFolder, LogError> {
-    let path = folder.join(logs::PROGRESS_FILE);
-    let invalid = |message: String| LogError::Invalid {
-        path: path.clone(),
-        what: "progress.csv",
-        message,
+    let read = logs::read_measures_at(folder, &grid.evaluations)?;
+    let trace = Trace {
+        coverage: read.at.iter().map(|m| m.coverage).collect(),
+        precision: read.at.iter().map(|m| m.precision).collect(),
     };
-    let mut reader = csv::ReaderBuilder::new()
-        .trim(csv::Trim::All)
-        .from_path(&path)
-        .map_err(|e| invalid(e.to_string()))?;
-    let headers = reader
-        .headers()
-        .map_err(|e| invalid(e.to_string()))?
-        .clone();
-    let samples = &grid.evaluations;
-    let mut trace = Trace {
-        coverage: Vec::with_capacity(samples.len()),
-        precision: Vec::with_capacity(samples.len()),
-    };
-    // The map before the first evaluation is empty.
-    let mut last = FinalMeasures {
-        evaluations: 0,
-        coverage: 0.0,
-        precision: 0.0,
-        reliability: 0.0,
-        qd_score: 0.0,
-    };
-    let mut record = csv::StringRecord::new();
-    let mut rows = 0u64;
-    while reader
-        .read_record(&mut record)
-        .map_err(|e| invalid(e.to_string()))?
-    {
-        rows += 1;
-        let row: ProgressRow = record
-            .deserialize(Some(&headers))
-            .map_err(|e| invalid(logs::row_error(&e, &headers, &record)))?;
-        // Samples before this evaluation see the map as it was after the previous row.
-        while trace.coverage.len() < samples.len() && samples[trace.coverage.len()] < row.evaluation
-        {
-            trace.coverage.push(last.coverage);
-            trace.precision.push(last.precision);
-        }
-        let measures = [row.coverage, row.precision, row.reliability, row.qd_score];
-        if measures.iter().any(|v| !v.is_finite()) {
-            return Err(invalid(format!("row {rows}: a measure is not finite")));
-        }
-        last = FinalMeasures {
-            evaluations: row.evaluation,
-            coverage: row.coverage,
-            precision: row.precision,
-            reliability: row.reliability,
-            qd_score: row.qd_score,
-        };
-    }
-    if rows == 0 {
-        return Err(invalid("it has no rows".into()));
-    }
-    // Samples at or after the last evaluation: the final map carries forward.
-    trace.coverage.resize(samples.len(), last.coverage);
-    trace.precision.resize(samples.len(), last.precision);
+    let last = read.last;
     Ok(RunFolder {
         path: folder.to_path_buf(),
         meta,

@@ -36,6 +36,7 @@
 //! insufficient data too, whatever the counts.
 
 pub mod bootstrap;
+pub mod budget;
 pub mod cliff;
 mod effects_file;
 pub mod order;
