@@ -417,3 +417,38 @@ fn write_a_paper_shaped_fixture_for_viewing() {
     let summary = report::write_report(dir).unwrap();
     eprintln!("wrote {}", summary.index.display());
 }
+
+#[test]
+fn a_budget_analysis_adds_one_figure_per_parameter_and_its_verdicts() {
+    let tmp = tempfile::tempdir().unwrap();
+    write_sweep(tmp.path(), &Grid::small());
+    let dir = tmp.path().to_str().unwrap();
+    let o = gaitmap(&["analyze", dir, "--at", "7,100,final", "--resamples", "199"]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let summary =
+        report::write_report_with(tmp.path(), &report::ReportOptions::with_media(false)).unwrap();
+    let budget: Vec<&str> = summary
+        .figures
+        .iter()
+        .filter(|f| f.kind == FigureKind::Budget)
+        .map(|f| f.stem.as_str())
+        .collect();
+    // Resolution, σ, selection, bounds and the operators all have two values or more.
+    assert_eq!(
+        budget,
+        [
+            "budget-resolution",
+            "budget-sigma",
+            "budget-selection",
+            "budget-bounds",
+            "budget-mutation"
+        ]
+    );
+    let html = assert_page_is_complete(&tmp.path().join("report"));
+    assert!(html.contains("id=\"budget\""));
+    assert!(html.contains("budget-sigma.png"));
+    assert!(
+        html.contains("after 7, 100, final evaluations"),
+        "the marks, in order"
+    );
+}

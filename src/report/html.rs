@@ -25,6 +25,8 @@ pub struct Page<'a> {
     pub media: &'a Media,
     /// The sweep against the paper's Table III and robot3's box plots.
     pub paper: &'a PaperComparison,
+    /// The rows of `effects-at.csv`, empty when there is none.
+    pub budget: &'a [crate::stats::budget::BudgetEffectRow],
 }
 
 /// Escapes text for HTML content and attribute values.
@@ -147,6 +149,7 @@ pub fn render_page(page: &Page) -> String {
         },
     );
     effects_section(&mut h, page);
+    budget_section(&mut h, page);
     paper_section(&mut h, page.paper);
     maps_section(&mut h, page);
     runs_section(&mut h, data);
@@ -434,6 +437,37 @@ fn effects_section(h: &mut String, page: &Page) {
         }) {
             figure(h, f);
         }
+    }
+}
+
+/// Effects over the budget: the figures of `effects-at.csv` and the verdicts that change.
+fn budget_section(h: &mut String, page: &Page) {
+    if page.budget.is_empty() {
+        return;
+    }
+    let _ = writeln!(h, "<h2 id=\"budget\">Effects over the budget</h2>");
+    let _ = writeln!(
+        h,
+        "<p class=\"note\">The Pareto deltas of the tables above, computed from the maps \
+         the runs had after each number of evaluations (<code>effects-at.csv</code>, made by \
+         <code>gaitmap analyze DIR --at …</code>; every measure is in the file). A run that \
+         ended before a mark counts with its final map.</p>"
+    );
+    let changes: Vec<_> = crate::stats::budget::verdict_changes_in(page.budget)
+        .into_iter()
+        .filter(|c| c.measure == Measure::Pareto)
+        .collect();
+    if changes.is_empty() {
+        h.push_str("<p>Every Pareto verdict holds from the first mark to the last.</p>\n");
+    } else {
+        h.push_str("<p>Where a Pareto verdict changes:</p>\n<ul>\n");
+        for c in &changes {
+            let _ = writeln!(h, "<li>{}</li>", escape(&c.sentence()));
+        }
+        h.push_str("</ul>\n");
+    }
+    for f in page.figures.iter().filter(|f| f.kind == FigureKind::Budget) {
+        figure(h, f);
     }
 }
 

@@ -112,7 +112,14 @@ pub fn write_report_with(
         path: out.clone(),
         source,
     })?;
-    let figures = figures::write_figures(&data, &analysis, &out)?;
+    // The budget analysis, when `gaitmap analyze --at` has made one.
+    let budget_path = dir.join(crate::stats::budget::EFFECTS_AT_FILE);
+    let budget = if budget_path.is_file() {
+        crate::stats::budget::read_effects_at(&budget_path)?
+    } else {
+        Vec::new()
+    };
+    let figures = figures::write_figures(&data, &analysis, &budget, &out)?;
     let summary_rows = crate::logs::read_summary(&dir.join(crate::logs::SUMMARY_FILE))
         .map_err(StatsError::from)?;
     let source_text = match &source {
@@ -144,6 +151,7 @@ pub fn write_report_with(
         figures: &figures,
         media: &media,
         paper: &paper,
+        budget: &budget,
     });
     let index = out.join(INDEX_FILE);
     crate::fsutil::write_atomically(&index, page.as_bytes()).map_err(|source| {

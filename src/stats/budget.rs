@@ -13,7 +13,7 @@ use std::path::Path;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
-use super::{Analysis, AnalyzeOptions, Comparison, Measure, Parameter, RunSummary, StatsError};
+use super::{Analysis, AnalyzeOptions, Measure, Parameter, RunSummary, StatsError};
 use crate::logs::{self, SummaryRow, format};
 
 /// Where the budget analysis is written.
@@ -137,24 +137,68 @@ impl VerdictChange {
     }
 }
 
-fn change(before: &Comparison, after: &Comparison) -> Option<Change> {
+/// How the verdict (delta, significant) `before` differs from `after`, if it does.
+fn change(before: (f64, bool), after: (f64, bool)) -> Option<Change> {
     // Group averages of exactly cancelling deltas can leave rounding noise (±1e-17).
-    let sign = |c: &Comparison| {
-        if c.delta > 1e-9 {
+    let sign = |d: f64| {
+        if d > 1e-9 {
             1
-        } else if c.delta < -1e-9 {
+        } else if d < -1e-9 {
             -1
         } else {
             0
         }
     };
-    match (before.significant, after.significant) {
-        (true, true) if sign(before) != sign(after) => Some(Change::Reversed),
+    let (s0, s1) = (sign(before.0), sign(after.0));
+    match (before.1, after.1) {
+        (true, true) if s0 != s1 => Some(Change::Reversed),
         (false, true) => Some(Change::GainedSignificance),
         (true, false) => Some(Change::LostSignificance),
-        (false, false) if sign(before) * sign(after) < 0 => Some(Change::SignFlip),
+        (false, false) if s0 * s1 < 0 => Some(Change::SignFlip),
         _ => None,
     }
+}
+
+/// The verdict changes between consecutive marks in the rows of `effects-at.csv` (the
+/// marks in the order the file lists them).
+pub fn verdict_changes_in(rows: &[BudgetEffectRow]) -> Vec<VerdictChange> {
+    let mut marks: Vec<&str> = Vec::new();
+    for r in rows {
+        if !marks.contains(&r.at.as_str()) {
+            marks.push(&r.at);
+        }
+    }
+    let mut series: BTreeMap<(Parameter, Measure, &str, &str), Vec<(usize, &BudgetEffectRow)>> =
+        BTreeMap::new();
+    for r in rows {
+        let k = marks.iter().position(|m| *m == r.at).expect("listed");
+        series
+            .entry((r.parameter, r.measure, &r.a, &r.b))
+            .or_default()
+            .push((k, r));
+    }
+    let mut out = Vec::new();
+    for ((parameter, measure, a, b), points) in series {
+        for w in points.windows(2) {
+            let ((k0, r0), (k1, r1)) = (w[0], w[1]);
+            let (Ok(m0), Ok(m1)) = (marks[k0].parse::<Mark>(), marks[k1].parse::<Mark>()) else {
+                continue;
+            };
+            if let Some(change) = change((r0.delta, r0.significant), (r1.delta, r1.significant)) {
+                out.push(VerdictChange {
+                    parameter,
+                    measure,
+                    a: a.to_string(),
+                    b: b.to_string(),
+                    from: (m0, r0.delta),
+                    to: (m1, r1.delta),
+                    change,
+                });
+            }
+        }
+    }
+    out.sort_by_key(|c| (c.from.0, c.parameter, c.measure));
+    out
 }
 
 /// The verdicts of `analyses` (one per mark) that change from one mark to the next.
@@ -168,7 +212,10 @@ pub fn verdict_changes(marks: &[Mark], analyses: &[Analysis]) -> Vec<VerdictChan
             else {
                 continue;
             };
-            if let Some(change) = change(before, after) {
+            if let Some(change) = change(
+                (before.delta, before.significant),
+                (after.delta, after.significant),
+            ) {
                 out.push(VerdictChange {
                     parameter: before.parameter,
                     measure: before.measure,
@@ -428,7 +475,6 @@ pub fn render_markdown(b: &BudgetAnalysis) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::stats::bootstrap::Interval;
 
     #[test]
     fn marks_parse_sorted_with_final_last() {
@@ -441,31 +487,9 @@ mod tests {
         }
     }
 
-    fn comparison(delta: f64, significant: bool) -> Comparison {
-        Comparison {
-            parameter: Parameter::Sigma,
-            a: "0.4".into(),
-            b: "0.1".into(),
-            measure: Measure::Pareto,
-            delta,
-            interval: Interval {
-                low: delta - 0.1,
-                high: delta + 0.1,
-                q25: delta,
-                q75: delta,
-            },
-            significant,
-            groups: 1,
-            n_a: 3,
-            n_b: 3,
-            fewest_runs_per_arm: 3,
-            insufficient_data: None,
-        }
-    }
-
     #[test]
     fn changes_are_classified() {
-        let c = |d, s| comparison(d, s);
+        let c = |d: f64, s: bool| (d, s);
         assert_eq!(
             change(&c(0.3, true), &c(-0.3, true)),
             Some(Change::Reversed)

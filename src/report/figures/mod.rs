@@ -6,6 +6,7 @@
 //! alphabetically), the same in every figure.
 
 pub mod boxplots;
+pub mod budget;
 pub mod coverage_precision;
 pub mod effects;
 pub mod heatmap;
@@ -20,8 +21,10 @@ use super::ReportError;
 use super::attainment::{Point, median_attainment_surface};
 use super::data::{self, RunFolder, SweepData};
 use super::plot::{self, Plot};
+use crate::stats::budget::BudgetEffectRow;
 use crate::stats::{Analysis, Measure, Parameter, RunSummary};
 use boxplots::{BoxGroup, BoxPlots, BoxSection};
+use budget::{BudgetEffects, BudgetLine, BudgetPoint};
 use coverage_precision::{CoveragePrecision, CpGroup, CpPanel};
 use effects::{EffectIntervals, IntervalLine, IntervalRow, IntervalSection};
 use heatmap::ArchiveHeatMap;
@@ -33,6 +36,8 @@ pub enum FigureKind {
     CoveragePrecision,
     EffectSizes,
     Archive,
+    /// Pareto deltas over the budget (from `effects-at.csv`).
+    Budget,
 }
 
 /// A figure written as `stem.svg` and `stem.png`.
@@ -90,6 +95,7 @@ enum Figure {
     CoveragePrecision(CoveragePrecision),
     EffectSizes(EffectIntervals),
     Archive(ArchiveHeatMap),
+    Budget(BudgetEffects),
 }
 
 impl Figure {
@@ -99,6 +105,7 @@ impl Figure {
             Figure::CoveragePrecision(p) => p.size(),
             Figure::EffectSizes(p) => p.size(),
             Figure::Archive(p) => p.size(),
+            Figure::Budget(p) => p.size(),
         }
     }
 }
@@ -107,6 +114,7 @@ impl Figure {
 pub fn write_figures(
     data: &SweepData,
     analysis: &Analysis,
+    budget: &[BudgetEffectRow],
     out: &Path,
 ) -> Result<Vec<FigureFile>, ReportError> {
     let mut figures: Vec<(FigureFile, Figure)> = Vec::new();
@@ -186,6 +194,28 @@ pub fn write_figures(
         }
     }
 
+    for plot in budget_effects(budget) {
+        let stem = format!("budget-{}", plot.0.name());
+        let plot = plot.1;
+        figures.push((
+            FigureFile {
+                kind: FigureKind::Budget,
+                stem,
+                caption: format!(
+                    "{}: each pair's Pareto delta d_ab and its {} % interval after {} \
+                     evaluations (effects-at.csv, gaitmap analyze --at). Filled: \
+                     significant; hollow: not; grey: insufficient data.",
+                    plot.parameter,
+                    (plot.confidence * 1000.0).round() / 10.0,
+                    plot.marks.join(", ")
+                ),
+                size: (0, 0),
+                map: None,
+            },
+            Figure::Budget(plot),
+        ));
+    }
+
     for robot in &robots {
         let Some(best) = best_run(&data.folders, robot) else {
             continue;
@@ -237,6 +267,7 @@ pub fn write_figures(
             Figure::CoveragePrecision(p) => plot::render(p, out, &file.stem),
             Figure::EffectSizes(p) => plot::render(p, out, &file.stem),
             Figure::Archive(p) => plot::render(p, out, &file.stem),
+            Figure::Budget(p) => plot::render(p, out, &file.stem),
         })
         .collect::<Result<Vec<()>, ReportError>>()?;
     Ok(figures
@@ -494,4 +525,67 @@ mod tests {
         assert_eq!(v, ["0.05", "0.10", "0.4", "0.8", "all-hard", "some-soft"]);
         assert_eq!(file_safe("robot 2/x"), "robot_2_x");
     }
+}
+
+/// One figure per parameter from the Pareto rows of `effects-at.csv`: each pair's delta at
+/// each mark, the marks in the file's order.
+fn budget_effects(rows: &[BudgetEffectRow]) -> Vec<(Parameter, BudgetEffects)> {
+    let pareto: Vec<&BudgetEffectRow> = rows
+        .iter()
+        .filter(|r| r.measure == Measure::Pareto)
+        .collect();
+    let mut marks: Vec<String> = Vec::new();
+    for r in &pareto {
+        if !marks.contains(&r.at) {
+            marks.push(r.at.clone());
+        }
+    }
+    Parameter::ALL
+        .into_iter()
+        .filter_map(|parameter| {
+            let mut pairs: Vec<(String, String)> = Vec::new();
+            for r in pareto.iter().filter(|r| r.parameter == parameter) {
+                if !pairs.contains(&(r.a.clone(), r.b.clone())) {
+                    pairs.push((r.a.clone(), r.b.clone()));
+                }
+            }
+            if pairs.is_empty() {
+                return None;
+            }
+            let lines = pairs
+                .iter()
+                .map(|(a, b)| BudgetLine {
+                    label: format!("{a} vs {b}"),
+                    points: marks
+                        .iter()
+                        .map(|m| {
+                            pareto
+                                .iter()
+                                .find(|r| {
+                                    r.parameter == parameter && &r.a == a && &r.b == b && &r.at == m
+                                })
+                                .map(|r| BudgetPoint {
+                                    delta: r.delta,
+                                    low: r.ci_low,
+                                    high: r.ci_high,
+                                    significant: r.significant,
+                                    insufficient_data: r.insufficient_data.is_some(),
+                                })
+                        })
+                        .collect(),
+                })
+                .collect();
+            let confidence = pareto.first().map_or(0.99, |r| r.confidence);
+            Some((
+                parameter,
+                BudgetEffects {
+                    parameter: parameter.title().to_string(),
+                    grouping: format!("grouped by {}", parameter.grouping()),
+                    marks: marks.clone(),
+                    confidence,
+                    lines,
+                },
+            ))
+        })
+        .collect()
 }
