@@ -12,6 +12,12 @@ pub enum ShardError {
     NoSlurmCount,
     #[error("SLURM_ARRAY_TASK_ID {id} is below SLURM_ARRAY_TASK_MIN {min}")]
     BelowMin { id: usize, min: usize },
+    /// `sbatch --array=3 …` (a task submitted again on its own) is an array of one task,
+    /// which Slurm's variables would make the whole sweep.
+    #[error(
+        "SLURM_ARRAY_TASK_ID {id} is the only task of its array (a task submitted again on its own?), which would make it the whole sweep: give its share with --shard {id}/N, N the task count of the original array"
+    )]
+    LoneTask { id: usize },
     #[error(
         "JOB_COMPLETION_INDEX is set: give the number of shards in GAITMAP_SHARD_COUNT or use --shard i/n"
     )]
@@ -79,6 +85,9 @@ impl Shard {
         let (index, count, variables) = if let Some(id) = number("SLURM_ARRAY_TASK_ID")? {
             let count = number("SLURM_ARRAY_TASK_COUNT")?.ok_or(ShardError::NoSlurmCount)?;
             let min = number("SLURM_ARRAY_TASK_MIN")?.unwrap_or(0);
+            if count == 1 && id != 0 {
+                return Err(ShardError::LoneTask { id });
+            }
             let index = id
                 .checked_sub(min)
                 .ok_or(ShardError::BelowMin { id, min })?;
@@ -168,6 +177,15 @@ mod tests {
             Some(Shard { index: 0, count: 3 })
         );
         assert!(Shard::from_env(env(&[("JOB_COMPLETION_INDEX", "0")])).is_err());
+        // Task 2 submitted again alone (`sbatch --array=2`): not the whole sweep.
+        let err = Shard::from_env(env(&[
+            ("SLURM_ARRAY_TASK_ID", "2"),
+            ("SLURM_ARRAY_TASK_MIN", "2"),
+            ("SLURM_ARRAY_TASK_COUNT", "1"),
+        ]))
+        .unwrap_err();
+        assert_eq!(err, ShardError::LoneTask { id: 2 });
+        assert!(err.to_string().contains("--shard 2/N"), "{err}");
         assert!(
             Shard::from_env(env(&[
                 ("SLURM_ARRAY_TASK_ID", "3"),
