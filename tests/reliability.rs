@@ -253,6 +253,87 @@ fn a_run_held_by_a_live_process_is_skipped_and_left_alone() {
     assert!(!held.join("claim.json").exists());
 }
 
+/// A job array's task submitted twice: each copy leaves the other's runs alone, but
+/// a task must not fail for it (the merge waits `afterok` on every task), so a shard
+/// waits for the live holder and then checks or makes the run. Before, it exited 1 and
+/// the merge never ran.
+#[test]
+fn a_shard_waits_for_a_run_held_by_a_live_process() {
+    let tmp = tempfile::tempdir().unwrap();
+    let config = write_config(tmp.path(), "tiny.toml", TINY);
+    let out = tmp.path().join("out");
+    let runs = plan(&self::config(TINY));
+    let settings = self::config(TINY).run_settings();
+    // Shard 1/2 holds runs 1, 3, 5, 7; run 3 is held by a live process of ours.
+    let mut holder = Command::new("sleep").arg("600").spawn().unwrap();
+    let held = run_dir(&out, &runs[3]);
+    std::fs::create_dir_all(&held).unwrap();
+    let host = gaitmap::provenance::host_name();
+    let claim = format!(
+        "{{\"host\": \"{host}\", \"pid\": {}, \"started\": \"2024-01-01T00:00:00Z\", \
+         \"heartbeat_unix_s\": {}, \"token\": \"other\"}}\n",
+        holder.id(),
+        gaitmap::provenance::unix_time_s()
+    );
+    std::fs::write(held.join("claim.json"), &claim).unwrap();
+    std::fs::write(held.join("progress.csv"), "someone else's").unwrap();
+    let mut shard = Command::new(BIN)
+        .args([
+            "sweep",
+            "--quiet",
+            "--no-media",
+            "--threads",
+            "1",
+            "--shard",
+            "1/2",
+        ])
+        .arg("--config")
+        .arg(&config)
+        .arg("--out")
+        .arg(&out)
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    // Its other runs get finished (an outcome, not a time) ...
+    let finished = |i: usize| {
+        matches!(
+            Done::read_valid(&run_dir(&out, &runs[i]), &runs[i], &settings),
+            Completion::Finished(_)
+        )
+    };
+    while ![1, 5, 7].into_iter().all(finished) {
+        std::thread::sleep(std::time::Duration::from_millis(50));
+    }
+    // ... while the held one is left alone and the shard does not end.
+    assert_eq!(
+        std::fs::read_to_string(held.join("progress.csv")).unwrap(),
+        "someone else's"
+    );
+    assert!(shard.try_wait().unwrap().is_none(), "the shard waits");
+    // The holder dies without finishing: its claim is taken over and the run made.
+    holder.kill().unwrap();
+    holder.wait().unwrap();
+    let o = ok(shard.wait_with_output().unwrap());
+    let err = stderr(&o);
+    assert!(
+        err.contains(&format!(
+            "waiting for {}: held by {host} pid {} since",
+            runs[3].name(),
+            holder.id()
+        )),
+        "{err}"
+    );
+    assert_eq!(err.lines().count(), 1, "one line: {err}");
+    assert!(
+        String::from_utf8_lossy(&o.stdout).contains("shard 1/2: 4 runs finished"),
+        "{}",
+        String::from_utf8_lossy(&o.stdout)
+    );
+    assert!(finished(3));
+    assert!(!held.join("claim.json").exists());
+}
+
 #[test]
 fn a_same_size_change_is_found_by_resume_and_merge() {
     let tmp = tempfile::tempdir().unwrap();

@@ -200,13 +200,19 @@ impl Progress {
             SweepEvent::RunSkipped { run, why, .. } => {
                 say(format!("skipped {}: {why}", run.name()));
             }
+            SweepEvent::RunWaiting { run, why } => {
+                return say(format!(
+                    "waiting for {}: {why}; it is checked when released",
+                    run.name()
+                ));
+            }
             _ => {}
         }
         if self.quiet {
             return;
         }
         match event {
-            SweepEvent::RunDamaged { .. } => {}
+            SweepEvent::RunDamaged { .. } | SweepEvent::RunWaiting { .. } => {}
             SweepEvent::Started { runs, evaluations } => {
                 self.total.store(evaluations, Ordering::Relaxed);
                 self.runs_total.store(runs, Ordering::Relaxed);

@@ -131,6 +131,9 @@ pub enum SweepEvent<'a> {
     },
     /// A finished run's files disagree with its marker: it is redone. `why` says what.
     RunDamaged { run: &'a RunSpec, why: &'a str },
+    /// A shard waits for another live process to release this run (then checks or makes
+    /// it); `why` is one line naming the holder.
+    RunWaiting { run: &'a RunSpec, why: &'a str },
     /// A run was not made here: another process holds it, or finished it meanwhile.
     /// `why` is one line naming the holder.
     RunSkipped {
@@ -280,54 +283,83 @@ pub fn execute(
             message: e.to_string(),
         })?;
     let claims = Claims::start();
-    let results: Vec<Worked> = pool.install(|| {
+    let attempt = |i: usize| -> Worked {
+        let spec = &prepared.runs[i];
+        let (robot, model) = &prepared.robots[&spec.robot];
+        let dir = run_dir(out, spec);
+        make_run(spec, &settings, &dir, &claims, &|claim| {
+            claim.clear_folder().map_err(|source| WorkError::Clear {
+                path: dir.clone(),
+                source,
+            })?;
+            Ok(run::run_in_dir(
+                spec,
+                &settings,
+                robot,
+                model.clone(),
+                &dir,
+                &|_| on_event(SweepEvent::Evaluation),
+            )?)
+        })
+    };
+    let report_outcome = |spec: &RunSpec, result: &Worked| match result {
+        Worked::Made(d) => on_event(SweepEvent::RunEnded {
+            run: spec,
+            failed: false,
+            unused_evaluations: budget.saturating_sub(d.evaluations),
+        }),
+        Worked::Failed(_) => on_event(SweepEvent::RunEnded {
+            run: spec,
+            failed: true,
+            unused_evaluations: 0,
+        }),
+        Worked::Held(why) => on_event(SweepEvent::RunSkipped {
+            run: spec,
+            why,
+            unused_evaluations: budget,
+        }),
+        Worked::FinishedMeanwhile => on_event(SweepEvent::RunSkipped {
+            run: spec,
+            why: "finished by another process meanwhile",
+            unused_evaluations: budget,
+        }),
+    };
+    // A shard waits for runs another live process holds (below), so those are not
+    // reported as skipped yet.
+    let waits = options.shard.is_some();
+    let mut results: Vec<Worked> = pool.install(|| {
         prepared
             .pending
             .par_iter()
             .map(|&i| {
-                let spec = &prepared.runs[i];
-                let (robot, model) = &prepared.robots[&spec.robot];
-                let dir = run_dir(out, spec);
-                let result = make_run(spec, &settings, &dir, &claims, &|claim| {
-                    claim.clear_folder().map_err(|source| WorkError::Clear {
-                        path: dir.clone(),
-                        source,
-                    })?;
-                    Ok(run::run_in_dir(
-                        spec,
-                        &settings,
-                        robot,
-                        model.clone(),
-                        &dir,
-                        &|_| on_event(SweepEvent::Evaluation),
-                    )?)
-                });
-                match &result {
-                    Worked::Made(d) => on_event(SweepEvent::RunEnded {
-                        run: spec,
-                        failed: false,
-                        unused_evaluations: budget.saturating_sub(d.evaluations),
-                    }),
-                    Worked::Failed(_) => on_event(SweepEvent::RunEnded {
-                        run: spec,
-                        failed: true,
-                        unused_evaluations: 0,
-                    }),
-                    Worked::Held(why) => on_event(SweepEvent::RunSkipped {
-                        run: spec,
-                        why,
-                        unused_evaluations: budget,
-                    }),
-                    Worked::FinishedMeanwhile => on_event(SweepEvent::RunSkipped {
-                        run: spec,
-                        why: "finished by another process meanwhile",
-                        unused_evaluations: budget,
-                    }),
+                let result = attempt(i);
+                if !(waits && matches!(result, Worked::Held(_))) {
+                    report_outcome(&prepared.runs[i], &result);
                 }
                 result
             })
             .collect()
     });
+    if waits {
+        // A job array's task is judged by its exit status (the merge waits `afterok`
+        // on all of them), so a task must not fail a share another live copy of it (the
+        // same task submitted twice, or requeued while the old one still runs) is
+        // finishing. It waits for that copy to release each run, then checks its
+        // done.json like any finished run, or makes the run if the copy gave up (or
+        // died: its claim goes stale after `claim::STALE_AFTER` and is taken over).
+        for (k, &i) in prepared.pending.iter().enumerate() {
+            let spec = &prepared.runs[i];
+            let Worked::Held(why) = &results[k] else {
+                continue;
+            };
+            on_event(SweepEvent::RunWaiting { run: spec, why });
+            while matches!(results[k], Worked::Held(_)) {
+                std::thread::sleep(HELD_POLL);
+                results[k] = pool.install(|| attempt(i));
+            }
+            report_outcome(spec, &results[k]);
+        }
+    }
     drop(claims);
     let made = results
         .iter()
@@ -407,6 +439,9 @@ pub fn execute(
         wall_s: clock.elapsed().as_secs_f64(),
     })
 }
+
+/// How often a shard looks whether a run held by another process has been released.
+const HELD_POLL: std::time::Duration = std::time::Duration::from_secs(1);
 
 /// What became of one pending run.
 enum Worked {
