@@ -168,8 +168,8 @@ pub fn verdict_changes_in(rows: &[BudgetEffectRow]) -> Vec<VerdictChange> {
             marks.push(&r.at);
         }
     }
-    let mut series: BTreeMap<(Parameter, Measure, &str, &str), Vec<(usize, &BudgetEffectRow)>> =
-        BTreeMap::new();
+    type Pair<'a> = (Parameter, Measure, &'a str, &'a str);
+    let mut series: BTreeMap<Pair, Vec<(usize, &BudgetEffectRow)>> = BTreeMap::new();
     for r in rows {
         let k = marks.iter().position(|m| *m == r.at).expect("listed");
         series
@@ -490,26 +490,23 @@ mod tests {
     #[test]
     fn changes_are_classified() {
         let c = |d: f64, s: bool| (d, s);
+        assert_eq!(change(c(0.3, true), c(-0.3, true)), Some(Change::Reversed));
         assert_eq!(
-            change(&c(0.3, true), &c(-0.3, true)),
-            Some(Change::Reversed)
-        );
-        assert_eq!(
-            change(&c(0.05, false), &c(-0.02, false)),
+            change(c(0.05, false), c(-0.02, false)),
             Some(Change::SignFlip)
         );
         assert_eq!(
-            change(&c(0.05, false), &c(0.4, true)),
+            change(c(0.05, false), c(0.4, true)),
             Some(Change::GainedSignificance)
         );
         assert_eq!(
-            change(&c(0.4, true), &c(0.05, false)),
+            change(c(0.4, true), c(0.05, false)),
             Some(Change::LostSignificance)
         );
-        assert_eq!(change(&c(0.4, true), &c(0.2, true)), None);
-        assert_eq!(change(&c(0.0, false), &c(-0.1, false)), None);
+        assert_eq!(change(c(0.4, true), c(0.2, true)), None);
+        assert_eq!(change(c(0.0, false), c(-0.1, false)), None);
         assert_eq!(
-            change(&c(-1e-17, false), &c(0.1, false)),
+            change(c(-1e-17, false), c(0.1, false)),
             None,
             "rounding noise"
         );

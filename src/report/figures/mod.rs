@@ -511,22 +511,6 @@ fn effect_intervals(analysis: &Analysis, measure: Measure) -> Option<EffectInter
     })
 }
 
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn values_are_in_table_order() {
-        let mut v: Vec<String> = ["0.8", "0.05", "some-soft", "0.4", "all-hard", "0.10"]
-            .iter()
-            .map(|s| s.to_string())
-            .collect();
-        crate::stats::sort_values(&mut v);
-        assert_eq!(v, ["0.05", "0.10", "0.4", "0.8", "all-hard", "some-soft"]);
-        assert_eq!(file_safe("robot 2/x"), "robot_2_x");
-    }
-}
-
 /// One figure per parameter from the Pareto rows of `effects-at.csv`: each pair's delta at
 /// each mark, the marks in the file's order.
 fn budget_effects(rows: &[BudgetEffectRow]) -> Vec<(Parameter, BudgetEffects)> {
@@ -588,4 +572,20 @@ fn budget_effects(rows: &[BudgetEffectRow]) -> Vec<(Parameter, BudgetEffects)> {
             ))
         })
         .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn values_are_in_table_order() {
+        let mut v: Vec<String> = ["0.8", "0.05", "some-soft", "0.4", "all-hard", "0.10"]
+            .iter()
+            .map(|s| s.to_string())
+            .collect();
+        crate::stats::sort_values(&mut v);
+        assert_eq!(v, ["0.05", "0.10", "0.4", "0.8", "all-hard", "some-soft"]);
+        assert_eq!(file_safe("robot 2/x"), "robot_2_x");
+    }
 }
