@@ -287,7 +287,9 @@ fn measure_of(run: &RunSummary, m: Measure) -> f64 {
         Measure::Coverage => run.coverage,
         Measure::Reliability => run.reliability,
         Measure::Precision => run.precision,
-        Measure::Pareto => unreachable!("the box plots have no Pareto panel"),
+        Measure::Pareto | Measure::NormalisedPrecision | Measure::GlobalReliability => {
+            unreachable!("the box plots show the paper's three measures")
+        }
     }
 }
 

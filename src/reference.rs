@@ -437,7 +437,9 @@ mod tests {
                 Measure::Precision => {
                     assert!(0.0 < b.whisker_low && b.whisker_high < 20.0, "{what}")
                 }
-                Measure::Pareto => panic!("{what}: the figure has no Pareto panel"),
+                Measure::Pareto | Measure::NormalisedPrecision | Measure::GlobalReliability => {
+                    panic!("{what}: the figure has only the paper's three measures")
+                }
             }
             assert!(
                 b.source.contains("fig:boxes") && b.source.contains(" pt"),

@@ -12,7 +12,8 @@ use crate::stats::{self, AnalyzeOptions};
     gaitmap analyze runs/paper\n  \
     gaitmap analyze runs/paper --resamples 999 --seed 7      # quick look\n  \
     gaitmap analyze runs/paper --confidence 0.95\n  \
-    gaitmap analyze runs/paper --at 350,1250,5000,final     # the tables after each budget")]
+    gaitmap analyze runs/paper --at 350,1250,5000,final     # the tables after each budget\n  \
+    gaitmap analyze runs/paper --normalised                 # + Mouret & Clune's measures")]
 pub struct Args {
     /// Sweep folder holding summary.csv, e.g. runs/paper; the tables are written there too
     pub dir: PathBuf,
@@ -41,6 +42,12 @@ pub struct Args {
     /// that change, e.g. --at 350,1250,5000,final
     #[arg(long, value_name = "LIST")]
     pub at: Option<String>,
+
+    /// Also compare Mouret & Clune's (2015) normalised measures, normalised_precision and
+    /// global_reliability: each cell scaled by the best fitness any run of the robot and
+    /// resolution found there (read from every run's archive.csv)
+    #[arg(long)]
+    pub normalised: bool,
 }
 
 pub fn run(args: &Args) -> anyhow::Result<()> {
@@ -71,7 +78,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         return Ok(());
     }
     // StatsError messages already name the file and the problem.
-    let analysis = stats::analyze_dir(&args.dir, &options)?;
+    let analysis = stats::analyze_dir_with(&args.dir, &options, args.normalised)?;
     print!("{}", stats::render_markdown(&analysis));
     if analysis.tables.is_empty() {
         eprintln!("note: {}", stats::table::no_tables_reason(&analysis));

@@ -418,7 +418,7 @@ fn effects_section(h: &mut String, page: &Page) {
             escape(&crate::stats::table::no_tables_reason(a))
         );
     }
-    for measure in Measure::ALL {
+    for measure in Measure::EVERY {
         let tables: Vec<&EffectTable> = a.tables.iter().filter(|t| t.measure == measure).collect();
         if tables.is_empty() {
             continue;

@@ -149,6 +149,7 @@ mod tests {
                 precision: 3.0 - f64::from(resolution) * 0.2 + (x * 0.7).sin() * 0.1,
                 coverage: 0.3 + (x * 1.3).cos() * 0.1,
                 reliability: 0.0,
+                normalised: None,
             });
         }
         let options = AnalyzeOptions {

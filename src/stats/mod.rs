@@ -39,6 +39,7 @@ pub mod bootstrap;
 pub mod budget;
 pub mod cliff;
 mod effects_file;
+pub mod normalised;
 pub mod order;
 mod parameter;
 mod stratify;
@@ -263,7 +264,22 @@ pub const OUTPUT_FILES: [&str; 3] = ["effects.csv", "effects.md", "effects.tex"]
 /// `dir/effects.tex`, each atomically (temporary file, then rename). The sweep calls this
 /// at its end; `gaitmap analyze` is a thin wrapper.
 pub fn analyze_dir(dir: &Path, options: &AnalyzeOptions) -> Result<Analysis, StatsError> {
-    let runs = read_summary(&dir.join(crate::logs::SUMMARY_FILE))?;
+    analyze_dir_with(dir, options, false)
+}
+
+/// [`analyze_dir`], with Mouret & Clune's normalised measures as extra tables when
+/// `normalised` (read from every run's `archive.csv`, [`normalised`]).
+pub fn analyze_dir_with(
+    dir: &Path,
+    options: &AnalyzeOptions,
+    normalised: bool,
+) -> Result<Analysis, StatsError> {
+    let path = dir.join(crate::logs::SUMMARY_FILE);
+    let mut runs = read_summary(&path)?;
+    if normalised {
+        let rows = crate::logs::read_summary(&path)?;
+        normalised::attach(dir, &rows, &mut runs)?;
+    }
     let analysis = analyze(&runs, options)?;
     let csv = render_csv(&analysis);
     let outputs = [csv, render_markdown(&analysis), render_latex(&analysis)];
@@ -303,6 +319,7 @@ mod tests {
             precision: p,
             coverage: c,
             reliability: p * c,
+            normalised: None,
         }
     }
 

@@ -104,15 +104,37 @@ pub enum Measure {
     Precision,
     Coverage,
     Reliability,
+    /// Mouret & Clune (2015): the mean over the run's filled cells of its elite's fitness
+    /// divided by the best fitness any run of the robot and resolution found in that cell
+    /// (not the paper's precision; [`super::normalised`]).
+    #[serde(rename = "normalised_precision")]
+    NormalisedPrecision,
+    /// Mouret & Clune (2015): the same ratios summed and divided by the number of cells any
+    /// run of the robot and resolution filled (not the paper's reliability).
+    #[serde(rename = "global_reliability")]
+    GlobalReliability,
 }
 
 impl Measure {
-    /// In the order of the tables; also the order of the bootstrap kernels.
+    /// The paper's measures, in the order of the tables.
     pub const ALL: [Measure; 4] = [
         Measure::Pareto,
         Measure::Precision,
         Measure::Coverage,
         Measure::Reliability,
+    ];
+
+    /// Mouret & Clune's normalised measures, analysed when every run has them.
+    pub const NORMALISED: [Measure; 2] = [Measure::NormalisedPrecision, Measure::GlobalReliability];
+
+    /// Every measure a table may have, in the order of the tables.
+    pub const EVERY: [Measure; 6] = [
+        Measure::Pareto,
+        Measure::Precision,
+        Measure::Coverage,
+        Measure::Reliability,
+        Measure::NormalisedPrecision,
+        Measure::GlobalReliability,
     ];
 
     pub fn name(self) -> &'static str {
@@ -121,6 +143,8 @@ impl Measure {
             Measure::Precision => "precision",
             Measure::Coverage => "coverage",
             Measure::Reliability => "reliability",
+            Measure::NormalisedPrecision => "normalised_precision",
+            Measure::GlobalReliability => "global_reliability",
         }
     }
 
@@ -130,6 +154,16 @@ impl Measure {
             Measure::Precision => run.precision,
             Measure::Coverage => run.coverage,
             Measure::Reliability => run.reliability,
+            Measure::NormalisedPrecision | Measure::GlobalReliability => {
+                let n = run
+                    .normalised
+                    .expect("normalised measures are analysed only when every run has them");
+                if self == Measure::NormalisedPrecision {
+                    n.precision
+                } else {
+                    n.reliability
+                }
+            }
         }
     }
 }

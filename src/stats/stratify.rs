@@ -53,7 +53,14 @@ pub fn analyze(runs: &[RunSummary], options: &AnalyzeOptions) -> Result<Analysis
         })
         .collect();
 
-    let results: Vec<Option<[Comparison; 4]>> = pairs
+    // Mouret & Clune's measures join the paper's when every run has them.
+    let measures: Vec<Measure> = if !runs.is_empty() && runs.iter().all(|r| r.normalised.is_some())
+    {
+        Measure::EVERY.to_vec()
+    } else {
+        Measure::ALL.to_vec()
+    };
+    let results: Vec<Option<Vec<Comparison>>> = pairs
         .par_iter()
         .map(|&(parameter, a, b, values, cells)| {
             compare(
@@ -62,13 +69,14 @@ pub fn analyze(runs: &[RunSummary], options: &AnalyzeOptions) -> Result<Analysis
                 (&values[a], a),
                 (&values[b], b),
                 cells,
+                &measures,
                 options,
             )
         })
         .collect();
 
     let mut tables = Vec::new();
-    for measure in Measure::ALL {
+    for &measure in &measures {
         for (parameter, values, _) in &layouts {
             if values.len() < 2 {
                 continue;
@@ -78,7 +86,7 @@ pub fn analyze(runs: &[RunSummary], options: &AnalyzeOptions) -> Result<Analysis
                 .zip(&results)
                 .filter(|((p, ..), _)| p == parameter)
                 .filter_map(|(_, r)| r.as_ref())
-                .map(|r| r[Measure::ALL.iter().position(|&m| m == measure).unwrap()].clone())
+                .map(|r| r[measures.iter().position(|&m| m == measure).unwrap()].clone())
                 .collect();
             let mut significance = Significance::new(values.len());
             let index = |v: &str| values.iter().position(|x| x == v).expect("a table value");
@@ -155,17 +163,18 @@ pub(super) fn table_values(runs: &[RunSummary], parameter: Parameter) -> Vec<Str
     values.into_iter().map(|(s, _)| s.to_string()).collect()
 }
 
-/// Value `a` against value `b` on every measure; `None` when no group holds both.
+/// Value `a` against value `b` on each of `measures`; `None` when no group holds both.
 pub(super) fn compare(
     runs: &[RunSummary],
     parameter: Parameter,
     (a, ia): (&str, usize),
     (b, ib): (&str, usize),
     cells: &Cells,
+    measures: &[Measure],
     options: &AnalyzeOptions,
-) -> Option<[Comparison; 4]> {
+) -> Option<Vec<Comparison>> {
     let mut groups = Vec::new();
-    let mut point = [const { Vec::new() }; 4];
+    let mut point = vec![Vec::new(); measures.len()];
     let (mut n_a, mut n_b) = (0, 0);
     let mut fewest = usize::MAX;
     for arms in cells.values() {
@@ -177,7 +186,7 @@ pub(super) fn compare(
             runs_b.iter().map(|&i| &runs[i]).collect(),
         );
         let mut group = GroupArms::new(ra.len(), rb.len());
-        for (k, measure) in Measure::ALL.into_iter().enumerate() {
+        for (k, &measure) in measures.iter().enumerate() {
             let delta = if measure == Measure::Pareto {
                 let objectives = |rs: &[&RunSummary]| {
                     rs.iter()
@@ -206,25 +215,29 @@ pub(super) fn compare(
     }
     let seed = mix(options.seed, comparison_id(parameter, a, b));
     let distributions = stratified_bootstrap(&groups, options.resamples, seed);
-    Some(std::array::from_fn(|k| {
-        let interval = percentile_interval(&distributions[k], options.confidence);
-        let delta = cliff::stratified_mean(&point[k]);
-        let insufficient_data = insufficient_data(fewest, delta, &interval, options);
-        Comparison {
-            parameter,
-            a: a.to_string(),
-            b: b.to_string(),
-            measure: Measure::ALL[k],
-            delta,
-            interval,
-            significant: insufficient_data.is_none() && interval.excludes_zero(),
-            groups: groups.len(),
-            n_a,
-            n_b,
-            fewest_runs_per_arm: fewest,
-            insufficient_data,
-        }
-    }))
+    Some(
+        (0..measures.len())
+            .map(|k| {
+                let interval = percentile_interval(&distributions[k], options.confidence);
+                let delta = cliff::stratified_mean(&point[k]);
+                let insufficient_data = insufficient_data(fewest, delta, &interval, options);
+                Comparison {
+                    parameter,
+                    a: a.to_string(),
+                    b: b.to_string(),
+                    measure: measures[k],
+                    delta,
+                    interval,
+                    significant: insufficient_data.is_none() && interval.excludes_zero(),
+                    groups: groups.len(),
+                    n_a,
+                    n_b,
+                    fewest_runs_per_arm: fewest,
+                    insufficient_data,
+                }
+            })
+            .collect(),
+    )
 }
 
 /// Why a comparison whose smallest group arm holds `fewest` runs cannot be significant

@@ -24,6 +24,9 @@ pub struct RunSummary {
     pub precision: f64,
     pub coverage: f64,
     pub reliability: f64,
+    /// Mouret & Clune's normalised measures, when they were computed
+    /// ([`super::normalised`]).
+    pub normalised: Option<super::normalised::Normalised>,
 }
 
 impl RunSummary {
@@ -73,6 +76,7 @@ impl RunSummary {
             precision: row.precision,
             coverage: row.coverage,
             reliability: row.reliability,
+            normalised: None,
         })
     }
 }

@@ -120,6 +120,10 @@ fn signed(x: f64) -> String {
 fn measure_heading(measure: Measure) -> String {
     match measure {
         Measure::Pareto => "Pareto delta d_ab over (precision, coverage)".into(),
+        m @ (Measure::NormalisedPrecision | Measure::GlobalReliability) => format!(
+            "Cliff's delta δ_ab on {} (Mouret & Clune 2015, not the paper's measure)",
+            m.name()
+        ),
         m => format!("Cliff's delta δ_ab on {}", m.name()),
     }
 }
@@ -267,7 +271,7 @@ pub fn render_latex(analysis: &Analysis) -> String {
         o.resamples,
         o.seed
     );
-    for measure in Measure::ALL {
+    for measure in Measure::EVERY {
         let tables: Vec<&EffectTable> = analysis
             .tables
             .iter()

@@ -171,7 +171,7 @@ pub fn write_figures(
         ));
     }
 
-    for measure in Measure::ALL {
+    for measure in Measure::EVERY {
         if let Some(plot) = effect_intervals(analysis, measure) {
             figures.push((
                 FigureFile {
