@@ -156,13 +156,16 @@ fn widened([lo, hi]: [f64; 2]) -> [f64; 2] {
     [c - h, c + h]
 }
 
+/// `x` rounded away from the middle to a multiple of `step` (a unit fraction: 0.25, 0.05).
 fn round_out(x: f64, step: f64, up: bool) -> f64 {
     let r = if up {
         (x / step - 1e-9).ceil()
     } else {
         (x / step + 1e-9).floor()
     };
-    r * step
+    // Dividing by the whole number of steps per unit gives the nearest double to the
+    // rounded value (0.7, not 14 × 0.05 = 0.7000000000000001).
+    r / step.recip().round()
 }
 
 /// Cells of the configured r × r map that the elites fall in.
@@ -340,6 +343,10 @@ mod tests {
     #[test]
     fn helpers() {
         assert_eq!(widened([-3.0, 3.0]), [-6.0, 6.0]);
+        // Printed as the configuration would be written, without binary noise.
+        assert_eq!(round_out(-0.69, 0.05, false).to_string(), "-0.7");
+        assert_eq!(round_out(0.801, 0.05, true).to_string(), "0.85");
+        assert_eq!(round_out(2.01, 0.25, true).to_string(), "2.25");
         assert_eq!(widened([0.0, 1.0]), [-0.5, 1.5]);
         assert_eq!(round_out(0.52, 0.05, true), 0.55);
         assert!((round_out(-0.31, 0.05, false) + 0.35).abs() < 1e-12);

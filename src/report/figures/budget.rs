@@ -73,11 +73,21 @@ impl Plot for BudgetEffects {
         let (plot_area, legend) = body.split_horizontally(WIDTH - LEGEND);
         let n = self.marks.len().max(1);
         let x1 = n as f64 - 0.5;
+        // The deltas' range with a margin, within d's [−1, 1], always showing 0.
+        let (lo, hi) = self
+            .lines
+            .iter()
+            .flat_map(|l| l.points.iter().flatten())
+            .fold((0.0f64, 0.0f64), |(lo, hi), p| {
+                (lo.min(p.low), hi.max(p.high))
+            });
+        let (y0, y1) = plot::padded(lo, hi, 0.1);
+        let (y0, y1) = (y0.max(-1.05), y1.min(1.05));
         let mut chart = ChartBuilder::on(&plot_area)
             .margin(16)
             .x_label_area_size(50)
             .y_label_area_size(60)
-            .build_cartesian_2d(-0.5..x1, -1.05..1.05)?;
+            .build_cartesian_2d(-0.5..x1, y0..y1)?;
         let marks = self.marks.clone();
         chart
             .configure_mesh()
