@@ -168,7 +168,8 @@ fn paired_run(
     dir: &Path,
 ) -> Result<Paired, BenchError> {
     let spec = RunSpec {
-        robot: robot.name.to_string(),
+        robot: robot.name.clone(),
+        robot_hash: robot.source.hash.clone(),
         resolution: 9,
         sigma: 0.2,
         mutation: MutationOperator::AllSoft,
@@ -185,7 +186,7 @@ fn paired_run(
         replay
             .lock()
             .expect("no panics while held")
-            .evaluate(robot.name, step.genome);
+            .evaluate(&robot.name, step.genome);
     })?;
     let wall_s = clock.elapsed().as_secs_f64();
     let _ = std::fs::remove_dir_all(dir);
@@ -282,7 +283,7 @@ pub fn run(options: &BenchOptions, progress: &dyn Fn(&str)) -> Result<BenchRepor
         let mut calibration = Replay::new(&robot, &model, &config.run_settings())?;
         let neutral = crate::controller::neutral_genome(&robot);
         for _ in 0..20 {
-            calibration.evaluate(robot.name, &neutral);
+            calibration.evaluate(&robot.name, &neutral);
         }
         let steps_per_s = calibration.sim.steps() as f64 / calibration.seconds;
         let evaluations =
@@ -394,7 +395,8 @@ fn memory_trace(name: &str, evaluations: u64, dir: &Path) -> Result<MemoryTrace,
         source,
     })?;
     let spec = RunSpec {
-        robot: name.to_string(),
+        robot: robot.name.clone(),
+        robot_hash: robot.source.hash.clone(),
         resolution: 9,
         sigma: 0.4,
         mutation: MutationOperator::AllSoft,

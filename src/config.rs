@@ -25,8 +25,8 @@ pub enum ConfigError {
     },
     #[error("malformed config file {}: {}", path.display(), one_line(message))]
     Parse { path: PathBuf, message: String },
-    #[error("unknown robot {0:?} (known: robot2, robot3, robot4, robot5)")]
-    UnknownRobot(String),
+    #[error(transparent)]
+    Robot(#[from] crate::morphology::RobotError),
     #[error("sigma must be a positive finite number, not {0}")]
     BadSigma(f64),
     #[error("resolution must be at least 1, not {0}")]
@@ -216,8 +216,17 @@ impl Default for SweepConfig {
 
 impl SweepConfig {
     pub fn validate(&self) -> Result<(), ConfigError> {
+        let mut names = std::collections::BTreeMap::new();
         for r in &self.robots {
-            check_robot(r)?;
+            let robot = check_robot(r)?;
+            if let Some(other) = names.insert(robot.name.clone(), r)
+                && other != r
+            {
+                return Err(ConfigError::Invalid(format!(
+                    "sweep.robots: {other} and {r} are both called {}; robot names must differ",
+                    robot.name
+                )));
+            }
         }
         for &s in &self.sigmas {
             check_sigma(s)?;
@@ -293,12 +302,10 @@ impl Config {
     }
 }
 
-pub fn check_robot(name: &str) -> Result<(), ConfigError> {
-    if ROBOT_NAMES.contains(&name) {
-        Ok(())
-    } else {
-        Err(ConfigError::UnknownRobot(name.to_string()))
-    }
+/// A built-in robot's name, or the path of a robot description that reads and checks
+/// ([`crate::morphology::load`]).
+pub fn check_robot(reference: &str) -> Result<crate::morphology::Robot, ConfigError> {
+    Ok(crate::morphology::load(reference)?)
 }
 
 pub fn check_sigma(sigma: f64) -> Result<(), ConfigError> {

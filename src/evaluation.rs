@@ -92,8 +92,8 @@ pub enum EvalError {
         samples_per_period: u32,
         timestep_s: f64,
     },
-    #[error("the model has no body named \"torso\" (the body reference point)")]
-    NoTorso,
+    #[error("the model has no body named {0:?} (the torso, the body reference point)")]
+    NoTorso(String),
 }
 
 /// One sample of the body reference point as MuJoCo reports it, for traces.
@@ -167,12 +167,14 @@ impl Evaluator {
     ) -> Result<Evaluator, EvalError> {
         let dt_s = model.timestep_s();
         let (steps_per_period, steps_per_sample) = cfg.step_counts(dt_s)?;
-        let torso = model.body_id("torso").map_err(|_| EvalError::NoTorso)?;
+        let torso = model
+            .body_id(robot.torso())
+            .map_err(|_| EvalError::NoTorso(robot.torso().to_string()))?;
         let controller = Controller::new(robot, &model, cfg.period_s)?;
         let sim = Simulation::new(model)?;
         let n = (cfg.evaluation_periods * cfg.samples_per_period + 1) as usize;
         Ok(Evaluator {
-            robot_name: robot.name.to_string(),
+            robot_name: robot.name.clone(),
             controller,
             sim,
             torso,
@@ -368,7 +370,7 @@ mod tests {
     use crate::morphology::{robot, to_mjcf};
 
     fn evaluator(r: &Robot) -> Evaluator {
-        let model = Arc::new(Model::from_xml(r.name, &to_mjcf(r)).unwrap());
+        let model = Arc::new(Model::from_xml(&r.name, &to_mjcf(r)).unwrap());
         Evaluator::new(
             r,
             model,
@@ -426,7 +428,7 @@ mod tests {
         // Servos far too stiff for the time step, with no damping: the explicit position
         // gain blows the state up until MuJoCo reports BADQACC and resets it.
         let mut r = robot("robot2").unwrap();
-        for servo in r.servos_mut() {
+        for servo in r.legged_mut().unwrap().servos_mut() {
             servo.kp = 1e7;
             servo.no_load_speed_rad_s = f64::INFINITY;
             servo.armature = 0.0;

@@ -6,14 +6,21 @@
 use serde::{Deserialize, Serialize};
 
 use crate::archive::{Archive, Measures};
-use crate::config::{ConfigError, check_resolution, check_robot, check_sigma};
+use crate::config::{ConfigError, check_resolution, check_sigma};
 use crate::evaluation::Evaluation;
 use crate::mutation::MutationOperator;
 
 /// Who a run is: the swept parameters, its index among equal runs, and its seed.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct RunSpec {
+    /// The robot's name (its description's `name`).
     pub robot: String,
+    /// The content hash of the robot's description ([`crate::morphology::Source`]):
+    /// resume and merge count a finished run only for the same version of its robot.
+    /// Empty in run folders made before robots were descriptions, which therefore never
+    /// count as finished.
+    #[serde(default)]
+    pub robot_hash: String,
     pub resolution: u32,
     pub sigma: f64,
     pub mutation: MutationOperator,
@@ -32,10 +39,12 @@ impl RunSpec {
     }
 
     /// The identity the seed is derived from (everything but the seed), in a fixed text
-    /// form: `robot2/sigma=0.05/resolution=5/mutation=all-hard/run=0`.
+    /// form: `robot2/sigma=0.05/resolution=5/mutation=all-hard/run=0`. The robot part is
+    /// [`crate::morphology::seed_key`]: the name for the built-in robots, name@hash for
+    /// any other description (`crab@0123456789abcdef/sigma=…`).
     pub fn identity(&self) -> String {
         identity(
-            &self.robot,
+            &crate::morphology::seed_key(&self.robot, &self.robot_hash),
             self.sigma,
             self.resolution,
             self.mutation,
@@ -43,8 +52,8 @@ impl RunSpec {
         )
     }
 
+    /// The robot is checked where it is loaded ([`crate::morphology::load`]).
     pub fn validate(&self) -> Result<(), ConfigError> {
-        check_robot(&self.robot)?;
         check_resolution(self.resolution)?;
         check_sigma(self.sigma)
     }
@@ -108,23 +117,7 @@ pub struct RunOutcome {
     pub archive: Archive,
 }
 
-/// SplitMix64's finaliser: a bijective mix of 64 bits.
-pub fn splitmix64(mut z: u64) -> u64 {
-    z = z.wrapping_add(0x9E37_79B9_7F4A_7C15);
-    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-    z ^ (z >> 31)
-}
-
-/// 64-bit FNV-1a of `bytes`.
-pub fn fnv1a64(bytes: &[u8]) -> u64 {
-    let mut h: u64 = 0xCBF2_9CE4_8422_2325;
-    for &b in bytes {
-        h ^= u64::from(b);
-        h = h.wrapping_mul(0x0000_0100_0000_01B3);
-    }
-    h
-}
+pub use crate::hash::{fnv1a64, splitmix64};
 
 /// A run's seed: `splitmix64(fnv1a64(identity) ^ splitmix64(master_seed))`. Fixed,
 /// portable arithmetic, so the seed of a run is the same on every machine and release.
@@ -140,6 +133,7 @@ mod tests {
     fn names_and_identities() {
         let s = RunSpec {
             robot: "robot2".into(),
+            robot_hash: crate::morphology::robots::builtin_hash("robot2").unwrap(),
             resolution: 5,
             sigma: 0.05,
             mutation: MutationOperator::SomeSoft,
@@ -151,14 +145,14 @@ mod tests {
             s.identity(),
             "robot2/sigma=0.05/resolution=5/mutation=some-soft/run=0"
         );
-    }
-
-    #[test]
-    fn fnv_and_splitmix_match_published_values() {
-        // FNV-1a 64 test vectors (Fowler–Noll–Vo reference): "" and "a".
-        assert_eq!(fnv1a64(b""), 0xcbf29ce484222325);
-        assert_eq!(fnv1a64(b"a"), 0xaf63dc4c8601ec8c);
-        // SplitMix64 seeded with 0: first output.
-        assert_eq!(splitmix64(0), 0xe220a8397b1dcdaf);
+        // Any other version of a robot has its hash in the identity, so its own seeds.
+        let other = RunSpec {
+            robot_hash: "0123456789abcdef".into(),
+            ..s
+        };
+        assert_eq!(
+            other.identity(),
+            "robot2@0123456789abcdef/sigma=0.05/resolution=5/mutation=some-soft/run=0"
+        );
     }
 }

@@ -211,14 +211,15 @@ pub fn probe(
     let total = options.evaluations * u64::from(options.runs);
     let one_run = |i: u32| -> Result<(ProbeRun, Archive), RunError> {
         let spec = RunSpec {
-            robot: robot.name.to_string(),
+            robot: robot.name.clone(),
+            robot_hash: robot.source.hash.clone(),
             resolution: options.resolution,
             sigma: options.sigma,
             mutation: options.mutation,
             run: i,
             seed: derive_seed(
                 options.master_seed,
-                &format!("probe/{}/run={i}", robot.name),
+                &format!("probe/{}/run={i}", robot.seed_key()),
             ),
         };
         let mut evaluator = Evaluator::new(

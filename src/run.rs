@@ -19,7 +19,8 @@ use crate::controller::{genome_layout, neutral_genome};
 use crate::evaluation::{EvalError, Evaluator};
 use crate::identity::{RunOutcome, RunSpec, Step, StopReason};
 use crate::logs::{self, LogError};
-use crate::morphology::{Robot, robot, to_mjcf};
+use crate::model::{ModelError, compile};
+use crate::morphology::{Robot, RobotError, load};
 use crate::mutation::{MutationError, Mutator};
 use crate::sim::{Model, SimError};
 
@@ -35,13 +36,21 @@ pub enum RunError {
     Sim(#[from] SimError),
     #[error(transparent)]
     Log(#[from] LogError),
+    #[error(transparent)]
+    Robot(#[from] RobotError),
+    #[error(transparent)]
+    Model(#[from] ModelError),
+    /// The run's identity names another robot, or another version of it.
+    #[error("run {0}")]
+    OtherRobot(String),
 }
 
-/// A robot and its compiled model, shared read-only by every run of that robot.
-pub fn compile_robot(name: &str) -> Result<(Robot, Arc<Model>), RunError> {
-    let r = robot(name).ok_or_else(|| ConfigError::UnknownRobot(name.to_string()))?;
-    let model = Model::from_xml(name, &to_mjcf(&r))?;
-    Ok((r, Arc::new(model)))
+/// A robot (a built-in name or a description file, see [`crate::morphology::load`]) and
+/// its compiled, checked model, shared read-only by every run of that robot.
+pub fn compile_robot(reference: &str) -> Result<(Robot, Arc<Model>), RunError> {
+    let r = load(reference)?;
+    let model = compile(&r)?;
+    Ok((r, model))
 }
 
 /// The grid of a run.
@@ -70,6 +79,16 @@ pub fn map_elites(
 ) -> Result<RunOutcome, RunError> {
     spec.validate()?;
     settings.validate()?;
+    if spec.robot != robot.name || spec.robot_hash != robot.source.hash {
+        return Err(RunError::OtherRobot(format!(
+            "{} is of robot {} ({}), not {} ({})",
+            spec.name(),
+            spec.robot,
+            spec.robot_hash,
+            robot.name,
+            robot.source.hash
+        )));
+    }
     let me = &settings.map_elites;
     let layout = genome_layout(robot);
     let neutral = neutral_genome(robot);
@@ -160,7 +179,14 @@ pub fn run_in_dir(
     progress.finish()?;
     logs::write_archive(dir, &outcome.archive, &genome_layout(robot))?;
     let wall_s = clock.elapsed().as_secs_f64();
-    logs::write_meta(dir, spec, settings, started, std::time::SystemTime::now())?;
+    logs::write_meta(
+        dir,
+        spec,
+        settings,
+        &robot.source,
+        started,
+        std::time::SystemTime::now(),
+    )?;
     let done = logs::Done::new(spec, settings, &outcome, wall_s, dir)?;
     done.write(dir)?;
     Ok(done)
@@ -176,6 +202,7 @@ mod tests {
     fn spec(mutation: MutationOperator) -> RunSpec {
         RunSpec {
             robot: "robot2".into(),
+            robot_hash: crate::morphology::robots::builtin_hash("robot2").unwrap(),
             resolution: 5,
             sigma: 0.2,
             mutation,

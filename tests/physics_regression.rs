@@ -36,7 +36,7 @@ fn stored(robot: &str, gait: &str) -> Vec<TraceRow> {
 }
 
 fn simulate(r: &Robot, genome: &[f64]) -> Vec<TraceRow> {
-    let model = Arc::new(Model::from_xml(r.name, &to_mjcf(r)).unwrap());
+    let model = Arc::new(Model::from_xml(&r.name, &to_mjcf(r)).unwrap());
     let mut ev = Evaluator::new(r, model, EvaluationConfig::default(), Default::default()).unwrap();
     evaluate_repeatedly(&mut ev, genome, EVALUATIONS).unwrap().1
 }
@@ -120,7 +120,7 @@ fn the_gaits_really_move() {
 fn a_change_of_friction_breaks_the_regression() {
     // The check must be able to fail: the same gait on a slipperier floor walks differently.
     let mut r = robot("robot3").unwrap();
-    r.friction = 0.35;
+    r.legged_mut().unwrap().friction = 0.35;
     let got = simulate(&r, &genome("robot3", "forward"));
     let (d, at) = max_difference(&got, &stored("robot3", "forward"));
     assert!(

@@ -34,6 +34,7 @@ fn the_report_summarises_the_elites_of_its_runs() {
     for run in 0..2 {
         let spec = RunSpec {
             robot: "robot3".into(),
+            robot_hash: robot.source.hash.clone(),
             resolution: 20,
             sigma: 0.4,
             mutation: MutationOperator::AllHard,

@@ -37,7 +37,7 @@ fn genome(name: &str) -> Vec<f64> {
 }
 
 fn model(r: &Robot) -> Arc<Model> {
-    Arc::new(Model::from_xml(r.name, &to_mjcf(r)).unwrap())
+    Arc::new(Model::from_xml(&r.name, &to_mjcf(r)).unwrap())
 }
 
 fn evaluator(r: &Robot, model: Arc<Model>) -> Evaluator {

@@ -31,7 +31,11 @@ fn joint_actuator_and_leg_counts_match_the_paper() {
             joints + 1,
             "{name}: hinges plus the free root joint"
         );
-        assert_eq!(robot(name).unwrap().leg_count(), legs, "{name}: legs");
+        assert_eq!(
+            robot(name).unwrap().legged().unwrap().leg_count(),
+            legs,
+            "{name}: legs"
+        );
         let sides = (0..m.nbody())
             .map(|b| m.body_name(b))
             .filter(|n| n.ends_with("_left") || n.ends_with("_right"))
@@ -60,6 +64,8 @@ fn servos_are_limited_to_the_stall_torque_and_the_joint_range() {
         for a in 0..m.nu() {
             let joint = m.actuator_name(a);
             let stall = robot(name)
+                .unwrap()
+                .legged()
                 .unwrap()
                 .servo_of(&joint)
                 .unwrap_or_else(|| panic!("{name}: no servo for {joint}"))
@@ -97,7 +103,7 @@ fn every_robot_stands_for_ten_seconds_with_all_set_points_zero() {
         let m = load(name);
         let torso = m.body_id("torso").unwrap();
         let mut sim = Simulation::new(m.clone()).unwrap();
-        let design_height = robot(name).unwrap().standing_height_m();
+        let design_height = robot(name).unwrap().legged().unwrap().standing_height_m();
         for _ in 0..1280 {
             sim.ctrl_mut().fill(0.0);
             sim.step(1).unwrap();
@@ -294,7 +300,7 @@ fn right_legs_are_mirror_images_of_the_left_in_the_compiled_model() {
         // Every leg root and link body, and every left joint (half the leg joints).
         let r = robot(name).unwrap();
         assert!(
-            checked > (r.joint_count() - r.spine.len()) / 2,
+            checked > (r.joint_count() - r.legged().unwrap().spine.len()) / 2,
             "{name}: {checked}"
         );
     }

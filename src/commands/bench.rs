@@ -34,7 +34,7 @@ pub struct Args {
 pub fn run(args: &Args) -> anyhow::Result<()> {
     let robots = match &args.robot {
         Some(r) => {
-            super::eval::builtin_robot(r)?;
+            super::eval::robot_arg(r)?;
             vec![r.clone()]
         }
         None => ROBOT_NAMES.iter().map(|s| s.to_string()).collect(),

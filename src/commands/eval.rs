@@ -2,14 +2,12 @@
 //! one JSON object per evaluation on stdout (SPEC §3–§4), optionally every sample as CSV.
 
 use std::path::{Path, PathBuf};
-use std::sync::Arc;
 
 use anyhow::{Context, bail};
 use serde::Serialize;
 
 use crate::evaluation::{EvaluationConfig, Evaluator, TraceRow, evaluate_repeatedly};
-use crate::morphology::{ROBOT_NAMES, Robot, robot, to_mjcf};
-use crate::sim::Model;
+use crate::morphology::{Robot, load};
 
 #[derive(Debug, clap::Args)]
 #[command(
@@ -17,7 +15,7 @@ use crate::sim::Model;
 )]
 #[command(group(clap::ArgGroup::new("gait").required(true).args(["genome", "random"])))]
 pub struct Args {
-    /// Robot: robot2, robot3, robot4 or robot5
+    /// Robot: robot2, robot3, robot4, robot5, or the path of a robot description (.toml)
     #[arg(long)]
     pub robot: String,
     /// JSON file holding the genome as an array of numbers
@@ -34,14 +32,10 @@ pub struct Args {
     pub trace: Option<PathBuf>,
 }
 
-/// The built-in robot called `name`, or an error listing the known ones.
-pub fn builtin_robot(name: &str) -> anyhow::Result<Robot> {
-    robot(name).with_context(|| {
-        format!(
-            "unknown robot {name:?}: choose one of {}",
-            ROBOT_NAMES.join(", ")
-        )
-    })
+/// The robot a `--robot` value names: a built-in robot's name or the path of a robot
+/// description ([`crate::morphology::load`]).
+pub fn robot_arg(reference: &str) -> anyhow::Result<Robot> {
+    Ok(load(reference)?)
 }
 
 /// Reads a genome file: a JSON array of numbers.
@@ -64,7 +58,7 @@ struct Line<'a> {
 }
 
 pub fn run(args: &Args) -> anyhow::Result<()> {
-    let robot = builtin_robot(&args.robot)?;
+    let robot = robot_arg(&args.robot)?;
     let genome = match (&args.genome, args.random) {
         (Some(path), _) => read_genome(path)?,
         (None, Some(seed)) => initial_genome(&robot, seed)?,
@@ -78,7 +72,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
             robot.genome_len()
         );
     }
-    let model = Arc::new(Model::from_xml(robot.name, &to_mjcf(&robot))?);
+    let model = crate::model::compile(&robot)?;
     let mut evaluator = Evaluator::new(
         &robot,
         model,

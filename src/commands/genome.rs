@@ -10,7 +10,7 @@ use crate::controller::{genome_layout, neutral_genome};
     after_help = "Examples:\n  gaitmap genome --robot robot3\n  gaitmap genome --robot robot2 --json > stand.json && gaitmap eval --robot robot2 --genome stand.json"
 )]
 pub struct Args {
-    /// Robot: robot2, robot3, robot4 or robot5
+    /// Robot: robot2, robot3, robot4, robot5, or the path of a robot description (.toml)
     #[arg(long)]
     pub robot: String,
     /// Print only the neutral genome as a JSON array (a genome file for `gaitmap eval`)
@@ -19,7 +19,7 @@ pub struct Args {
 }
 
 pub fn run(args: &Args) -> anyhow::Result<()> {
-    let robot = super::eval::builtin_robot(&args.robot)?;
+    let robot = super::eval::robot_arg(&args.robot)?;
     let neutral = neutral_genome(&robot);
     if args.json {
         println!(

@@ -19,7 +19,7 @@ use crate::run::compile_robot;
     The fine grid spans twice the configured map's extents (the [map_elites] extents of\n\
     --config, or the paper's ±3 rad/s × ±0.75 m/s), so the envelope can lie beyond them.")]
 pub struct Args {
-    /// Robot: robot2, robot3, robot4 or robot5
+    /// Robot: robot2, robot3, robot4, robot5, or the path of a robot description (.toml)
     #[arg(long)]
     pub robot: String,
     /// MAP-Elites runs (each with its own seed)
@@ -82,7 +82,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
             .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar())
             .progress_chars("=> "),
         );
-        bar.set_message(robot.name);
+        bar.set_message(robot.name.clone());
         Some(bar)
     } else {
         eprintln!(

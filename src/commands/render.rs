@@ -8,13 +8,12 @@ use std::time::Instant;
 
 use anyhow::bail;
 
-use crate::commands::eval::{builtin_robot, read_genome};
+use crate::commands::eval::{read_genome, robot_arg};
 use crate::evaluation::Evaluator;
-use crate::morphology::to_mjcf;
 use crate::render::video::{OutputFormat, VideoSettings, VideoWriter, write_png};
 use crate::render::{FilmSettings, GlPlatform, RenderSettings, elites, film, still};
+use crate::sim::Simulation;
 use crate::sim::render::Renderer;
-use crate::sim::{Model, Simulation};
 
 #[derive(Debug, clap::Args)]
 #[command(after_help = "Examples:\n  \
@@ -31,7 +30,7 @@ software rasteriser needs no GPU), or else from Xvfb + GLX; GAITMAP_GL=egl|glx f
 #[command(group(clap::ArgGroup::new("what").required(true).args(["robot", "run"])))]
 #[command(group(clap::ArgGroup::new("elite").args(["cell", "best"])))]
 pub struct Args {
-    /// Robot: robot2, robot3, robot4 or robot5 (a still, or with --genome a video)
+    /// Robot: robot2, robot3, robot4, robot5, or the path of a robot description (.toml) (a still, or with --genome a video)
     #[arg(long)]
     pub robot: Option<String>,
     /// JSON file holding a genome (an array of numbers, see `gaitmap genome --json`)
@@ -83,7 +82,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     // What to film: a robot (standing or with a genome), or an elite of a run.
     let (robot, genome, evaluation, behaviour, label) = match (&args.robot, &args.run) {
         (Some(name), _) => {
-            let robot = builtin_robot(name)?;
+            let robot = robot_arg(name)?;
             let genome = match &args.genome {
                 Some(path) => Some(read_genome(path)?),
                 None => None,
@@ -96,7 +95,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
                 Some(c) => run.cell(c)?,
                 None => run.best()?,
             };
-            let robot = builtin_robot(&run.spec.robot)?;
+            let robot = run.robot.clone();
             let label = format!(
                 "cell {} of {} (in the run: turn rate {:.3} rad/s, forward speed {:.3} m/s, fitness {:.3})",
                 elite.cell,
@@ -137,7 +136,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         );
     }
     settings.samples = args.samples.unwrap_or(if genome.is_some() { 0 } else { 4 });
-    let model = Arc::new(Model::from_xml(robot.name, &to_mjcf(&robot))?);
+    let model = crate::model::compile(&robot)?;
     let platform = GlPlatform::open()?;
     let mut renderer = Renderer::new(&platform, &model, settings)?;
     let started = Instant::now();

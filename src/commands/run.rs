@@ -16,7 +16,7 @@ use crate::run::{self, compile_robot};
     gaitmap run --robot robot3 --resolution 7 --sigma 0.4 --mutation some-soft --out results/one\n  \
     gaitmap run --evaluations 300 --seed 5 --out /tmp/quick-run")]
 pub struct Args {
-    /// Robot: robot2, robot3, robot4 or robot5
+    /// Robot: robot2, robot3, robot4, robot5, or the path of a robot description (.toml)
     #[arg(long, default_value = "robot2")]
     pub robot: String,
     /// Map resolution r (an r × r grid)
@@ -55,9 +55,11 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     let settings = config.run_settings();
     settings.validate()?;
     let mutation: MutationOperator = args.mutation.parse()?;
-    let identity = identity(&args.robot, args.sigma, args.resolution, mutation, 0);
+    let (robot, model) = compile_robot(&args.robot)?;
+    let identity = identity(&robot.seed_key(), args.sigma, args.resolution, mutation, 0);
     let spec = RunSpec {
-        robot: args.robot.clone(),
+        robot: robot.name.clone(),
+        robot_hash: robot.source.hash.clone(),
         resolution: args.resolution,
         sigma: args.sigma,
         mutation,
@@ -68,7 +70,6 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     };
     spec.validate()?;
     prepare(&args.out, &spec, &settings)?;
-    let (robot, model) = compile_robot(&spec.robot)?;
     eprintln!(
         "run {} (seed {}), {} evaluations into {}",
         spec.name(),

@@ -27,6 +27,7 @@ use crate::config::RunSettings;
 use crate::controller::Gene;
 use crate::fsutil::write_atomically;
 use crate::identity::{RunOutcome, RunSpec, Step, StopReason};
+use crate::morphology::Source;
 use crate::provenance::{git_commit, host_name, peak_rss_kib, rfc3339};
 
 pub const PROGRESS_FILE: &str = "progress.csv";
@@ -385,6 +386,10 @@ pub fn row_error(
 pub struct Meta {
     pub run: RunSpec,
     pub settings: RunSettings,
+    /// The robot's description (and MJCF) as the run used it; None in run folders made
+    /// before robots were descriptions.
+    #[serde(default)]
+    pub robot: Option<Source>,
     pub gaitmap_version: String,
     pub git_commit: String,
     pub mujoco_version: String,
@@ -401,12 +406,14 @@ pub fn write_meta(
     dir: &Path,
     spec: &RunSpec,
     settings: &RunSettings,
+    robot: &Source,
     started: SystemTime,
     ended: SystemTime,
 ) -> Result<(), LogError> {
     let meta = Meta {
         run: spec.clone(),
         settings: settings.clone(),
+        robot: Some(robot.clone()),
         gaitmap_version: env!("CARGO_PKG_VERSION").to_string(),
         git_commit: git_commit(),
         mujoco_version: crate::sim::version_string(),

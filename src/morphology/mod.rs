@@ -1,20 +1,24 @@
-//! Robot morphologies (SPEC §1): a plain Rust description of a legged robot — trunk
-//! segments, spine joints, legs as chains of joints and links, servos — and its translation
-//! into MJCF. The four robots of the paper are in [`robots`].
+//! Robot morphologies (SPEC §1): a robot description — trunk segments, spine joints, legs
+//! as chains of joints and links, servos, or a MuJoCo model of one's own with the genome
+//! layout it needs — read from a TOML file ([`description`]), and its translation into
+//! MJCF. The paper's four robots are such files, embedded in the binary ([`robots`]).
 //!
 //! Conventions: x forward, y left, z up. A leg is described once, as the left member of
 //! its pair, in the trunk's frame at the standing pose; the right member is its mirror
 //! image through the x–z plane (points y → −y; rotation axes, being axial vectors,
 //! (x, y, z) → (−x, y, −z)), so the same set point moves the two legs as mirror images.
 //! All joints at 0 is the standing pose; joint ranges are symmetric about 0. The torso is
-//! the front segment; see [`Robot::front_segment_centre_x_m`] for its origin.
-//! This module does not simulate anything; `sim` compiles what it writes.
+//! the front segment; see [`Legged::front_segment_centre_x_m`] for its origin.
+//! This module does not simulate anything; `sim` compiles what it writes and
+//! [`crate::model`] checks a model of one's own.
 
+pub mod description;
 mod mjcf;
 pub mod robots;
 
 use nalgebra::Vector3;
 
+pub use description::{RobotError, Source, load};
 pub use mjcf::to_mjcf;
 pub use robots::{ROBOT_NAMES, robot};
 
@@ -112,7 +116,7 @@ pub struct Link {
 #[derive(Debug, Clone, PartialEq)]
 pub struct LegJoint {
     /// Short name: `hip`, `lift`, `knee`.
-    pub name: &'static str,
+    pub name: String,
     /// Unit rotation axis, left leg, standing pose.
     pub axis: Vector3<f64>,
     pub range_rad: f64,
@@ -131,7 +135,7 @@ impl LegJoint {
 #[derive(Debug, Clone, PartialEq)]
 pub struct LegPair {
     /// `front`, `middle`, `rear`.
-    pub name: &'static str,
+    pub name: String,
     pub segment: usize,
     /// Attachment along the segment, from its centre (positive forward).
     pub x_m: f64,
@@ -163,10 +167,28 @@ impl Servo {
     }
 }
 
-/// The whole robot.
+/// A robot: its name, its body (described here, or a MuJoCo model of one's own), and the
+/// description it was read from.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Robot {
-    pub name: &'static str,
+    pub name: String,
+    pub body: Body,
+    /// The description's text and content hash (recorded in `meta.json`).
+    pub source: Source,
+}
+
+/// What a robot is made of.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Body {
+    /// Segments, spine and legs, written as MJCF by [`to_mjcf`].
+    Legged(Legged),
+    /// A MuJoCo model of one's own and the genome layout over its actuators.
+    Mjcf(OwnMjcf),
+}
+
+/// A robot described as trunk segments, spine joints and leg pairs.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Legged {
     pub segments: Vec<Segment>,
     /// `segments.len() - 1` joints.
     pub spine: Vec<SpineJoint>,
@@ -176,6 +198,18 @@ pub struct Robot {
     /// Contact softness, MuJoCo's `solref` (time constant s, damping ratio).
     pub contact_solref: [f64; 2],
     pub timestep_s: f64,
+}
+
+/// A robot that already exists as MJCF: the document and which of its actuators form the
+/// genome's units. [`crate::model::compile`] checks the two against each other.
+#[derive(Debug, Clone, PartialEq)]
+pub struct OwnMjcf {
+    /// The MJCF document (self-contained: no includes or mesh files).
+    pub xml: String,
+    /// The free-floating body whose pose the behaviour descriptors follow.
+    pub torso: String,
+    /// Left/right actuator pairs, then midline actuators, in genome order.
+    pub units: Vec<ControlUnit>,
 }
 
 /// A unit of the symmetric genome encoding (SPEC §2): either a left/right joint pair that
@@ -204,6 +238,74 @@ impl ControlUnit {
 }
 
 impl Robot {
+    /// The torso's body name in the compiled model.
+    pub fn torso(&self) -> &str {
+        match &self.body {
+            Body::Legged(_) => "torso",
+            Body::Mjcf(m) => &m.torso,
+        }
+    }
+
+    /// The legged description, or None for a model of one's own.
+    pub fn legged(&self) -> Option<&Legged> {
+        match &self.body {
+            Body::Legged(l) => Some(l),
+            Body::Mjcf(_) => None,
+        }
+    }
+
+    pub fn legged_mut(&mut self) -> Option<&mut Legged> {
+        match &mut self.body {
+            Body::Legged(l) => Some(l),
+            Body::Mjcf(_) => None,
+        }
+    }
+
+    /// Actuated joints: two per pair unit, one per midline unit.
+    pub fn joint_count(&self) -> usize {
+        self.control_units()
+            .iter()
+            .map(|u| match u {
+                ControlUnit::Pair { .. } => 2,
+                ControlUnit::Midline { .. } => 1,
+            })
+            .sum()
+    }
+
+    /// The controller's units in genome order: leg pairs front to rear (each leg's joints
+    /// from the hip outwards), then the spine joints front to rear; for a model of one's
+    /// own, its pairs then its midline actuators as the description lists them.
+    pub fn control_units(&self) -> Vec<ControlUnit> {
+        match &self.body {
+            Body::Legged(l) => l.control_units(),
+            Body::Mjcf(m) => m.units.clone(),
+        }
+    }
+
+    /// Genome length k (SPEC §2): 5 genes per pair, 4 per midline joint.
+    pub fn genome_len(&self) -> usize {
+        self.control_units().iter().map(ControlUnit::genes).sum()
+    }
+
+    /// What the run's seed is derived from in place of the bare name: the name for the
+    /// four built-in descriptions as embedded (their seeds predate content hashes), the
+    /// name and the content hash for every other description, so that two versions of a
+    /// robot never share seeds.
+    pub fn seed_key(&self) -> String {
+        seed_key(&self.name, &self.source.hash)
+    }
+}
+
+/// See [`Robot::seed_key`].
+pub fn seed_key(name: &str, hash: &str) -> String {
+    if robots::builtin_hash(name).is_some_and(|h| h == hash) {
+        name.to_string()
+    } else {
+        format!("{name}@{hash}")
+    }
+}
+
+impl Legged {
     /// Name of a leg joint as it appears in the MJCF (joint and actuator alike).
     pub fn leg_joint_name(leg: &LegPair, side: Side, joint: &LegJoint) -> String {
         format!("{}_{}_{}", leg.name, side.name(), joint.name)
@@ -217,13 +319,7 @@ impl Robot {
         2 * self.legs.len()
     }
 
-    pub fn joint_count(&self) -> usize {
-        self.spine.len() + self.legs.iter().map(|l| 2 * l.joints.len()).sum::<usize>()
-    }
-
-    /// The controller's units in genome order: leg pairs front to rear (each leg's joints
-    /// from the hip outwards), then the spine joints front to rear.
-    pub fn control_units(&self) -> Vec<ControlUnit> {
+    fn control_units(&self) -> Vec<ControlUnit> {
         let mut units = Vec::new();
         for leg in &self.legs {
             for j in &leg.joints {
@@ -242,11 +338,6 @@ impl Robot {
             });
         }
         units
-    }
-
-    /// Genome length k (SPEC §2): 5 genes per pair, 4 per midline joint.
-    pub fn genome_len(&self) -> usize {
-        self.control_units().iter().map(ControlUnit::genes).sum()
     }
 
     /// Total mass of segments and links.

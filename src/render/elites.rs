@@ -1,6 +1,7 @@
 //! The elites of a finished run, read back for filming: the run's identity and settings
 //! from `done.json` (or `meta.json`), its final map from `archive.csv` with each elite's
-//! genome checked against the robot's gene names.
+//! genome checked against the robot's gene names, and the robot itself as `meta.json`
+//! records its description.
 
 use std::path::{Path, PathBuf};
 
@@ -8,7 +9,7 @@ use crate::config::RunSettings;
 use crate::controller::genome_layout;
 use crate::identity::RunSpec;
 use crate::logs::{self, ARCHIVE_FILE, ArchiveRow, DONE_FILE, Done, LogError, META_FILE};
-use crate::morphology::robot;
+use crate::morphology::{Robot, description::from_source, robot};
 
 #[derive(Debug, thiserror::Error)]
 pub enum ElitesError {
@@ -38,6 +39,8 @@ pub type Elite = ArchiveRow;
 pub struct RunElites {
     pub dir: PathBuf,
     pub spec: RunSpec,
+    /// The robot the run was made with.
+    pub robot: Robot,
     pub settings: RunSettings,
     pub elites: Vec<Elite>,
 }
@@ -68,13 +71,27 @@ fn identity(dir: &Path) -> Result<(PathBuf, RunSpec, RunSettings), ElitesError> 
     Ok((meta_path, meta.run, meta.settings))
 }
 
+/// The robot a run folder was made with: the description its `meta.json` records, or,
+/// in folders made before robots were descriptions, the built-in robot of its name.
+pub fn run_robot(dir: &Path, spec: &RunSpec, identity_file: &Path) -> Result<Robot, ElitesError> {
+    if let Ok(meta) = logs::read_meta(dir)
+        && let Some(source) = &meta.robot
+    {
+        return from_source(source).map_err(|e| ElitesError::Invalid {
+            path: dir.join(META_FILE),
+            message: e.to_string(),
+        });
+    }
+    robot(&spec.robot).ok_or_else(|| ElitesError::UnknownRobot {
+        path: identity_file.to_path_buf(),
+        robot: spec.robot.clone(),
+    })
+}
+
 /// Reads the run folder `dir`.
 pub fn read_run(dir: &Path) -> Result<RunElites, ElitesError> {
     let (identity_file, spec, settings) = identity(dir)?;
-    let r = robot(&spec.robot).ok_or_else(|| ElitesError::UnknownRobot {
-        path: identity_file.clone(),
-        robot: spec.robot.clone(),
-    })?;
+    let r = run_robot(dir, &spec, &identity_file)?;
     let genes: Vec<String> = genome_layout(&r).into_iter().map(|g| g.name).collect();
     let path = dir.join(ARCHIVE_FILE);
     let (elites, columns) = logs::read_archive(dir).map_err(|e| match e {
@@ -101,6 +118,7 @@ pub fn read_run(dir: &Path) -> Result<RunElites, ElitesError> {
     Ok(RunElites {
         dir: dir.to_path_buf(),
         spec,
+        robot: r,
         settings,
         elites,
     })

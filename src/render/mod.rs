@@ -77,9 +77,12 @@ fn camera(lookat: [f64; 2], robot: &Robot) -> Camera {
     }
 }
 
-/// The trunk's length, m (what the picture must hold).
+/// The trunk's length, m (what the picture must hold); a robot of one's own MJCF is
+/// framed as a built-in robot (0.6 m).
 fn robot_length_m(robot: &Robot) -> f64 {
-    robot.segments.iter().map(|s| s.length_m).sum()
+    robot
+        .legged()
+        .map_or(0.6, |l| l.segments.iter().map(|s| s.length_m).sum())
 }
 
 /// Where the robot is, for framing it: the mean planar position of its bodies (the torso
@@ -164,7 +167,7 @@ pub fn film(
     evaluator.reset()?;
     let sim = evaluator.simulation();
     let model = Arc::clone(sim.model());
-    let torso = model.body_id("torso")?;
+    let torso = model.body_id(robot.torso())?;
     let dt_s = model.timestep_s();
     let steps_per_evaluation = evaluator.config().steps_per_evaluation(dt_s)?;
 

@@ -358,6 +358,7 @@ mod tests {
     fn values_are_spelled_like_the_summary() {
         let spec = RunSpec {
             robot: "robot3".into(),
+            robot_hash: String::new(),
             resolution: 7,
             sigma: 0.1,
             mutation: crate::mutation::MutationOperator::SomeSoft,
@@ -398,6 +399,7 @@ mod tests {
         let meta = Meta {
             run: RunSpec {
                 robot: "robot2".into(),
+                robot_hash: String::new(),
                 resolution: 5,
                 sigma: 0.05,
                 mutation: crate::mutation::MutationOperator::AllHard,
@@ -405,6 +407,7 @@ mod tests {
                 seed: 1,
             },
             settings,
+            robot: None,
             gaitmap_version: "0".into(),
             git_commit: "unknown".into(),
             mujoco_version: "2.2.2".into(),

@@ -9,19 +9,19 @@
 //! report is still written, without media, and says why and what to install.
 
 use std::path::{Path, PathBuf};
-use std::sync::Arc;
 use std::time::Instant;
 
 use rayon::prelude::*;
 
 use super::data::RunFolder;
 use crate::evaluation::Evaluator;
-use crate::morphology::{robot, to_mjcf};
+use crate::model::compile;
+use crate::morphology::{Robot, description::from_source, robot};
 use crate::render::elites::{Elite, read_run};
 use crate::render::video::{VideoSettings, VideoWriter, write_png};
 use crate::render::{FilmSettings, GlPlatform, RenderSettings, film, still};
+use crate::sim::Simulation;
 use crate::sim::render::Renderer;
-use crate::sim::{Model, Simulation};
 
 /// The folder inside the report folder that holds the media.
 pub const MEDIA_DIR: &str = "media";
@@ -111,10 +111,10 @@ pub struct Media {
 
 enum Job {
     Still {
-        robot: String,
+        robot: Box<Robot>,
     },
     Video {
-        robot: String,
+        robot: Box<Robot>,
         elite: Elite,
         settings: Box<crate::config::RunSettings>,
     },
@@ -164,10 +164,17 @@ pub fn write_media(
     }
     media.platform = platform.description();
 
+    // A robot as its runs recorded it (any description), else the built-in one.
+    let described = |name: &String| -> Option<Robot> {
+        best.iter()
+            .filter(|(n, _)| n == name)
+            .find_map(|(_, f)| f.meta.robot.as_ref().and_then(|s| from_source(s).ok()))
+            .or_else(|| robot(name))
+    };
     let mut jobs: Vec<Job> = robots
         .iter()
-        .filter(|r| robot(r).is_some())
-        .map(|r| Job::Still { robot: r.clone() })
+        .filter_map(described)
+        .map(|r| Job::Still { robot: Box::new(r) })
         .collect();
     for (name, folder) in best {
         let mut map = MapVideos {
@@ -191,7 +198,7 @@ pub fn write_media(
                 for (rank, elite) in elites.into_iter().enumerate() {
                     if rank < limits.videos_per_robot {
                         jobs.push(Job::Video {
-                            robot: name.clone(),
+                            robot: Box::new(run.robot.clone()),
                             elite,
                             settings: Box::new(run.settings.clone()),
                         });
@@ -306,15 +313,14 @@ type JobResult = Result<Done, (Option<(String, usize)>, String)>;
 
 fn make(job: &Job, platform: &GlPlatform, dir: &Path, limits: &MediaLimits) -> JobResult {
     match job {
-        Job::Still { robot: name } => {
+        Job::Still { robot: r } => {
+            let name = &r.name;
             let fail = |e: String| (None, format!("{name}'s picture: {e}"));
-            let r = robot(name).ok_or_else(|| fail("unknown robot".into()))?;
-            let model =
-                Arc::new(Model::from_xml(r.name, &to_mjcf(&r)).map_err(|e| fail(e.to_string()))?);
+            let model = compile(r).map_err(|e| fail(e.to_string()))?;
             let mut renderer =
                 Renderer::new(platform, &model, limits.still).map_err(|e| fail(e.to_string()))?;
             let mut sim = Simulation::new(model).map_err(|e| fail(e.to_string()))?;
-            let frame = still(&mut renderer, &r, &mut sim).map_err(|e| fail(e.to_string()))?;
+            let frame = still(&mut renderer, r, &mut sim).map_err(|e| fail(e.to_string()))?;
             let file = format!("robot-{}.png", file_safe(name));
             write_png(&dir.join(&file), &frame).map_err(|e| fail(e.to_string()))?;
             Ok(Done::Still(Still {
@@ -324,18 +330,17 @@ fn make(job: &Job, platform: &GlPlatform, dir: &Path, limits: &MediaLimits) -> J
             }))
         }
         Job::Video {
-            robot: name,
+            robot: r,
             elite,
             settings,
         } => {
+            let name = &r.name;
             let fail = |e: String| (Some((name.clone(), elite.cell)), e);
-            let r = robot(name).ok_or_else(|| fail("unknown robot".into()))?;
-            let model =
-                Arc::new(Model::from_xml(r.name, &to_mjcf(&r)).map_err(|e| fail(e.to_string()))?);
+            let model = compile(r).map_err(|e| fail(e.to_string()))?;
             let mut renderer =
                 Renderer::new(platform, &model, limits.video).map_err(|e| fail(e.to_string()))?;
             let mut evaluator = Evaluator::new(
-                &r,
+                r,
                 model,
                 settings.evaluation,
                 settings.behaviour.behaviour_config(&settings.evaluation),
@@ -362,7 +367,7 @@ fn make(job: &Job, platform: &GlPlatform, dir: &Path, limits: &MediaLimits) -> J
             })?;
             let made = film(
                 &mut renderer,
-                &r,
+                r,
                 &mut evaluator,
                 &elite.genome,
                 &FilmSettings {

@@ -297,6 +297,44 @@ impl Model {
         );
         g[ffi::mjNGAIN as usize * id]
     }
+    /// The gain kp when the actuator is a position servo on one joint (MJCF
+    /// `<position>`: no activation dynamics, fixed gain kp, affine bias −kp·q − kv·q̇),
+    /// None for any other kind.
+    pub fn actuator_position_gain(&self, id: usize) -> Option<f64> {
+        let r = self.raw();
+        let nu = self.nu();
+        let trn = self.slice(r.actuator_trntype, nu)[id];
+        let dyn_ = self.slice(r.actuator_dyntype, nu)[id];
+        let gain = self.slice(r.actuator_gaintype, nu)[id];
+        let bias = self.slice(r.actuator_biastype, nu)[id];
+        let nbias = ffi::mjNBIAS as usize;
+        let b = &self.slice(r.actuator_biasprm, nbias * nu)[nbias * id..nbias * (id + 1)];
+        let kp = self.actuator_gain(id);
+        let position = trn == ffi::mjtTrn__mjTRN_JOINT as i32
+            && dyn_ == ffi::mjtDyn__mjDYN_NONE as i32
+            && gain == ffi::mjtGain__mjGAIN_FIXED as i32
+            && bias == ffi::mjtBias__mjBIAS_AFFINE as i32
+            && b[0] == 0.0
+            && kp > 0.0
+            && b[1] == -kp;
+        position.then_some(kp)
+    }
+    /// Whether the actuator's control is clamped to its `ctrlrange`.
+    pub fn actuator_ctrl_limited(&self, id: usize) -> bool {
+        self.slice(self.raw().actuator_ctrllimited, self.nu())[id] != 0
+    }
+    /// Whether the joint's motion is limited to its `range`.
+    pub fn joint_limited(&self, id: usize) -> bool {
+        self.slice(self.raw().jnt_limited, self.njnt())[id] != 0
+    }
+    /// The body a joint moves.
+    pub fn joint_body(&self, id: usize) -> usize {
+        self.slice(self.raw().jnt_bodyid, self.njnt())[id] as usize
+    }
+    /// A body's parent (0: the world).
+    pub fn body_parent(&self, id: usize) -> usize {
+        self.slice(self.raw().body_parentid, self.nbody())[id] as usize
+    }
     pub fn body_mass_kg(&self, id: usize) -> f64 {
         self.slice(self.raw().body_mass, self.nbody())[id]
     }

@@ -32,7 +32,9 @@ pub struct Projection {
 /// Projected cost of `runs` at the full budget (early stops only make it cheaper).
 pub fn projection(config: &Config, runs: &[RunSpec]) -> Result<Projection, ConfigError> {
     let budget = config.map_elites.evaluations;
-    let dt = crate::morphology::robot("robot2").map_or(1.0 / 128.0, |r| r.timestep_s);
+    let dt = crate::morphology::robot("robot2")
+        .and_then(|r| r.legged().map(|l| l.timestep_s))
+        .unwrap_or(1.0 / 128.0);
     let per_evaluation = config
         .evaluation
         .steps_per_evaluation(dt)

@@ -37,8 +37,9 @@ use crate::stats::{self, AnalyzeOptions, StatsError};
 #[error("{}: {source}", run.name())]
 pub struct RunFailed {
     pub run: RunSpec,
+    /// Boxed: the identity beside it is large already.
     #[source]
-    pub source: RunError,
+    pub source: Box<RunError>,
 }
 
 #[derive(Debug, thiserror::Error)]
@@ -148,10 +149,9 @@ fn prepare(config: &Config, out: &Path, shard: Option<Shard>) -> Result<Prepared
         }
     }
     let mut robots = BTreeMap::new();
-    for name in &config.sweep.robots {
-        if !robots.contains_key(name) {
-            robots.insert(name.clone(), compile_robot(name)?);
-        }
+    for reference in &config.sweep.robots {
+        let (robot, model) = compile_robot(reference)?;
+        robots.entry(robot.name.clone()).or_insert((robot, model));
     }
     Ok(Prepared {
         runs,
@@ -228,7 +228,7 @@ pub fn execute(
                 });
                 result.map_err(|source| RunFailed {
                     run: spec.clone(),
-                    source,
+                    source: Box::new(source),
                 })
             })
             .collect()

@@ -44,18 +44,27 @@ impl Preset {
 pub const QUICK_EVALUATIONS: u64 = 800;
 
 /// Every run of the sweep in its fixed order: robot, σ, resolution, operator, run index
-/// (each in the order the configuration lists them).
+/// (each in the order the configuration lists them). A robot is named by its
+/// description's name and content hash; one that does not load (the configuration is
+/// validated first, [`Config::validate`]) keeps the text it was given and an empty hash,
+/// and fails where its runs are made.
 pub fn plan(config: &Config) -> Vec<RunSpec> {
     let s = &config.sweep;
     let mut runs = Vec::new();
-    for robot in &s.robots {
+    for reference in &s.robots {
+        let (robot, robot_hash) = crate::morphology::load(reference).map_or_else(
+            |_| (reference.clone(), String::new()),
+            |r| (r.name, r.source.hash),
+        );
+        let key = crate::morphology::seed_key(&robot, &robot_hash);
         for &sigma in &s.sigmas {
             for &resolution in &s.resolutions {
                 for &mutation in &s.mutations {
                     for run in 0..s.runs {
-                        let id = identity(robot, sigma, resolution, mutation, run);
+                        let id = identity(&key, sigma, resolution, mutation, run);
                         runs.push(RunSpec {
                             robot: robot.clone(),
+                            robot_hash: robot_hash.clone(),
                             resolution,
                             sigma,
                             mutation,

@@ -1,0 +1,694 @@
+//! Robot description files (TOML): what [`super::Robot`] holds, as data. Either a legged
+//! robot (trunk segments, spine joints, leg pairs with their joints and links, named
+//! servos, friction, contact softness, time step) or a MuJoCo model of one's own (`[mjcf]`:
+//! the MJCF file, its torso and which actuators form the genome's pairs and midline
+//! units). `robots/*.toml` holds the four built-in robots in this form, and README
+//! "Your own robot" walks through a file.
+//!
+//! Everything is checked when a file is read, and every error is one line naming the
+//! file and the field (`robots/x.toml: legs[0].joints[1].range_rad: …`). What can only
+//! be checked against a compiled model (actuator kinds, joint ranges of one's own MJCF)
+//! is [`crate::model`]'s business; this module reads text and compiles nothing.
+
+use std::collections::{BTreeMap, BTreeSet};
+use std::path::{Path, PathBuf};
+
+use nalgebra::{Rotation3, Vector3};
+use serde::{Deserialize, Serialize};
+
+use super::{
+    Body, ControlUnit, LegJoint, LegPair, Legged, Link, OwnMjcf, Robot, Segment, Servo, SpineJoint,
+    robots,
+};
+use crate::hash::fnv1a64;
+
+/// The period the time step must divide: the gait's set-point cycle (SPEC §3, 1 s), so
+/// that every period is a whole number of physics steps.
+pub const CONTROL_PERIOD_S: f64 = 1.0;
+
+#[derive(Debug, thiserror::Error)]
+pub enum RobotError {
+    #[error(
+        "unknown robot {0:?} (built-in: robot2, robot3, robot4, robot5; or the path of a robot description such as robots/examples/crab.toml)"
+    )]
+    Unknown(String),
+    #[error("cannot read {}: {source}", path.display())]
+    Read {
+        path: PathBuf,
+        source: std::io::Error,
+    },
+    /// Not TOML, an unknown key, a missing one, a value of the wrong type.
+    #[error("{origin}:{line}:{column}: {message}")]
+    Syntax {
+        origin: String,
+        line: usize,
+        column: usize,
+        message: String,
+    },
+    #[error("{origin}: {field}: {message}")]
+    Invalid {
+        origin: String,
+        field: String,
+        message: String,
+    },
+    #[error("{origin}: recorded content hash {recorded} but the recorded text hashes to {actual}")]
+    HashMismatch {
+        origin: String,
+        recorded: String,
+        actual: String,
+    },
+}
+
+/// Where a robot came from: the description's text (and its MJCF file's, if any) and
+/// their content hash. `meta.json` records it, so a run folder can always rebuild its
+/// robot, and the hash is part of a run's identity (see [`Robot::seed_key`]).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Source {
+    /// `built-in`, or the path the description was read from.
+    pub origin: String,
+    /// 16 hex digits: FNV-1a 64 of the description's bytes, then (for `[mjcf]`) a NUL
+    /// and the MJCF file's bytes.
+    pub hash: String,
+    /// The description file's text.
+    pub description: String,
+    /// The MJCF file's text, for a model of one's own.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub mjcf: Option<String>,
+}
+
+impl Source {
+    pub fn new(origin: &str, description: &str, mjcf: Option<&str>) -> Source {
+        Source {
+            origin: origin.to_string(),
+            hash: content_hash(description, mjcf),
+            description: description.to_string(),
+            mjcf: mjcf.map(str::to_string),
+        }
+    }
+}
+
+/// See [`Source::hash`].
+pub fn content_hash(description: &str, mjcf: Option<&str>) -> String {
+    let mut bytes = description.as_bytes().to_vec();
+    if let Some(x) = mjcf {
+        bytes.push(0);
+        bytes.extend_from_slice(x.as_bytes());
+    }
+    format!("{:016x}", fnv1a64(&bytes))
+}
+
+/// Whether a robot argument names a file rather than a built-in robot: it contains a
+/// path separator or ends in `.toml`.
+pub fn is_path(reference: &str) -> bool {
+    reference.contains('/')
+        || reference.contains(std::path::MAIN_SEPARATOR)
+        || reference.ends_with(".toml")
+}
+
+/// The robot a command-line or configuration value names: a built-in robot's name, or
+/// the path of a description file (relative paths from the current folder; an `[mjcf]`
+/// file relative to the description).
+pub fn load(reference: &str) -> Result<Robot, RobotError> {
+    if !is_path(reference) {
+        return robots::robot(reference).ok_or_else(|| RobotError::Unknown(reference.into()));
+    }
+    let path = Path::new(reference);
+    let text = read(path)?;
+    let file = parse(&text, reference)?;
+    let mjcf = match &file.mjcf {
+        Some(m) if !m.file.is_empty() => {
+            let dir = path.parent().unwrap_or(Path::new("."));
+            Some(read(&dir.join(&m.file))?)
+        }
+        _ => None,
+    };
+    build(file, Source::new(reference, &text, mjcf.as_deref()))
+}
+
+/// Rebuilds a robot from its recorded source (a run folder's `meta.json`), checking the
+/// hash against the text.
+pub fn from_source(source: &Source) -> Result<Robot, RobotError> {
+    let actual = content_hash(&source.description, source.mjcf.as_deref());
+    if actual != source.hash {
+        return Err(RobotError::HashMismatch {
+            origin: source.origin.clone(),
+            recorded: source.hash.clone(),
+            actual,
+        });
+    }
+    let file = parse(&source.description, &source.origin)?;
+    if file.mjcf.is_some() && source.mjcf.is_none() {
+        return Err(invalid(
+            &source.origin,
+            "mjcf.file",
+            "the record holds no MJCF text",
+        ));
+    }
+    build(file, source.clone())
+}
+
+/// Parses and checks a description held in memory (the built-in ones); `[mjcf]` is not
+/// allowed, having no folder to resolve its file against.
+pub fn from_text(text: &str, origin: &str) -> Result<Robot, RobotError> {
+    let file = parse(text, origin)?;
+    if file.mjcf.is_some() {
+        return Err(invalid(
+            origin,
+            "mjcf",
+            "a description held in memory cannot point at a file",
+        ));
+    }
+    build(file, Source::new(origin, text, None))
+}
+
+fn read(path: &Path) -> Result<String, RobotError> {
+    std::fs::read_to_string(path).map_err(|source| RobotError::Read {
+        path: path.to_path_buf(),
+        source,
+    })
+}
+
+fn invalid(origin: &str, field: impl Into<String>, message: impl Into<String>) -> RobotError {
+    RobotError::Invalid {
+        origin: origin.to_string(),
+        field: field.into(),
+        message: message.into(),
+    }
+}
+
+fn parse(text: &str, origin: &str) -> Result<RobotFile, RobotError> {
+    toml::from_str(text).map_err(|e| {
+        let start = e.span().map_or(0, |s| s.start).min(text.len());
+        let before = &text[..start];
+        let line = before.matches('\n').count() + 1;
+        let column = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
+        RobotError::Syntax {
+            origin: origin.to_string(),
+            line,
+            column,
+            message: e.message().trim().replace('\n', " "),
+        }
+    })
+}
+
+// ---- The file format: one struct per table, unknown keys refused. ----
+
+/// A robot description file.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RobotFile {
+    /// Names run folders, MJCF models and report entries: letters, digits, `-`, `_`.
+    name: String,
+    timestep_s: Option<f64>,
+    friction: Option<f64>,
+    contact_solref: Option<[f64; 2]>,
+    leg_radius_m: Option<f64>,
+    #[serde(default)]
+    servos: BTreeMap<String, ServoFile>,
+    #[serde(default)]
+    segments: Vec<SegmentFile>,
+    #[serde(default)]
+    spine: Vec<SpineFile>,
+    #[serde(default)]
+    legs: Vec<LegPairFile>,
+    mjcf: Option<MjcfFile>,
+}
+
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct ServoFile {
+    kp: f64,
+    stall_torque_nm: f64,
+    no_load_speed_rad_s: f64,
+    armature: f64,
+}
+
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct SegmentFile {
+    length_m: f64,
+    width_m: f64,
+    height_m: f64,
+    mass_kg: f64,
+}
+
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct SpineFile {
+    axis: [f64; 3],
+    range_rad: [f64; 2],
+    servo: String,
+    gap_m: f64,
+}
+
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct LegPairFile {
+    name: String,
+    segment: usize,
+    /// Attachment along the segment, from its centre (positive forward), m.
+    x_m: f64,
+    /// The joints' axes and the links are given for a leg pointing sideways (+y) and
+    /// turned forward about the vertical by this angle.
+    #[serde(default)]
+    heading_rad: f64,
+    joints: Vec<LegJointFile>,
+}
+
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct LegJointFile {
+    name: String,
+    axis: [f64; 3],
+    range_rad: [f64; 2],
+    servo: String,
+    #[serde(default)]
+    links: Vec<LinkFile>,
+}
+
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct LinkFile {
+    vector_m: [f64; 3],
+    mass_kg: f64,
+}
+
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct MjcfFile {
+    /// Relative to the description file.
+    file: String,
+    torso: String,
+    #[serde(default)]
+    pairs: Vec<PairFile>,
+    #[serde(default)]
+    midline: Vec<String>,
+}
+
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct PairFile {
+    name: String,
+    left: String,
+    right: String,
+}
+
+// ---- Checks and translation. ----
+
+struct Checker<'a> {
+    origin: &'a str,
+}
+
+impl Checker<'_> {
+    fn fail(&self, field: impl Into<String>, message: impl Into<String>) -> RobotError {
+        invalid(self.origin, field, message)
+    }
+
+    fn positive(&self, field: &str, x: f64) -> Result<f64, RobotError> {
+        if x.is_finite() && x > 0.0 {
+            Ok(x)
+        } else {
+            Err(self.fail(field, format!("must be a positive number, not {x}")))
+        }
+    }
+
+    /// The half range of a `[lo, hi]` joint range, which must be symmetric about the
+    /// standing pose.
+    fn range(&self, field: &str, [lo, hi]: [f64; 2]) -> Result<f64, RobotError> {
+        if !(lo.is_finite() && hi.is_finite()) {
+            return Err(self.fail(
+                field,
+                format!("[{lo}, {hi}] is not a pair of finite numbers"),
+            ));
+        }
+        if hi <= lo {
+            return Err(self.fail(
+                field,
+                format!("empty range [{lo}, {hi}]: the upper end must be above the lower"),
+            ));
+        }
+        if lo != -hi {
+            return Err(self.fail(
+                field,
+                format!("asymmetric range [{lo}, {hi}]: joint ranges are symmetric about the standing pose 0, e.g. [{}, {}]", -hi.max(-lo), hi.max(-lo)),
+            ));
+        }
+        if hi > std::f64::consts::PI {
+            return Err(self.fail(field, format!("range ±{hi} rad is beyond ±π")));
+        }
+        Ok(hi)
+    }
+
+    fn axis(&self, field: &str, [x, y, z]: [f64; 3]) -> Result<Vector3<f64>, RobotError> {
+        let v = Vector3::new(x, y, z);
+        if v.iter().all(|c| c.is_finite()) && v.norm() > 0.0 {
+            Ok(v)
+        } else {
+            Err(self.fail(
+                field,
+                format!("[{x}, {y}, {z}] is not a direction (finite, not zero)"),
+            ))
+        }
+    }
+
+    fn name(&self, field: &str, s: &str) -> Result<(), RobotError> {
+        let ok = !s.is_empty()
+            && s.chars()
+                .all(|c| c.is_ascii_alphanumeric() || c == '-' || c == '_');
+        if ok {
+            Ok(())
+        } else {
+            Err(self.fail(
+                field,
+                format!("{s:?} is not a name (letters, digits, '-' and '_'; it names files and MJCF elements)"),
+            ))
+        }
+    }
+
+    fn servo(
+        &self,
+        field: &str,
+        servos: &BTreeMap<String, Servo>,
+        name: &str,
+    ) -> Result<Servo, RobotError> {
+        servos.get(name).cloned().ok_or_else(|| {
+            let defined: Vec<&str> = servos.keys().map(String::as_str).collect();
+            self.fail(
+                field,
+                format!(
+                    "unknown servo {name:?} (the [servos] tables define: {})",
+                    if defined.is_empty() {
+                        "none".to_string()
+                    } else {
+                        defined.join(", ")
+                    }
+                ),
+            )
+        })
+    }
+
+    fn timestep(&self, dt_s: f64) -> Result<f64, RobotError> {
+        let dt_s = self.positive("timestep_s", dt_s)?;
+        let steps = CONTROL_PERIOD_S / dt_s;
+        if (steps - steps.round()).abs() > 1e-9 * steps.max(1.0) {
+            return Err(self.fail(
+                "timestep_s",
+                format!("{dt_s} s is not a whole fraction of the {CONTROL_PERIOD_S} s control period (e.g. 0.0078125 = 1/128)"),
+            ));
+        }
+        Ok(dt_s)
+    }
+}
+
+/// Turns a vector of a sideways-pointing left leg so that the leg points forward by
+/// `heading` rad.
+fn turned(heading_rad: f64, v: Vector3<f64>) -> Vector3<f64> {
+    Rotation3::from_axis_angle(&Vector3::z_axis(), -heading_rad) * v
+}
+
+fn build(file: RobotFile, source: Source) -> Result<Robot, RobotError> {
+    let c = Checker {
+        origin: &source.origin,
+    };
+    c.name("name", &file.name)?;
+    let body = match &file.mjcf {
+        Some(m) => Body::Mjcf(own_mjcf(&c, &file, m, &source)?),
+        None => Body::Legged(legged(&c, &file)?),
+    };
+    Ok(Robot {
+        name: file.name,
+        body,
+        source,
+    })
+}
+
+fn own_mjcf(
+    c: &Checker,
+    file: &RobotFile,
+    m: &MjcfFile,
+    source: &Source,
+) -> Result<OwnMjcf, RobotError> {
+    let unused = [
+        ("timestep_s", file.timestep_s.is_some()),
+        ("friction", file.friction.is_some()),
+        ("contact_solref", file.contact_solref.is_some()),
+        ("leg_radius_m", file.leg_radius_m.is_some()),
+        ("servos", !file.servos.is_empty()),
+        ("segments", !file.segments.is_empty()),
+        ("spine", !file.spine.is_empty()),
+        ("legs", !file.legs.is_empty()),
+    ];
+    if let Some((field, _)) = unused.iter().find(|(_, given)| *given) {
+        return Err(c.fail(
+            *field,
+            "not used with [mjcf]: the MJCF file describes the body",
+        ));
+    }
+    if m.file.is_empty() {
+        return Err(c.fail(
+            "mjcf.file",
+            "give the MJCF file, relative to this description",
+        ));
+    }
+    if m.torso.is_empty() {
+        return Err(c.fail(
+            "mjcf.torso",
+            "give the name of the model's free-floating torso body",
+        ));
+    }
+    if m.pairs.is_empty() && m.midline.is_empty() {
+        return Err(c.fail(
+            "mjcf",
+            "no actuators in the genome: give pairs (left/right) or midline",
+        ));
+    }
+    let mut seen = BTreeSet::new();
+    let mut once = |field: String, actuator: &str| -> Result<(), RobotError> {
+        if actuator.is_empty() {
+            return Err(c.fail(field, "give an actuator name"));
+        }
+        if !seen.insert(actuator.to_string()) {
+            return Err(c.fail(field, format!("actuator {actuator:?} is listed twice")));
+        }
+        Ok(())
+    };
+    let mut units = Vec::new();
+    let mut names = BTreeSet::new();
+    for (i, p) in m.pairs.iter().enumerate() {
+        c.name(&format!("mjcf.pairs[{i}].name"), &p.name)?;
+        if !names.insert(p.name.clone()) {
+            return Err(c.fail(
+                format!("mjcf.pairs[{i}].name"),
+                format!("{:?} names two pairs", p.name),
+            ));
+        }
+        once(format!("mjcf.pairs[{i}].left"), &p.left)?;
+        once(format!("mjcf.pairs[{i}].right"), &p.right)?;
+        units.push(ControlUnit::Pair {
+            name: p.name.clone(),
+            left: p.left.clone(),
+            right: p.right.clone(),
+        });
+    }
+    for (i, a) in m.midline.iter().enumerate() {
+        once(format!("mjcf.midline[{i}]"), a)?;
+        units.push(ControlUnit::Midline {
+            name: a.clone(),
+            joint: a.clone(),
+        });
+    }
+    let xml = source
+        .mjcf
+        .clone()
+        .ok_or_else(|| c.fail("mjcf.file", "the MJCF text is missing"))?;
+    Ok(OwnMjcf {
+        xml,
+        torso: m.torso.clone(),
+        units,
+    })
+}
+
+fn legged(c: &Checker, file: &RobotFile) -> Result<Legged, RobotError> {
+    let required = |field: &str, x: Option<f64>| {
+        x.ok_or_else(|| {
+            c.fail(
+                field,
+                "missing (required unless the description has [mjcf])",
+            )
+        })
+    };
+    let timestep_s = c.timestep(required("timestep_s", file.timestep_s)?)?;
+    let friction = c.positive("friction", required("friction", file.friction)?)?;
+    let leg_radius_m = c.positive("leg_radius_m", required("leg_radius_m", file.leg_radius_m)?)?;
+    let [tau, zeta] = file.contact_solref.ok_or_else(|| {
+        c.fail(
+            "contact_solref",
+            "missing (required unless the description has [mjcf])",
+        )
+    })?;
+    let contact_solref = [
+        c.positive("contact_solref[0]", tau)?,
+        c.positive("contact_solref[1]", zeta)?,
+    ];
+
+    let mut servos = BTreeMap::new();
+    for (name, s) in &file.servos {
+        let f = |k: &str| format!("servos.{name}.{k}");
+        c.name(&format!("servos.{name}"), name)?;
+        if s.no_load_speed_rad_s.is_nan() || s.no_load_speed_rad_s <= 0.0 {
+            return Err(c.fail(
+                f("no_load_speed_rad_s"),
+                format!(
+                    "must be a positive number (or inf), not {}",
+                    s.no_load_speed_rad_s
+                ),
+            ));
+        }
+        if !(s.armature.is_finite() && s.armature >= 0.0) {
+            return Err(c.fail(
+                f("armature"),
+                format!("must be a number ≥ 0, not {}", s.armature),
+            ));
+        }
+        servos.insert(
+            name.clone(),
+            Servo {
+                kp: c.positive(&f("kp"), s.kp)?,
+                stall_torque_nm: c.positive(&f("stall_torque_nm"), s.stall_torque_nm)?,
+                no_load_speed_rad_s: s.no_load_speed_rad_s,
+                armature: s.armature,
+            },
+        );
+    }
+
+    if file.segments.is_empty() {
+        return Err(c.fail(
+            "segments",
+            "a robot needs at least one trunk segment ([[segments]])",
+        ));
+    }
+    let mut segments = Vec::new();
+    for (i, s) in file.segments.iter().enumerate() {
+        let f = |k: &str| format!("segments[{i}].{k}");
+        segments.push(Segment {
+            length_m: c.positive(&f("length_m"), s.length_m)?,
+            width_m: c.positive(&f("width_m"), s.width_m)?,
+            height_m: c.positive(&f("height_m"), s.height_m)?,
+            mass_kg: c.positive(&f("mass_kg"), s.mass_kg)?,
+        });
+    }
+    if file.spine.len() + 1 != segments.len() {
+        return Err(c.fail(
+            "spine",
+            format!(
+                "{} spine joints for {} segments: there is one between each two segments",
+                file.spine.len(),
+                segments.len()
+            ),
+        ));
+    }
+    let mut spine = Vec::new();
+    for (i, s) in file.spine.iter().enumerate() {
+        let f = |k: &str| format!("spine[{i}].{k}");
+        spine.push(SpineJoint {
+            axis: c.axis(&f("axis"), s.axis)?,
+            range_rad: c.range(&f("range_rad"), s.range_rad)?,
+            servo: c.servo(&f("servo"), &servos, &s.servo)?,
+            gap_m: c.positive(&f("gap_m"), s.gap_m)?,
+        });
+    }
+
+    if file.legs.is_empty() {
+        return Err(c.fail("legs", "a robot needs at least one leg pair ([[legs]])"));
+    }
+    let mut legs = Vec::new();
+    let mut leg_names = BTreeSet::new();
+    for (i, l) in file.legs.iter().enumerate() {
+        let f = |k: &str| format!("legs[{i}].{k}");
+        c.name(&f("name"), &l.name)?;
+        if !leg_names.insert(l.name.clone()) {
+            return Err(c.fail(f("name"), format!("{:?} names two leg pairs", l.name)));
+        }
+        let Some(segment) = segments.get(l.segment) else {
+            return Err(c.fail(
+                f("segment"),
+                format!(
+                    "no segment {} (the robot has {}, from 0)",
+                    l.segment,
+                    segments.len()
+                ),
+            ));
+        };
+        if !(l.x_m.is_finite() && l.x_m.abs() <= segment.length_m / 2.0) {
+            return Err(c.fail(
+                f("x_m"),
+                format!(
+                    "{} m is off segment {} (within ±{} m of its centre)",
+                    l.x_m,
+                    l.segment,
+                    segment.length_m / 2.0
+                ),
+            ));
+        }
+        if !l.heading_rad.is_finite() {
+            return Err(c.fail(f("heading_rad"), "must be a finite number"));
+        }
+        if l.joints.is_empty() {
+            return Err(c.fail(
+                f("joints"),
+                "a leg needs at least one joint ([[legs.joints]])",
+            ));
+        }
+        let mut joints = Vec::new();
+        let mut joint_names = BTreeSet::new();
+        for (k, j) in l.joints.iter().enumerate() {
+            let f = |key: &str| format!("legs[{i}].joints[{k}].{key}");
+            c.name(&f("name"), &j.name)?;
+            if !joint_names.insert(j.name.clone()) {
+                return Err(c.fail(
+                    f("name"),
+                    format!("{:?} names two joints of this leg", j.name),
+                ));
+            }
+            let mut links = Vec::new();
+            for (n, link) in j.links.iter().enumerate() {
+                let g = |key: &str| format!("legs[{i}].joints[{k}].links[{n}].{key}");
+                let v = c
+                    .axis(&g("vector_m"), link.vector_m)
+                    .map_err(|_| c.fail(g("vector_m"), "a link needs a positive, finite length"))?;
+                links.push(Link {
+                    vector_m: turned(l.heading_rad, v),
+                    mass_kg: c.positive(&g("mass_kg"), link.mass_kg)?,
+                });
+            }
+            joints.push(LegJoint {
+                name: j.name.clone(),
+                axis: turned(l.heading_rad, c.axis(&f("axis"), j.axis)?),
+                range_rad: c.range(&f("range_rad"), j.range_rad)?,
+                servo: c.servo(&f("servo"), &servos, &j.servo)?,
+                links,
+            });
+        }
+        if joints.last().is_some_and(|j| j.links.is_empty()) {
+            return Err(c.fail(
+                format!("legs[{i}].joints[{}].links", joints.len() - 1),
+                "the last joint of a leg must move at least one link",
+            ));
+        }
+        legs.push(LegPair {
+            name: l.name.clone(),
+            segment: l.segment,
+            x_m: l.x_m,
+            joints,
+        });
+    }
+    Ok(Legged {
+        segments,
+        spine,
+        legs,
+        leg_radius_m,
+        friction,
+        contact_solref,
+        timestep_s,
+    })
+}
