@@ -8,6 +8,7 @@
 
 use std::sync::Arc;
 
+use crate::morphology::description::CONTROL_PERIOD_S;
 use crate::morphology::{ControlUnit, Robot, to_mjcf};
 use crate::sim::{Model, SimError};
 
@@ -57,6 +58,13 @@ pub fn check(robot: &Robot, model: &Model) -> Result<(), ModelError> {
         )));
     }
 
+    let steps = CONTROL_PERIOD_S / model.timestep_s();
+    if (steps - steps.round()).abs() > 1e-9 * steps.max(1.0) {
+        return Err(fail(format!(
+            "time step {} s is not a whole fraction of the {CONTROL_PERIOD_S} s control period",
+            model.timestep_s()
+        )));
+    }
     let mut in_genome = vec![false; model.nu()];
     for unit in robot.control_units() {
         let actuators = match &unit {

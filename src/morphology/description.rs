@@ -37,12 +37,14 @@ pub enum RobotError {
         path: PathBuf,
         source: std::io::Error,
     },
-    /// Not TOML, an unknown key, a missing one, a value of the wrong type.
-    #[error("{origin}:{line}:{column}: {message}")]
+    /// Not TOML, an unknown key, a missing one, a value of the wrong type. `place` is
+    /// the table and key at the position (`[[legs.joints]] range_rad`), when there is one.
+    #[error("{origin}:{line}:{column}: {}{message}", place.as_ref().map_or(String::new(), |p| format!("{p}: ")))]
     Syntax {
         origin: String,
         line: usize,
         column: usize,
+        place: Option<String>,
         message: String,
     },
     #[error("{origin}: {field}: {message}")]
@@ -118,7 +120,14 @@ pub fn load(reference: &str) -> Result<Robot, RobotError> {
     let mjcf = match &file.mjcf {
         Some(m) if !m.file.is_empty() => {
             let dir = path.parent().unwrap_or(Path::new("."));
-            Some(read(&dir.join(&m.file))?)
+            let xml = dir.join(&m.file);
+            Some(std::fs::read_to_string(&xml).map_err(|e| {
+                invalid(
+                    reference,
+                    "mjcf.file",
+                    format!("cannot read {}: {e}", xml.display()),
+                )
+            })?)
         }
         _ => None,
     };
@@ -186,8 +195,29 @@ fn parse(text: &str, origin: &str) -> Result<RobotFile, RobotError> {
             origin: origin.to_string(),
             line,
             column,
+            place: place(text, start),
             message: e.message().trim().replace('\n', " "),
         }
+    })
+}
+
+/// The table header and key of the line holding byte `at` of `text`, as a reader finds
+/// them: `friction`, `[servos.micro]`, `[[legs.joints]] range_rad`.
+fn place(text: &str, at: usize) -> Option<String> {
+    let line_start = text[..at].rfind('\n').map_or(0, |i| i + 1);
+    let line = text[line_start..].lines().next().unwrap_or("").trim();
+    if line.starts_with('[') {
+        return Some(line.to_string());
+    }
+    let key = line.split_once('=').map(|(k, _)| k.trim().to_string())?;
+    let table = text[..line_start]
+        .lines()
+        .rev()
+        .map(str::trim)
+        .find(|l| l.starts_with('['));
+    Some(match table {
+        Some(t) => format!("{t} {key}"),
+        None => key,
     })
 }
 
