@@ -162,7 +162,9 @@ fn round_out(x: f64, step: f64, up: bool) -> f64 {
     } else {
         (x / step + 1e-9).floor()
     };
-    r * step
+    // Divided by the whole number 1/step rather than multiplied by step, so that the
+    // extents print as written (−0.35, not −0.35000000000000003).
+    r / step.recip()
 }
 
 /// Cells of the configured r × r map that the elites fall in.

@@ -12,9 +12,13 @@
     <joint type="hinge" limited="true" damping="0.3" armature="0.01"/>
     <position kp="30" ctrllimited="true" forcelimited="true" forcerange="-2 2"/>
   </default>
+  <asset>
+    <texture name="grid" type="2d" builtin="checker" width="512" height="512" rgb1="0.25 0.3 0.35" rgb2="0.35 0.4 0.45" mark="edge" markrgb="0.5 0.55 0.6"/>
+    <material name="grid" texture="grid" texuniform="true" texrepeat="2 2" reflectance="0.1"/>
+  </asset>
   <worldbody>
     <light directional="true" pos="0 0 3" dir="0 0 -1"/>
-    <geom name="floor" type="plane" size="25 25 0.5" contype="0" conaffinity="1" rgba="0.35 0.4 0.45 1"/>
+    <geom name="floor" type="plane" size="25 25 0.5" material="grid" contype="0" conaffinity="1"/>
     <body name="base" pos="0 0 0.115">
       <freejoint name="root"/>
       <geom name="trunk" type="box" size="0.2 0.07 0.025" mass="1.0"/>

@@ -58,7 +58,7 @@ pub enum SweepError {
         source: std::io::Error,
     },
     #[error(
-        "{} holds a finished run made with other settings or seed; resume with the same configuration or choose another --out",
+        "{} holds a finished run made with other settings, seed or robot description; resume with the same configuration and robots or choose another --out",
         path.display()
     )]
     OtherSettings { path: PathBuf },
