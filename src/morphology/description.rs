@@ -722,3 +722,41 @@ fn legged(c: &Checker, file: &RobotFile) -> Result<Legged, RobotError> {
         timestep_s,
     })
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_recorded_source_rebuilds_its_robot_and_a_tampered_one_is_refused() {
+        let r = robots::robot("robot3").unwrap();
+        assert_eq!(from_source(&r.source).unwrap(), r);
+        let tampered = Source {
+            description: r
+                .source
+                .description
+                .replace("friction = 0.3", "friction = 0.4"),
+            ..r.source.clone()
+        };
+        assert!(matches!(
+            from_source(&tampered),
+            Err(RobotError::HashMismatch { .. })
+        ));
+    }
+
+    #[test]
+    fn syntax_errors_name_the_table_and_key_of_their_line() {
+        let text = "name = \"x\"\nfriction = \"high\"\n[servos.a]\nkp = 1\n";
+        assert_eq!(place(text, 13).as_deref(), Some("friction"));
+        assert_eq!(place(text, 30).as_deref(), Some("[servos.a]"));
+        assert_eq!(place(text, 40).as_deref(), Some("[servos.a] kp"));
+    }
+
+    #[test]
+    fn paths_and_names() {
+        assert!(is_path("robots/examples/crab.toml"));
+        assert!(is_path("crab.toml"));
+        assert!(!is_path("robot2"));
+        assert!(matches!(load("robot9"), Err(RobotError::Unknown(_))));
+    }
+}
