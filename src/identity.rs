@@ -117,7 +117,23 @@ pub struct RunOutcome {
     pub archive: Archive,
 }
 
-pub use crate::hash::{fnv1a64, splitmix64};
+/// SplitMix64's finaliser: a bijective mix of 64 bits.
+pub fn splitmix64(mut z: u64) -> u64 {
+    z = z.wrapping_add(0x9E37_79B9_7F4A_7C15);
+    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+    z ^ (z >> 31)
+}
+
+/// 64-bit FNV-1a of `bytes`.
+pub fn fnv1a64(bytes: &[u8]) -> u64 {
+    let mut h: u64 = 0xCBF2_9CE4_8422_2325;
+    for &b in bytes {
+        h ^= u64::from(b);
+        h = h.wrapping_mul(0x0000_0100_0000_01B3);
+    }
+    h
+}
 
 /// A run's seed: `splitmix64(fnv1a64(identity) ^ splitmix64(master_seed))`. Fixed,
 /// portable arithmetic, so the seed of a run is the same on every machine and release.
@@ -154,5 +170,14 @@ mod tests {
             other.identity(),
             "robot2@0123456789abcdef/sigma=0.05/resolution=5/mutation=some-soft/run=0"
         );
+    }
+
+    #[test]
+    fn fnv_and_splitmix_match_published_values() {
+        // FNV-1a 64 test vectors (Fowler–Noll–Vo reference): "" and "a".
+        assert_eq!(fnv1a64(b""), 0xcbf29ce484222325);
+        assert_eq!(fnv1a64(b"a"), 0xaf63dc4c8601ec8c);
+        // SplitMix64 seeded with 0: first output.
+        assert_eq!(splitmix64(0), 0xe220a8397b1dcdaf);
     }
 }

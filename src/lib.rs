@@ -16,7 +16,6 @@ pub mod config;
 pub mod controller;
 pub mod evaluation;
 pub mod fsutil;
-pub mod hash;
 pub mod identity;
 pub mod logs;
 pub mod model;

@@ -45,6 +45,7 @@ fn a_sweep_of_the_example_robots_runs_analyses_reports_and_resumes() {
         "2",
         "--evaluations",
         "60",
+        "--allow-short-budget",
         "--no-media",
         "--out",
         out,
@@ -101,6 +102,7 @@ fn runs_of_two_versions_of_a_robot_never_mix() {
         config.to_str().unwrap(),
         "--evaluations",
         "20",
+        "--allow-short-budget",
         "--no-media",
         "--out",
         out.to_str().unwrap(),
@@ -123,7 +125,7 @@ fn runs_of_two_versions_of_a_robot_never_mix() {
     // In a folder of its own it runs, with a seed of its own.
     let other = dir.path().join("other");
     let mut args2 = args;
-    args2[7] = other.to_str().unwrap();
+    args2[8] = other.to_str().unwrap();
     ok(&args2);
     let seed = |s: &str| {
         s.lines()
@@ -165,6 +167,7 @@ fn every_command_takes_a_description_path() {
         crab,
         "--evaluations",
         "20",
+        "--allow-short-budget",
         "--out",
         run.to_str().unwrap(),
     ]);

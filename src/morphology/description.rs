@@ -20,7 +20,6 @@ use super::{
     Body, ControlUnit, LegJoint, LegPair, Legged, Link, OwnMjcf, Robot, Segment, Servo, SpineJoint,
     robots,
 };
-use crate::hash::fnv1a64;
 
 /// The period the time step must divide: the gait's set-point cycle (SPEC §3, 1 s), so
 /// that every period is a whole number of physics steps.
@@ -68,8 +67,8 @@ pub enum RobotError {
 pub struct Source {
     /// `built-in`, or the path the description was read from.
     pub origin: String,
-    /// 16 hex digits: FNV-1a 64 of the description's bytes, then (for `[mjcf]`) a NUL
-    /// and the MJCF file's bytes.
+    /// BLAKE3 (64 hex digits) of the description's bytes, then (for `[mjcf]`) a NUL and
+    /// the MJCF file's bytes.
     pub hash: String,
     /// The description file's text.
     pub description: String,
@@ -91,12 +90,13 @@ impl Source {
 
 /// See [`Source::hash`].
 pub fn content_hash(description: &str, mjcf: Option<&str>) -> String {
-    let mut bytes = description.as_bytes().to_vec();
+    let mut hasher = blake3::Hasher::new();
+    hasher.update(description.as_bytes());
     if let Some(x) = mjcf {
-        bytes.push(0);
-        bytes.extend_from_slice(x.as_bytes());
+        hasher.update(&[0]);
+        hasher.update(x.as_bytes());
     }
-    format!("{:016x}", fnv1a64(&bytes))
+    hasher.finalize().to_hex().to_string()
 }
 
 /// Whether a robot argument names a file rather than a built-in robot: it contains a
