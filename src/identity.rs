@@ -17,8 +17,8 @@ pub struct RunSpec {
     pub robot: String,
     /// The content hash of the robot's description ([`crate::morphology::Source`]):
     /// resume and merge count a finished run only for the same version of its robot.
-    /// Empty in run folders made before robots were descriptions, which therefore never
-    /// count as finished.
+    /// Empty in run folders made before robots were descriptions, which therefore count
+    /// as runs of another robot (a sweep does not resume into them).
     #[serde(default)]
     pub robot_hash: String,
     pub resolution: u32,
