@@ -29,20 +29,37 @@ pub struct Projection {
     pub physics_steps: u64,
     pub core_hours: f64,
 }
-/// Projected cost of `runs` at the full budget (early stops only make it cheaper).
+/// Projected cost of `runs` at the full budget (early stops only make it cheaper), each
+/// robot at its own time step.
 pub fn projection(config: &Config, runs: &[RunSpec]) -> Result<Projection, ConfigError> {
     let budget = config.map_elites.evaluations;
-    let dt = crate::morphology::robot("robot2")
-        .and_then(|r| r.legged().map(|l| l.timestep_s))
-        .unwrap_or(1.0 / 128.0);
-    let per_evaluation = config
+    let mut per_evaluation = std::collections::BTreeMap::new();
+    for reference in &config.sweep.robots {
+        let Ok(robot) = crate::morphology::load(reference) else {
+            continue;
+        };
+        // A model of one's own MJCF holds its time step; compiling it is cheap.
+        let dt = match robot.legged() {
+            Some(l) => l.timestep_s,
+            None => match crate::model::compile(&robot) {
+                Ok(m) => m.timestep_s(),
+                Err(_) => continue,
+            },
+        };
+        let steps = config
+            .evaluation
+            .steps_per_evaluation(dt)
+            .map_err(|e| ConfigError::Invalid(format!("{}: {e}", robot.name)))?;
+        per_evaluation.insert(robot.name, steps);
+    }
+    let default = config
         .evaluation
-        .steps_per_evaluation(dt)
+        .steps_per_evaluation(1.0 / 128.0)
         .map_err(|e| ConfigError::Invalid(e.to_string()))?;
     let mut steps = 0u64;
     let mut seconds = 0.0;
     for r in runs {
-        let s = budget * per_evaluation;
+        let s = budget * per_evaluation.get(&r.robot).copied().unwrap_or(default);
         steps += s;
         seconds += s as f64 / steps_per_s(&r.robot);
     }
