@@ -78,7 +78,8 @@ fn main() {
         }
         std::fs::write(dir.join(logs::ARCHIVE_FILE), archive).unwrap();
         let now = SystemTime::now();
-        logs::write_meta(&dir, spec, &settings, now, now).unwrap();
+        let robot = gaitmap::morphology::load(&spec.robot).expect("a built-in robot");
+        logs::write_meta(&dir, spec, &settings, &robot.source, now, now).unwrap();
         let names = [logs::PROGRESS_FILE, logs::ARCHIVE_FILE, logs::META_FILE];
         let done = Done {
             run: spec.clone(),

@@ -39,8 +39,8 @@ pub enum ConfigError {
     },
     #[error("malformed config file {}: {}", path.display(), one_line(message))]
     Parse { path: PathBuf, message: String },
-    #[error("unknown robot {0:?} (known: robot2, robot3, robot4, robot5)")]
-    UnknownRobot(String),
+    #[error(transparent)]
+    Robot(#[from] crate::morphology::RobotError),
     #[error("sigma must be a positive finite number, not {0}")]
     BadSigma(f64),
     #[error("resolution must be between 1 and {MAX_RESOLUTION}, not {0}")]
@@ -215,14 +215,17 @@ impl RunSettings {
         // Every evaluation of every robot counts steps: a period must be a whole number
         // of each robot's time steps, and a sample interval too (SPEC §3).
         for name in ROBOT_NAMES {
-            let Some(robot) = crate::morphology::robot(name) else {
+            // (Other robots' time steps are checked where their evaluator is made.)
+            let Some(timestep_s) =
+                crate::morphology::robot(name).and_then(|r| r.legged().map(|l| l.timestep_s))
+            else {
                 continue;
             };
-            if e.steps_per_evaluation(robot.timestep_s).is_err() {
+            if e.steps_per_evaluation(timestep_s).is_err() {
                 return Err(ConfigError::Invalid(format!(
                     "evaluation.period_s = {} s with samples_per_period = {} is not a whole \
                      number of {name}'s {} s time steps per sample",
-                    e.period_s, e.samples_per_period, robot.timestep_s
+                    e.period_s, e.samples_per_period, timestep_s
                 )));
             }
         }
@@ -317,8 +320,17 @@ impl Default for SweepConfig {
 
 impl SweepConfig {
     pub fn validate(&self) -> Result<(), ConfigError> {
+        let mut names = std::collections::BTreeMap::new();
         for r in &self.robots {
-            check_robot(r)?;
+            let robot = check_robot(r)?;
+            if let Some(other) = names.insert(robot.name.clone(), r)
+                && other != r
+            {
+                return Err(ConfigError::Invalid(format!(
+                    "sweep.robots: {other} and {r} are both called {}; robot names must differ",
+                    robot.name
+                )));
+            }
         }
         for &s in &self.sigmas {
             check_sigma(s)?;
@@ -412,12 +424,10 @@ impl Config {
     }
 }
 
-pub fn check_robot(name: &str) -> Result<(), ConfigError> {
-    if ROBOT_NAMES.contains(&name) {
-        Ok(())
-    } else {
-        Err(ConfigError::UnknownRobot(name.to_string()))
-    }
+/// A built-in robot's name, or the path of a robot description that reads and checks
+/// ([`crate::morphology::load`]).
+pub fn check_robot(reference: &str) -> Result<crate::morphology::Robot, ConfigError> {
+    Ok(crate::morphology::load(reference)?)
 }
 
 pub fn check_sigma(sigma: f64) -> Result<(), ConfigError> {

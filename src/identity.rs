@@ -6,14 +6,21 @@
 use serde::{Deserialize, Serialize};
 
 use crate::archive::{Archive, Measures};
-use crate::config::{ConfigError, check_resolution, check_robot, check_sigma};
+use crate::config::{ConfigError, check_resolution, check_sigma};
 use crate::evaluation::Evaluation;
 use crate::mutation::MutationOperator;
 
 /// Who a run is: the swept parameters, its index among equal runs, and its seed.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct RunSpec {
+    /// The robot's name (its description's `name`).
     pub robot: String,
+    /// The content hash of the robot's description ([`crate::morphology::Source`]):
+    /// resume and merge count a finished run only for the same version of its robot.
+    /// Empty in run folders made before robots were descriptions, which therefore count
+    /// as runs of another robot (a sweep does not resume into them).
+    #[serde(default)]
+    pub robot_hash: String,
     pub resolution: u32,
     pub sigma: f64,
     pub mutation: MutationOperator,
@@ -32,10 +39,12 @@ impl RunSpec {
     }
 
     /// The identity the seed is derived from (everything but the seed), in a fixed text
-    /// form: `robot2/sigma=0.05/resolution=5/mutation=all-hard/run=0`.
+    /// form: `robot2/sigma=0.05/resolution=5/mutation=all-hard/run=0`. The robot part is
+    /// [`crate::morphology::seed_key`]: the name for the built-in robots, name@hash for
+    /// any other description (`crab@0123456789abcdef/sigma=…`).
     pub fn identity(&self) -> String {
         identity(
-            &self.robot,
+            &crate::morphology::seed_key(&self.robot, &self.robot_hash),
             self.sigma,
             self.resolution,
             self.mutation,
@@ -43,8 +52,8 @@ impl RunSpec {
         )
     }
 
+    /// The robot is checked where it is loaded ([`crate::morphology::load`]).
     pub fn validate(&self) -> Result<(), ConfigError> {
-        check_robot(&self.robot)?;
         check_resolution(self.resolution)?;
         check_sigma(self.sigma)
     }
@@ -140,6 +149,7 @@ mod tests {
     fn names_and_identities() {
         let s = RunSpec {
             robot: "robot2".into(),
+            robot_hash: crate::morphology::robots::builtin_hash("robot2").unwrap(),
             resolution: 5,
             sigma: 0.05,
             mutation: MutationOperator::SomeSoft,
@@ -150,6 +160,15 @@ mod tests {
         assert_eq!(
             s.identity(),
             "robot2/sigma=0.05/resolution=5/mutation=some-soft/run=0"
+        );
+        // Any other version of a robot has its hash in the identity, so its own seeds.
+        let other = RunSpec {
+            robot_hash: "0123456789abcdef".into(),
+            ..s
+        };
+        assert_eq!(
+            other.identity(),
+            "robot2@0123456789abcdef/sigma=0.05/resolution=5/mutation=some-soft/run=0"
         );
     }
 

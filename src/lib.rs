@@ -18,6 +18,7 @@ pub mod evaluation;
 pub mod fsutil;
 pub mod identity;
 pub mod logs;
+pub mod model;
 pub mod morphology;
 pub mod mutation;
 pub mod probe;

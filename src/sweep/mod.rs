@@ -82,7 +82,7 @@ pub enum SweepError {
         source: std::io::Error,
     },
     #[error(
-        "{} holds a finished run made with other settings or seed; resume with the same configuration or choose another --out",
+        "{} holds a finished run made with other settings, seed or robot description; resume with the same configuration and robots or choose another --out",
         path.display()
     )]
     OtherSettings { path: PathBuf },
@@ -232,10 +232,9 @@ fn prepare(
         }
     }
     let mut robots = BTreeMap::new();
-    for name in &config.sweep.robots {
-        if !robots.contains_key(name) {
-            robots.insert(name.clone(), compile_robot(name)?);
-        }
+    for reference in &config.sweep.robots {
+        let (robot, model) = compile_robot(reference)?;
+        robots.entry(robot.name.clone()).or_insert((robot, model));
     }
     Ok(Prepared {
         runs,
