@@ -452,3 +452,27 @@ fn a_budget_analysis_adds_one_figure_per_parameter_and_its_verdicts() {
         "the marks, in order"
     );
 }
+
+#[test]
+fn normalised_measures_are_extra_tables_named_as_mouret_and_clunes() {
+    let tmp = tempfile::tempdir().unwrap();
+    write_sweep(tmp.path(), &Grid::small());
+    let dir = tmp.path().to_str().unwrap();
+    let o = gaitmap(&["analyze", dir, "--normalised", "--resamples", "199"]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let effects = std::fs::read_to_string(tmp.path().join("effects.csv")).unwrap();
+    for m in [
+        "normalised_precision",
+        "global_reliability",
+        "pareto",
+        "precision",
+    ] {
+        assert!(effects.contains(&format!(",{m},")), "{m} rows");
+    }
+    report::write_report_with(tmp.path(), &report::ReportOptions::with_media(false)).unwrap();
+    let html = std::fs::read_to_string(tmp.path().join("report/index.html")).unwrap();
+    assert!(
+        html.contains("on normalised_precision (Mouret &amp; Clune 2015, not the paper's measure)")
+    );
+    assert!(html.contains("on global_reliability (Mouret &amp; Clune 2015"));
+}

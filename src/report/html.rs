@@ -425,6 +425,10 @@ fn effects_section(h: &mut String, page: &Page) {
         }
         let heading = match measure {
             Measure::Pareto => "Pareto delta d<sub>ab</sub> over (precision, coverage)".into(),
+            m @ (Measure::NormalisedPrecision | Measure::GlobalReliability) => format!(
+                "Cliff's delta δ<sub>ab</sub> on {} (Mouret &amp; Clune 2015, not the paper's measure)",
+                m.name()
+            ),
             m => format!("Cliff's delta δ<sub>ab</sub> on {}", m.name()),
         };
         let _ = writeln!(h, "<h3>{heading}</h3>\n<div class=\"tables\">");

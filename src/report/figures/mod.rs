@@ -498,6 +498,10 @@ fn effect_intervals(analysis: &Analysis, measure: Measure) -> Option<EffectInter
             "Pareto delta d_ab over (precision, coverage)".to_string(),
             "Pareto delta d_ab".to_string(),
         ),
+        m @ (Measure::NormalisedPrecision | Measure::GlobalReliability) => (
+            format!("Cliff's delta δ_ab on {} (Mouret & Clune 2015)", m.name()),
+            format!("Cliff's delta δ_ab ({})", m.name()),
+        ),
         m => (
             format!("Cliff's delta δ_ab on {}", m.name()),
             format!("Cliff's delta δ_ab ({})", m.name()),
