@@ -209,9 +209,8 @@ fn a_video_has_the_rendered_duration_and_frame_count() {
             evaluations.parse::<usize>().unwrap()
         );
     }
-    // Numbered PNG frames.
-    let frames = dir.path().join("frames");
-    std::fs::create_dir(&frames).unwrap();
+    // Numbered PNG frames, into a folder that does not exist yet (render makes it).
+    let frames = dir.path().join("out").join("frames");
     let pattern = frames.join("f-%03d.png");
     let run = gaitmap(&[
         "render",

@@ -173,10 +173,19 @@ impl VideoWriter {
         let format = OutputFormat::of(path)?;
         let sink = match format {
             OutputFormat::Png => return Err(VideoError::NotAVideo(path.to_path_buf())),
-            OutputFormat::PngFrames => Sink::Frames {
-                pattern: frame_pattern(path).expect("checked by OutputFormat::of"),
-                written: Vec::new(),
-            },
+            OutputFormat::PngFrames => {
+                // Numbered frames fill a folder of their own (`frames/%04d.png`): make it.
+                if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
+                    std::fs::create_dir_all(dir).map_err(|source| VideoError::Write {
+                        path: dir.to_path_buf(),
+                        source,
+                    })?;
+                }
+                Sink::Frames {
+                    pattern: frame_pattern(path).expect("checked by OutputFormat::of"),
+                    written: Vec::new(),
+                }
+            }
             OutputFormat::WebM | OutputFormat::Mp4 => {
                 spawn_ffmpeg(path, &format, width, height, settings)?
             }
