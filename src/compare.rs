@@ -15,7 +15,7 @@ use serde::Serialize;
 use crate::logs::{self, SummaryRow};
 use crate::reference::{Reference, TableCell};
 use crate::stats::order::Notation;
-use crate::stats::{self, Analysis, AnalysisSource, Measure, Parameter, RunSummary, StatsError};
+use crate::stats::{self, Analysis, Measure, Parameter, RunSummary, StatsError};
 
 /// The sub-tables of Table III, in the paper's order.
 pub const TABLE_PARAMETERS: [Parameter; 3] = [
@@ -374,13 +374,15 @@ pub fn compare(
 pub fn compare_dir(dir: &Path, reference: &Reference) -> Result<PaperComparison, StatsError> {
     let path = dir.join(logs::SUMMARY_FILE);
     let rows = logs::read_summary(&path)?;
-    let runs = stats::read_summary(&path)?;
+    let runs = stats::from_rows(&rows, &path)?;
     let (analysis, source) = stats::load_analysis(dir, &runs)?;
-    let source = match source {
-        AnalysisSource::File(p) => p.display().to_string(),
-        AnalysisSource::Computed { reason } => reason,
-    };
-    Ok(compare(&rows, &runs, &analysis, &source, reference))
+    Ok(compare(
+        &rows,
+        &runs,
+        &analysis,
+        &source.describe(),
+        reference,
+    ))
 }
 
 /// `+0.123` with a real minus sign.

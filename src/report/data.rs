@@ -14,7 +14,7 @@ use rayon::prelude::*;
 
 use super::ReportError;
 use crate::identity::RunSpec;
-use crate::logs::{self, LogError, Meta};
+use crate::logs::{self, LogError, Meta, SummaryRow};
 use crate::stats::{self, Parameter, RunSummary};
 
 /// The paper's budget, against which the marks of the traces are placed (SPEC §8).
@@ -131,6 +131,8 @@ pub struct ArchiveCell {
 #[derive(Debug)]
 pub struct SweepData {
     pub dir: PathBuf,
+    /// The rows of summary.csv.
+    pub rows: Vec<SummaryRow>,
     /// One per row of summary.csv.
     pub runs: Vec<RunSummary>,
     /// Counts of the `stop_reason` column, e.g. budget: 230, tilted: 10.
@@ -158,7 +160,7 @@ pub fn read_sweep(dir: &Path) -> Result<SweepData, ReportError> {
         return Err(ReportError::NoSummary(summary));
     }
     let rows = logs::read_summary(&summary).map_err(stats::StatsError::from)?;
-    let runs = stats::read_summary(&summary)?;
+    let runs = stats::from_rows(&rows, &summary)?;
     let mut stop_reasons = BTreeMap::new();
     for reason in rows.iter().filter_map(|r| r.stop_reason) {
         *stop_reasons.entry(reason.name().to_string()).or_insert(0) += 1;
@@ -205,6 +207,7 @@ pub fn read_sweep(dir: &Path) -> Result<SweepData, ReportError> {
     });
     Ok(SweepData {
         dir: dir.to_path_buf(),
+        rows,
         runs,
         stop_reasons,
         unstable_evaluations,

@@ -120,17 +120,11 @@ pub fn write_report_with(
         Vec::new()
     };
     let figures = figures::write_figures(&data, &analysis, &budget, &out)?;
-    let summary_rows = crate::logs::read_summary(&dir.join(crate::logs::SUMMARY_FILE))
-        .map_err(StatsError::from)?;
-    let source_text = match &source {
-        AnalysisSource::File(p) => p.display().to_string(),
-        AnalysisSource::Computed { reason } => reason.clone(),
-    };
     let paper = crate::compare::compare(
-        &summary_rows,
+        &data.rows,
         &data.runs,
         &analysis,
-        &source_text,
+        &source.describe(),
         &crate::reference::paper(),
     );
     let media = match &options.media {

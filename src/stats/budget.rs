@@ -159,8 +159,8 @@ fn change(before: (f64, bool), after: (f64, bool)) -> Option<Change> {
     }
 }
 
-/// The verdict changes between consecutive marks in the rows of `effects-at.csv` (the
-/// marks in the order the file lists them).
+/// The verdicts in the rows of `effects-at.csv` that change from one mark to the next (the
+/// marks in the order the file lists them), in the file's order of comparisons.
 pub fn verdict_changes_in(rows: &[BudgetEffectRow]) -> Vec<VerdictChange> {
     let mut marks: Vec<&str> = Vec::new();
     for r in rows {
@@ -168,48 +168,19 @@ pub fn verdict_changes_in(rows: &[BudgetEffectRow]) -> Vec<VerdictChange> {
             marks.push(&r.at);
         }
     }
-    type Pair<'a> = (Parameter, Measure, &'a str, &'a str);
-    let mut series: BTreeMap<Pair, Vec<(usize, &BudgetEffectRow)>> = BTreeMap::new();
-    for r in rows {
-        let k = marks.iter().position(|m| *m == r.at).expect("listed");
-        series
-            .entry((r.parameter, r.measure, &r.a, &r.b))
-            .or_default()
-            .push((k, r));
-    }
     let mut out = Vec::new();
-    for ((parameter, measure, a, b), points) in series {
-        for w in points.windows(2) {
-            let ((k0, r0), (k1, r1)) = (w[0], w[1]);
-            let (Ok(m0), Ok(m1)) = (marks[k0].parse::<Mark>(), marks[k1].parse::<Mark>()) else {
-                continue;
-            };
-            if let Some(change) = change((r0.delta, r0.significant), (r1.delta, r1.significant)) {
-                out.push(VerdictChange {
-                    parameter,
-                    measure,
-                    a: a.to_string(),
-                    b: b.to_string(),
-                    from: (m0, r0.delta),
-                    to: (m1, r1.delta),
-                    change,
-                });
-            }
-        }
-    }
-    out.sort_by_key(|c| (c.from.0, c.parameter, c.measure));
-    out
-}
-
-/// The verdicts of `analyses` (one per mark) that change from one mark to the next.
-pub fn verdict_changes(marks: &[Mark], analyses: &[Analysis]) -> Vec<VerdictChange> {
-    let mut out = Vec::new();
-    for k in 1..analyses.len() {
-        for before in analyses[k - 1].comparisons() {
-            let Some(after) = analyses[k]
-                .table(before.parameter, before.measure)
-                .and_then(|t| t.cell(&before.a, &before.b))
-            else {
+    for w in marks.windows(2) {
+        let (Ok(m0), Ok(m1)) = (w[0].parse::<Mark>(), w[1].parse::<Mark>()) else {
+            continue;
+        };
+        for before in rows.iter().filter(|r| r.at == w[0]) {
+            let Some(after) = rows.iter().find(|r| {
+                r.at == w[1]
+                    && r.parameter == before.parameter
+                    && r.measure == before.measure
+                    && r.a == before.a
+                    && r.b == before.b
+            }) else {
                 continue;
             };
             if let Some(change) = change(
@@ -221,8 +192,8 @@ pub fn verdict_changes(marks: &[Mark], analyses: &[Analysis]) -> Vec<VerdictChan
                     measure: before.measure,
                     a: before.a.clone(),
                     b: before.b.clone(),
-                    from: (marks[k - 1], before.delta),
-                    to: (marks[k], after.delta),
+                    from: (m0, before.delta),
+                    to: (m1, after.delta),
                     change,
                 });
             }
@@ -238,7 +209,6 @@ pub fn runs_at(
     rows: &[SummaryRow],
     marks: &[Mark],
 ) -> Result<Vec<Vec<RunSummary>>, StatsError> {
-    let summary = dir.join(logs::SUMMARY_FILE);
     let counts: Vec<u64> = marks
         .iter()
         .filter_map(|m| match m {
@@ -246,23 +216,20 @@ pub fn runs_at(
             Mark::Final => None,
         })
         .collect();
-    let read: Vec<(RunSummary, Vec<logs::MapMeasures>)> = rows
-        .par_iter()
-        .enumerate()
-        .map(|(i, row)| {
-            // Line i + 2: the header is line 1.
-            let run = RunSummary::from_row(row, &summary, i + 2)?;
-            let name = row.run_name().ok_or_else(|| StatsError::BadValue {
-                path: summary.clone(),
-                line: i as u64 + 2,
-                column: "run".into(),
-                value: String::new(),
-                expected: "the run index, to find the run's folder under runs/",
-            })?;
-            let at = logs::read_measures_at(&dir.join(logs::RUNS_DIR).join(name), &counts)?;
-            Ok((run, at.at))
+    let runs = super::from_rows(rows, &dir.join(logs::SUMMARY_FILE))?;
+    let at: Vec<Vec<logs::MapMeasures>> = (0..rows.len())
+        .into_par_iter()
+        .map(|i| {
+            let folder = super::summary::run_folder(
+                dir,
+                rows,
+                i,
+                "the run index, to find the run's folder under runs/",
+            )?;
+            Ok(logs::read_measures_at(&folder, &counts)?.at)
         })
         .collect::<Result<_, StatsError>>()?;
+    let read: Vec<(RunSummary, Vec<logs::MapMeasures>)> = runs.into_iter().zip(at).collect();
     Ok(marks
         .iter()
         .map(|mark| {
@@ -297,15 +264,18 @@ pub fn analyze_dir_at(
         .iter()
         .map(|runs| super::analyze(runs, options))
         .collect::<Result<Vec<_>, _>>()?;
-    let budget = rows.iter().filter_map(|r| r.evaluations).max().unwrap_or(0);
-    let changes = verdict_changes(marks, &analyses);
-    let budget = BudgetAnalysis {
+    let mut budget = BudgetAnalysis {
         marks: marks.to_vec(),
         analyses,
-        budget,
-        changes,
+        budget: rows.iter().filter_map(|r| r.evaluations).max().unwrap_or(0),
+        changes: Vec::new(),
     };
-    super::write_atomically(&dir.join(EFFECTS_AT_FILE), render_csv(&budget).as_bytes())?;
+    let effect_rows = effect_rows(&budget);
+    budget.changes = verdict_changes_in(&effect_rows);
+    super::write_atomically(
+        &dir.join(EFFECTS_AT_FILE),
+        render_csv(&effect_rows).as_bytes(),
+    )?;
     super::write_atomically(
         &dir.join(EFFECTS_AT_MARKDOWN),
         render_markdown(&budget).as_bytes(),
@@ -339,11 +309,12 @@ pub struct BudgetEffectRow {
     pub resamples: usize,
 }
 
-pub fn render_csv(b: &BudgetAnalysis) -> String {
-    let mut w = csv::Writer::from_writer(Vec::new());
+/// The rows of `effects-at.csv`: every comparison at every mark, mark by mark.
+pub fn effect_rows(b: &BudgetAnalysis) -> Vec<BudgetEffectRow> {
+    let mut rows = Vec::new();
     for (mark, analysis) in b.marks.iter().zip(&b.analyses) {
         for c in analysis.comparisons() {
-            w.serialize(BudgetEffectRow {
+            rows.push(BudgetEffectRow {
                 at: mark.name(),
                 parameter: c.parameter,
                 a: c.a.clone(),
@@ -359,9 +330,16 @@ pub fn render_csv(b: &BudgetAnalysis) -> String {
                 n_b: c.n_b,
                 confidence: analysis.options.confidence,
                 resamples: analysis.options.resamples,
-            })
-            .expect("CSV into memory");
+            });
         }
+    }
+    rows
+}
+
+pub fn render_csv(rows: &[BudgetEffectRow]) -> String {
+    let mut w = csv::Writer::from_writer(Vec::new());
+    for row in rows {
+        w.serialize(row).expect("CSV into memory");
     }
     String::from_utf8(w.into_inner().expect("CSV into memory")).expect("UTF-8")
 }
@@ -390,10 +368,6 @@ fn signed(x: f64) -> String {
     }
 }
 
-fn percent(x: f64) -> String {
-    format!("{}", (x * 1000.0).round() / 10.0)
-}
-
 /// The Pareto deltas of every pair at every mark, one table per parameter (bold:
 /// significant; †: insufficient data), then the verdicts that change.
 pub fn render_markdown(b: &BudgetAnalysis) -> String {
@@ -405,7 +379,7 @@ pub fn render_markdown(b: &BudgetAnalysis) -> String {
          (largest budget: {}), {} % stratified bootstrap intervals, B = {}; **bold**: \
          significant; †: insufficient data. Every measure is in `{EFFECTS_AT_FILE}`.",
         b.budget,
-        percent(options.confidence),
+        super::table::percent(options.confidence),
         options.resamples
     );
     let mut pairs: BTreeMap<(Parameter, usize), (String, String)> = BTreeMap::new();

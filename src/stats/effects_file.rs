@@ -24,6 +24,16 @@ pub enum AnalysisSource {
     Computed { reason: String },
 }
 
+impl AnalysisSource {
+    /// Where the effect sizes come from, in one line: the file, or why they were computed.
+    pub fn describe(&self) -> String {
+        match self {
+            AnalysisSource::File(p) => p.display().to_string(),
+            AnalysisSource::Computed { reason } => reason.clone(),
+        }
+    }
+}
+
 /// `dir/effects.csv` when it is at least as new as `dir/summary.csv` (whose rows are
 /// `runs`), else a fresh analysis with the default options (nothing is written).
 pub fn load_analysis(

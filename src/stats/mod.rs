@@ -53,7 +53,7 @@ pub use effects_file::{AnalysisSource, load_analysis, read_effects};
 use order::PartialOrder;
 pub use parameter::{Measure, Parameter};
 pub use stratify::analyze;
-pub use summary::{RunSummary, read_summary};
+pub use summary::{RunSummary, from_rows, read_summary};
 pub use table::{render_csv, render_latex, render_markdown};
 
 /// Everything that can go wrong reading a summary and writing the tables. Messages are
@@ -275,9 +275,9 @@ pub fn analyze_dir_with(
     normalised: bool,
 ) -> Result<Analysis, StatsError> {
     let path = dir.join(crate::logs::SUMMARY_FILE);
-    let mut runs = read_summary(&path)?;
+    let rows = crate::logs::read_summary(&path)?;
+    let mut runs = from_rows(&rows, &path)?;
     if normalised {
-        let rows = crate::logs::read_summary(&path)?;
         normalised::attach(dir, &rows, &mut runs)?;
     }
     let analysis = analyze(&runs, options)?;

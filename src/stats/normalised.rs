@@ -67,19 +67,17 @@ pub fn normalise(maps: &[FinalMap]) -> Vec<Normalised> {
 /// Reads every run's `archive.csv` (folder `dir/runs/<name>` of each row) and sets the
 /// runs' normalised measures. `runs[i]` belongs to `rows[i]`.
 pub fn attach(dir: &Path, rows: &[SummaryRow], runs: &mut [RunSummary]) -> Result<(), StatsError> {
-    let summary = dir.join(logs::SUMMARY_FILE);
     let maps: Vec<FinalMap> = rows
         .par_iter()
         .enumerate()
         .map(|(i, row)| {
-            let name = row.run_name().ok_or_else(|| StatsError::BadValue {
-                path: summary.clone(),
-                line: i as u64 + 2,
-                column: "run".into(),
-                value: String::new(),
-                expected: "the run index, to find the run's archive.csv under runs/",
-            })?;
-            let (archive, _genes) = logs::read_archive(&dir.join(logs::RUNS_DIR).join(name))?;
+            let folder = super::summary::run_folder(
+                dir,
+                rows,
+                i,
+                "the run index, to find the run's archive.csv under runs/",
+            )?;
+            let (archive, _genes) = logs::read_archive(&folder)?;
             Ok(FinalMap {
                 group: (row.robot.clone(), row.resolution),
                 cells: archive.iter().map(|r| (r.cell, r.fitness)).collect(),

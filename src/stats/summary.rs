@@ -96,7 +96,9 @@ pub fn parse_summary<R: std::io::Read>(
     from_rows(&rows, path)
 }
 
-fn from_rows(rows: &[SummaryRow], path: &Path) -> Result<Vec<RunSummary>, StatsError> {
+/// The runs of summary rows already read from `path` (which only names them in errors):
+/// at least one, every value usable, no run twice.
+pub fn from_rows(rows: &[SummaryRow], path: &Path) -> Result<Vec<RunSummary>, StatsError> {
     if rows.is_empty() {
         return Err(StatsError::NoRuns {
             path: PathBuf::from(path),
@@ -110,6 +112,25 @@ fn from_rows(rows: &[SummaryRow], path: &Path) -> Result<Vec<RunSummary>, StatsE
         .collect::<Result<Vec<_>, _>>()?;
     refuse_duplicates(rows, path)?;
     Ok(runs)
+}
+
+/// The folder `dir/runs/<name>` of the run in `rows[i]` of `dir`'s summary.csv, which must
+/// name its run index; `needs` says what the folder is read for.
+pub fn run_folder(
+    dir: &Path,
+    rows: &[SummaryRow],
+    i: usize,
+    needs: &'static str,
+) -> Result<PathBuf, StatsError> {
+    let name = rows[i].run_name().ok_or_else(|| StatsError::BadValue {
+        path: dir.join(logs::SUMMARY_FILE),
+        // Line 1 is the header.
+        line: i as u64 + 2,
+        column: "run".into(),
+        value: String::new(),
+        expected: needs,
+    })?;
+    Ok(dir.join(logs::RUNS_DIR).join(name))
 }
 
 /// A run counted twice doubles its weight in every comparison (a merge of overlapping

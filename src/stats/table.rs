@@ -128,7 +128,7 @@ fn measure_heading(measure: Measure) -> String {
     }
 }
 
-fn percent(confidence: f64) -> String {
+pub(super) fn percent(confidence: f64) -> String {
     format!("{}", (confidence * 1000.0).round() / 10.0)
 }
 
