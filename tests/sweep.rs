@@ -13,20 +13,8 @@ use gaitmap::sweep::{plan, run_dir};
 
 const BIN: &str = env!("CARGO_BIN_EXE_gaitmap");
 
-/// 1 robot × 2 σ × 1 resolution × 2 operators × 2 runs = 8 runs of 30 evaluations.
-const TINY: &str = r#"
-[map_elites]
-evaluations = 30
-initial_population = 10
-
-[sweep]
-robots = ["robot2"]
-sigmas = [0.2, 0.8]
-resolutions = [5]
-mutations = ["all-hard", "some-soft"]
-runs = 2
-resamples = 99
-"#;
+mod common;
+use common::TINY;
 
 fn write_config(dir: &Path, text: &str) -> PathBuf {
     let path = dir.join("tiny.toml");
