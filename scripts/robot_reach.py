@@ -1,62 +1,113 @@
-"""Summarises a robot-reach sweep (scripts/robot-reach): per robot and sigma the median
-final coverage, the runs that ended by the tilt rule and the median precision (from
-summary.csv); per robot the envelope of the union of its runs' elites (from every
-runs/*/archive.csv) and of every candidate evaluated (progress.csv, neither tilted nor
-unstable). Prints a table and whether each target holds; exits 1 when one does not.
+"""Summarises a sweep of the robots' regimes (scripts/robot-reach, configs/calibration-robots.toml):
+per robot and sigma the median coverage and precision after AT evaluations (default: the
+final ones, from summary.csv; with --at N, read off every run's progress file, so a short
+or unfinished sweep can be looked at too), the runs that ended by the tilt rule, and per
+robot the envelope of its elites. Prints a table and whether each target holds; exits 1
+when one does not.
 
-Targets: at sigma 0.4 median coverage >= 0.35 and median precision >= 3; no run ended by
-the tilt rule at sigma 0.4 or 0.8; the elites reach forward speed >= +0.45 and <= -0.30
-m/s and turn rates beyond +-1.8 rad/s.
+Targets (the issue "robots calibrated to the paper's robot3"): robot4 and robot5 with
+median coverage <= 0.25 at sigma 0.05 and within [0.25, 0.50] at sigma 0.4, and median
+precision >= 4.5 at sigma 0.05; robot2 with a lower median coverage and a higher median
+precision than robot3 at every sigma; no run ended by the tilt rule at sigma 0.4 or 0.8.
+
+    python3 scripts/robot_reach.py DIR [--at N]
 """
 
+import argparse
 import csv
 import glob
 import os
 import statistics
 import sys
 
-out = sys.argv[1] if len(sys.argv) > 1 else "results/robot-reach"
-rows = list(csv.DictReader(open(os.path.join(out, "summary.csv"))))
-if not rows:
-    sys.exit(f"{out}/summary.csv has no runs")
+parser = argparse.ArgumentParser()
+parser.add_argument("out", nargs="?", default="results/robot-reach")
+parser.add_argument("--at", type=int, help="measures after this many evaluations")
+args = parser.parse_args()
+
+
+def progress_file(run):
+    for name in ("progress.csv", ".progress.csv.partial"):
+        path = os.path.join(run, name)
+        if os.path.exists(path):
+            return path
+    return None
+
+
+def runs():
+    """(robot, sigma, coverage, precision, stop_reason) of every run."""
+    if args.at is None:
+        path = os.path.join(args.out, "summary.csv")
+        for r in csv.DictReader(open(path)):
+            yield r["robot"], float(r["sigma"]), float(r["coverage"]), float(r["precision"]), r["stop_reason"]
+        return
+    for run in sorted(glob.glob(os.path.join(args.out, "runs", "*"))):
+        meta = os.path.join(run, "meta.json")
+        path = progress_file(run)
+        if path is None:
+            continue
+        row = None
+        for p in csv.DictReader(open(path)):
+            if int(p["evaluation"]) == args.at:
+                row = p
+                break
+        if row is None:
+            print(f"{os.path.basename(run)}: not yet at {args.at} evaluations", file=sys.stderr)
+            continue
+        # Folder names: ROBOT-rRES-OPERATOR-sSIGMA-RUN.
+        parts = os.path.basename(run).split("-")
+        robot = parts[0]
+        sigma = float(next(p[1:] for p in parts if p.startswith("s") and p[1:2].isdigit()))
+        yield robot, sigma, float(row["coverage"]), float(row["precision"]), "budget"
+
+
+by = {}
+for robot, sigma, cov, prec, stop in runs():
+    by.setdefault((robot, sigma), []).append((cov, prec, stop))
+if not by:
+    sys.exit(f"{args.out}: no runs")
 
 failures = []
-print(f"{'robot':<8} {'sigma':>5} {'runs':>4} {'coverage':>9} {'tilted':>6} {'precision':>9} {'evaluations':>11}")
-by = {}
-for r in rows:
-    by.setdefault((r["robot"], float(r["sigma"])), []).append(r)
+medians = {}
+budget = "final" if args.at is None else f"after {args.at}"
+print(f"{'robot':<8} {'sigma':>5} {'runs':>4} {'coverage':>9} {'precision':>9} {'tilted':>6}   ({budget} evaluations)")
 for (robot, sigma), rs in sorted(by.items()):
-    cov = statistics.median(float(r["coverage"]) for r in rs)
-    prec = statistics.median(float(r["precision"]) for r in rs)
-    tilted = sum(r["stop_reason"] == "tilted" for r in rs)
-    evals = statistics.median(int(r["evaluations"]) for r in rs)
-    print(f"{robot:<8} {sigma:>5} {len(rs):>4} {cov:>9.3f} {tilted:>6} {prec:>9.2f} {evals:>11.0f}")
-    if tilted:
+    cov = statistics.median(r[0] for r in rs)
+    prec = statistics.median(r[1] for r in rs)
+    tilted = sum(r[2] == "tilted" for r in rs)
+    medians[(robot, sigma)] = (cov, prec)
+    print(f"{robot:<8} {sigma:>5} {len(rs):>4} {cov:>9.3f} {prec:>9.2f} {tilted:>6}")
+    if tilted and sigma >= 0.4:
         failures.append(f"{robot} sigma {sigma}: {tilted} runs ended by the tilt rule")
-    if sigma == 0.4 and cov < 0.35:
-        failures.append(f"{robot} sigma 0.4: median coverage {cov:.3f} < 0.35")
-    if sigma == 0.4 and prec < 3:
-        failures.append(f"{robot} sigma 0.4: median precision {prec:.2f} < 3")
+    if robot in ("robot4", "robot5"):
+        if sigma == 0.05 and cov > 0.25:
+            failures.append(f"{robot} sigma 0.05: median coverage {cov:.3f} > 0.25")
+        if sigma == 0.05 and prec < 4.5:
+            failures.append(f"{robot} sigma 0.05: median precision {prec:.2f} < 4.5")
+        if sigma == 0.4 and not 0.25 <= cov <= 0.50:
+            failures.append(f"{robot} sigma 0.4: median coverage {cov:.3f} outside [0.25, 0.50]")
+for (robot, sigma), (cov, prec) in sorted(medians.items()):
+    if robot != "robot2" or ("robot3", sigma) not in medians:
+        continue
+    cov3, prec3 = medians[("robot3", sigma)]
+    if not cov < cov3:
+        failures.append(f"robot2 sigma {sigma}: median coverage {cov:.3f} not below robot3's {cov3:.3f}")
+    if not prec > prec3:
+        failures.append(f"robot2 sigma {sigma}: median precision {prec:.2f} not above robot3's {prec3:.2f}")
 
 print()
-print(f"{'robot':<8} {'elites: turn rate (rad/s)':>26} {'forward speed (m/s)':>22}   {'candidates: turn rate':>22} {'forward speed':>16}")
-for robot in sorted({r["robot"] for r in rows}):
-    el_t, el_f, ca_t, ca_f = [], [], [], []
-    for run in glob.glob(os.path.join(out, "runs", f"{robot}-*")):
-        for e in csv.DictReader(open(os.path.join(run, "archive.csv"))):
+print(f"{'robot':<8} {'elites: turn rate (rad/s)':>26} {'forward speed (m/s)':>22}")
+for robot in sorted({k[0] for k in by}):
+    el_t, el_f = [], []
+    for run in glob.glob(os.path.join(args.out, "runs", f"{robot}-*")):
+        path = os.path.join(run, "archive.csv")
+        if not os.path.exists(path):
+            continue
+        for e in csv.DictReader(open(path)):
             el_t.append(float(e["turn_rate"]))
             el_f.append(float(e["forward_speed"]))
-        for p in csv.DictReader(open(os.path.join(run, "progress.csv"))):
-            if p["tilted"] in ("true", "1") or p["unstable"] in ("true", "1"):
-                continue
-            ca_t.append(float(p["turn_rate"]))
-            ca_f.append(float(p["forward_speed"]))
-    print(f"{robot:<8} {min(el_t):>+12.2f} … {max(el_t):>+5.2f}   {min(el_f):>+10.3f} … {max(el_f):>+6.3f}   "
-          f"{min(ca_t):>+12.2f} … {max(ca_t):>+5.2f}   {min(ca_f):>+7.3f} … {max(ca_f):>+6.3f}")
-    if max(el_f) < 0.45 or min(el_f) > -0.30:
-        failures.append(f"{robot}: elites' forward speed {min(el_f):+.3f} … {max(el_f):+.3f} does not reach +0.45 and -0.30")
-    if max(el_t) <= 1.8 or min(el_t) >= -1.8:
-        failures.append(f"{robot}: elites' turn rate {min(el_t):+.2f} … {max(el_t):+.2f} does not go beyond +-1.8")
+    if el_t:
+        print(f"{robot:<8} {min(el_t):>+12.2f} … {max(el_t):>+5.2f}   {min(el_f):>+10.3f} … {max(el_f):>+6.3f}")
 
 print()
 if failures:

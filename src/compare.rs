@@ -87,8 +87,19 @@ pub struct MedianComparison {
     pub parameter: Parameter,
     pub value: String,
     pub paper: f64,
+    /// The paper's box: first and third quartile.
+    pub paper_q1: f64,
+    pub paper_q3: f64,
     /// Our median and the number of runs it is over, when we have such runs.
     pub ours: Option<(f64, usize)>,
+}
+
+impl MedianComparison {
+    /// Our median lies inside the paper's box (q1 ≤ m ≤ q3); None without our runs.
+    pub fn inside(&self) -> Option<bool> {
+        self.ours
+            .map(|(m, _)| self.paper_q1 <= m && m <= self.paper_q3)
+    }
 }
 
 /// Everything [`compare`] found.
@@ -111,6 +122,25 @@ pub struct PaperComparison {
 }
 
 impl PaperComparison {
+    /// `k/30 robot3 boxes: our median inside the paper's q1–q3` (the calibration's
+    /// measure; boxes without our runs are named).
+    pub fn boxes_line(&self) -> String {
+        let inside = self
+            .medians
+            .iter()
+            .filter(|m| m.inside() == Some(true))
+            .count();
+        let missing = self.medians.iter().filter(|m| m.ours.is_none()).count();
+        let mut s = format!(
+            "{inside}/{} {BOX_ROBOT} boxes: our median inside the paper's q1–q3",
+            self.medians.len()
+        );
+        if missing > 0 {
+            let _ = write!(s, " ({missing} without runs in this sweep)");
+        }
+        s
+    }
+
     /// `k/n cells agree in sign and significance (of the paper's m)`.
     pub fn summary_line(&self) -> String {
         let mut s = format!(
@@ -352,6 +382,8 @@ pub fn compare(
                 parameter: b.parameter,
                 value: b.value.clone(),
                 paper: b.median,
+                paper_q1: b.q1,
+                paper_q3: b.q3,
                 ours: median(values).map(|m| (m, n)),
             }
         })
@@ -486,11 +518,12 @@ pub fn render_text(c: &PaperComparison) -> String {
     }
     let _ = writeln!(
         s,
-        "\n{BOX_ROBOT}'s final medians (paper, read off its box plots | ours, runs):"
+        "\n{BOX_ROBOT}'s final medians (paper, read off its box plots | ours, runs; \
+         ✓ inside the paper's q1–q3, ✗ outside):"
     );
     let _ = writeln!(
         s,
-        "{:<11} {:>6}  {:>19}  {:>19}  {:>19}",
+        "{:<11} {:>6}  {:>21}  {:>21}  {:>21}",
         "parameter", "value", "coverage", "reliability", "precision"
     );
     let mut keys: Vec<(Parameter, String)> = Vec::new();
@@ -508,18 +541,28 @@ pub fn render_text(c: &PaperComparison) -> String {
                 .iter()
                 .find(|m| m.parameter == p && m.value == v && m.measure == measure);
             let text = match m {
-                Some(MedianComparison {
-                    paper,
-                    ours: Some((o, n)),
-                    ..
-                }) => format!("{paper:.3} | {o:.3} ({n})"),
+                Some(
+                    m @ MedianComparison {
+                        paper,
+                        ours: Some((o, n)),
+                        ..
+                    },
+                ) => {
+                    let mark = if m.inside() == Some(true) {
+                        "✓"
+                    } else {
+                        "✗"
+                    };
+                    format!("{paper:.3} | {o:.3} ({n}) {mark}")
+                }
                 Some(MedianComparison { paper, .. }) => format!("{paper:.3} | –"),
                 None => String::new(),
             };
-            let _ = write!(line, "  {text:>19}");
+            let _ = write!(line, "  {text:>21}");
         }
         let _ = writeln!(s, "{line}");
     }
+    let _ = writeln!(s, "\n{}", c.boxes_line());
     s
 }
 
@@ -644,6 +687,45 @@ mod tests {
             text.contains("cells agree in sign and significance"),
             "{text}"
         );
+    }
+
+    #[test]
+    fn boxes_count_our_medians_inside_the_papers_quartiles() {
+        let (rows, runs) = runs();
+        let options = AnalyzeOptions {
+            resamples: 99,
+            ..Default::default()
+        };
+        let analysis = analyze(&runs, &options).unwrap();
+        let c = compare(&rows, &runs, &analysis, "test", &paper());
+        // By hand from reference/paper.toml: coverage 0.2 (σ 0.05) is above its box
+        // [0.111, 0.166], 0.4 (σ 0.4) inside [0.296, 0.440]; precision 4.0 is below every
+        // precision box (lowest q1 4.126); reliability 0.8 / 1.6 and the pooled medians
+        // (coverage ≈ 0.3, reliability ≈ 1.2) fall inside theirs. So σ 0.05: 1 of 3, σ 0.4:
+        // 2, resolutions 5 and 7 and both selections: 2 each; σ 0.1, 0.2, 0.8 and
+        // resolution 9 (12 boxes) have no runs.
+        assert_eq!(
+            c.boxes_line(),
+            "11/30 robot3 boxes: our median inside the paper's q1–q3 (12 without runs in this sweep)"
+        );
+        let precision_005 = c
+            .medians
+            .iter()
+            .find(|m| {
+                m.measure == Measure::Precision
+                    && m.parameter == Parameter::Sigma
+                    && m.value == "0.05"
+            })
+            .unwrap();
+        assert_eq!(precision_005.inside(), Some(false));
+        let text = render_text(&c);
+        let row = text
+            .lines()
+            .find(|l| l.starts_with("sigma") && l.contains(" 0.05   0.139"))
+            .unwrap();
+        let marks: Vec<char> = row.chars().filter(|c| matches!(c, '✓' | '✗')).collect();
+        assert_eq!(marks, ['✗', '✓', '✗'], "{row}");
+        assert!(text.contains("11/30 robot3 boxes"), "{text}");
     }
 
     #[test]

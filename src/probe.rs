@@ -14,12 +14,16 @@ use std::sync::atomic::{AtomicU64, Ordering};
 use rayon::prelude::*;
 use serde::Serialize;
 
+use rand::{RngExt, SeedableRng};
+use rand_pcg::Pcg64;
+
 use crate::archive::{Archive, cell_index};
 use crate::config::{ConfigError, RunSettings, check_sigma};
+use crate::controller::genome_layout;
 use crate::evaluation::Evaluator;
 use crate::identity::{RunSpec, StopReason, derive_seed};
 use crate::morphology::Robot;
-use crate::mutation::MutationOperator;
+use crate::mutation::{MutationOperator, Mutator};
 use crate::run::{RunError, map_elites};
 use crate::sim::Model;
 
@@ -37,6 +41,12 @@ pub struct ProbeOptions {
     pub map_resolutions: Vec<u32>,
     pub threads: usize,
     pub master_seed: u64,
+    /// Elites of each run re-evaluated for the noise and step measures (0: none).
+    pub noise_elites: usize,
+    /// Re-evaluations of each of them, each from another starting state.
+    pub noise_repeats: usize,
+    /// The σ whose one-mutation steps are measured (with the probe's operator).
+    pub step_sigmas: Vec<f64>,
 }
 
 impl Default for ProbeOptions {
@@ -50,6 +60,9 @@ impl Default for ProbeOptions {
             map_resolutions: vec![5, 7, 9],
             threads: 1,
             master_seed: 2024,
+            noise_elites: 8,
+            noise_repeats: 4,
+            step_sigmas: vec![0.05, 0.2, 0.8],
         }
     }
 }
@@ -84,6 +97,29 @@ pub struct Reach {
     pub median_run: f64,
 }
 
+/// How far one mutation at `sigma` moves a gait: the median over re-evaluated elites and
+/// mutants of |Δb_T| (rad/s) and |Δb_F| (m/s) from the elite's mean descriptors.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct MutationStep {
+    pub sigma: f64,
+    pub turn_rate: f64,
+    pub forward_speed: f64,
+}
+
+/// How noisy and how sensitive the descriptors are (issue: calibrating on the paper's
+/// boxes). Noise: the standard deviation of b_T and b_F over re-evaluations of one elite,
+/// each from the state another elite left (the continuing simulation of SPEC §3), median
+/// over the elites. Steps: [`MutationStep`] for each measured σ. Noise alone fills
+/// neighbouring cells at any σ; steps much wider than a cell skip over cells.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Sensitivity {
+    pub elites: usize,
+    pub repeats: usize,
+    pub noise_turn_rate: f64,
+    pub noise_forward_speed: f64,
+    pub steps: Vec<MutationStep>,
+}
+
 /// One probe run.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct ProbeRun {
@@ -107,6 +143,7 @@ pub struct ProbeReport {
     pub sigma: f64,
     pub mutation: MutationOperator,
     pub evaluations_per_run: u64,
+    pub initial_population: u64,
     pub fine_resolution: u32,
     /// The configured map's extents.
     pub turn_rate_extent: [f64; 2],
@@ -115,6 +152,11 @@ pub struct ProbeReport {
     pub turn_rate: Range,
     pub forward_speed: Range,
     pub reach: Vec<Reach>,
+    /// The configured map's cells reached by the initial population alone (the first
+    /// `initial_population` evaluations, unstable ones left out).
+    pub initial_reach: Vec<Reach>,
+    /// Descriptor noise and mutation steps (None when `noise_elites` is 0).
+    pub sensitivity: Option<Sensitivity>,
     /// Runs that ended by the tilted rule.
     pub tilted_stops: u32,
     /// Tilted evaluations per 1 000 evaluations, all runs together.
@@ -187,6 +229,131 @@ fn reached_cells<'a>(
     seen.iter().filter(|&&s| s).count()
 }
 
+/// What one probe run yields.
+struct RunResult {
+    run: ProbeRun,
+    archive: Archive,
+    /// Descriptors of the initial population's stable evaluations.
+    initial: Vec<(f64, f64)>,
+    samples: Vec<ElitePerturbation>,
+}
+
+/// One re-evaluated elite: its descriptors' spread and its mutants' distances.
+struct ElitePerturbation {
+    noise_turn_rate: f64,
+    noise_forward_speed: f64,
+    /// Per step σ (in `step_sigmas` order): |Δb_T|, |Δb_F| of each mutant.
+    steps: Vec<Vec<(f64, f64)>>,
+}
+
+fn sample_sd(values: &[f64]) -> f64 {
+    let n = values.len() as f64;
+    let mean = values.iter().sum::<f64>() / n;
+    (values.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / (n - 1.0)).sqrt()
+}
+
+/// Re-evaluates up to `noise_elites` elites of `archive` (evenly spaced over its cells)
+/// `noise_repeats` times each, every time right after another elite chosen at random (so
+/// from another starting state), then evaluates `noise_repeats` mutants of it per step σ.
+/// Unstable evaluations are left out.
+fn measure_sensitivity(
+    robot: &Robot,
+    evaluator: &mut Evaluator,
+    archive: &Archive,
+    options: &ProbeOptions,
+    rng: &mut Pcg64,
+) -> Result<Vec<ElitePerturbation>, RunError> {
+    let filled = archive.filled();
+    let (count, repeats) = (options.noise_elites.min(filled), options.noise_repeats);
+    if count == 0 || repeats < 2 {
+        return Ok(Vec::new());
+    }
+    let layout = genome_layout(robot);
+    let mutators = options
+        .step_sigmas
+        .iter()
+        .map(|&s| Mutator::new(options.mutation, s, &layout))
+        .collect::<Result<Vec<_>, _>>()?;
+    let mut child = Vec::with_capacity(layout.len());
+    let mut out = Vec::with_capacity(count);
+    for k in 0..count {
+        let elite = archive
+            .nth_elite(k * filled / count)
+            .expect("index < filled");
+        let (mut turn, mut forward) = (Vec::new(), Vec::new());
+        for _ in 0..repeats {
+            let other = archive
+                .nth_elite(rng.random_range(0..filled))
+                .expect("index < filled");
+            evaluator.evaluate(&other.genome)?;
+            let e = evaluator.evaluate(&elite.genome)?;
+            if !e.unstable {
+                turn.push(e.behaviour.turn_rate);
+                forward.push(e.behaviour.forward_speed);
+            }
+        }
+        if turn.len() < 2 {
+            continue;
+        }
+        let mean = |v: &[f64]| v.iter().sum::<f64>() / v.len() as f64;
+        let (t0, f0) = (mean(&turn), mean(&forward));
+        let mut steps = Vec::with_capacity(mutators.len());
+        for mutator in &mutators {
+            let mut moved = Vec::with_capacity(repeats);
+            for _ in 0..repeats {
+                mutator.mutate(&elite.genome, &mut child, rng)?;
+                let e = evaluator.evaluate(&child)?;
+                if !e.unstable {
+                    moved.push((
+                        (e.behaviour.turn_rate - t0).abs(),
+                        (e.behaviour.forward_speed - f0).abs(),
+                    ));
+                }
+            }
+            steps.push(moved);
+        }
+        out.push(ElitePerturbation {
+            noise_turn_rate: sample_sd(&turn),
+            noise_forward_speed: sample_sd(&forward),
+            steps,
+        });
+    }
+    Ok(out)
+}
+
+/// Medians over all runs' re-evaluated elites (None when there are none).
+fn summarise_sensitivity(
+    options: &ProbeOptions,
+    samples: Vec<&ElitePerturbation>,
+) -> Option<Sensitivity> {
+    if samples.is_empty() {
+        return None;
+    }
+    let steps = options
+        .step_sigmas
+        .iter()
+        .enumerate()
+        .map(|(i, &sigma)| {
+            let moved: Vec<(f64, f64)> = samples
+                .iter()
+                .flat_map(|s| s.steps[i].iter().copied())
+                .collect();
+            MutationStep {
+                sigma,
+                turn_rate: median(moved.iter().map(|m| m.0).collect()),
+                forward_speed: median(moved.iter().map(|m| m.1).collect()),
+            }
+        })
+        .collect();
+    Some(Sensitivity {
+        elites: samples.len(),
+        repeats: options.noise_repeats,
+        noise_turn_rate: median(samples.iter().map(|s| s.noise_turn_rate).collect()),
+        noise_forward_speed: median(samples.iter().map(|s| s.noise_forward_speed).collect()),
+        steps,
+    })
+}
+
 /// Probes `robot` with `options.runs` MAP-Elites runs in parallel on `options.threads`
 /// threads. `progress` sees the evaluation count of all runs together, from any thread.
 pub fn probe(
@@ -212,7 +379,7 @@ pub fn probe(
 
     let done = AtomicU64::new(0);
     let total = options.evaluations * u64::from(options.runs);
-    let one_run = |i: u32| -> Result<(ProbeRun, Archive), RunError> {
+    let one_run = |i: u32| -> Result<RunResult, RunError> {
         let spec = RunSpec {
             robot: robot.name.clone(),
             robot_hash: robot.source.hash.clone(),
@@ -232,8 +399,13 @@ pub fn probe(
             fine.behaviour.behaviour_config(&fine.evaluation),
         )?;
         let mut tilted = 0u64;
+        let mut initial = Vec::new();
         let outcome = map_elites(&spec, &fine, robot, &mut evaluator, |step| {
             tilted += u64::from(step.result.tilted);
+            if step.evaluation <= fine.map_elites.initial_population && !step.result.unstable {
+                let b = &step.result.behaviour;
+                initial.push((b.turn_rate, b.forward_speed));
+            }
             let n = done.fetch_add(1, Ordering::Relaxed) + 1;
             if n.is_multiple_of(50) || n == total {
                 progress(ProbeProgress {
@@ -259,7 +431,18 @@ pub fn probe(
             turn_rate,
             forward_speed,
         };
-        Ok((run, outcome.archive))
+        let mut rng = Pcg64::seed_from_u64(derive_seed(
+            options.master_seed,
+            &format!("probe/{}/run={i}/sensitivity", robot.seed_key()),
+        ));
+        let samples =
+            measure_sensitivity(robot, &mut evaluator, &outcome.archive, options, &mut rng)?;
+        Ok(RunResult {
+            run,
+            archive: outcome.archive,
+            initial,
+            samples,
+        })
     };
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(options.threads)
@@ -267,13 +450,45 @@ pub fn probe(
         .map_err(|e| {
             ConfigError::Invalid(format!("cannot start {} threads: {e}", options.threads))
         })?;
-    let results: Vec<(ProbeRun, Archive)> = pool.install(|| {
+    let results: Vec<RunResult> = pool.install(|| {
         (0..options.runs)
             .into_par_iter()
             .map(one_run)
             .collect::<Result<_, _>>()
     })?;
 
+    let reach_of = |runs: Vec<Vec<(f64, f64)>>| -> Vec<Reach> {
+        options
+            .map_resolutions
+            .iter()
+            .map(|&r| {
+                let cells = f64::from(r * r);
+                Reach {
+                    resolution: r,
+                    union: reached_cells(runs.iter().flatten().copied(), settings, r) as f64
+                        / cells,
+                    median_run: median(
+                        runs.iter()
+                            .map(|p| reached_cells(p.iter().copied(), settings, r) as f64 / cells)
+                            .collect(),
+                    ),
+                }
+            })
+            .collect()
+    };
+    let initial_reach = reach_of(results.iter().map(|r| r.initial.clone()).collect());
+    let sensitivity = summarise_sensitivity(
+        options,
+        results.iter().flat_map(|r| r.samples.iter()).collect(),
+    );
+    let points = |a: &Archive| -> Vec<(f64, f64)> {
+        a.elites()
+            .map(|(_, e)| (e.turn_rate, e.forward_speed))
+            .collect()
+    };
+    let reach = reach_of(results.iter().map(|r| points(&r.archive)).collect());
+    let results: Vec<(ProbeRun, Archive)> =
+        results.into_iter().map(|r| (r.run, r.archive)).collect();
     let (mut turn_rate, mut forward_speed) = (Range::empty(), Range::empty());
     for (run, _) in &results {
         turn_rate.include(run.turn_rate.min);
@@ -281,31 +496,6 @@ pub fn probe(
         forward_speed.include(run.forward_speed.min);
         forward_speed.include(run.forward_speed.max);
     }
-    let points = |a: &Archive| -> Vec<(f64, f64)> {
-        a.elites()
-            .map(|(_, e)| (e.turn_rate, e.forward_speed))
-            .collect()
-    };
-    let all: Vec<(f64, f64)> = results.iter().flat_map(|(_, a)| points(a)).collect();
-    let reach = options
-        .map_resolutions
-        .iter()
-        .map(|&r| {
-            let cells = f64::from(r * r);
-            Reach {
-                resolution: r,
-                union: reached_cells(all.iter().copied(), settings, r) as f64 / cells,
-                median_run: median(
-                    results
-                        .iter()
-                        .map(|(_, a)| {
-                            reached_cells(points(a).into_iter(), settings, r) as f64 / cells
-                        })
-                        .collect(),
-                ),
-            }
-        })
-        .collect();
     let evaluations: u64 = results.iter().map(|(r, _)| r.evaluations).sum();
     let tilted: u64 = results.iter().map(|(r, _)| r.tilted_evaluations).sum();
     let turn = round_out(turn_rate.min.abs().max(turn_rate.max.abs()), 0.25, true);
@@ -315,12 +505,15 @@ pub fn probe(
         sigma: options.sigma,
         mutation: options.mutation,
         evaluations_per_run: options.evaluations,
+        initial_population: settings.map_elites.initial_population,
         fine_resolution: options.resolution,
         turn_rate_extent: settings.map_elites.turn_rate_extent,
         forward_speed_extent: settings.map_elites.forward_speed_extent,
         turn_rate,
         forward_speed,
         reach,
+        initial_reach,
+        sensitivity,
         tilted_stops: runs
             .iter()
             .filter(|r| r.stop_reason == StopReason::Tilted)

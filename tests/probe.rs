@@ -31,6 +31,7 @@ fn the_report_summarises_the_elites_of_its_runs() {
     fine.map_elites.forward_speed_extent = [-1.5, 1.5];
     let mut elites = Vec::new();
     let mut cells_per_run = Vec::new();
+    let mut initial_cells = Vec::new();
     for run in 0..2 {
         let spec = RunSpec {
             robot: "robot3".into(),
@@ -48,7 +49,21 @@ fn the_report_summarises_the_elites_of_its_runs() {
             fine.behaviour.behaviour_config(&fine.evaluation),
         )
         .unwrap();
-        let out = map_elites(&spec, &fine, &robot, &mut ev, |_| Ok(())).unwrap();
+        let mut initial = Vec::new();
+        let out = map_elites(&spec, &fine, &robot, &mut ev, |step| {
+            if step.evaluation <= 100 && !step.result.unstable {
+                let b = &step.result.behaviour;
+                initial.push((
+                    cell_index(b.turn_rate, [-3.0, 3.0], 5).unwrap(),
+                    cell_index(b.forward_speed, [-0.75, 0.75], 5).unwrap(),
+                ));
+            }
+            Ok(())
+        })
+        .unwrap();
+        initial.sort();
+        initial.dedup();
+        initial_cells.push(initial);
         assert_eq!(report.runs[run as usize].seed, spec.seed);
         assert_eq!(report.runs[run as usize].elites, out.archive.filled());
         let mine: Vec<(f64, f64)> = out
@@ -81,12 +96,58 @@ fn the_report_summarises_the_elites_of_its_runs() {
     assert_eq!(r5.union, union.len() as f64 / 25.0);
     let median = (cells_per_run[0].len() + cells_per_run[1].len()) as f64 / 2.0 / 25.0;
     assert_eq!(r5.median_run, median);
+    // The initial population's reach: the cells of its first 100 evaluations.
+    let i5 = report
+        .initial_reach
+        .iter()
+        .find(|r| r.resolution == 5)
+        .unwrap();
+    let median = (initial_cells[0].len() + initial_cells[1].len()) as f64 / 2.0 / 25.0;
+    assert_eq!(i5.median_run, median);
+    assert!(i5.union <= r5.union && i5.union > 0.0);
     // The suggested extents hold the envelope.
     let [tlo, thi] = report.suggested_turn_rate_extent;
     let [flo, fhi] = report.suggested_forward_speed_extent;
     assert!(tlo <= report.turn_rate.min && report.turn_rate.max <= thi && tlo == -thi);
     assert!(flo <= report.forward_speed.min && report.forward_speed.max <= fhi);
     assert_eq!(report.tilted_stops, 0);
+}
+
+#[test]
+fn sensitivity_separates_noise_from_mutation_steps() {
+    let (robot, model) = compile_robot("robot3").unwrap();
+    let options = ProbeOptions {
+        runs: 1,
+        evaluations: 200,
+        resolution: 20,
+        noise_elites: 3,
+        noise_repeats: 3,
+        step_sigmas: vec![0.005, 0.8],
+        ..Default::default()
+    };
+    let report = probe(&robot, model, &RunSettings::default(), &options, &|_| {}).unwrap();
+    let s = report.sensitivity.expect("elites to re-evaluate");
+    assert_eq!((s.elites, s.repeats), (3, 3));
+    assert!(s.noise_turn_rate.is_finite() && s.noise_turn_rate >= 0.0);
+    assert!(s.noise_forward_speed.is_finite() && s.noise_forward_speed >= 0.0);
+    let (tiny, big) = (s.steps[0], s.steps[1]);
+    assert_eq!((tiny.sigma, big.sigma), (0.005, 0.8));
+    // A σ of 0.8 scrambles a gait; σ 0.005 barely moves it (a few noise widths at most).
+    assert!(
+        big.forward_speed > 5.0 * tiny.forward_speed,
+        "{big:?} vs {tiny:?}"
+    );
+    assert!(big.turn_rate > tiny.turn_rate, "{big:?} vs {tiny:?}");
+    // No elites to re-evaluate: no figures rather than made-up ones.
+    let (robot, model) = compile_robot("robot2").unwrap();
+    let none = ProbeOptions {
+        noise_elites: 0,
+        evaluations: 110,
+        runs: 1,
+        ..options
+    };
+    let report = probe(&robot, model, &RunSettings::default(), &none, &|_| {}).unwrap();
+    assert!(report.sensitivity.is_none());
 }
 
 fn gaitmap(args: &[&str]) -> std::process::Output {
@@ -117,6 +178,8 @@ fn the_command_prints_json_and_text() {
     assert_eq!(v["robot"], "robot2");
     assert_eq!(v["runs"][0]["evaluations"], 110);
     assert_eq!(v["reach"].as_array().unwrap().len(), 3);
+    assert_eq!(v["initial_reach"].as_array().unwrap().len(), 3);
+    assert_eq!(v["sensitivity"]["steps"].as_array().unwrap().len(), 3);
     let out = gaitmap(&[
         "probe",
         "--robot",
@@ -134,6 +197,9 @@ fn the_command_prints_json_and_text() {
         "map cells reached at 5×5",
         "tilt rule",
         "extents that would fit",
+        "map cells the 100 initial genomes reach at 9×9",
+        "descriptor noise (sd over 4 re-evaluations",
+        "one all-hard mutation at σ 0.2: median |Δb_T|",
     ] {
         assert!(text.contains(needle), "{needle} missing from:\n{text}");
     }

@@ -40,6 +40,16 @@ pub struct Args {
     /// Worker threads [default: all cores, at most one per run]
     #[arg(long, value_parser = clap::value_parser!(u32).range(1..=4096))]
     pub threads: Option<u32>,
+    /// Elites of each run re-evaluated for the descriptor-noise and mutation-step lines
+    /// (0: skip them)
+    #[arg(long, default_value_t = 8, value_parser = clap::value_parser!(u32).range(0..=1000))]
+    pub noise_elites: u32,
+    /// Re-evaluations of each (each from another starting state), and mutants per step σ
+    #[arg(long, default_value_t = 4, value_parser = clap::value_parser!(u32).range(2..=1000))]
+    pub noise_repeats: u32,
+    /// The σ values whose one-mutation steps are measured, comma-separated
+    #[arg(long, value_delimiter = ',', default_value = "0.05,0.2,0.8")]
+    pub step_sigmas: Vec<f64>,
     /// TOML configuration (its [evaluation], [behaviour] and [map_elites] tables and
     /// sweep.master_seed are used), e.g. configs/example.toml
     #[arg(long)]
@@ -57,6 +67,9 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     let settings = config.run_settings();
     settings.validate()?;
     crate::config::check_sigma(args.sigma)?;
+    for &s in &args.step_sigmas {
+        crate::config::check_sigma(s)?;
+    }
     let mutation: MutationOperator = args.mutation.parse()?;
     let (robot, model) = compile_robot(&args.robot)?;
     let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
@@ -72,6 +85,9 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         map_resolutions: vec![5, 7, 9],
         threads,
         master_seed: config.sweep.master_seed,
+        noise_elites: args.noise_elites as usize,
+        noise_repeats: args.noise_repeats as usize,
+        step_sigmas: args.step_sigmas.clone(),
     };
     let bar = if std::io::stderr().is_terminal() {
         let bar = indicatif::ProgressBar::new(args.evaluations * u64::from(args.runs));
@@ -140,6 +156,47 @@ pub fn render(r: &ProbeReport) -> String {
             "  map cells reached at {0}×{0}: {1:.2} (all runs together), {2:.2} (median run)",
             reach.resolution, reach.union, reach.median_run
         );
+    }
+    for reach in &r.initial_reach {
+        let _ = writeln!(
+            s,
+            "  map cells the {1} initial genomes reach at {0}×{0}: {2:.2} (median run)",
+            reach.resolution, r.initial_population, reach.median_run
+        );
+    }
+    if let Some(sens) = &r.sensitivity {
+        let widths = |x: f64, [lo, hi]: [f64; 2]| -> String {
+            r.reach
+                .iter()
+                .map(|reach| format!("{:.2}", x * f64::from(reach.resolution) / (hi - lo)))
+                .collect::<Vec<_>>()
+                .join("/")
+        };
+        let at: Vec<String> = r.reach.iter().map(|x| x.resolution.to_string()).collect();
+        let at = at.join("/");
+        let _ = writeln!(
+            s,
+            "  descriptor noise (sd over {} re-evaluations of {} elites, each after another elite): \
+             b_T {:.3} rad/s = {} cells, b_F {:.3} m/s = {} cells at {at}",
+            sens.repeats,
+            sens.elites,
+            sens.noise_turn_rate,
+            widths(sens.noise_turn_rate, r.turn_rate_extent),
+            sens.noise_forward_speed,
+            widths(sens.noise_forward_speed, r.forward_speed_extent),
+        );
+        for step in &sens.steps {
+            let _ = writeln!(
+                s,
+                "  one {} mutation at σ {}: median |Δb_T| {:.3} rad/s = {} cells, |Δb_F| {:.3} m/s = {} cells at {at}",
+                r.mutation,
+                step.sigma,
+                step.turn_rate,
+                widths(step.turn_rate, r.turn_rate_extent),
+                step.forward_speed,
+                widths(step.forward_speed, r.forward_speed_extent),
+            );
+        }
     }
     let _ = writeln!(
         s,

@@ -9,20 +9,28 @@
 //! axis, and a knee across the leg at the femur's end that raises the foot. Why these
 //! numbers (measured with `gaitmap probe` and `scripts/robot-reach`):
 //!
-//! - **Reach.** At the fixed 1 s period a gait makes one stride per second, so speed and
-//!   turn rate are stride length and turn per stride. Long femurs (0.32 m) swinging ±0.9 rad
-//!   give strides of about 0.5 m, and hips close to the trunk's middle (±0.08 m) make the
-//!   feet sweep nearly around the centre, which is what turning on the spot needs.
+//! - **Reach, calibrated on the paper's robot3.** At the fixed 1 s period a gait makes one
+//!   stride per second, so speed and turn rate are stride length and turn per stride.
+//!   Long femurs (0.32 m) swinging ±0.6 rad give strides of up to about 0.35 m, and hips
+//!   close to the trunk's middle (±0.08 m) make the feet sweep nearly around the centre,
+//!   which is what turning on the spot needs. The hip range sets how far one mutation
+//!   moves a gait: at ±0.9 rad (the design before) one all-hard mutation at σ 0.05 moved
+//!   b_F by 0.28 of a 5 × 5 cell, σ 0.05 roamed half the map and σ 0.2 filled it as fast
+//!   as σ 0.8; at ±0.6 rad the step is 0.12 of a cell and σ 0.05 stays near the initial
+//!   population's cells, as the paper's robot3 did (`gaitmap probe`'s noise and step
+//!   lines; README "Calibrating a robot on the paper's boxes").
 //! - **No tipping over.** The front legs point 0.35 rad forward of sideways and the rear
-//!   legs as far back, so that even at the ends of their swing (−0.55 … +1.25 rad from
-//!   sideways) no foot comes near the midline and the front feet stay ahead of the rear
-//!   ones: the support never collapses to a line across or along the trunk. The trunk
-//!   is long (0.6 m), so a nose-down or tail-down lurch ends on its end, not over it.
-//!   robot4's hip lift acts on the long femur like a lever that can lift the trunk off
-//!   its feet; its range is kept small (±0.1 rad, the foot moves ±3 cm).
-//! - **Fitness.** The hips (the torso's origin, SPEC's reference point) stand 0.12 m
-//!   high, so the height term 10^(−h̄/0.05) of the penalty is 0.004 and steady gaits reach
-//!   fitness 5–8.
+//!   legs as far back, so that even at the ends of their swing no foot comes near the
+//!   midline and the front feet stay ahead of the rear ones: the support never collapses
+//!   to a line across or along the trunk. The trunk is long (0.6 m), so a nose-down or
+//!   tail-down lurch ends on its end, not over it. robot4's hip lift acts on the long
+//!   femur like a lever that can lift the trunk off its feet; its range is kept small
+//!   (±0.1 rad, the foot moves ±3 cm).
+//! - **Fitness.** The tibia is short (0.06 m), so the hips (the torso's origin, SPEC's
+//!   reference point) stand 0.072 m high and the height term 10^(−h̄/0.05) of the penalty
+//!   is 0.036: it caps the fitness of a perfectly steady gait at about 7 and puts the
+//!   steady small-σ maps near the paper's precision of ≈ 5 (at 0.12 m, the design
+//!   before, the term was 0.004 and σ 0.05 maps reached ≈ 6.7 after 3 000 evaluations).
 
 use super::Robot;
 use super::description::{Source, from_text};

@@ -595,16 +595,25 @@ fn paper_section(h: &mut String, c: &PaperComparison) {
                 .medians
                 .iter()
                 .find(|m| m.parameter == p && m.value == v && m.measure == measure)
-                .map(|m| match m.ours {
-                    Some((o, n)) => format!("{:.3} | {o:.3} ({n})", m.paper),
-                    None => format!("{:.3} | –", m.paper),
+                .map(|m| match (m.ours, m.inside()) {
+                    (Some((o, n)), Some(inside)) => format!(
+                        "{:.3} | {o:.3} ({n}) {}",
+                        m.paper,
+                        if inside { "✓" } else { "✗" }
+                    ),
+                    _ => format!("{:.3} | –", m.paper),
                 })
                 .unwrap_or_default();
             let _ = write!(h, "<td>{cell}</td>");
         }
         h.push_str("</tr>\n");
     }
-    h.push_str("</table>\n");
+    let _ = writeln!(
+        h,
+        "</table>\n<p>{} (✓ inside, ✗ outside; the paper's quartiles are in \
+         <code>reference/paper.toml</code>).</p>",
+        escape(&c.boxes_line())
+    );
 }
 
 /// One figure: the PNG (drawn with the bundled font), linking to the SVG.

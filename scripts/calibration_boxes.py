@@ -1,0 +1,95 @@
+"""robot3's box medians of a sweep folder after N evaluations, against the paper's boxes
+(reference/paper.toml): the same count as `gaitmap compare DIR` ("k/30 robot3 boxes"),
+but read off every run's progress file, so it works on a calibration loop that is still
+running (unfinished runs count once they have reached N) and at any budget.
+
+    python3 scripts/calibration_boxes.py DIR [--at N] [--robot NAME]
+
+Without --at, N is the largest evaluation count every run has reached. Python standard
+library only (tomllib: Python >= 3.11); an independent reading of the files, not gaitmap's.
+"""
+
+import argparse
+import csv
+import glob
+import os
+import statistics
+import sys
+import tomllib
+
+parser = argparse.ArgumentParser()
+parser.add_argument("out")
+parser.add_argument("--at", type=int)
+parser.add_argument("--robot", default="robot3")
+args = parser.parse_args()
+here = os.path.dirname(os.path.abspath(__file__))
+paper = tomllib.load(open(os.path.join(here, "..", "reference", "paper.toml"), "rb"))
+
+
+def progress_file(run):
+    for name in ("progress.csv", ".progress.csv.partial"):
+        path = os.path.join(run, name)
+        if os.path.exists(path):
+            return path
+    return None
+
+
+# Folder names: ROBOT-rRES-SELECTION-BOUNDS-sSIGMA-RUN (identity.rs).
+runs = []
+for run in sorted(glob.glob(os.path.join(args.out, "runs", f"{args.robot}-r*"))):
+    path = progress_file(run)
+    if path is None:
+        continue
+    parts = os.path.basename(run).split("-")
+    rows = list(csv.DictReader(open(path)))
+    if not rows:
+        continue
+    runs.append(
+        {
+            "resolution": parts[1][1:],
+            "selection": parts[2],
+            "sigma": parts[4][1:],
+            "rows": rows,
+        }
+    )
+if not runs:
+    sys.exit(f"{args.out}: no {args.robot} runs")
+at = args.at or min(int(r["rows"][-1]["evaluation"]) for r in runs)
+for r in runs:
+    row = next((x for x in r["rows"] if int(x["evaluation"]) == at), None)
+    if row is None:
+        r["measures"] = None
+        continue
+    r["measures"] = {m: float(row[m]) for m in ("coverage", "reliability", "precision")}
+reached = [r for r in runs if r["measures"] is not None]
+print(f"{len(reached)} of {len(runs)} {args.robot} runs at {at} evaluations")
+
+
+def same_value(parameter, ours, papers):
+    if parameter == "sigma":
+        return float(ours) == float(papers)
+    return ours == papers
+
+
+inside = compared = 0
+lines = []
+for box in paper["robot3_boxplot"]:
+    values = [
+        r["measures"][box["measure"]]
+        for r in reached
+        if same_value(box["parameter"], r[box["parameter"]], box["value"])
+    ]
+    if not values:
+        lines.append(f"{box['measure']:<11} {box['parameter']:<10} {box['value']:>5}  paper {box['median']:.3f} [{box['q1']:.3f}, {box['q3']:.3f}]  ours –")
+        continue
+    m = statistics.median(values)
+    ok = box["q1"] <= m <= box["q3"]
+    compared += 1
+    inside += ok
+    lines.append(
+        f"{box['measure']:<11} {box['parameter']:<10} {box['value']:>5}  paper {box['median']:.3f} "
+        f"[{box['q1']:.3f}, {box['q3']:.3f}]  ours {m:.3f} ({len(values)}) {'inside' if ok else 'outside'}"
+    )
+print("\n".join(lines))
+print(f"{inside}/{len(paper['robot3_boxplot'])} {args.robot} boxes: our median inside the paper's q1–q3"
+      f" ({len(paper['robot3_boxplot']) - compared} without runs) after {at} evaluations")
