@@ -41,7 +41,8 @@ for run in sorted(glob.glob(os.path.join(args.out, "runs", f"{args.robot}-r*")))
     if path is None:
         continue
     parts = os.path.basename(run).split("-")
-    rows = list(csv.DictReader(open(path)))
+    # A running run's last line may be half written: keep whole rows only.
+    rows = [r for r in csv.DictReader(open(path)) if None not in r.values() and r.get("unstable")]
     if not rows:
         continue
     runs.append(

@@ -48,7 +48,7 @@ def runs():
             continue
         row = None
         for p in csv.DictReader(open(path)):
-            if int(p["evaluation"]) == args.at:
+            if int(p["evaluation"]) == args.at and p.get("unstable"):
                 row = p
                 break
         if row is None:

@@ -20,6 +20,9 @@ fn the_report_summarises_the_elites_of_its_runs() {
         evaluations: 150,
         resolution: 20,
         threads: 2,
+        // The sensitivity figures have their own test; two elites keep this one short.
+        noise_elites: 2,
+        noise_repeats: 2,
         ..Default::default()
     };
     let report = probe(&robot, model.clone(), &settings, &options, &|_| {}).unwrap();
@@ -167,6 +170,10 @@ fn the_command_prints_json_and_text() {
         "1",
         "--evaluations",
         "110",
+        "--noise-elites",
+        "1",
+        "--noise-repeats",
+        "2",
         "--json",
     ]);
     assert!(
@@ -188,6 +195,10 @@ fn the_command_prints_json_and_text() {
         "1",
         "--evaluations",
         "110",
+        "--noise-elites",
+        "1",
+        "--noise-repeats",
+        "2",
     ]);
     let text = String::from_utf8_lossy(&out.stdout);
     assert!(out.status.success());
@@ -198,7 +209,7 @@ fn the_command_prints_json_and_text() {
         "tilt rule",
         "extents that would fit",
         "map cells the 100 initial genomes reach at 9×9",
-        "descriptor noise (sd over 4 re-evaluations",
+        "descriptor noise (sd over 2 re-evaluations",
         "one all-hard mutation at σ 0.2: median |Δb_T|",
     ] {
         assert!(text.contains(needle), "{needle} missing from:\n{text}");

@@ -399,7 +399,13 @@ impl Glx {
 impl Drop for Glx {
     fn drop(&mut self) {
         if let Some(child) = &mut self.xvfb {
-            let _ = child.kill();
+            // SIGTERM, not kill()'s SIGKILL: the server then removes its socket and lock
+            // file, which a killed one leaves behind for the next to trip over.
+            // SAFETY: kill(2) on our own child's pid, which wait() below has not reaped yet.
+            let pid = child.id() as libc::pid_t;
+            if unsafe { libc::kill(pid, libc::SIGTERM) } != 0 {
+                let _ = child.kill();
+            }
             let _ = child.wait();
         }
     }
@@ -419,6 +425,9 @@ fn start_xvfb() -> Result<(String, Child), String> {
             "1280x1024x24",
             "-nolisten",
             "tcp",
+            // An X server resets when its last client leaves; a connection made during the
+            // reset fails. The probe context below closes before the render's opens.
+            "-noreset",
         ])
         .stdin(Stdio::null())
         .stdout(Stdio::piped())
@@ -447,6 +456,9 @@ fn start_xvfb() -> Result<(String, Child), String> {
         let _ = child.wait();
         return Err("GLX: Xvfb did not start".into());
     }
+    // Keep the pipe open for the server's life: with its read end closed, a later write
+    // of the server's to stdout would end it with SIGPIPE.
+    child.stdout = Some(out);
     Ok((format!(":{number}"), child))
 }
 
