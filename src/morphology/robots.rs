@@ -16,9 +16,10 @@
 //!   which is what turning on the spot needs. The hip range sets how far one mutation
 //!   moves a gait: at ±0.9 rad (the design before) one all-hard mutation at σ 0.05 moved
 //!   b_F by 0.28 of a 5 × 5 cell, σ 0.05 roamed half the map and σ 0.2 filled it as fast
-//!   as σ 0.8; at ±0.6 rad the step is 0.12 of a cell and σ 0.05 stays near the initial
-//!   population's cells, as the paper's robot3 did (`gaitmap probe`'s noise and step
-//!   lines; README "Calibrating a robot on the paper's boxes").
+//!   as σ 0.8; at ±0.6 rad the step is 0.12 of a cell (0.23 with the short tibia below)
+//!   and σ 0.05 stays near the initial population's cells, as the paper's robot3 did
+//!   (`gaitmap probe`'s noise and step lines; README "Calibrating a robot on the paper's
+//!   boxes").
 //! - **No tipping over.** The front legs point 0.35 rad forward of sideways and the rear
 //!   legs as far back, so that even at the ends of their swing no foot comes near the
 //!   midline and the front feet stay ahead of the rear ones: the support never collapses
