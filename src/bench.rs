@@ -187,6 +187,7 @@ fn paired_run(
             .lock()
             .expect("no panics while held")
             .evaluate(&robot.name, step.genome);
+        Ok(())
     })?;
     let wall_s = clock.elapsed().as_secs_f64();
     let _ = std::fs::remove_dir_all(dir);
@@ -412,6 +413,7 @@ fn memory_trace(name: &str, evaluations: u64, dir: &Path) -> Result<MemoryTrace,
                 .expect("no panics while held")
                 .push((step.evaluation, rss));
         }
+        Ok(())
     })?;
     let rss_kib = samples.into_inner().expect("no panics while held");
     let after_initial = rss_kib

@@ -89,6 +89,43 @@ pub fn write_atomically(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
     result
 }
 
+/// Creates `path` with `bytes` only if it does not exist yet, and so that a reader never
+/// sees it partial: the whole file is written under a temporary name, then hard-linked to
+/// `path` (a link fails with `AlreadyExists` when `path` exists, on local disks and on NFS
+/// alike, where `O_EXCL` and `flock` may not reach across nodes). File systems without
+/// hard links get an exclusive create instead. Of several creators exactly one succeeds;
+/// the others get `AlreadyExists`.
+pub fn create_new_atomically(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
+    use std::sync::atomic::{AtomicU64, Ordering};
+    // Unique among this process's threads too; the suffix after the pid keeps it a
+    // temporary name that [`remove_stale_temporaries`] recognises.
+    static COUNTER: AtomicU64 = AtomicU64::new(0);
+    let mut tmp = temporary_name(path).into_os_string();
+    tmp.push(format!(".{}", COUNTER.fetch_add(1, Ordering::Relaxed)));
+    let tmp = PathBuf::from(tmp);
+    let written = (|| {
+        let mut file = std::fs::File::create(&tmp)?;
+        file.write_all(bytes)?;
+        file.sync_all()
+    })();
+    let linked = written.and_then(|()| std::fs::hard_link(&tmp, path));
+    let _ = std::fs::remove_file(&tmp);
+    match linked {
+        Err(e)
+            if e.kind() != std::io::ErrorKind::AlreadyExists
+                && e.kind() != std::io::ErrorKind::NotFound =>
+        {
+            let mut file = std::fs::OpenOptions::new()
+                .write(true)
+                .create_new(true)
+                .open(path)?;
+            file.write_all(bytes)?;
+            file.sync_all()
+        }
+        other => other,
+    }
+}
+
 /// The host and pid in a temporary file's name (see [`temporary_name`]; a suffix after
 /// the pid, as a video's `.webm`, is allowed), or `None` for any other name.
 pub fn temporary_owner(name: &str) -> Option<(&str, u32)> {
@@ -167,6 +204,27 @@ mod tests {
             assert!(dir.path().join(n).exists(), "{n}");
         }
         assert!(!dir.path().join(&names[0]).exists());
+    }
+
+    #[test]
+    fn create_new_atomically_creates_once_and_leaves_nothing_beside() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("sweep.toml");
+        create_new_atomically(&path, b"first").unwrap();
+        let again = create_new_atomically(&path, b"second").unwrap_err();
+        assert_eq!(again.kind(), std::io::ErrorKind::AlreadyExists);
+        assert_eq!(std::fs::read(&path).unwrap(), b"first");
+        let names: Vec<_> = std::fs::read_dir(dir.path()).unwrap().flatten().collect();
+        assert_eq!(names.len(), 1, "{names:?}");
+        // Its temporary name is one that a later start recognises as this process's.
+        let mut tmp = temporary_name(&path).into_os_string();
+        tmp.push(".7");
+        let name = PathBuf::from(tmp);
+        let name = name.file_name().unwrap().to_str().unwrap();
+        assert_eq!(
+            temporary_owner(name).map(|(_, pid)| pid),
+            Some(std::process::id())
+        );
     }
 
     #[test]

@@ -43,6 +43,9 @@ pub enum RunError {
     /// The run's identity names another robot, or another version of it.
     #[error("run {0}")]
     OtherRobot(String),
+    /// The caller's `on_step` ended the run early, for this reason.
+    #[error("run stopped: {0}")]
+    Stopped(String),
 }
 
 /// A robot (a built-in name or a description file, see [`crate::morphology::load`]) and
@@ -153,14 +156,15 @@ pub fn map_elites(
 /// Runs `spec` into `dir` (which must exist and hold no finished run): streams
 /// `progress.csv`, then writes `archive.csv`, `meta.json` and, last, `done.json`, each
 /// through a temporary name. `on_step` sees every evaluation after it is logged (progress
-/// bars, benchmarks). Returns the completion marker.
+/// bars, benchmarks, a sweep's check that it still owns the folder); an error from it
+/// ends the run before anything more is written. Returns the completion marker.
 pub fn run_in_dir(
     spec: &RunSpec,
     settings: &RunSettings,
     robot: &Robot,
     model: Arc<Model>,
     dir: &Path,
-    on_step: &(dyn Fn(&Step) + Sync),
+    on_step: &(dyn Fn(&Step) -> Result<(), RunError> + Sync),
 ) -> Result<logs::Done, RunError> {
     let started = std::time::SystemTime::now();
     let clock = Instant::now();
@@ -173,8 +177,7 @@ pub fn run_in_dir(
     let mut progress = logs::ProgressLog::create(dir)?;
     let outcome = map_elites(spec, settings, robot, &mut evaluator, |step| {
         progress.write(step)?;
-        on_step(step);
-        Ok(())
+        on_step(step)
     })?;
     progress.finish()?;
     logs::write_archive(dir, &outcome.archive, &genome_layout(robot))?;

@@ -85,97 +85,167 @@ fn folder(dir: &Path) -> Vec<(String, Vec<u8>)> {
     files
 }
 
+/// Every file below `dir`, by path relative to it, with its bytes.
+fn tree(dir: &Path) -> Vec<(PathBuf, Vec<u8>)> {
+    let mut files = Vec::new();
+    let mut todo = vec![dir.to_path_buf()];
+    while let Some(d) = todo.pop() {
+        for e in std::fs::read_dir(&d).unwrap() {
+            let path = e.unwrap().path();
+            if path.is_dir() {
+                todo.push(path);
+            } else {
+                let bytes = std::fs::read(&path).unwrap();
+                files.push((path.strip_prefix(dir).unwrap().to_path_buf(), bytes));
+            }
+        }
+    }
+    files.sort();
+    files
+}
+
+/// Every run of `text`'s plan is finished in `out` with `text`'s settings and seed.
+fn assert_all_runs_of(out: &Path, text: &str) {
+    let c = config(text);
+    for spec in plan(&c) {
+        let dir = run_dir(out, &spec);
+        let names: Vec<String> = folder(&dir).into_iter().map(|(n, _)| n).collect();
+        assert_eq!(
+            names,
+            ["archive.csv", "done.json", "meta.json", "progress.csv"],
+            "{}",
+            dir.display()
+        );
+        assert!(
+            matches!(
+                Done::read_valid(&dir, &spec, &c.run_settings()),
+                Completion::Finished(_)
+            ),
+            "{}",
+            dir.display()
+        );
+    }
+}
+
+fn spawn_sweep(config: &Path, out: &Path) -> std::process::Child {
+    Command::new(BIN)
+        .args([
+            "sweep",
+            "--quiet",
+            "--no-media",
+            "--threads",
+            "2",
+            "--config",
+        ])
+        .arg(config)
+        .arg("--out")
+        .arg(out)
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap()
+}
+
+const OTHER_SWEEP: &str = "is the folder of another configuration's sweep";
+
+/// Issue 22: a sweep folder belongs to one configuration from the first moment. Two
+/// sweeps of different master seeds started at once on one empty folder: before, each
+/// made half the runs and `merge` refused the mix for either. Now exactly one owns the
+/// folder and makes every run; the other is refused on one line having written nothing.
 #[test]
 fn two_sweeps_on_one_folder_never_mix_their_files() {
     let tmp = tempfile::tempdir().unwrap();
-    let a = write_config(tmp.path(), "a.toml", &format!("{TINY}master_seed = 1\n"));
-    let b = write_config(tmp.path(), "b.toml", &format!("{TINY}master_seed = 2\n"));
+    let (text_a, text_b) = (
+        format!("{TINY}master_seed = 1\n"),
+        format!("{TINY}master_seed = 2\n"),
+    );
+    let a = write_config(tmp.path(), "a.toml", &text_a);
+    let b = write_config(tmp.path(), "b.toml", &text_b);
     let out = tmp.path().join("out");
-    let spawn = |config: &Path| {
-        Command::new(BIN)
-            .args([
-                "sweep",
-                "--quiet",
-                "--no-media",
-                "--threads",
-                "2",
-                "--config",
-            ])
-            .arg(config)
-            .arg("--out")
-            .arg(&out)
-            .stdout(Stdio::null())
-            .stderr(Stdio::piped())
-            .spawn()
-            .unwrap()
-    };
-    let (first, second) = (spawn(&a), spawn(&b));
+    let (first, second) = (spawn_sweep(&a, &out), spawn_sweep(&b, &out));
     let outcomes = [
         first.wait_with_output().unwrap(),
         second.wait_with_output().unwrap(),
     ];
-    // Each sweep either finished, or stopped for a reason that names the other: a run it
-    // found held, or finished with other settings. Never a missing file.
-    for o in &outcomes {
-        let err = stderr(o);
-        assert!(
-            o.status.success()
-                || err.contains("being made by another process")
-                || err.contains("other settings or seed"),
-            "{err}"
-        );
-        assert!(!err.contains("No such file"), "{err}");
+    let won: Vec<bool> = outcomes.iter().map(|o| o.status.success()).collect();
+    assert_eq!(won.iter().filter(|w| **w).count(), 1, "exactly one owns it");
+    let (winner, loser) = if won[0] { (0, 1) } else { (1, 0) };
+    assert_one_line_error(&outcomes[loser], OTHER_SWEEP);
+    assert!(stderr(&outcomes[loser]).contains("nothing was written"));
+    let texts = [&text_a, &text_b];
+    assert_all_runs_of(&out, texts[winner]);
+    // The folder merges as the winner's sweep, and the loser stays refused.
+    let m = ok(gaitmap(&["merge", out.to_str().unwrap(), "--no-media"]));
+    assert!(String::from_utf8_lossy(&m.stdout).contains("8 of 8 runs finished"));
+    let before = tree(&out);
+    assert_one_line_error(&sweep([&a, &b][loser], &out), OTHER_SWEEP);
+    assert_eq!(tree(&out), before, "the refused sweep wrote something");
+}
+
+/// The second order of issue 22's race: the other configuration arrives while the first
+/// sweep is still running. It is refused on one line; the first finishes intact.
+#[test]
+fn another_configuration_is_refused_while_the_first_sweep_runs() {
+    let tmp = tempfile::tempdir().unwrap();
+    let slow = TINY.replace("evaluations = 30", "evaluations = 300");
+    let a = write_config(tmp.path(), "a.toml", &slow);
+    let b = write_config(tmp.path(), "b.toml", &format!("{slow}master_seed = 7\n"));
+    let out = tmp.path().join("out");
+    let mut first = spawn_sweep(&a, &out);
+    // The folder is the first sweep's from its first moment (an outcome, not a time).
+    while !out.join("sweep.toml").exists() {
+        assert!(first.try_wait().unwrap().is_none(), "the first sweep ended");
+        std::thread::sleep(std::time::Duration::from_millis(10));
     }
-    // Every run folder is wholly one sweep's: its marker is valid for exactly one of the
-    // two configurations, and its files agree with it (sizes and hashes).
-    let (ca, cb) = (
-        config(&format!("{TINY}master_seed = 1\n")),
-        config(&format!("{TINY}master_seed = 2\n")),
+    let refused = sweep(&b, &out);
+    let running = first.try_wait().unwrap().is_none();
+    assert_one_line_error(&refused, OTHER_SWEEP);
+    let err = stderr(&refused);
+    assert!(
+        err.contains("`master_seed = 2024` there, `master_seed = 7` here"),
+        "{err}"
     );
-    let mut finished = 0;
-    for (spec_a, spec_b) in plan(&ca).iter().zip(plan(&cb).iter()) {
-        let dir = run_dir(&out, spec_a);
-        assert_eq!(dir, run_dir(&out, spec_b), "same run names");
-        if !dir.join("done.json").exists() {
-            continue;
-        }
-        let valid_a = Done::read_valid(&dir, spec_a, &ca.run_settings());
-        let valid_b = Done::read_valid(&dir, spec_b, &cb.run_settings());
-        let done = match (valid_a, valid_b) {
-            (Completion::Finished(d), Completion::OtherSettings)
-            | (Completion::OtherSettings, Completion::Finished(d)) => d,
-            other => panic!("{}: {other:?}", dir.display()),
-        };
-        let meta: serde_json::Value =
-            serde_json::from_str(&std::fs::read_to_string(dir.join("meta.json")).unwrap()).unwrap();
-        assert_eq!(meta["run"]["seed"].as_u64(), Some(done.run.seed));
-        let progress = std::fs::read_to_string(dir.join("progress.csv")).unwrap();
-        assert_eq!(progress.lines().count() as u64, done.evaluations + 1);
-        let names: Vec<String> = folder(&dir).into_iter().map(|(n, _)| n).collect();
+    assert!(running, "the premise: the first sweep was still running");
+    let o = first.wait_with_output().unwrap();
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert_all_runs_of(&out, &slow);
+    let m = ok(gaitmap(&["merge", out.to_str().unwrap(), "--no-media"]));
+    assert!(String::from_utf8_lossy(&m.stdout).contains("8 of 8 runs finished"));
+}
+
+/// After the first sweep has finished: another configuration is refused without a
+/// byte changing (summary, statistics and report included), the same one resumes.
+#[test]
+fn another_configuration_is_refused_after_the_first_sweep_finished() {
+    let tmp = tempfile::tempdir().unwrap();
+    let a = write_config(tmp.path(), "a.toml", TINY);
+    let out = tmp.path().join("out");
+    ok(sweep(&a, &out));
+    let before = tree(&out);
+    for (name, text) in [
+        ("seed.toml", format!("{TINY}master_seed = 7\n")),
+        ("runs.toml", TINY.replace("runs = 2", "runs = 3")),
+        (
+            "resamples.toml",
+            TINY.replace("resamples = 99", "resamples = 98"),
+        ),
+    ] {
+        let other = write_config(tmp.path(), name, &text);
+        assert_one_line_error(&sweep(&other, &out), OTHER_SWEEP);
         assert_eq!(
-            names,
-            ["archive.csv", "done.json", "meta.json", "progress.csv"]
+            tree(&out),
+            before,
+            "{name}: the refused sweep wrote something"
         );
-        finished += 1;
     }
-    assert!(finished > 0);
-    // Whoever stopped can finish its own sweep in its own folder; the folder here stays
-    // as it is: a run of the other seed is refused, not replaced.
-    let before: Vec<_> = plan(&ca)
-        .iter()
-        .map(|s| folder(&run_dir(&out, s)))
-        .collect();
-    let again = [sweep(&a, &out), sweep(&b, &out)];
-    assert!(again.iter().any(|o| !o.status.success()));
-    let after: Vec<_> = plan(&ca)
-        .iter()
-        .map(|s| folder(&run_dir(&out, s)))
-        .collect();
-    for (x, y) in before.iter().zip(&after) {
-        if x.iter().any(|(n, _)| n == "done.json") {
-            assert_eq!(x, y, "a finished folder was touched");
-        }
-    }
+    // The same configuration from another file (e.g. the folder's own sweep.toml) is the
+    // same sweep: it resumes, finding everything done.
+    let own = out.join("sweep.toml");
+    let o = ok(sweep(&own, &out));
+    assert!(String::from_utf8_lossy(&o.stdout).contains("8 runs finished"));
+    assert_all_runs_of(&out, TINY);
+    let m = ok(gaitmap(&["merge", out.to_str().unwrap(), "--no-media"]));
+    assert!(String::from_utf8_lossy(&m.stdout).contains("8 of 8 runs finished"));
 }
 
 #[test]

@@ -286,7 +286,8 @@ fn resuming_with_other_settings_is_refused() {
         .unwrap();
     assert!(!o.status.success());
     let err = String::from_utf8_lossy(&o.stderr);
-    assert!(err.contains("other settings"), "{err}");
+    assert!(err.contains("another configuration's sweep"), "{err}");
+    assert!(err.contains("`evaluations = 12` there"), "{err}");
     // Another master seed gives the same run names other seeds: refused too.
     std::fs::write(&other, format!("{small}master_seed = 7\n")).unwrap();
     let o = Command::new(BIN)

@@ -76,8 +76,9 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     spec.validate()?;
     prepare(&args.out, &spec, &settings)?;
     // One writer per folder, as in a sweep.
-    let claims = crate::sweep::claim::Claims::start();
-    let _claim = claims.acquire(&args.out)?;
+    let claims = crate::sweep::claim::Claims::start()
+        .map_err(|e| anyhow::anyhow!("cannot start the thread that renews the run's claim: {e}"))?;
+    let claim = claims.acquire(&args.out)?;
     super::signals::end_with_resume_hint("the run is incomplete", &super::signals::this_command());
     eprintln!(
         "run {} (seed {}), {} evaluations into {}",
@@ -86,7 +87,10 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         settings.map_elites.evaluations,
         args.out.display()
     );
-    let done = run::run_in_dir(&spec, &settings, &robot, model, &args.out, &|_| {})?;
+    let done = run::run_in_dir(&spec, &settings, &robot, model, &args.out, &|_| {
+        crate::sweep::stop_unless_owned(&claim)
+    })?;
+    claim.verify()?;
     println!(
         "{}: {} evaluations ({}), precision {:.4}, coverage {:.4}, reliability {:.4}, \
          qd_score {:.3}, max fitness {:.3}, {} unstable, {:.1} s",

@@ -3,7 +3,11 @@
 //! fails when the name exists, on local disks and on NFS alike, where `flock` may not
 //! reach across nodes). The claim names its holder (host, pid, start) and carries a
 //! heartbeat that a thread of the holding process renews every [`HEARTBEAT_INTERVAL`]
-//! while the run is worked on; it is removed when the run ends.
+//! while the run is worked on; it is removed when the run ends. A claim the thread
+//! cannot renew (the write fails, or the claim is no longer this process's) is marked
+//! troubled, and its run stops at its next evaluation ([`Claim::trouble`]): a writer
+//! whose heartbeat silently stopped would look stale after [`STALE_AFTER`] and be taken
+//! over while it still writes.
 //!
 //! A claim held by someone else is *live* unless it is stale: its holder is a process of
 //! this host that no longer exists (or has this process's pid without being one of its
@@ -82,6 +86,16 @@ impl Holder {
 pub enum ClaimError {
     #[error("{} is being made by another process ({})", dir.display(), holder.describe())]
     Held { dir: PathBuf, holder: Holder },
+    #[error(
+        "{} was taken over by another process while this one ran ({holder}); its files may be mixed: redo it",
+        dir.display()
+    )]
+    Lost { dir: PathBuf, holder: String },
+    #[error(
+        "cannot renew the claim of {} ({reason}); the run was stopped so that no other process takes it over while this one writes: redo it",
+        dir.display()
+    )]
+    Unrenewed { dir: PathBuf, reason: String },
     #[error("cannot claim {}", dir.display())]
     Io {
         dir: PathBuf,
@@ -90,22 +104,42 @@ pub enum ClaimError {
     },
 }
 
+/// One claim of this process as the heartbeat thread sees it.
+struct Held {
+    holder: Holder,
+    /// Why the claim could not be renewed; once set, it stays and the claim is no longer
+    /// renewed.
+    trouble: Option<Trouble>,
+}
+
+#[derive(Debug, Clone)]
+enum Trouble {
+    /// Another holder's claim is in the folder: the description of that holder.
+    Lost(String),
+    /// The renewal failed: why.
+    Unrenewed(String),
+}
+
+/// How a claim's heartbeat is written (a seam for tests that make renewals fail).
+type Renew = fn(&Path, &Holder) -> std::io::Result<()>;
+
 /// The claims of this process, with the thread that renews their heartbeats. Dropping it
 /// stops the thread.
 pub struct Claims {
-    held: Arc<Mutex<BTreeMap<PathBuf, Holder>>>,
+    held: Arc<Mutex<BTreeMap<PathBuf, Held>>>,
     stop: Option<mpsc::Sender<()>>,
     beat: Option<std::thread::JoinHandle<()>>,
 }
 
 impl Claims {
-    /// No claims yet; the heartbeat thread starts.
-    pub fn start() -> Claims {
-        Self::with_interval(HEARTBEAT_INTERVAL)
+    /// No claims yet; the heartbeat thread starts. Without it no claim could be kept, so
+    /// failing to start it is an error, not a silent absence of heartbeats.
+    pub fn start() -> std::io::Result<Claims> {
+        Self::with(HEARTBEAT_INTERVAL, write_holder)
     }
 
-    fn with_interval(interval: Duration) -> Claims {
-        let held: Arc<Mutex<BTreeMap<PathBuf, Holder>>> = Arc::default();
+    pub(crate) fn with(interval: Duration, renew: Renew) -> std::io::Result<Claims> {
+        let held: Arc<Mutex<BTreeMap<PathBuf, Held>>> = Arc::default();
         let (stop, stopped) = mpsc::channel::<()>();
         let beating = Arc::clone(&held);
         let beat = std::thread::Builder::new()
@@ -113,22 +147,18 @@ impl Claims {
             .spawn(move || {
                 while let Err(RecvTimeoutError::Timeout) = stopped.recv_timeout(interval) {
                     let mut held = beating.lock().unwrap_or_else(|e| e.into_inner());
-                    for (dir, holder) in held.iter_mut() {
-                        // Renew only a claim that is still ours; a lost one is noticed by
-                        // its owner ([`Claim::is_lost`]).
-                        if read_holder(dir).is_some_and(|h| h.token == holder.token) {
-                            holder.heartbeat_unix_s = unix_time_s();
-                            let _ = write_holder(&dir.join(CLAIM_FILE), holder);
+                    for (dir, claim) in held.iter_mut() {
+                        if claim.trouble.is_none() {
+                            claim.trouble = renew_one(dir, &mut claim.holder, renew).err();
                         }
                     }
                 }
-            })
-            .ok();
-        Claims {
+            })?;
+        Ok(Claims {
             held,
             stop: Some(stop),
-            beat,
-        }
+            beat: Some(beat),
+        })
     }
 
     /// Claims `dir` (created if needed) for this process, taking over a stale claim.
@@ -143,9 +173,13 @@ impl Claims {
         // Each turn either claims, finds a live holder, or removes one stale claim; a
         // few turns settle any race between takers.
         for _ in 0..4 {
-            match create_exclusively(&path, &me) {
+            match crate::fsutil::create_new_atomically(&path, holder_json(&me).as_bytes()) {
                 Ok(()) => {
-                    self.lock().insert(dir.to_path_buf(), me.clone());
+                    let held = Held {
+                        holder: me.clone(),
+                        trouble: None,
+                    };
+                    self.lock().insert(dir.to_path_buf(), held);
                     return Ok(Claim {
                         claims: self,
                         dir: dir.to_path_buf(),
@@ -178,7 +212,7 @@ impl Claims {
             let ours = self
                 .lock()
                 .get(dir)
-                .is_some_and(|h| h.token == holder.token);
+                .is_some_and(|h| h.holder.token == holder.token);
             if ours || !holder.is_stale(&me.host, unix_time_s(), process_alive) {
                 return Err(ClaimError::Held {
                     dir: dir.to_path_buf(),
@@ -192,7 +226,7 @@ impl Claims {
         )))
     }
 
-    fn lock(&self) -> std::sync::MutexGuard<'_, BTreeMap<PathBuf, Holder>> {
+    fn lock(&self) -> std::sync::MutexGuard<'_, BTreeMap<PathBuf, Held>> {
         self.held.lock().unwrap_or_else(|e| e.into_inner())
     }
 }
@@ -219,6 +253,41 @@ impl Claim<'_> {
     /// than [`STALE_AFTER`]): then the folder's files may be theirs.
     pub fn is_lost(&self) -> bool {
         read_holder(&self.dir).is_none_or(|h| h.token != self.token)
+    }
+
+    /// What the heartbeat thread found at its last renewal: an error when the claim
+    /// could not be renewed or is no longer this process's. Cheap (no file is read), for
+    /// a run to ask after every evaluation and stop writing.
+    pub fn trouble(&self) -> Result<(), ClaimError> {
+        let trouble = self
+            .claims
+            .lock()
+            .get(&self.dir)
+            .and_then(|h| h.trouble.clone());
+        match trouble {
+            None => Ok(()),
+            Some(Trouble::Lost(holder)) => Err(ClaimError::Lost {
+                dir: self.dir.clone(),
+                holder,
+            }),
+            Some(Trouble::Unrenewed(reason)) => Err(ClaimError::Unrenewed {
+                dir: self.dir.clone(),
+                reason,
+            }),
+        }
+    }
+
+    /// [`Claim::trouble`], and whether the claim on disk is still this one: what a run
+    /// asks before it counts as made.
+    pub fn verify(&self) -> Result<(), ClaimError> {
+        self.trouble()?;
+        if self.is_lost() {
+            return Err(ClaimError::Lost {
+                dir: self.dir.clone(),
+                holder: read_holder(&self.dir).map_or_else(|| "unknown".into(), |h| h.describe()),
+            });
+        }
+        Ok(())
     }
 
     /// Removes everything in the folder except the claim: what an earlier, interrupted
@@ -268,27 +337,20 @@ fn holder_json(holder: &Holder) -> String {
     )
 }
 
-/// Writes the claim whole under a temporary name, then links it to `path`: the link
-/// fails with `AlreadyExists` when `path` exists, and a reader never sees a partial
-/// claim. File systems without hard links get an exclusive create instead.
-fn create_exclusively(path: &Path, holder: &Holder) -> std::io::Result<()> {
-    // Named by the token: unique even among this process's workers and its heartbeat.
-    let tmp = path.with_file_name(format!(".{CLAIM_FILE}.new-{}", holder.token));
-    std::fs::write(&tmp, holder_json(holder))?;
-    let linked = std::fs::hard_link(&tmp, path);
-    let _ = std::fs::remove_file(&tmp);
-    match linked {
-        Err(e) if e.kind() != std::io::ErrorKind::AlreadyExists => {
-            use std::io::Write;
-            let mut file = std::fs::OpenOptions::new()
-                .write(true)
-                .create_new(true)
-                .open(path)?;
-            file.write_all(holder_json(holder).as_bytes())?;
-            file.sync_all()
+/// Renews one claim of this process: only while it is still ours (a claim taken over is
+/// the new holder's to renew), and any failure is the claim's trouble.
+fn renew_one(dir: &Path, holder: &mut Holder, renew: Renew) -> Result<(), Trouble> {
+    match read_holder(dir) {
+        Some(h) if h.token == holder.token => {}
+        Some(other) => return Err(Trouble::Lost(other.describe())),
+        None => {
+            return Err(Trouble::Unrenewed(format!(
+                "{CLAIM_FILE} is missing or unreadable"
+            )));
         }
-        other => other,
     }
+    holder.heartbeat_unix_s = unix_time_s();
+    renew(&dir.join(CLAIM_FILE), holder).map_err(|e| Trouble::Unrenewed(e.to_string()))
 }
 
 fn write_holder(path: &Path, holder: &Holder) -> std::io::Result<()> {
@@ -369,7 +431,7 @@ mod tests {
     fn a_claim_is_exclusive_and_released_on_drop() {
         let tmp = tempfile::tempdir().unwrap();
         let dir = tmp.path().join("run");
-        let claims = Claims::start();
+        let claims = Claims::start().unwrap();
         let claim = claims.acquire(&dir).unwrap();
         let on_disk = read_holder(&dir).unwrap();
         assert_eq!(
@@ -401,7 +463,7 @@ mod tests {
         };
         std::fs::write(dir.join(CLAIM_FILE), holder_json(&other)).unwrap();
         std::fs::write(dir.join("progress.csv"), "theirs").unwrap();
-        let claims = Claims::start();
+        let claims = Claims::start().unwrap();
         let err = claims.acquire(&dir).err().expect("held");
         let msg = err.to_string();
         assert!(
@@ -418,7 +480,7 @@ mod tests {
     #[test]
     fn stale_claims_are_taken_over() {
         let tmp = tempfile::tempdir().unwrap();
-        let claims = Claims::start();
+        let claims = Claims::start().unwrap();
         let mut child = std::process::Command::new("true").spawn().unwrap();
         let dead = child.id();
         child.wait().unwrap();
@@ -459,7 +521,7 @@ mod tests {
     fn the_heartbeat_renews_a_held_claim() {
         let tmp = tempfile::tempdir().unwrap();
         let dir = tmp.path().join("run");
-        let claims = Claims::with_interval(Duration::from_millis(1));
+        let claims = Claims::with(Duration::from_millis(1), write_holder).unwrap();
         let _claim = claims.acquire(&dir).unwrap();
         // Age the claim on disk; the heartbeat thread brings it back to now (waits on
         // the outcome, not on a time).
@@ -473,11 +535,63 @@ mod tests {
         }
     }
 
+    /// Waits (on the outcome, with a generous bound against a hang) until `claim`
+    /// reports trouble.
+    fn trouble_of(claim: &Claim) -> ClaimError {
+        let deadline = std::time::Instant::now() + Duration::from_secs(60);
+        loop {
+            if let Err(e) = claim.trouble() {
+                return e;
+            }
+            assert!(std::time::Instant::now() < deadline, "no trouble reported");
+            std::thread::yield_now();
+        }
+    }
+
+    #[test]
+    fn a_claim_whose_renewals_fail_reports_it() {
+        let tmp = tempfile::tempdir().unwrap();
+        let dir = tmp.path().join("run");
+        let failing: Renew = |_, _| Err(std::io::Error::other("disk quota exceeded"));
+        let claims = Claims::with(Duration::from_millis(1), failing).unwrap();
+        let claim = claims.acquire(&dir).unwrap();
+        let err = trouble_of(&claim);
+        assert!(matches!(err, ClaimError::Unrenewed { .. }), "{err}");
+        let msg = err.to_string();
+        assert!(msg.contains("cannot renew the claim of"), "{msg}");
+        assert!(msg.contains("disk quota exceeded"), "{msg}");
+        assert!(claim.verify().is_err());
+        // The claim on disk is still ours, so dropping it releases the folder.
+        drop(claim);
+        assert!(!dir.join(CLAIM_FILE).exists());
+    }
+
+    #[test]
+    fn a_claim_taken_over_while_held_is_reported_by_the_heartbeat() {
+        let tmp = tempfile::tempdir().unwrap();
+        let dir = tmp.path().join("run");
+        let claims = Claims::with(Duration::from_millis(1), write_holder).unwrap();
+        let claim = claims.acquire(&dir).unwrap();
+        assert!(claim.trouble().is_ok());
+        let theirs = Holder {
+            host: "another-node".into(),
+            ..Holder::new("theirs".into())
+        };
+        // Replaced whole, as a taker does (a heartbeat must not read it half-written).
+        write_holder(&dir.join(CLAIM_FILE), &theirs).unwrap();
+        let err = trouble_of(&claim);
+        assert!(matches!(err, ClaimError::Lost { .. }), "{err}");
+        assert!(err.to_string().contains("another-node pid"), "{err}");
+        // Not renewed (it is theirs now), and left to them.
+        drop(claim);
+        assert_eq!(read_holder(&dir).unwrap(), theirs);
+    }
+
     #[test]
     fn a_claim_taken_over_is_noticed_and_not_released() {
         let tmp = tempfile::tempdir().unwrap();
         let dir = tmp.path().join("run");
-        let claims = Claims::start(); // no beat during the test
+        let claims = Claims::start().unwrap(); // no beat during the test
         let claim = claims.acquire(&dir).unwrap();
         let theirs = Holder {
             host: "another-node".into(),

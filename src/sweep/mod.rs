@@ -59,11 +59,6 @@ pub enum WorkError {
         path.display()
     )]
     OtherSettings { path: PathBuf },
-    #[error(
-        "{} was taken over by another process while this one ran ({}); its files may be mixed: redo it",
-        path.display(), holder
-    )]
-    ClaimLost { path: PathBuf, holder: String },
 }
 
 #[derive(Debug, thiserror::Error)]
@@ -91,8 +86,15 @@ pub enum SweepError {
         path.display()
     )]
     NotThisSweep { path: PathBuf, reason: String },
+    #[error(
+        "{} is the folder of another configuration's sweep ({difference}); nothing was written: choose another --out, or resume that sweep with --config {}",
+        path.display(), path.join(SWEEP_FILE).display()
+    )]
+    OtherSweep { path: PathBuf, difference: String },
     #[error("cannot build a pool of {threads} threads: {message}")]
     Pool { threads: usize, message: String },
+    #[error("cannot start the thread that renews the runs' claims: {0}; nothing was run")]
+    Heartbeat(#[source] std::io::Error),
     #[error(transparent)]
     Report(#[from] crate::report::ReportError),
     #[error(transparent)]
@@ -195,6 +197,7 @@ fn prepare(
         .run_settings()
         .check_budget(options.allow_short_budget)?;
     check_writable(out)?;
+    own_folder(config, out)?;
     // What a killed process of this host left behind at the top (the report step's
     // temporary files); run folders are cleared when claimed.
     for dir in [
@@ -254,17 +257,6 @@ pub fn execute(
     let out = &options.out;
     let prepared = prepare(config, options, on_event)?;
     let settings = config.run_settings();
-    let text = format!(
-        "# The resolved configuration of this sweep (gaitmap {}).\n{}",
-        env!("CARGO_PKG_VERSION"),
-        config.to_toml()
-    );
-    crate::fsutil::write_atomically(&out.join("sweep.toml"), text.as_bytes()).map_err(
-        |source| LogError::Write {
-            path: out.join("sweep.toml"),
-            source,
-        },
-    )?;
 
     let budget = settings.map_elites.evaluations;
     on_event(SweepEvent::Started {
@@ -281,24 +273,12 @@ pub fn execute(
             threads,
             message: e.to_string(),
         })?;
-    let claims = Claims::start();
+    let claims = Claims::start().map_err(SweepError::Heartbeat)?;
     let attempt = |i: usize| -> Worked {
         let spec = &prepared.runs[i];
         let (robot, model) = &prepared.robots[&spec.robot];
-        let dir = run_dir(out, spec);
-        make_run(spec, &settings, &dir, &claims, &|claim| {
-            claim.clear_folder().map_err(|source| WorkError::Clear {
-                path: dir.clone(),
-                source,
-            })?;
-            Ok(run::run_in_dir(
-                spec,
-                &settings,
-                robot,
-                model.clone(),
-                &dir,
-                &|_| on_event(SweepEvent::Evaluation),
-            )?)
+        make_one(spec, &settings, (robot, model), out, &claims, &|| {
+            on_event(SweepEvent::Evaluation);
         })
     };
     let report_outcome = |spec: &RunSpec, result: &Worked| match result {
@@ -452,6 +432,36 @@ enum Worked {
     FinishedMeanwhile,
 }
 
+/// Makes the run `spec` of the sweep in `out` under its claim ([`make_run`]): clears its
+/// folder, runs it while the claim is renewed, and reports each evaluation.
+fn make_one(
+    spec: &RunSpec,
+    settings: &crate::config::RunSettings,
+    (robot, model): (&Robot, &std::sync::Arc<Model>),
+    out: &Path,
+    claims: &Claims,
+    on_evaluation: &(dyn Fn() + Sync),
+) -> Worked {
+    let dir = run_dir(out, spec);
+    make_run(spec, settings, &dir, claims, &|claim| {
+        claim.clear_folder().map_err(|source| WorkError::Clear {
+            path: dir.clone(),
+            source,
+        })?;
+        Ok(run::run_in_dir(
+            spec,
+            settings,
+            robot,
+            model.clone(),
+            &dir,
+            &|_| {
+                on_evaluation();
+                stop_unless_owned(claim)
+            },
+        )?)
+    })
+}
+
 /// Makes one run under its claim: claims the folder (or leaves it to its live holder),
 /// looks again whether it is finished (another process may have finished it since the
 /// plan was made), lets `work` clear and fill it, and releases the claim. A folder is
@@ -480,19 +490,75 @@ fn make_run(
         Completion::Unfinished | Completion::Damaged(_) => {}
     }
     let result = work(&claim);
-    if claim.is_lost() {
-        let holder = std::fs::read_to_string(dir.join(claim::CLAIM_FILE))
-            .ok()
-            .and_then(|t| serde_json::from_str::<claim::Holder>(&t).ok())
-            .map_or_else(|| "unknown".into(), |h| h.describe());
-        return Worked::Failed(WorkError::ClaimLost {
-            path: dir.to_path_buf(),
-            holder,
-        });
+    // A run stopped for its claim's trouble says so, not "stopped".
+    if let Err(e) = claim.verify() {
+        return Worked::Failed(e.into());
     }
     match result {
         Ok(done) => Worked::Made(Box::new(done)),
         Err(e) => Worked::Failed(e),
+    }
+}
+
+/// What a run asks after every evaluation: it goes on only while its claim is renewed
+/// and still this process's, so nothing is written on a folder someone else may have
+/// taken over ([`claim::Claim::trouble`]).
+pub fn stop_unless_owned(claim: &claim::Claim) -> Result<(), RunError> {
+    claim
+        .trouble()
+        .map_err(|e| RunError::Stopped(e.to_string()))
+}
+
+/// The file that says which configuration a sweep folder belongs to: its resolved
+/// configuration, written when the first sweep starts there.
+pub const SWEEP_FILE: &str = "sweep.toml";
+
+/// Makes `out` this configuration's sweep folder, or refuses before anything is written
+/// when it is another's. The first sweep creates `sweep.toml` atomically (of two sweeps
+/// starting at once exactly one creates it); every later one, running or not, compares its
+/// configuration with the one there, so the same configuration (a resume, another shard)
+/// works on and any other is refused, whether the first sweep is running or finished.
+fn own_folder(config: &Config, out: &Path) -> Result<(), SweepError> {
+    let path = out.join(SWEEP_FILE);
+    let text = format!(
+        "# The resolved configuration of this sweep (gaitmap {}).\n{}",
+        env!("CARGO_PKG_VERSION"),
+        config.to_toml()
+    );
+    let write_error = |source| LogError::Write {
+        path: path.clone(),
+        source,
+    };
+    match crate::fsutil::create_new_atomically(&path, text.as_bytes()) {
+        Ok(()) => return Ok(()),
+        Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists => {}
+        Err(e) => return Err(write_error(e).into()),
+    }
+    let theirs = Config::from_file(&path).map_err(|e| SweepError::OtherSweep {
+        path: out.to_path_buf(),
+        difference: format!("its {SWEEP_FILE} does not read as a configuration: {e}"),
+    })?;
+    if theirs == *config {
+        return Ok(());
+    }
+    Err(SweepError::OtherSweep {
+        path: out.to_path_buf(),
+        difference: first_difference(&theirs.to_toml(), &config.to_toml()),
+    })
+}
+
+/// The first line where two resolved configurations differ, for the refusal's message:
+/// `evaluations = 12 there, evaluations = 13 here`.
+fn first_difference(theirs: &str, ours: &str) -> String {
+    let (mut a, mut b) = (theirs.lines(), ours.lines());
+    loop {
+        match (a.next(), b.next()) {
+            (Some(x), Some(y)) if x == y => {}
+            (x, y) => {
+                let say = |l: Option<&str>| l.map_or("nothing".to_string(), |l| format!("`{l}`"));
+                return format!("{} there, {} here", say(x), say(y));
+            }
+        }
     }
 }
 
@@ -673,4 +739,63 @@ pub fn check_writable(dir: &Path) -> Result<(), SweepError> {
     let probe = dir.join(format!(".gaitmap-probe-{}", std::process::id()));
     std::fs::write(&probe, b"").map_err(unwritable)?;
     std::fs::remove_file(&probe).map_err(unwritable)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// 1 robot2 run of 300 evaluations: long enough for many heartbeats of 1 ms.
+    fn one_run() -> (Config, RunSpec) {
+        let config = Config::from_toml(
+            "[map_elites]\nevaluations = 300\ninitial_population = 10\n\n[sweep]\n\
+             robots = [\"robot2\"]\nsigmas = [0.2]\nresolutions = [5]\n\
+             mutations = [\"all-hard\"]\nruns = 1\n",
+            Path::new("one.toml"),
+        )
+        .unwrap();
+        let spec = plan(&config).remove(0);
+        (config, spec)
+    }
+
+    /// The hole of issue 22: renewals that failed were dropped (`let _ = write_holder`),
+    /// so the run went on writing while its claim aged towards "stale" and could be taken
+    /// over. Now the run stops at its next evaluation, unfinished, and says why.
+    #[test]
+    fn a_run_whose_claim_renewals_fail_stops_with_an_error() {
+        let tmp = tempfile::tempdir().unwrap();
+        let (config, spec) = one_run();
+        let (robot, model) = compile_robot("robot2").unwrap();
+        let failing: fn(&Path, &claim::Holder) -> std::io::Result<()> =
+            |_, _| Err(std::io::Error::other("no space left on the claim's disk"));
+        let claims = Claims::with(std::time::Duration::from_millis(1), failing).unwrap();
+        let evaluations = std::sync::atomic::AtomicU64::new(0);
+        let worked = make_one(
+            &spec,
+            &config.run_settings(),
+            (&robot, &model),
+            tmp.path(),
+            &claims,
+            &|| {
+                evaluations.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+                // The first evaluations wait for a beat, so the test does not depend on
+                // how fast this machine evaluates.
+                std::thread::sleep(std::time::Duration::from_millis(2));
+            },
+        );
+        let Worked::Failed(WorkError::Claim(e)) = worked else {
+            panic!("the run was not stopped for its claim");
+        };
+        let msg = e.to_string();
+        assert!(msg.contains("cannot renew the claim of"), "{msg}");
+        assert!(msg.contains("no space left on the claim's disk"), "{msg}");
+        let made = evaluations.load(std::sync::atomic::Ordering::Relaxed);
+        assert!(made < 300, "stopped early: {made} evaluations");
+        let dir = run_dir(tmp.path(), &spec);
+        assert!(
+            !dir.join(logs::DONE_FILE).exists(),
+            "not counted as finished"
+        );
+        assert!(!dir.join(claim::CLAIM_FILE).exists(), "released");
+    }
 }
