@@ -48,7 +48,7 @@ fn main() {
     unsafe {
         libc::signal(libc::SIGPIPE, libc::SIG_DFL);
     }
-    let cli = Cli::parse();
+    let cli = Cli::try_parse().unwrap_or_else(|e| exit_on_parse_error(&e));
     let result = match &cli.command {
         Command::Models(a) => commands::models::run(a),
         Command::Genome(a) => commands::genome::run(a),
@@ -67,6 +67,33 @@ fn main() {
         eprintln!("gaitmap: error: {}", one_report(&e));
         std::process::exit(1);
     }
+}
+
+/// Help and version as clap prints them; a bad command line as one line, like every other
+/// error (`gaitmap: error: invalid value 'x' for '--shard <i/n>': …`), with clap's exit
+/// status for usage errors.
+fn exit_on_parse_error(e: &clap::Error) -> ! {
+    use clap::error::ErrorKind;
+    if matches!(
+        e.kind(),
+        ErrorKind::DisplayHelp
+            | ErrorKind::DisplayVersion
+            | ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand
+    ) {
+        e.exit();
+    }
+    let text = e.render().to_string();
+    let parts: Vec<&str> = text
+        .lines()
+        .map(str::trim)
+        .filter(|l| !l.is_empty() && !l.starts_with("For more information"))
+        .collect();
+    let line = parts.join("; ");
+    eprintln!(
+        "gaitmap: error: {}",
+        line.strip_prefix("error: ").unwrap_or(&line)
+    );
+    std::process::exit(e.exit_code());
 }
 
 /// The error and its causes on one line, each said once: a message that already quotes

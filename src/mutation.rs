@@ -90,6 +90,17 @@ impl MutationOperator {
     }
 }
 
+/// `--mutation` on the command line: clap lists the names and refuses any other.
+impl clap::ValueEnum for MutationOperator {
+    fn value_variants<'a>() -> &'a [Self] {
+        &MutationOperator::ALL
+    }
+
+    fn to_possible_value(&self) -> Option<clap::builder::PossibleValue> {
+        Some(clap::builder::PossibleValue::new(self.name()))
+    }
+}
+
 impl fmt::Display for MutationOperator {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         f.write_str(self.name())

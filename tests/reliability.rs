@@ -706,9 +706,16 @@ fn the_dry_run_checks_the_shard_too() {
     let o = tmp.path().join("never");
     let o = o.to_str().unwrap();
     for bad in ["4/4", "1/0", "x"] {
-        assert_one_line_error(
-            &gaitmap(&["sweep", "--dry-run", "--shard", bad, "--out", o]),
-            "--shard",
+        // clap refuses it (a usage error: status 2), on one line like every error.
+        let refused = gaitmap(&["sweep", "--dry-run", "--shard", bad, "--out", o]);
+        let err = stderr(&refused);
+        assert_eq!(refused.status.code(), Some(2), "{err}");
+        assert_eq!(err.lines().count(), 1, "{err}");
+        assert!(
+            err.starts_with(&format!(
+                "gaitmap: error: invalid value '{bad}' for '--shard <i/n>'"
+            )),
+            "{err}"
         );
     }
     let fine = ok(gaitmap(&[

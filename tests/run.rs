@@ -89,6 +89,34 @@ fn bad_input_fails_on_one_line_before_any_work() {
     }
 }
 
+/// `--mutation` and `--shard` are parsed by clap: its message lists the operators, and
+/// every parse error is one line with clap's usage status 2.
+#[test]
+fn typed_flags_are_refused_by_the_parser_on_one_line() {
+    let tmp = tempfile::tempdir().unwrap();
+    let out = tmp.path().join("never");
+    let o = out.to_str().unwrap();
+    let mutation = gaitmap(&["run", "--mutation", "all-hrad", "--out", o]);
+    assert_one_line_error(
+        &mutation,
+        "[possible values: all-hard, all-soft, some-hard, some-soft]",
+    );
+    assert_eq!(mutation.status.code(), Some(2));
+    let shard = gaitmap(&["sweep", "--shard", "2/2", "--out", o]);
+    assert_one_line_error(
+        &shard,
+        "invalid value '2/2' for '--shard <i/n>': not i/n with 0 <= i < n",
+    );
+    assert_eq!(shard.status.code(), Some(2));
+    let unknown = gaitmap(&["sweep", "--shards", "0/2", "--out", o]);
+    assert_one_line_error(&unknown, "--shards");
+    assert!(!out.exists());
+    // Help is still clap's, on stdout.
+    let help = gaitmap(&["run", "--help"]);
+    assert!(help.status.success());
+    assert!(String::from_utf8_lossy(&help.stdout).contains("possible values: all-hard"));
+}
+
 #[test]
 fn bad_config_files_fail_on_one_line() {
     let tmp = tempfile::tempdir().unwrap();

@@ -25,9 +25,9 @@ pub struct Args {
     /// Mutation standard deviation σ
     #[arg(long, default_value_t = 0.05, allow_hyphen_values = true)]
     pub sigma: f64,
-    /// Mutation operator: all-hard, all-soft, some-hard or some-soft
-    #[arg(long, default_value = "all-hard")]
-    pub mutation: String,
+    /// Mutation operator
+    #[arg(long, value_enum, default_value_t = MutationOperator::AllHard)]
+    pub mutation: MutationOperator,
     /// Evaluation budget, the initial population included [default: 20000 or the config's]
     #[arg(long)]
     pub evaluations: Option<u64>,
@@ -59,7 +59,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     let settings = config.run_settings();
     settings.validate()?;
     settings.check_budget(args.allow_short_budget)?;
-    let mutation: MutationOperator = args.mutation.parse()?;
+    let mutation = args.mutation;
     let (robot, model) = compile_robot(&args.robot)?;
     let identity = identity(&robot.seed_key(), args.sigma, args.resolution, mutation, 0);
     let spec = RunSpec {

@@ -50,8 +50,8 @@ pub struct Args {
     /// `gaitmap merge DIR` builds the summary, statistics and report. Without it, Slurm's
     /// SLURM_ARRAY_TASK_ID/SLURM_ARRAY_TASK_COUNT (or Kubernetes' JOB_COMPLETION_INDEX with
     /// GAITMAP_SHARD_COUNT) are used when set
-    #[arg(long, value_name = "i/n")]
-    pub shard: Option<String>,
+    #[arg(long, value_name = "i/n", value_parser = clap::value_parser!(Shard))]
+    pub shard: Option<Shard>,
     /// A report without the robots' pictures and the elites' videos (no OpenGL needed)
     #[arg(long)]
     pub no_media: bool,
@@ -94,8 +94,8 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         .clone()
         .unwrap_or_else(|| PathBuf::from(format!("results/sweep-{label}")));
     // Before the dry run, which must refuse whatever the real run refuses.
-    let shard = match &args.shard {
-        Some(s) => Some(s.parse::<Shard>()?),
+    let shard = match args.shard {
+        Some(s) => Some(s),
         None => Shard::from_env(|name| std::env::var(name).ok())?,
     };
     if args.dry_run {

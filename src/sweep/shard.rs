@@ -4,7 +4,8 @@
 /// Why a shard could not be chosen.
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
 pub enum ShardError {
-    #[error("--shard {0:?} is not i/n with 0 <= i < n (e.g. 0/4)")]
+    /// Said after clap's "invalid value '…' for '--shard <i/n>'".
+    #[error("not i/n with 0 <= i < n (e.g. 0/4)")]
     BadSpec(String),
     #[error("{variable}={value:?} is not a whole number")]
     NotANumber { variable: String, value: String },
