@@ -2,18 +2,13 @@
 //! one-line errors for bad input.
 
 use std::path::Path;
-use std::process::{Command, Output};
+
+mod common;
+use common::gaitmap;
 
 const HEADER: &str = "robot,resolution,mutation,sigma,run,seed,evaluations,stop_reason,\
                       precision,coverage,reliability,qd_score,max_fitness,\
                       unstable_evaluations,wall_s";
-
-fn gaitmap(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_gaitmap"))
-        .args(args)
-        .output()
-        .expect("the binary runs")
-}
 
 /// A small sweep with one strong effect: every σ = 0.4 run dominates every σ = 0.05 run in
 /// (precision, coverage) within its robot × resolution group (levels differ by robot, so

@@ -1,13 +1,7 @@
 //! `gaitmap genome` and `gaitmap eval` as a user runs them.
 
-use std::process::Command;
-
-fn gaitmap(args: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_gaitmap"))
-        .args(args)
-        .output()
-        .unwrap()
-}
+mod common;
+use common::gaitmap;
 
 const FIELDS: [&str; 11] = [
     "genome",

@@ -4,14 +4,9 @@
 //! with the runs of the old one; the other commands taking a description path.
 
 use std::path::Path;
-use std::process::Command;
 
-fn gaitmap(args: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_gaitmap"))
-        .args(args)
-        .output()
-        .unwrap()
-}
+mod common;
+use common::gaitmap;
 
 fn ok(args: &[&str]) -> String {
     let out = gaitmap(args);

@@ -1,8 +1,6 @@
 //! `gaitmap probe`: the envelope and reach it reports agree with the elites of the same
 //! runs made by hand, and bad input gets a one-line error.
 
-use std::process::Command;
-
 use gaitmap::archive::cell_index;
 use gaitmap::config::RunSettings;
 use gaitmap::evaluation::Evaluator;
@@ -10,6 +8,9 @@ use gaitmap::identity::{RunSpec, derive_seed};
 use gaitmap::mutation::MutationOperator;
 use gaitmap::probe::{ProbeOptions, probe};
 use gaitmap::run::{compile_robot, map_elites};
+
+mod common;
+use common::gaitmap;
 
 #[test]
 fn the_report_summarises_the_elites_of_its_runs() {
@@ -87,13 +88,6 @@ fn the_report_summarises_the_elites_of_its_runs() {
     assert!(tlo <= report.turn_rate.min && report.turn_rate.max <= thi && tlo == -thi);
     assert!(flo <= report.forward_speed.min && report.forward_speed.max <= fhi);
     assert_eq!(report.tilted_stops, 0);
-}
-
-fn gaitmap(args: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_gaitmap"))
-        .args(args)
-        .output()
-        .unwrap()
 }
 
 #[test]

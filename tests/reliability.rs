@@ -14,16 +14,12 @@ use gaitmap::sweep::{plan, run_dir};
 const BIN: &str = env!("CARGO_BIN_EXE_gaitmap");
 
 mod common;
-use common::TINY;
+use common::{TINY, gaitmap};
 
 fn write_config(dir: &Path, name: &str, text: &str) -> PathBuf {
     let path = dir.join(name);
     std::fs::write(&path, text).unwrap();
     path
-}
-
-fn gaitmap(args: &[&str]) -> Output {
-    Command::new(BIN).args(args).output().unwrap()
 }
 
 fn sweep(config: &Path, out: &Path) -> Output {

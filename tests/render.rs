@@ -15,12 +15,8 @@ use gaitmap::render::{FilmSettings, GlPlatform, RenderSettings, film, still};
 use gaitmap::sim::render::{Frame, Renderer};
 use gaitmap::sim::{Model, Simulation};
 
-fn gaitmap(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_gaitmap"))
-        .args(args)
-        .output()
-        .unwrap()
-}
+mod common;
+use common::gaitmap;
 
 fn small() -> RenderSettings {
     RenderSettings {

@@ -6,10 +6,12 @@
 use std::collections::BTreeSet;
 use std::fmt::Write as _;
 use std::path::Path;
-use std::process::{Command, Output};
 
 use gaitmap::report::{self, AnalysisSource, figures::FigureKind};
 use gaitmap::stats::{self, AnalyzeOptions};
+
+mod common;
+use common::gaitmap;
 
 const SUMMARY_HEADER: &str = "robot,resolution,mutation,sigma,run,seed,evaluations,stop_reason,\
                               precision,coverage,reliability,qd_score,max_fitness,\
@@ -168,13 +170,6 @@ fn quick() -> AnalyzeOptions {
         resamples: 199,
         ..AnalyzeOptions::default()
     }
-}
-
-fn gaitmap(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_gaitmap"))
-        .args(args)
-        .output()
-        .expect("the binary runs")
 }
 
 /// Values of `attribute="…"` in `html`.

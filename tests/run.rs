@@ -2,13 +2,10 @@
 //! error and a non-zero exit before any work starts.
 
 use std::path::Path;
-use std::process::{Command, Output};
+use std::process::Output;
 
-const BIN: &str = env!("CARGO_BIN_EXE_gaitmap");
-
-fn gaitmap(args: &[&str]) -> Output {
-    Command::new(BIN).args(args).output().unwrap()
-}
+mod common;
+use common::gaitmap;
 
 /// Fails with exactly one line on stderr, `gaitmap: error: …`, containing `needle`.
 fn assert_one_line_error(o: &Output, needle: &str) {

@@ -1,4 +1,16 @@
-//! What several integration tests share.
+//! What several integration tests share. Each test file compiles this module anew and
+//! uses only part of it.
+#![allow(dead_code)]
+
+use std::process::{Command, Output};
+
+/// Runs the `gaitmap` binary of this build with `args`.
+pub fn gaitmap(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_gaitmap"))
+        .args(args)
+        .output()
+        .expect("the binary runs")
+}
 
 /// The tiny sweep of `tests/sweep.rs` and `tests/reliability.rs`: 1 robot × 2 σ × 1
 /// resolution × 2 operators × 2 runs = 8 runs of 30 evaluations.
