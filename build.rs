@@ -1,5 +1,6 @@
 //! Finds the MuJoCo 2.2 headers and library, generates the FFI bindings with bindgen and
-//! compiles the small C shim that turns MuJoCo's fatal errors into return codes.
+//! compiles the small C shim that turns MuJoCo's fatal errors into return codes (and its
+//! one C++ file, which stops the loader's exceptions).
 //!
 //! `MUJOCO_INCLUDE_DIR` (the folder that holds `mujoco/mujoco.h`) and `MUJOCO_LIB_DIR`
 //! override the Debian locations.
@@ -15,6 +16,7 @@ fn main() {
     println!("cargo:rerun-if-env-changed=MUJOCO_LIB_DIR");
     println!("cargo:rerun-if-changed=src/sim/shim.c");
     println!("cargo:rerun-if-changed=src/sim/shim.h");
+    println!("cargo:rerun-if-changed=src/sim/compile.cc");
 
     let include_dir = env::var_os("MUJOCO_INCLUDE_DIR")
         .map(PathBuf::from)
@@ -47,6 +49,14 @@ fn main() {
         .warnings(true)
         .flag_if_supported("-std=c11")
         .compile("gaitmap_shim");
+    // The loader's C++ frame (catches the exceptions mj_loadXML can throw); after the C
+    // shim, whose gm_load_xml calls it.
+    cc::Build::new()
+        .cpp(true)
+        .file("src/sim/compile.cc")
+        .include(&include_dir)
+        .warnings(true)
+        .compile("gaitmap_shim_cc");
 
     let out = PathBuf::from(env::var("OUT_DIR").expect("cargo sets OUT_DIR"));
     let bindings = bindgen::Builder::default()

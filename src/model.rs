@@ -9,7 +9,7 @@
 use std::sync::Arc;
 
 use crate::morphology::description::CONTROL_PERIOD_S;
-use crate::morphology::{ControlUnit, Robot, to_mjcf};
+use crate::morphology::{Body, ControlUnit, Robot, to_mjcf};
 use crate::sim::{Model, SimError};
 
 /// MuJoCo's joint type numbers.
@@ -32,7 +32,15 @@ pub enum ModelError {
 
 /// Compiles `robot` and checks the model against its genome layout and torso.
 pub fn compile(robot: &Robot) -> Result<Arc<Model>, ModelError> {
-    let model = Model::from_xml(&robot.name, &to_mjcf(robot))?;
+    let model =
+        Model::from_xml(&robot.name, &to_mjcf(robot)).map_err(|e| match (e, &robot.body) {
+            // A model of one's own: MuJoCo's message names the file the user wrote.
+            (SimError::Load { message, .. }, Body::Mjcf(m)) => SimError::Load {
+                name: m.file.clone(),
+                message,
+            },
+            (e, _) => e,
+        })?;
     check(robot, &model)?;
     Ok(Arc::new(model))
 }

@@ -531,8 +531,15 @@ fn own_mjcf(
         .mjcf
         .clone()
         .ok_or_else(|| c.fail("mjcf.file", "the MJCF text is missing"))?;
+    let file = Path::new(&source.origin)
+        .parent()
+        .unwrap_or(Path::new(""))
+        .join(&m.file)
+        .display()
+        .to_string();
     Ok(OwnMjcf {
         xml,
+        file,
         torso: m.torso.clone(),
         units,
     })

@@ -206,6 +206,9 @@ pub struct Legged {
 pub struct OwnMjcf {
     /// The MJCF document (self-contained: no includes or mesh files).
     pub xml: String,
+    /// Where the document was read from (the description's folder joined with
+    /// `mjcf.file`), for messages.
+    pub file: String,
     /// The free-floating body whose pose the behaviour descriptors follow.
     pub torso: String,
     /// Left/right actuator pairs, then midline actuators, in genome order.

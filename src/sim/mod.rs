@@ -11,6 +11,7 @@
 
 mod ffi;
 pub mod gl;
+mod limits;
 pub mod render;
 
 use std::ffi::{CStr, CString, c_char, c_int};
@@ -73,13 +74,23 @@ pub fn version_string() -> String {
         .into_owned()
 }
 
+/// MuJoCo's message in `buf`, on one line: its lines (the XML parser's "Error: …",
+/// "Element …, line …") joined by "; ".
 fn message(buf: &[c_char]) -> String {
     let bytes: Vec<u8> = buf
         .iter()
         .take_while(|&&c| c != 0)
         .map(|&c| c as u8)
         .collect();
-    String::from_utf8_lossy(&bytes).trim().to_string()
+    one_line(&String::from_utf8_lossy(&bytes))
+}
+
+fn one_line(text: &str) -> String {
+    text.lines()
+        .map(str::trim)
+        .filter(|l| !l.is_empty())
+        .collect::<Vec<_>>()
+        .join("; ")
 }
 
 /// A compiled model. Read-only after loading, so it is shared between threads.
@@ -110,6 +121,12 @@ impl Model {
             message,
         };
         let c_name = CString::new(file_name).map_err(|_| load_error("name contains NUL".into()))?;
+        if xml.trim().is_empty() {
+            return Err(load_error("the document is empty".into()));
+        }
+        if let Some(excess) = limits::excess(xml) {
+            return Err(load_error(excess));
+        }
         let len =
             c_int::try_from(xml.len()).map_err(|_| load_error("document too large".into()))?;
         Self::load(name, &c_name, Some(xml.as_bytes()), len)
@@ -118,11 +135,20 @@ impl Model {
     /// Compiles an MJCF file (relative includes and assets resolve against its folder).
     pub fn from_file(path: &Path) -> Result<Model, SimError> {
         let name = path.display().to_string();
-        let c_path =
-            CString::new(path.as_os_str().as_encoded_bytes()).map_err(|_| SimError::Load {
-                name: name.clone(),
-                message: "path contains NUL".into(),
-            })?;
+        let load_error = |message: String| SimError::Load {
+            name: name.clone(),
+            message,
+        };
+        let c_path = CString::new(path.as_os_str().as_encoded_bytes())
+            .map_err(|_| load_error("path contains NUL".into()))?;
+        // The same limits as a document in memory; a file that cannot be read here is
+        // left to MuJoCo, which says so.
+        if let Some(excess) = std::fs::read_to_string(path)
+            .ok()
+            .and_then(|xml| limits::excess(&xml))
+        {
+            return Err(load_error(excess));
+        }
         Self::load(&name, &c_path, None, 0)
     }
 

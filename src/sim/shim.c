@@ -1,6 +1,10 @@
 /* See shim.h. The error handler longjmps back into the guarded call that is running on
  * the same thread. Only calls into MuJoCo's C engine are guarded, so only C frames lie
- * between setjmp and longjmp; the XML loader (C++, with locks) is never guarded. */
+ * between setjmp and longjmp; the XML loader (C++, with locks) is never guarded: it
+ * turns mju_error into its own error text while it compiles, and compile.cc stops the C++
+ * exceptions it can throw. Every allocation MuJoCo makes goes through gm_malloc, which
+ * refuses blocks beyond GM_MAX_ALLOC_BYTES, so a model that asks for tens of GB gets
+ * MuJoCo's "Could not allocate memory" error instead of the machine's memory. */
 #include "shim.h"
 
 #include <setjmp.h>
@@ -29,9 +33,22 @@ static void gm_error_handler(const char* msg) {
  * handler only keeps MuJoCo from printing them and appending them to MUJOCO_LOG.TXT. */
 static void gm_warning_handler(const char* msg) { (void)msg; }
 
+/* MuJoCo's own allocator, bounded: 64-byte aligned, the size padded to a multiple of 64
+ * (engine_util_errmem.c, mju_malloc), NULL beyond the bound (mju_malloc then raises
+ * mju_error). Freed by free(), as aligned_alloc's memory is. */
+static void* gm_malloc(size_t size) {
+  if (size > GM_MAX_ALLOC_BYTES) return NULL;
+  if (size % 64 != 0) size += 64 - size % 64;
+  return aligned_alloc(64, size == 0 ? 64 : size);
+}
+
+static void gm_free(void* ptr) { free(ptr); }
+
 void gm_install_handlers(void) {
   mju_user_error = gm_error_handler;
   mju_user_warning = gm_warning_handler;
+  mju_user_malloc = gm_malloc;
+  mju_user_free = gm_free;
 }
 
 #define GM_GUARD_BEGIN(err, err_sz)                 \
@@ -60,20 +77,35 @@ void gm_install_handlers(void) {
 
 int gm_load_xml(const char* name, const char* xml, int xml_len, mjModel** out,
                 char* err, int err_sz) {
-  /* Not guarded: mj_loadXML is C++ that reports its errors in err and holds a lock a
-   * longjmp would skip. An mju_error inside it (out of memory) ends the process with a
-   * message (gm_error_handler outside a guard). */
-  mjVFS* vfs = NULL;
+  /* volatile: read after a longjmp back into this frame. */
+  mjVFS* volatile vfs = NULL;
   *out = NULL;
   gm_copy(err, err_sz, "");
   if (xml != NULL) {
+    if (xml_len <= 0) {
+      gm_copy(err, err_sz, "the document is empty");
+      return 1;
+    }
     vfs = (mjVFS*)malloc(sizeof(mjVFS));
     if (vfs == NULL) {
       gm_copy(err, err_sz, "out of memory allocating the virtual file system");
       return 1;
     }
     mj_defaultVFS(vfs);
-    if (mj_makeEmptyFileVFS(vfs, name, xml_len) != 0) {
+    /* Guarded: the VFS (C) raises mju_error on a name or size it cannot take. */
+    jmp_buf gm_buf;
+    jmp_buf* gm_prev = gm_jump;
+    if (setjmp(gm_buf) != 0) {
+      gm_jump = gm_prev;
+      gm_copy(err, err_sz, gm_error_msg);
+      mj_deleteVFS(vfs);
+      free(vfs);
+      return 1;
+    }
+    gm_jump = &gm_buf;
+    int made = mj_makeEmptyFileVFS(vfs, name, xml_len);
+    gm_jump = gm_prev;
+    if (made != 0) {
       mj_deleteVFS(vfs);
       free(vfs);
       gm_copy(err, err_sz, "could not create the model's entry in MuJoCo's virtual file system");
@@ -82,12 +114,12 @@ int gm_load_xml(const char* name, const char* xml, int xml_len, mjModel** out,
     int idx = mj_findFileVFS(vfs, name);
     memcpy(vfs->filedata[idx], xml, (size_t)xml_len);
   }
-  *out = mj_loadXML(name, vfs, err, err_sz);
+  int rc = gm_compile_xml(name, vfs, out, err, err_sz);
   if (vfs != NULL) {
     mj_deleteVFS(vfs);
     free(vfs);
   }
-  return *out == NULL ? 1 : 0;
+  return rc;
 }
 
 int gm_make_data(const mjModel* m, mjData** out, char* err, int err_sz) {

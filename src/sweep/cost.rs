@@ -38,14 +38,12 @@ pub fn projection(config: &Config, runs: &[RunSpec]) -> Result<Projection, Confi
         let Ok(robot) = crate::morphology::load(reference) else {
             continue;
         };
-        // A model of one's own MJCF holds its time step; compiling it is cheap.
-        let dt = match robot.legged() {
-            Some(l) => l.timestep_s,
-            None => match crate::model::compile(&robot) {
-                Ok(m) => m.timestep_s(),
-                Err(_) => continue,
-            },
-        };
+        // Compiled and checked (SPEC §1) as the sweep would, so that a dry run refuses
+        // what the sweep would refuse; cheap (one 10 s stand), and a model of one's own
+        // MJCF holds its time step.
+        let dt = crate::model::compile(&robot)
+            .map_err(|e| ConfigError::Invalid(e.to_string()))?
+            .timestep_s();
         let steps = config
             .evaluation
             .steps_per_evaluation(dt)

@@ -1,0 +1,114 @@
+//! Bad input as a hostile but honest user gives it (issue 23): models of one's own that
+//! abort MuJoCo or would give normal-looking nonsense, values out of range, damaged files.
+//! Each case must end in one line naming the problem and a non-zero exit (never 134, a
+//! hang or a half-written file), or, inside a run, in an evaluation marked unstable.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+const LIZARD_XML: &str = include_str!("../robots/examples/lizard.xml");
+const LIZARD_TOML: &str = include_str!("../robots/examples/lizard-mjcf.toml");
+
+fn gaitmap(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_gaitmap"))
+        .args(args)
+        .output()
+        .unwrap()
+}
+
+/// gaitmap under an address-space limit (`ulimit -v`, KiB), as the issue's machine had:
+/// a model that asks for tens of GB then fails instead of swapping the machine.
+fn gaitmap_limited(kib: u64, args: &[&str]) -> Output {
+    Command::new("sh")
+        .arg("-c")
+        .arg(format!("ulimit -v {kib}; exec \"$0\" \"$@\""))
+        .arg(env!("CARGO_BIN_EXE_gaitmap"))
+        .args(args)
+        .output()
+        .unwrap()
+}
+
+/// A copy of the lizard example in `dir` named `name`, its MJCF edited by `edit`; the
+/// path of its description.
+fn own_robot(dir: &Path, name: &str, edit: impl Fn(&str) -> String) -> PathBuf {
+    let xml = dir.join(format!("{name}.xml"));
+    std::fs::write(&xml, edit(LIZARD_XML)).unwrap();
+    let toml = dir.join(format!("{name}.toml"));
+    std::fs::write(
+        &toml,
+        LIZARD_TOML
+            .replace("lizard.xml", &format!("{name}.xml"))
+            .replace("name = \"lizard\"", &format!("name = \"{name}\"")),
+    )
+    .unwrap();
+    toml
+}
+
+/// Asserts a failure with one line on stderr that contains every one of `want`.
+fn fails_with_one_line(out: &Output, want: &[&str], what: &str) {
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        !out.status.success() && out.status.code().is_some_and(|c| c != 134),
+        "{what}: exit {:?}, stderr {err}",
+        out.status.code()
+    );
+    assert_eq!(err.trim().lines().count(), 1, "{what}: {err}");
+    for w in want {
+        assert!(err.contains(w), "{what}: {err:?} lacks {w:?}");
+    }
+}
+
+fn with_size(size: &str) -> impl Fn(&str) -> String {
+    move |xml: &str| {
+        xml.replace(
+            "<compiler angle=\"radian\"/>",
+            &format!("<compiler angle=\"radian\"/><size {size}/>"),
+        )
+    }
+}
+
+#[test]
+fn models_that_made_mujoco_abort_give_one_line_naming_the_file() {
+    let dir = tempfile::tempdir().unwrap();
+    let empty = own_robot(dir.path(), "empty", |_| String::new());
+    let empty = empty.to_str().unwrap();
+    let config = dir.path().join("sweep.toml");
+    std::fs::write(&config, format!("[sweep]\nrobots = [{empty:?}]\n")).unwrap();
+    for args in [
+        vec!["models", "--list", "--robot", empty],
+        vec!["eval", "--robot", empty, "--random", "1"],
+        vec!["sweep", "--dry-run", "--config", config.to_str().unwrap()],
+    ] {
+        fails_with_one_line(&gaitmap(&args), &["empty.xml", "empty"], &args.join(" "));
+    }
+    // Tens of GB of keyframes: refused before compiling, with the limit.
+    let nkey = own_robot(dir.path(), "nkey", with_size("nkey=\"100000000\""));
+    fails_with_one_line(
+        &gaitmap_limited(
+            4_000_000,
+            &["models", "--list", "--robot", nkey.to_str().unwrap()],
+        ),
+        &["nkey.xml", "nkey", "10000"],
+        "nkey",
+    );
+    // The same count behind an entity, which the pre-scan does not read: the compiler's
+    // std::bad_alloc is caught in the shim instead of aborting the process.
+    let hidden = own_robot(dir.path(), "hidden", with_size("nkey=\"&#49;00000000\""));
+    fails_with_one_line(
+        &gaitmap_limited(
+            4_000_000,
+            &["models", "--list", "--robot", hidden.to_str().unwrap()],
+        ),
+        &["hidden.xml", "memory"],
+        "nkey behind an entity",
+    );
+    // MuJoCo's parser errors come over several lines: one line now, naming the file.
+    let broken = own_robot(dir.path(), "broken", |x| {
+        x.replacen("<worldbody>", "<worldbody><body>", 1)
+    });
+    fails_with_one_line(
+        &gaitmap(&["models", "--list", "--robot", broken.to_str().unwrap()]),
+        &["broken.xml", "XML"],
+        "malformed",
+    );
+}
