@@ -1,16 +1,19 @@
 //! A robot compiled into a MuJoCo model, checked against what the controller and the
 //! evaluation assume of it: every actuator of the genome is a position servo on a joint
 //! whose range is symmetric about the standing pose 0, every actuator of the model is in
-//! the genome, and the torso is a free-floating body of the given name. For the legged
-//! descriptions of [`crate::morphology`] this holds by construction and the checks are
-//! cheap; for a model of one's own MJCF this is where a wrong layout is caught, when
-//! the robot is loaded. This module does not simulate.
+//! the genome, and the torso is a free-floating body of the given name. Then what SPEC §1
+//! asks of every robot: finite values, gravity along −z, a floor under the robot, a time
+//! step a sweep can afford, and standing on the neutral gait (all set points 0) for 10 s.
+//! For the legged descriptions of [`crate::morphology`] most of this holds by construction
+//! and the checks are cheap; for a model of one's own MJCF this is where a wrong layout or
+//! a model that would give normal-looking nonsense is caught, when the robot is loaded.
+//! The only simulation here is that 10 s stand, on a simulation of its own.
 
 use std::sync::Arc;
 
 use crate::morphology::description::CONTROL_PERIOD_S;
 use crate::morphology::{Body, ControlUnit, Robot, to_mjcf};
-use crate::sim::{Model, SimError};
+use crate::sim::{Model, SimError, Simulation};
 
 /// MuJoCo's joint type numbers.
 const FREE_JOINT: i32 = 0;
@@ -28,7 +31,26 @@ pub enum ModelError {
         origin: String,
         message: String,
     },
+    /// The model fails one of SPEC §1's checks of every robot (`check` names it).
+    #[error("{file}: {check}: {message}")]
+    Physics {
+        file: String,
+        check: &'static str,
+        message: String,
+    },
 }
+
+/// Time steps a robot may have, s: from 1/10 000 s (a sweep's 20 000 evaluations of 5 s
+/// are then 10⁹ steps per run) to 1/16 s; the built-in robots use 1/128 s, lizard 1/200 s.
+pub const TIMESTEP_RANGE_S: (f64, f64) = (1e-4, 0.0625);
+/// Gravity's magnitude, m/s²: within an order of magnitude of the Earth's.
+pub const GRAVITY_RANGE: (f64, f64) = (1.0, 100.0);
+/// How long the neutral gait must hold the robot up (SPEC §1), s.
+pub const STAND_S: f64 = 10.0;
+/// Standing: the torso's up axis at most this far from vertical after [`STAND_S`], degrees.
+pub const STAND_TILT_DEG: f64 = 30.0;
+/// Standing: the torso moves less than this in the last second, m (it has settled).
+pub const STAND_SETTLED_M: f64 = 0.01;
 
 /// Compiles `robot` and checks the model against its genome layout and torso.
 pub fn compile(robot: &Robot) -> Result<Arc<Model>, ModelError> {
@@ -42,7 +64,9 @@ pub fn compile(robot: &Robot) -> Result<Arc<Model>, ModelError> {
             (e, _) => e,
         })?;
     check(robot, &model)?;
-    Ok(Arc::new(model))
+    let model = Arc::new(model);
+    check_physics(robot, &model)?;
+    Ok(model)
 }
 
 /// See [`compile`].
@@ -127,6 +151,130 @@ pub fn check(robot: &Robot, model: &Model) -> Result<(), ModelError> {
             "actuator {:?} is in neither mjcf.pairs nor mjcf.midline",
             model.actuator_name(a)
         )));
+    }
+    Ok(())
+}
+
+/// The file a robot's messages name: its MJCF file, or its description.
+fn file_of(robot: &Robot) -> String {
+    match &robot.body {
+        Body::Mjcf(m) => m.file.clone(),
+        Body::Legged(_) => robot.source.origin.clone(),
+    }
+}
+
+/// SPEC §1's checks of every robot, in order (each assumes the ones before): finite
+/// values, gravity along −z, a plausible time step, a floor under the torso the robot can
+/// touch, and a 10 s stand on the neutral gait. Runs after [`check`] (which found the
+/// torso).
+pub fn check_physics(robot: &Robot, model: &Arc<Model>) -> Result<(), ModelError> {
+    let fail = |check: &'static str, message: String| ModelError::Physics {
+        file: file_of(robot),
+        check,
+        message,
+    };
+    if let Some((field, i)) = model.first_non_finite() {
+        return Err(fail(
+            "finite values",
+            format!("{field}[{i}] is NaN or infinite"),
+        ));
+    }
+    let g = model.gravity();
+    let magnitude = -g[2];
+    if g[0] != 0.0 || g[1] != 0.0 || !(GRAVITY_RANGE.0..=GRAVITY_RANGE.1).contains(&magnitude) {
+        return Err(fail(
+            "gravity",
+            format!(
+                "gravity {} {} {} m/s² is not along −z with a magnitude in [{}, {}] (e.g. <option gravity=\"0 0 -9.81\"/>)",
+                g[0], g[1], g[2], GRAVITY_RANGE.0, GRAVITY_RANGE.1
+            ),
+        ));
+    }
+    let dt = model.timestep_s();
+    if !(TIMESTEP_RANGE_S.0..=TIMESTEP_RANGE_S.1).contains(&dt) {
+        return Err(fail(
+            "time step",
+            format!(
+                "{dt} s is outside [{}, {}] s",
+                TIMESTEP_RANGE_S.0, TIMESTEP_RANGE_S.1
+            ),
+        ));
+    }
+    let torso = model
+        .body_id(robot.torso())
+        .map_err(|e| fail("floor", e.to_string()))?;
+    let floor_z = floor_height(model, model.body_pos(torso)[2]).ok_or_else(|| {
+        fail(
+            "floor",
+            format!(
+                "no floor under the torso {:?}: the worldbody needs a horizontal <geom type=\"plane\"/> below it that the robot's geoms collide with",
+                robot.torso()
+            ),
+        )
+    })?;
+    stands(model, torso, floor_z).map_err(|why| {
+        fail(
+            "standing",
+            format!("with all set points 0 the robot does not stand for {STAND_S} s: {why}"),
+        )
+    })
+}
+
+/// The height of the highest horizontal world plane below `torso_z` that some geom of a
+/// body collides with, if there is one.
+fn floor_height(model: &Model, torso_z: f64) -> Option<f64> {
+    (0..model.ngeom())
+        .filter(|&p| model.geom_body(p) == 0 && model.geom_is_plane(p))
+        .filter(|&p| {
+            // The plane's normal (its frame's z axis; MuJoCo's quaternions are unit) points up.
+            let [_, x, y, _] = model.geom_quat(p);
+            1.0 - 2.0 * (x * x + y * y) > 0.99
+        })
+        .filter(|&p| model.geom_pos(p)[2] < torso_z)
+        .filter(|&p| {
+            (0..model.ngeom()).any(|g| model.geom_body(g) != 0 && model.geoms_can_collide(p, g))
+        })
+        .map(|p| model.geom_pos(p)[2])
+        .reduce(f64::max)
+}
+
+/// Runs the neutral gait (every control 0: the middle of each symmetric ctrlrange) for
+/// [`STAND_S`] on a fresh simulation; says why the robot did not stand.
+fn stands(model: &Arc<Model>, torso: usize, floor_z: f64) -> Result<(), String> {
+    let mut sim = Simulation::new(model.clone()).map_err(|e| e.to_string())?;
+    let second = (1.0 / model.timestep_s()).round() as u32;
+    let seconds = STAND_S as u32;
+    sim.ctrl_mut().fill(0.0);
+    sim.step(second * (seconds - 1))
+        .map_err(|e| e.to_string())?;
+    let before = sim.body_position(torso);
+    sim.step(second).map_err(|e| e.to_string())?;
+    let after = sim.body_position(torso);
+    if sim.unstable() || !sim.state_is_finite() {
+        return Err("MuJoCo found the simulation unstable (bad accelerations, or contact or constraint buffers full)".into());
+    }
+    if after[2] <= floor_z {
+        return Err(format!(
+            "the torso ends at {:.3} m, not above the floor at {floor_z} m",
+            after[2]
+        ));
+    }
+    let q = sim.body_quaternion(torso);
+    let up_z = 1.0 - 2.0 * (q[1] * q[1] + q[2] * q[2]);
+    let tilt_deg = up_z.clamp(-1.0, 1.0).acos().to_degrees();
+    if tilt_deg > STAND_TILT_DEG {
+        return Err(format!(
+            "the torso ends {tilt_deg:.0}° from upright (at most {STAND_TILT_DEG}°)"
+        ));
+    }
+    let moved: f64 = (0..3)
+        .map(|i| (after[i] - before[i]).powi(2))
+        .sum::<f64>()
+        .sqrt();
+    if moved > STAND_SETTLED_M {
+        return Err(format!(
+            "the torso still moves {moved:.3} m in the last second (at most {STAND_SETTLED_M} m)"
+        ));
     }
     Ok(())
 }

@@ -112,3 +112,82 @@ fn models_that_made_mujoco_abort_give_one_line_naming_the_file() {
         "malformed",
     );
 }
+
+#[test]
+fn own_models_that_break_spec_section_1_are_refused_naming_the_check() {
+    let dir = tempfile::tempdir().unwrap();
+    let cases: Vec<(&str, Box<dyn Fn(&str) -> String>, &str)> = vec![
+        (
+            "upward",
+            Box::new(|x: &str| x.replace("gravity=\"0 0 -9.81\"", "gravity=\"0 0 9.81\"")),
+            "gravity",
+        ),
+        (
+            "floorless",
+            Box::new(|x: &str| {
+                x.lines()
+                    .filter(|l| !l.contains("name=\"floor\""))
+                    .collect::<Vec<_>>()
+                    .join("\n")
+            }),
+            "floor",
+        ),
+        (
+            "nan",
+            Box::new(|x: &str| {
+                x.replace(
+                    "<body name=\"base\" pos=\"0 0 0.115\">",
+                    "<body name=\"base\" pos=\"0 0 nan\">",
+                )
+            }),
+            "finite values",
+        ),
+        (
+            "nangravity",
+            Box::new(|x: &str| x.replace("gravity=\"0 0 -9.81\"", "gravity=\"0 0 nan\"")),
+            "finite values",
+        ),
+        (
+            "heavy",
+            Box::new(|x: &str| x.replace("mass=\"1.0\"", "mass=\"1e30\"")),
+            "standing",
+        ),
+        (
+            "fullcontacts",
+            Box::new(with_size("nconmax=\"1\" njmax=\"3\"")),
+            "standing",
+        ),
+        (
+            "tinystep",
+            Box::new(|x: &str| x.replace("timestep=\"0.005\"", "timestep=\"1e-6\"")),
+            "time step",
+        ),
+        (
+            "nostep",
+            Box::new(|x: &str| x.replace("timestep=\"0.005\"", "timestep=\"0\"")),
+            "time step",
+        ),
+    ];
+    for (name, edit, check) in cases {
+        let robot = own_robot(dir.path(), name, edit);
+        let robot = robot.to_str().unwrap();
+        for args in [
+            vec!["models", "--list", "--robot", robot],
+            vec!["eval", "--robot", robot, "--random", "1"],
+        ] {
+            fails_with_one_line(
+                &gaitmap(&args),
+                &[&format!("{name}.xml"), check],
+                &format!("{name}: {}", args.join(" ")),
+            );
+        }
+    }
+    // The example itself passes every check.
+    let fine = own_robot(dir.path(), "fine", str::to_string);
+    let out = gaitmap(&["models", "--list", "--robot", fine.to_str().unwrap()]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+}

@@ -377,6 +377,97 @@ impl Model {
     pub fn qpos0(&self) -> &[f64] {
         self.slice(self.raw().qpos0, self.nq())
     }
+
+    /// The first of the model's real-valued parameters (options, initial pose, bodies,
+    /// joints, geoms, actuators) that is NaN or infinite, as (MuJoCo's field name, index);
+    /// None when all are finite. MuJoCo 2.2's compiler takes `pos="0 0 nan"` or an
+    /// infinite size without a word.
+    pub fn first_non_finite(&self) -> Option<(&'static str, usize)> {
+        let r = self.raw();
+        let (nq, nv, nbody, njnt, ngeom, nu) = (
+            self.nq(),
+            self.nv(),
+            self.nbody(),
+            self.njnt(),
+            self.ngeom(),
+            self.nu(),
+        );
+        let options = [
+            r.opt.timestep,
+            r.opt.gravity[0],
+            r.opt.gravity[1],
+            r.opt.gravity[2],
+            r.opt.density,
+            r.opt.viscosity,
+        ];
+        let fields: [(&'static str, &[f64]); 21] = [
+            ("opt (timestep, gravity, density, viscosity)", &options),
+            ("qpos0", self.slice(r.qpos0, nq)),
+            ("qpos_spring", self.slice(r.qpos_spring, nq)),
+            ("body_pos", self.slice(r.body_pos, 3 * nbody)),
+            ("body_quat", self.slice(r.body_quat, 4 * nbody)),
+            ("body_ipos", self.slice(r.body_ipos, 3 * nbody)),
+            ("body_mass", self.slice(r.body_mass, nbody)),
+            ("body_inertia", self.slice(r.body_inertia, 3 * nbody)),
+            ("jnt_pos", self.slice(r.jnt_pos, 3 * njnt)),
+            ("jnt_axis", self.slice(r.jnt_axis, 3 * njnt)),
+            ("jnt_range", self.slice(r.jnt_range, 2 * njnt)),
+            ("dof_damping", self.slice(r.dof_damping, nv)),
+            ("dof_armature", self.slice(r.dof_armature, nv)),
+            ("geom_size", self.slice(r.geom_size, 3 * ngeom)),
+            ("geom_pos", self.slice(r.geom_pos, 3 * ngeom)),
+            ("geom_quat", self.slice(r.geom_quat, 4 * ngeom)),
+            ("geom_friction", self.slice(r.geom_friction, 3 * ngeom)),
+            (
+                "actuator_gainprm",
+                self.slice(r.actuator_gainprm, ffi::mjNGAIN as usize * nu),
+            ),
+            (
+                "actuator_biasprm",
+                self.slice(r.actuator_biasprm, ffi::mjNBIAS as usize * nu),
+            ),
+            (
+                "actuator_ctrlrange",
+                self.slice(r.actuator_ctrlrange, 2 * nu),
+            ),
+            (
+                "actuator_forcerange",
+                self.slice(r.actuator_forcerange, 2 * nu),
+            ),
+        ];
+        fields.iter().find_map(|(name, values)| {
+            values
+                .iter()
+                .position(|v| !v.is_finite())
+                .map(|i| (*name, i))
+        })
+    }
+
+    /// Whether geom `id` is a plane (MuJoCo's `mjGEOM_PLANE`).
+    pub fn geom_is_plane(&self, id: usize) -> bool {
+        self.slice(self.raw().geom_type, self.ngeom())[id] == ffi::mjtGeom__mjGEOM_PLANE as i32
+    }
+    /// The body a geom belongs to (0: the world).
+    pub fn geom_body(&self, id: usize) -> usize {
+        self.slice(self.raw().geom_bodyid, self.ngeom())[id] as usize
+    }
+    /// A geom's position in its body's frame.
+    pub fn geom_pos(&self, id: usize) -> [f64; 3] {
+        let p = self.slice(self.raw().geom_pos, 3 * self.ngeom());
+        [p[3 * id], p[3 * id + 1], p[3 * id + 2]]
+    }
+    /// A geom's orientation in its body's frame (w, x, y, z).
+    pub fn geom_quat(&self, id: usize) -> [f64; 4] {
+        let q = self.slice(self.raw().geom_quat, 4 * self.ngeom());
+        [q[4 * id], q[4 * id + 1], q[4 * id + 2], q[4 * id + 3]]
+    }
+    /// Whether MuJoCo's collision filter lets geoms `a` and `b` touch (contype of one
+    /// and conaffinity of the other share a bit).
+    pub fn geoms_can_collide(&self, a: usize, b: usize) -> bool {
+        let t = self.slice(self.raw().geom_contype, self.ngeom());
+        let c = self.slice(self.raw().geom_conaffinity, self.ngeom());
+        (t[a] & c[b]) != 0 || (t[b] & c[a]) != 0
+    }
 }
 
 impl Drop for Model {
@@ -604,6 +695,28 @@ impl Simulation {
     /// own reset after BADQACC clears the counters and then counts that warning once).
     pub fn warning_count(&self, w: Warning) -> u32 {
         self.data().warning[w.index()].number.max(0) as u32
+    }
+
+    /// Whether MuJoCo raised, since the last [`Simulation::clear_warnings`], a warning
+    /// that makes the physics untrustworthy (SPEC §3): a bad acceleration, position or
+    /// velocity (MuJoCo then reset the state) or a full contact or constraint buffer
+    /// (MuJoCo then dropped contacts or constraints).
+    pub fn unstable(&self) -> bool {
+        let w = &self.data().warning;
+        [
+            Warning::BadQacc,
+            Warning::BadQpos,
+            Warning::BadQvel,
+            Warning::ContactFull,
+            Warning::ConstraintFull,
+        ]
+        .iter()
+        .any(|k| w[k.index()].number > 0)
+    }
+
+    /// Whether positions and velocities are all finite.
+    pub fn state_is_finite(&self) -> bool {
+        self.qpos().iter().chain(self.qvel()).all(|v| v.is_finite())
     }
 
     pub fn clear_warnings(&mut self) {
