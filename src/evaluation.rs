@@ -1,6 +1,7 @@
 //! The continuous evaluation protocol of SPEC §3: one simulation kept alive across gaits,
-//! a pre-evaluation period, then sampled evaluation periods; tilted and unstable (BADQACC)
-//! detection. Time is counted in steps, never read from MuJoCo's `time`, which a reset
+//! a pre-evaluation period, then sampled evaluation periods; tilted and unstable
+//! detection (SPEC §3: MuJoCo's BADQACC, BADQPOS, BADQVEL, CONTACTFULL, CNSTRFULL
+//! warnings, or a non-finite sample). Time is counted in steps, never read from MuJoCo's `time`, which a reset
 //! sets back to 0.
 
 use std::sync::Arc;
@@ -11,7 +12,7 @@ use serde::{Deserialize, Serialize};
 use crate::behaviour::{Behaviour, BehaviourConfig, Sample, describe, unwrap_angle};
 use crate::controller::{Controller, GenomeError};
 use crate::morphology::Robot;
-use crate::sim::{Model, SimError, Simulation, Warning};
+use crate::sim::{Model, SimError, Simulation};
 
 /// Timing of one evaluation and the tilt limit; defaults are the paper's.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -114,6 +115,14 @@ pub struct TracePoint {
     pub qz: f64,
 }
 
+impl TracePoint {
+    fn is_finite(&self) -> bool {
+        [self.x, self.y, self.z, self.yaw, self.pitch, self.roll]
+            .iter()
+            .all(|v| v.is_finite())
+    }
+}
+
 /// The outcome of evaluating one genome.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct Evaluation {
@@ -121,7 +130,8 @@ pub struct Evaluation {
     pub behaviour: Behaviour,
     /// The torso was more than the tilt limit from upright at the last sample.
     pub tilted: bool,
-    /// MuJoCo found the state unstable (BADQACC) and reset it during this evaluation.
+    /// MuJoCo found the state unstable (and reset it) or dropped contacts or constraints
+    /// during this evaluation, or a sample is not finite: its numbers mean nothing.
     pub unstable: bool,
 }
 
@@ -203,7 +213,7 @@ impl Evaluator {
         self.sim.steps()
     }
 
-    /// Evaluations so far during which MuJoCo reset an unstable state.
+    /// Evaluations so far that were unstable ([`Evaluation::unstable`]).
     pub fn unstable_evaluations(&self) -> u64 {
         self.unstable_total
     }
@@ -277,7 +287,7 @@ impl Evaluator {
                 self.record();
             }
         }
-        let unstable = self.sim.warning_count(Warning::BadQacc) > 0;
+        let unstable = self.sim.unstable() || !self.trace.iter().all(TracePoint::is_finite);
         if unstable {
             self.unstable_total += 1;
         }

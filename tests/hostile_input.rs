@@ -5,6 +5,7 @@
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
+use std::sync::Arc;
 
 const LIZARD_XML: &str = include_str!("../robots/examples/lizard.xml");
 const LIZARD_TOML: &str = include_str!("../robots/examples/lizard-mjcf.toml");
@@ -190,4 +191,27 @@ fn own_models_that_break_spec_section_1_are_refused_naming_the_check() {
         "{}",
         String::from_utf8_lossy(&out.stderr)
     );
+}
+
+#[test]
+fn full_contact_buffers_make_an_evaluation_unstable() {
+    // A model that skips the checks (the safe layer compiles anything): room for two
+    // contacts, four feet on the floor. MuJoCo drops contacts (CONTACTFULL) and the torso
+    // sinks; the evaluation must say its numbers mean nothing.
+    let robot = gaitmap::morphology::load("robots/examples/lizard-mjcf.toml").unwrap();
+    let xml = with_size("nconmax=\"2\"")(LIZARD_XML);
+    let model = Arc::new(gaitmap::sim::Model::from_xml("lizard", &xml).unwrap());
+    let mut ev =
+        gaitmap::evaluation::Evaluator::new(&robot, model, Default::default(), Default::default())
+            .unwrap();
+    let neutral = gaitmap::controller::neutral_genome(&robot);
+    let e = ev.evaluate(&neutral).unwrap();
+    assert!(e.unstable, "{e:?}");
+    assert_eq!(ev.unstable_evaluations(), 1);
+    // With the example's own buffers the same evaluation is stable.
+    let model = Arc::new(gaitmap::sim::Model::from_xml("lizard", LIZARD_XML).unwrap());
+    let mut ev =
+        gaitmap::evaluation::Evaluator::new(&robot, model, Default::default(), Default::default())
+            .unwrap();
+    assert!(!ev.evaluate(&neutral).unwrap().unstable);
 }

@@ -53,11 +53,42 @@ pub fn read_genome(path: &Path) -> anyhow::Result<Vec<f64>> {
     })
 }
 
+/// One evaluation as printed: its descriptors and fitness, or, when it was unstable
+/// (SPEC §3: MuJoCo reset the state or dropped contacts), no numbers that could be read
+/// as a score.
 #[derive(Serialize)]
-struct Line<'a> {
-    genome: &'a [f64],
-    #[serde(flatten)]
-    evaluation: crate::evaluation::Evaluation,
+#[serde(untagged)]
+enum Line<'a> {
+    Stable {
+        genome: &'a [f64],
+        #[serde(flatten)]
+        evaluation: crate::evaluation::Evaluation,
+    },
+    Unstable {
+        genome: &'a [f64],
+        turn_rate: Option<f64>,
+        forward_speed: Option<f64>,
+        fitness: Option<f64>,
+        tilted: bool,
+        unstable: bool,
+    },
+}
+
+impl<'a> Line<'a> {
+    fn new(genome: &'a [f64], evaluation: crate::evaluation::Evaluation) -> Line<'a> {
+        if evaluation.unstable {
+            Line::Unstable {
+                genome,
+                turn_rate: None,
+                forward_speed: None,
+                fitness: None,
+                tilted: evaluation.tilted,
+                unstable: true,
+            }
+        } else {
+            Line::Stable { genome, evaluation }
+        }
+    }
 }
 
 pub fn run(args: &Args) -> anyhow::Result<()> {
@@ -102,10 +133,13 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
                     .context("writing a trace row")?;
             }
         }
-        let line = Line {
-            genome: &genome,
-            evaluation,
-        };
+        if evaluation.unstable {
+            eprintln!(
+                "gaitmap: evaluation {} was unstable (MuJoCo reset the state or dropped contacts): no descriptors or fitness",
+                e + 1
+            );
+        }
+        let line = Line::new(&genome, evaluation);
         println!(
             "{}",
             serde_json::to_string(&line).context("serialising the evaluation")?
@@ -136,4 +170,41 @@ fn initial_genome(robot: &Robot, seed: u64) -> anyhow::Result<Vec<f64>> {
         &mut rng,
     )?;
     Ok(genome)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::behaviour::Behaviour;
+    use crate::evaluation::Evaluation;
+
+    #[test]
+    fn an_unstable_evaluation_prints_no_score() {
+        let evaluation = Evaluation {
+            behaviour: Behaviour {
+                turn_rate: 0.1,
+                forward_speed: 0.2,
+                radius: 1.0,
+                se_r: 0.0,
+                mean_abs_pitch: 0.0,
+                mean_height: 0.1,
+                penalty: 0.01,
+                fitness: 8.8,
+            },
+            tilted: false,
+            unstable: true,
+        };
+        let genome = [0.0];
+        let unstable: serde_json::Value =
+            serde_json::to_value(Line::new(&genome, evaluation)).unwrap();
+        assert_eq!(unstable["fitness"], serde_json::Value::Null);
+        assert_eq!(unstable["turn_rate"], serde_json::Value::Null);
+        assert_eq!(unstable["unstable"], true);
+        let stable = Evaluation {
+            unstable: false,
+            ..evaluation
+        };
+        let stable = serde_json::to_value(Line::new(&genome, stable)).unwrap();
+        assert_eq!(stable["fitness"], 8.8);
+    }
 }
