@@ -114,8 +114,10 @@ impl BehaviourSettings {
 #[serde(deny_unknown_fields, default)]
 pub struct MapElitesSettings {
     /// Extent of the turn-rate descriptor b_T, rad/s.
+    #[serde(deserialize_with = "crate::morphology::description::exactly")]
     pub turn_rate_extent: [f64; 2],
     /// Extent of the forward-speed descriptor b_F, m/s.
+    #[serde(deserialize_with = "crate::morphology::description::exactly")]
     pub forward_speed_extent: [f64; 2],
     /// Genomes of the initial population (each the neutral genome mutated).
     pub initial_population: u64,

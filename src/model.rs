@@ -11,7 +11,7 @@
 
 use std::sync::Arc;
 
-use crate::morphology::description::CONTROL_PERIOD_S;
+use crate::morphology::description::{CONTROL_PERIOD_S, TIMESTEP_RANGE_S};
 use crate::morphology::{Body, ControlUnit, Robot, to_mjcf};
 use crate::sim::{Model, SimError, Simulation};
 
@@ -40,9 +40,6 @@ pub enum ModelError {
     },
 }
 
-/// Time steps a robot may have, s: from 1/10 000 s (a sweep's 20 000 evaluations of 5 s
-/// are then 10⁹ steps per run) to 1/16 s; the built-in robots use 1/128 s, lizard 1/200 s.
-pub const TIMESTEP_RANGE_S: (f64, f64) = (1e-4, 0.0625);
 /// Gravity's magnitude, m/s²: within an order of magnitude of the Earth's.
 pub const GRAVITY_RANGE: (f64, f64) = (1.0, 100.0);
 /// How long the neutral gait must hold the robot up (SPEC §1), s.

@@ -9,6 +9,7 @@ use std::sync::Arc;
 
 const LIZARD_XML: &str = include_str!("../robots/examples/lizard.xml");
 const LIZARD_TOML: &str = include_str!("../robots/examples/lizard-mjcf.toml");
+const CRAB_TOML: &str = include_str!("../robots/examples/crab.toml");
 
 fn gaitmap(args: &[&str]) -> Output {
     Command::new(env!("CARGO_BIN_EXE_gaitmap"))
@@ -214,4 +215,77 @@ fn full_contact_buffers_make_an_evaluation_unstable() {
         gaitmap::evaluation::Evaluator::new(&robot, model, Default::default(), Default::default())
             .unwrap();
     assert!(!ev.evaluate(&neutral).unwrap().unstable);
+}
+
+#[test]
+fn fixed_length_arrays_and_physical_values_are_checked_in_descriptions_and_configs() {
+    let dir = tempfile::tempdir().unwrap();
+    let cases = [
+        (
+            "solref",
+            (
+                "contact_solref = [0.02, 1.0]",
+                "contact_solref = [0.02, 1, 3]",
+            ),
+            &[
+                "solref.toml",
+                "contact_solref",
+                "invalid length 3, expected exactly 2",
+            ][..],
+        ),
+        (
+            "axis",
+            ("axis = [0, 0, 1]", "axis = [0, 0, 1, 99]"),
+            &["axis.toml", "axis", "invalid length 4, expected exactly 3"][..],
+        ),
+        (
+            "junk",
+            (
+                "range_rad = [-0.7, 0.7]",
+                "range_rad = [-0.7, 0.7, \"junk\"]",
+            ),
+            &["junk.toml", "range_rad", "junk"][..],
+        ),
+        (
+            "short",
+            ("vector_m = [0, 0.18, 0]", "vector_m = [0, 0.18]"),
+            &[
+                "short.toml",
+                "links",
+                "invalid length 2, expected exactly 3",
+            ][..],
+        ),
+        (
+            "heavy",
+            ("mass_kg = 0.6", "mass_kg = 1e30"),
+            &["heavy.toml", "segments[0].mass_kg", "[0.001, 100] kg"][..],
+        ),
+        (
+            "tinystep",
+            ("timestep_s = 0.0078125", "timestep_s = 1e-9"),
+            &["tinystep.toml", "timestep_s", "[0.0001, 0.0625] s"][..],
+        ),
+        (
+            "long",
+            ("length_m = 0.3", "length_m = 3000"),
+            &["long.toml", "segments[0].length_m", "[0.001, 10] m"][..],
+        ),
+    ];
+    for (name, (from, to), want) in cases {
+        assert!(CRAB_TOML.contains(from), "{from}");
+        let path = dir.path().join(format!("{name}.toml"));
+        std::fs::write(&path, CRAB_TOML.replacen(from, to, 1)).unwrap();
+        fails_with_one_line(
+            &gaitmap(&["models", "--list", "--robot", path.to_str().unwrap()]),
+            want,
+            name,
+        );
+    }
+    let config = dir.path().join("extent.toml");
+    std::fs::write(&config, "[map_elites]\nturn_rate_extent = [-3, 3, 9]\n").unwrap();
+    fails_with_one_line(
+        &gaitmap(&["sweep", "--dry-run", "--config", config.to_str().unwrap()]),
+        &["turn_rate_extent", "invalid length 3, expected exactly 2"],
+        "config extent",
+    );
 }

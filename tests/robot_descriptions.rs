@@ -73,12 +73,12 @@ fn every_bad_description_gets_one_line_naming_the_field() {
         (
             "negative-length.toml",
             edit(CRAB, "length_m = 0.3", "length_m = -0.3"),
-            "negative-length.toml: segments[0].length_m: must be a positive number, not -0.3",
+            "negative-length.toml: segments[0].length_m: -0.3 m is outside the plausible range [0.001, 10] m",
         ),
         (
             "zero-mass.toml",
             edit(CRAB, "mass_kg = 0.05", "mass_kg = 0"),
-            "zero-mass.toml: legs[0].joints[0].links[0].mass_kg: must be a positive number, not 0",
+            "zero-mass.toml: legs[0].joints[0].links[0].mass_kg: 0 kg is outside the plausible range [0.001, 100] kg",
         ),
         (
             "zero-link.toml",
@@ -122,7 +122,7 @@ fn every_bad_description_gets_one_line_naming_the_field() {
         (
             "weak-servo.toml",
             edit(CRAB, "kp = 25.0", "kp = -25.0"),
-            "weak-servo.toml: servos.micro.kp: must be a positive number, not -25",
+            "weak-servo.toml: servos.micro.kp: -25 N·m/rad is outside the plausible range [0.01, 10000] N·m/rad",
         ),
         (
             "off-segment.toml",

@@ -25,6 +25,52 @@ use super::{
 /// that every period is a whole number of physics steps.
 pub const CONTROL_PERIOD_S: f64 = 1.0;
 
+/// Plausible ranges of a servo-driven robot's physical values, a few orders of magnitude
+/// around the built-in robots' (README "Your own robot"): beyond them a description is a
+/// typo or a trick, and the simulation would be unstable or take forever.
+/// Time step, s: from 1/10 000 s (a paper sweep's run is then 10⁹ steps) to 1/16 s; the
+/// built-in robots use 1/128 s, lizard 1/200 s.
+pub const TIMESTEP_RANGE_S: (f64, f64) = (1e-4, 0.0625);
+/// Masses of segments and links, kg (built-in: 0.03–1.2).
+pub const MASS_RANGE_KG: (f64, f64) = (1e-3, 100.0);
+/// Lengths, widths, heights, gaps, link lengths and the leg radius, m (built-in: 0.01–0.6).
+pub const LENGTH_RANGE_M: (f64, f64) = (1e-3, 10.0);
+/// Servo position gain, N·m/rad (built-in: 25–80).
+pub const KP_RANGE: (f64, f64) = (0.01, 1e4);
+/// Servo stall torque, N·m (built-in: 1.5–3).
+pub const STALL_TORQUE_RANGE_NM: (f64, f64) = (0.01, 1000.0);
+/// Servo no-load speed, rad/s, when finite (built-in: 6–8).
+pub const NO_LOAD_SPEED_RANGE_RAD_S: (f64, f64) = (0.1, 1000.0);
+/// Reflected rotor inertia, kg·m² (built-in: 0.005–0.01).
+pub const ARMATURE_RANGE: (f64, f64) = (0.0, 10.0);
+/// Sliding friction coefficient (built-in: 0.3–0.5).
+pub const FRICTION_RANGE: (f64, f64) = (0.01, 10.0);
+/// Contact time constant, s (built-in: 0.02), and damping ratio (built-in: 1).
+pub const SOLREF_TIME_RANGE_S: (f64, f64) = (1e-3, 1.0);
+pub const SOLREF_DAMPING_RANGE: (f64, f64) = (0.01, 100.0);
+
+/// Deserializes a fixed-length array of numbers, refusing extra or missing elements:
+/// serde's own `[f64; N]` takes the first N elements of a longer TOML array and drops the
+/// rest without a word (`contact_solref = [0.02, 1, 3]`). For
+/// `#[serde(deserialize_with = "exactly")]`, here and in `config`.
+pub fn exactly<'de, D, const N: usize>(d: D) -> Result<[f64; N], D::Error>
+where
+    D: serde::Deserializer<'de>,
+{
+    let v = Vec::<f64>::deserialize(d)?;
+    <[f64; N]>::try_from(v.as_slice()).map_err(|_| {
+        serde::de::Error::invalid_length(v.len(), &format!("exactly {N} numbers").as_str())
+    })
+}
+
+/// [`exactly`] for an optional field (with `#[serde(default)]`).
+fn exactly_optional<'de, D, const N: usize>(d: D) -> Result<Option<[f64; N]>, D::Error>
+where
+    D: serde::Deserializer<'de>,
+{
+    exactly(d).map(Some)
+}
+
 #[derive(Debug, thiserror::Error)]
 pub enum RobotError {
     #[error(
@@ -231,6 +277,7 @@ struct RobotFile {
     name: String,
     timestep_s: Option<f64>,
     friction: Option<f64>,
+    #[serde(default, deserialize_with = "exactly_optional")]
     contact_solref: Option<[f64; 2]>,
     leg_radius_m: Option<f64>,
     #[serde(default)]
@@ -265,7 +312,9 @@ struct SegmentFile {
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
 struct SpineFile {
+    #[serde(deserialize_with = "exactly")]
     axis: [f64; 3],
+    #[serde(deserialize_with = "exactly")]
     range_rad: [f64; 2],
     servo: String,
     gap_m: f64,
@@ -289,7 +338,9 @@ struct LegPairFile {
 #[serde(deny_unknown_fields)]
 struct LegJointFile {
     name: String,
+    #[serde(deserialize_with = "exactly")]
     axis: [f64; 3],
+    #[serde(deserialize_with = "exactly")]
     range_rad: [f64; 2],
     servo: String,
     #[serde(default)]
@@ -299,6 +350,7 @@ struct LegJointFile {
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
 struct LinkFile {
+    #[serde(deserialize_with = "exactly")]
     vector_m: [f64; 3],
     mass_kg: f64,
 }
@@ -334,11 +386,22 @@ impl Checker<'_> {
         invalid(self.origin, field, message)
     }
 
-    fn positive(&self, field: &str, x: f64) -> Result<f64, RobotError> {
-        if x.is_finite() && x > 0.0 {
+    /// `x` if it lies in `[lo, hi]` (a plausible range, see [`MASS_RANGE_KG`] and the
+    /// others).
+    fn within(
+        &self,
+        field: &str,
+        x: f64,
+        (lo, hi): (f64, f64),
+        unit: &str,
+    ) -> Result<f64, RobotError> {
+        if x.is_finite() && (lo..=hi).contains(&x) {
             Ok(x)
         } else {
-            Err(self.fail(field, format!("must be a positive number, not {x}")))
+            Err(self.fail(
+                field,
+                format!("{x} {unit} is outside the plausible range [{lo}, {hi}] {unit}"),
+            ))
         }
     }
 
@@ -418,7 +481,7 @@ impl Checker<'_> {
     }
 
     fn timestep(&self, dt_s: f64) -> Result<f64, RobotError> {
-        let dt_s = self.positive("timestep_s", dt_s)?;
+        let dt_s = self.within("timestep_s", dt_s, TIMESTEP_RANGE_S, "s")?;
         let steps = CONTROL_PERIOD_S / dt_s;
         if (steps - steps.round()).abs() > 1e-9 * steps.max(1.0) {
             return Err(self.fail(
@@ -555,8 +618,18 @@ fn legged(c: &Checker, file: &RobotFile) -> Result<Legged, RobotError> {
         })
     };
     let timestep_s = c.timestep(required("timestep_s", file.timestep_s)?)?;
-    let friction = c.positive("friction", required("friction", file.friction)?)?;
-    let leg_radius_m = c.positive("leg_radius_m", required("leg_radius_m", file.leg_radius_m)?)?;
+    let friction = c.within(
+        "friction",
+        required("friction", file.friction)?,
+        FRICTION_RANGE,
+        "",
+    )?;
+    let leg_radius_m = c.within(
+        "leg_radius_m",
+        required("leg_radius_m", file.leg_radius_m)?,
+        LENGTH_RANGE_M,
+        "m",
+    )?;
     let [tau, zeta] = file.contact_solref.ok_or_else(|| {
         c.fail(
             "contact_solref",
@@ -564,36 +637,34 @@ fn legged(c: &Checker, file: &RobotFile) -> Result<Legged, RobotError> {
         )
     })?;
     let contact_solref = [
-        c.positive("contact_solref[0]", tau)?,
-        c.positive("contact_solref[1]", zeta)?,
+        c.within("contact_solref[0]", tau, SOLREF_TIME_RANGE_S, "s")?,
+        c.within("contact_solref[1]", zeta, SOLREF_DAMPING_RANGE, "")?,
     ];
 
     let mut servos = BTreeMap::new();
     for (name, s) in &file.servos {
         let f = |k: &str| format!("servos.{name}.{k}");
         c.name(&format!("servos.{name}"), name)?;
-        if s.no_load_speed_rad_s.is_nan() || s.no_load_speed_rad_s <= 0.0 {
-            return Err(c.fail(
-                f("no_load_speed_rad_s"),
-                format!(
-                    "must be a positive number (or inf), not {}",
-                    s.no_load_speed_rad_s
-                ),
-            ));
-        }
-        if !(s.armature.is_finite() && s.armature >= 0.0) {
-            return Err(c.fail(
-                f("armature"),
-                format!("must be a number ≥ 0, not {}", s.armature),
-            ));
+        if s.no_load_speed_rad_s != f64::INFINITY {
+            c.within(
+                &f("no_load_speed_rad_s"),
+                s.no_load_speed_rad_s,
+                NO_LOAD_SPEED_RANGE_RAD_S,
+                "rad/s (or inf: no limit)",
+            )?;
         }
         servos.insert(
             name.clone(),
             Servo {
-                kp: c.positive(&f("kp"), s.kp)?,
-                stall_torque_nm: c.positive(&f("stall_torque_nm"), s.stall_torque_nm)?,
+                kp: c.within(&f("kp"), s.kp, KP_RANGE, "N·m/rad")?,
+                stall_torque_nm: c.within(
+                    &f("stall_torque_nm"),
+                    s.stall_torque_nm,
+                    STALL_TORQUE_RANGE_NM,
+                    "N·m",
+                )?,
                 no_load_speed_rad_s: s.no_load_speed_rad_s,
-                armature: s.armature,
+                armature: c.within(&f("armature"), s.armature, ARMATURE_RANGE, "kg·m²")?,
             },
         );
     }
@@ -608,10 +679,10 @@ fn legged(c: &Checker, file: &RobotFile) -> Result<Legged, RobotError> {
     for (i, s) in file.segments.iter().enumerate() {
         let f = |k: &str| format!("segments[{i}].{k}");
         segments.push(Segment {
-            length_m: c.positive(&f("length_m"), s.length_m)?,
-            width_m: c.positive(&f("width_m"), s.width_m)?,
-            height_m: c.positive(&f("height_m"), s.height_m)?,
-            mass_kg: c.positive(&f("mass_kg"), s.mass_kg)?,
+            length_m: c.within(&f("length_m"), s.length_m, LENGTH_RANGE_M, "m")?,
+            width_m: c.within(&f("width_m"), s.width_m, LENGTH_RANGE_M, "m")?,
+            height_m: c.within(&f("height_m"), s.height_m, LENGTH_RANGE_M, "m")?,
+            mass_kg: c.within(&f("mass_kg"), s.mass_kg, MASS_RANGE_KG, "kg")?,
         });
     }
     if file.spine.len() + 1 != segments.len() {
@@ -631,7 +702,7 @@ fn legged(c: &Checker, file: &RobotFile) -> Result<Legged, RobotError> {
             axis: c.axis(&f("axis"), s.axis)?,
             range_rad: c.range(&f("range_rad"), s.range_rad)?,
             servo: c.servo(&f("servo"), &servos, &s.servo)?,
-            gap_m: c.positive(&f("gap_m"), s.gap_m)?,
+            gap_m: c.within(&f("gap_m"), s.gap_m, LENGTH_RANGE_M, "m")?,
         });
     }
 
@@ -693,9 +764,10 @@ fn legged(c: &Checker, file: &RobotFile) -> Result<Legged, RobotError> {
                 let v = c
                     .axis(&g("vector_m"), link.vector_m)
                     .map_err(|_| c.fail(g("vector_m"), "a link needs a positive, finite length"))?;
+                c.within(&g("vector_m"), v.norm(), LENGTH_RANGE_M, "m long")?;
                 links.push(Link {
                     vector_m: turned(l.heading_rad, v),
-                    mass_kg: c.positive(&g("mass_kg"), link.mass_kg)?,
+                    mass_kg: c.within(&g("mass_kg"), link.mass_kg, MASS_RANGE_KG, "kg")?,
                 });
             }
             joints.push(LegJoint {
