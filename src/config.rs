@@ -20,6 +20,13 @@ use crate::mutation::MutationOperator;
 pub const MAX_EVALUATIONS: u64 = 10_000_000;
 /// The finest map: 1 000 × 1 000 cells (the archive holds r² cells).
 pub const MAX_RESOLUTION: u32 = 1_000;
+/// The finest map of a sweep, whose report draws every final map: 100 × 100 cells (the
+/// paper's finest is 9 × 9; at 1 000 one heat map was a 172 MB SVG). `gaitmap probe`'s
+/// fine grid may go to [`MAX_RESOLUTION`].
+pub const MAX_SWEEP_RESOLUTION: u32 = 100;
+/// The range of a mutation's σ (the genes v0, v1 span [−1, 1]; the paper's largest σ is
+/// 0.8): beyond it a sweep makes noise, or folder names hundreds of digits long.
+pub const SIGMA_RANGE: (f64, f64) = (1e-4, 10.0);
 /// Runs per combination of a sweep.
 pub const MAX_RUNS: u32 = 10_000;
 /// Bootstrap resamples of an analysis.
@@ -41,7 +48,7 @@ pub enum ConfigError {
     Parse { path: PathBuf, message: String },
     #[error(transparent)]
     Robot(#[from] crate::morphology::RobotError),
-    #[error("sigma must be a positive finite number, not {0}")]
+    #[error("sigma must be in [{lo}, {hi}], not {0}", lo = SIGMA_RANGE.0, hi = SIGMA_RANGE.1)]
     BadSigma(f64),
     #[error("resolution must be between 1 and {MAX_RESOLUTION}, not {0}")]
     BadResolution(u32),
@@ -339,6 +346,11 @@ impl SweepConfig {
         }
         for &r in &self.resolutions {
             check_resolution(r)?;
+            if r > MAX_SWEEP_RESOLUTION {
+                return Err(ConfigError::Invalid(format!(
+                    "sweep.resolutions: {r} is beyond {MAX_SWEEP_RESOLUTION}, the finest map a sweep's report draws"
+                )));
+            }
         }
         let empty = [
             ("robots", self.robots.is_empty()),
@@ -433,7 +445,7 @@ pub fn check_robot(reference: &str) -> Result<crate::morphology::Robot, ConfigEr
 }
 
 pub fn check_sigma(sigma: f64) -> Result<(), ConfigError> {
-    if sigma.is_finite() && sigma > 0.0 {
+    if (SIGMA_RANGE.0..=SIGMA_RANGE.1).contains(&sigma) {
         Ok(())
     } else {
         Err(ConfigError::BadSigma(sigma))

@@ -4,6 +4,26 @@
 use std::io::{BufWriter, Write};
 use std::path::{Path, PathBuf};
 
+/// Opens `path` for reading if it is a regular file of at most `max_bytes`: a damaged or
+/// hostile results folder may hold a link to `/dev/zero` (read without end) or a sparse
+/// file of gigabytes where a sweep writes kilobytes. Refused before a byte is read, with
+/// an I/O error of kind `InvalidData` that says why.
+pub fn open_bounded(path: &Path, max_bytes: u64) -> std::io::Result<std::fs::File> {
+    // Before opening: opening a named pipe would wait for a writer.
+    let meta = std::fs::metadata(path)?;
+    let refuse = |why: String| Err(std::io::Error::new(std::io::ErrorKind::InvalidData, why));
+    if !meta.is_file() {
+        return refuse("not a regular file".into());
+    }
+    if meta.len() > max_bytes {
+        return refuse(format!(
+            "{} bytes, more than the {max_bytes} any sweep writes",
+            meta.len()
+        ));
+    }
+    std::fs::File::open(path)
+}
+
 /// What every temporary file's name has after the target's: `.NAME.tmp-HOST-PID`.
 pub const TEMPORARY_MARK: &str = ".tmp-";
 

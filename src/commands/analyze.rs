@@ -40,7 +40,7 @@ pub struct Args {
     /// evaluation counts (read from every run's progress.csv; `final` = after the last
     /// evaluation), written to DIR/effects-at.csv and DIR/effects-at.md with the verdicts
     /// that change, e.g. --at 350,1250,5000,final
-    #[arg(long, value_name = "LIST")]
+    #[arg(long, value_name = "LIST", conflicts_with = "normalised")]
     pub at: Option<String>,
 
     /// Also compare Mouret & Clune's (2015) normalised measures, normalised_precision and

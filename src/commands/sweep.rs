@@ -85,6 +85,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     if args.threads == Some(0) {
         anyhow::bail!("--threads must be at least 1");
     }
+    let threads = args.threads.map(capped_threads);
     config.validate()?;
     config
         .run_settings()
@@ -112,7 +113,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     }
     let options = SweepOptions {
         out: out.clone(),
-        threads: args.threads,
+        threads,
         shard,
         report: crate::report::ReportOptions::with_media(!args.no_media),
         allow_short_budget: args.allow_short_budget,
@@ -298,5 +299,20 @@ impl Progress {
         if let Some(bar) = self.bar.get() {
             bar.finish_and_clear();
         }
+    }
+}
+
+/// `--threads`, at most one per core of this machine: more only adds contention (100 000
+/// threads had not started a run after 120 s), and results do not depend on the count.
+/// Says so on stderr when it caps.
+fn capped_threads(threads: usize) -> usize {
+    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+    if threads > cores {
+        eprintln!(
+            "gaitmap: --threads {threads} is more than this machine's {cores} cores; using {cores}"
+        );
+        cores
+    } else {
+        threads
     }
 }

@@ -37,6 +37,15 @@ pub const ARCHIVE_FILE: &str = "archive.csv";
 pub const META_FILE: &str = "meta.json";
 pub const DONE_FILE: &str = "done.json";
 pub const SUMMARY_FILE: &str = "summary.csv";
+
+/// The largest files a sweep writes, with room to spare, so that a damaged or hostile
+/// folder is refused before it is read ([`crate::fsutil::open_bounded`]). summary.csv:
+/// a row of about 250 bytes per run, a million runs.
+pub const MAX_SUMMARY_BYTES: u64 = 256 << 20;
+/// archive.csv: at most 100 × 100 cells of a few hundred genes.
+pub const MAX_ARCHIVE_BYTES: u64 = 1 << 30;
+/// progress.csv: a row of about 250 bytes per evaluation, 10⁷ evaluations.
+pub const MAX_PROGRESS_BYTES: u64 = 4 << 30;
 /// The folder of a sweep that holds one folder per run.
 pub const RUNS_DIR: &str = "runs";
 /// The streamed progress log's name until the run ends.
@@ -314,10 +323,14 @@ pub fn read_archive(dir: &Path) -> Result<(Vec<ArchiveRow>, Vec<String>), LogErr
         what: "archive.csv",
         message,
     };
+    let file =
+        crate::fsutil::open_bounded(&path, MAX_ARCHIVE_BYTES).map_err(|source| LogError::Read {
+            path: path.clone(),
+            source,
+        })?;
     let mut reader = csv::ReaderBuilder::new()
         .trim(csv::Trim::All)
-        .from_path(&path)
-        .map_err(|e| read_or_invalid(&path, "archive.csv", e))?;
+        .from_reader(file);
     let headers = reader
         .headers()
         .map_err(|e| read_or_invalid(&path, "archive.csv", e))?
@@ -344,6 +357,19 @@ pub fn read_archive(dir: &Path) -> Result<(Vec<ArchiveRow>, Vec<String>), LogErr
         let row: ArchiveRow = record
             .deserialize(None)
             .map_err(|e| invalid(row_error(&e, &headers, &record)))?;
+        // Fitness is max(0, …) (SPEC §4): a NaN or negative one would turn comparisons.
+        if !(row.fitness.is_finite() && row.fitness >= 0.0)
+            || !row.turn_rate.is_finite()
+            || !row.forward_speed.is_finite()
+        {
+            return Err(invalid(format!(
+                "line {}: fitness {}, turn rate {}, forward speed {}: fitness must be a finite number ≥ 0 and the descriptors finite",
+                record.position().map_or(0, |p| p.line()),
+                row.fitness,
+                row.turn_rate,
+                row.forward_speed
+            )));
+        }
         if row.genome.len() != genes.len() {
             return Err(invalid(format!(
                 "line {}: {} genes, the header names {}",
@@ -418,10 +444,11 @@ pub fn read_measures_at(dir: &Path, marks: &[u64]) -> Result<MeasuresAt, LogErro
         what: "progress.csv",
         message,
     };
+    let file = crate::fsutil::open_bounded(&path, MAX_PROGRESS_BYTES)
+        .map_err(|e| invalid(e.to_string()))?;
     let mut reader = csv::ReaderBuilder::new()
         .trim(csv::Trim::All)
-        .from_path(&path)
-        .map_err(|e| invalid(e.to_string()))?;
+        .from_reader(file);
     let headers = reader
         .headers()
         .map_err(|e| invalid(e.to_string()))?
@@ -802,10 +829,11 @@ fn field_names<T: for<'de> Deserialize<'de>>() -> Vec<String> {
 /// file, a missing column or a bad value is an error that names the file, the line and
 /// the column.
 pub fn read_summary(path: &Path) -> Result<Vec<SummaryRow>, LogError> {
-    let file = File::open(path).map_err(|source| LogError::Read {
-        path: path.to_path_buf(),
-        source,
-    })?;
+    let file =
+        crate::fsutil::open_bounded(path, MAX_SUMMARY_BYTES).map_err(|source| LogError::Read {
+            path: path.to_path_buf(),
+            source,
+        })?;
     parse_summary(file, path)
 }
 

@@ -56,14 +56,33 @@ impl RunSummary {
         if row.resolution == 0 {
             return Err(bad("resolution", "0".into(), "a positive integer"));
         }
-        for (column, value) in [
-            ("sigma", row.sigma),
-            ("precision", row.precision),
-            ("coverage", row.coverage),
-            ("reliability", row.reliability),
+        if !row.sigma.is_finite() {
+            return Err(bad("sigma", row.sigma.to_string(), "a finite number"));
+        }
+        // The measures' ranges (SPEC §5): coverage n/N, precision and reliability sums of
+        // fitnesses ≥ 0.
+        for (column, value, ok, expected) in [
+            (
+                "coverage",
+                row.coverage,
+                (0.0..=1.0).contains(&row.coverage),
+                "a number in [0, 1]",
+            ),
+            (
+                "precision",
+                row.precision,
+                row.precision.is_finite() && row.precision >= 0.0,
+                "a finite number ≥ 0",
+            ),
+            (
+                "reliability",
+                row.reliability,
+                row.reliability.is_finite() && row.reliability >= 0.0,
+                "a finite number ≥ 0",
+            ),
         ] {
-            if !value.is_finite() {
-                return Err(bad(column, value.to_string(), "a finite number"));
+            if !ok {
+                return Err(bad(column, value.to_string(), expected));
             }
         }
         Ok(RunSummary {
