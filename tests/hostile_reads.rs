@@ -1,0 +1,169 @@
+//! Damaged or hostile sweep folders and sizes a sweep would not finish (issue 23, the
+//! reads and bounds): summaries and archives checked when read, files no sweep writes
+//! refused before reading, σ and resolution limits, `--threads` capped, flags that cannot
+//! be combined. Each case ends in one line naming the problem and a non-zero exit.
+
+use std::path::Path;
+use std::process::{Command, Output};
+
+fn gaitmap(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_gaitmap"))
+        .args(args)
+        .output()
+        .unwrap()
+}
+
+/// Asserts a failure with one line on stderr that contains every one of `want`.
+fn fails_with_one_line(out: &Output, want: &[&str], what: &str) {
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        !out.status.success() && out.status.code().is_some_and(|c| c != 134),
+        "{what}: exit {:?}, stderr {err}",
+        out.status.code()
+    );
+    assert_eq!(err.trim().lines().count(), 1, "{what}: {err}");
+    for w in want {
+        assert!(err.contains(w), "{what}: {err:?} lacks {w:?}");
+    }
+}
+
+mod common;
+
+/// Rewrites field `column` of data line `line` (1 = the first after the header) of a CSV
+/// file.
+fn set_csv_field(path: &Path, line: usize, column: &str, value: &str) {
+    let text = std::fs::read_to_string(path).unwrap();
+    let mut lines: Vec<String> = text.lines().map(String::from).collect();
+    let i = lines[0].split(',').position(|c| c == column).unwrap();
+    let mut fields: Vec<String> = lines[line].split(',').map(String::from).collect();
+    fields[i] = value.to_string();
+    lines[line] = fields.join(",");
+    std::fs::write(path, lines.join("\n") + "\n").unwrap();
+}
+
+#[test]
+fn damaged_summaries_and_archives_are_refused_before_they_count() {
+    let dir = tempfile::tempdir().unwrap();
+    let config = dir.path().join("tiny.toml");
+    std::fs::write(&config, common::TINY).unwrap();
+    let sweep = dir.path().join("sweep");
+    let out = gaitmap(&[
+        "sweep",
+        "--quiet",
+        "--no-media",
+        "--threads",
+        "2",
+        "--config",
+        config.to_str().unwrap(),
+        "--out",
+        sweep.to_str().unwrap(),
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let summary = sweep.join("summary.csv");
+    let good = std::fs::read_to_string(&summary).unwrap();
+    let s = sweep.to_str().unwrap();
+    for (column, value, want) in [
+        ("coverage", "7.5", "[0, 1]"),
+        ("coverage", "-1", "[0, 1]"),
+        ("reliability", "-3", "≥ 0"),
+        ("precision", "-0.5", "≥ 0"),
+    ] {
+        set_csv_field(&summary, 1, column, value);
+        for command in ["analyze", "compare", "report"] {
+            let mut args = vec![command, s];
+            if command == "report" {
+                args.push("--no-media");
+            }
+            fails_with_one_line(
+                &gaitmap(&args),
+                &["summary.csv", "line 2", column, want],
+                &format!("{command} with {column} {value}"),
+            );
+        }
+        std::fs::write(&summary, &good).unwrap();
+    }
+    // Not a regular file, or larger than any sweep writes: refused before reading.
+    std::fs::remove_file(&summary).unwrap();
+    std::os::unix::fs::symlink("/dev/zero", &summary).unwrap();
+    fails_with_one_line(
+        &gaitmap(&["analyze", s]),
+        &["summary.csv", "not a regular file"],
+        "summary.csv -> /dev/zero",
+    );
+    std::fs::remove_file(&summary).unwrap();
+    let sparse = std::fs::File::create(&summary).unwrap();
+    sparse.set_len(2 << 30).unwrap();
+    drop(sparse);
+    let clock = std::time::Instant::now();
+    fails_with_one_line(
+        &gaitmap(&["analyze", s]),
+        &["summary.csv", "2147483648 bytes"],
+        "a 2 GB sparse summary.csv",
+    );
+    assert!(clock.elapsed().as_secs() < 5, "{:?}", clock.elapsed());
+    std::fs::write(&summary, &good).unwrap();
+    // An archive's fitness must be finite and ≥ 0: NaN or −50 flipped a normalised δ.
+    let run = std::fs::read_dir(sweep.join("runs"))
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .find(|p| p.join("archive.csv").is_file())
+        .unwrap();
+    let archive = run.join("archive.csv");
+    let kept = std::fs::read_to_string(&archive).unwrap();
+    for value in ["NaN", "-50"] {
+        set_csv_field(&archive, 1, "fitness", value);
+        fails_with_one_line(
+            &gaitmap(&["analyze", s, "--normalised", "--resamples", "99"]),
+            &["archive.csv", "line 2", "fitness"],
+            &format!("archive fitness {value}"),
+        );
+        std::fs::write(&archive, &kept).unwrap();
+    }
+    // Flags that cannot be combined say so instead of dropping one.
+    let out = gaitmap(&["analyze", s, "--normalised", "--at", "15,final"]);
+    assert!(!out.status.success());
+    assert!(
+        String::from_utf8_lossy(&out.stderr).contains("cannot be used with"),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+}
+
+#[test]
+fn sizes_a_sweep_would_not_finish_are_refused_with_their_limit() {
+    let dir = tempfile::tempdir().unwrap();
+    for (name, text, want) in [
+        (
+            "sigma",
+            "[sweep]\nsigmas = [1e300]\n",
+            "sigma must be in [0.0001, 10]",
+        ),
+        (
+            "tiny-sigma",
+            "[sweep]\nsigmas = [1e-300]\n",
+            "sigma must be in [0.0001, 10]",
+        ),
+        (
+            "resolution",
+            "[sweep]\nresolutions = [1000]\n",
+            "sweep.resolutions: 1000 is beyond 100",
+        ),
+    ] {
+        let config = dir.path().join(format!("{name}.toml"));
+        std::fs::write(&config, text).unwrap();
+        fails_with_one_line(
+            &gaitmap(&["sweep", "--dry-run", "--config", config.to_str().unwrap()]),
+            &[want],
+            name,
+        );
+    }
+    // More threads than cores: capped, with a note.
+    let out = gaitmap(&["sweep", "--dry-run", "--threads", "100000"]);
+    assert!(out.status.success());
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("--threads 100000 is more than"), "{err}");
+}
