@@ -11,6 +11,7 @@
 
 mod ffi;
 pub mod gl;
+mod limits;
 pub mod render;
 
 use std::ffi::{CStr, CString, c_char, c_int};
@@ -73,13 +74,23 @@ pub fn version_string() -> String {
         .into_owned()
 }
 
+/// MuJoCo's message in `buf`, on one line: its lines (the XML parser's "Error: …",
+/// "Element …, line …") joined by "; ".
 fn message(buf: &[c_char]) -> String {
     let bytes: Vec<u8> = buf
         .iter()
         .take_while(|&&c| c != 0)
         .map(|&c| c as u8)
         .collect();
-    String::from_utf8_lossy(&bytes).trim().to_string()
+    one_line(&String::from_utf8_lossy(&bytes))
+}
+
+fn one_line(text: &str) -> String {
+    text.lines()
+        .map(str::trim)
+        .filter(|l| !l.is_empty())
+        .collect::<Vec<_>>()
+        .join("; ")
 }
 
 /// A compiled model. Read-only after loading, so it is shared between threads.
@@ -110,6 +121,12 @@ impl Model {
             message,
         };
         let c_name = CString::new(file_name).map_err(|_| load_error("name contains NUL".into()))?;
+        if xml.trim().is_empty() {
+            return Err(load_error("the document is empty".into()));
+        }
+        if let Some(excess) = limits::excess(xml) {
+            return Err(load_error(excess));
+        }
         let len =
             c_int::try_from(xml.len()).map_err(|_| load_error("document too large".into()))?;
         Self::load(name, &c_name, Some(xml.as_bytes()), len)
@@ -118,11 +135,20 @@ impl Model {
     /// Compiles an MJCF file (relative includes and assets resolve against its folder).
     pub fn from_file(path: &Path) -> Result<Model, SimError> {
         let name = path.display().to_string();
-        let c_path =
-            CString::new(path.as_os_str().as_encoded_bytes()).map_err(|_| SimError::Load {
-                name: name.clone(),
-                message: "path contains NUL".into(),
-            })?;
+        let load_error = |message: String| SimError::Load {
+            name: name.clone(),
+            message,
+        };
+        let c_path = CString::new(path.as_os_str().as_encoded_bytes())
+            .map_err(|_| load_error("path contains NUL".into()))?;
+        // The same limits as a document in memory; a file that cannot be read here is
+        // left to MuJoCo, which says so.
+        if let Some(excess) = std::fs::read_to_string(path)
+            .ok()
+            .and_then(|xml| limits::excess(&xml))
+        {
+            return Err(load_error(excess));
+        }
         Self::load(&name, &c_path, None, 0)
     }
 
@@ -351,6 +377,97 @@ impl Model {
     pub fn qpos0(&self) -> &[f64] {
         self.slice(self.raw().qpos0, self.nq())
     }
+
+    /// The first of the model's real-valued parameters (options, initial pose, bodies,
+    /// joints, geoms, actuators) that is NaN or infinite, as (MuJoCo's field name, index);
+    /// None when all are finite. MuJoCo 2.2's compiler takes `pos="0 0 nan"` or an
+    /// infinite size without a word.
+    pub fn first_non_finite(&self) -> Option<(&'static str, usize)> {
+        let r = self.raw();
+        let (nq, nv, nbody, njnt, ngeom, nu) = (
+            self.nq(),
+            self.nv(),
+            self.nbody(),
+            self.njnt(),
+            self.ngeom(),
+            self.nu(),
+        );
+        let options = [
+            r.opt.timestep,
+            r.opt.gravity[0],
+            r.opt.gravity[1],
+            r.opt.gravity[2],
+            r.opt.density,
+            r.opt.viscosity,
+        ];
+        let fields: [(&'static str, &[f64]); 21] = [
+            ("opt (timestep, gravity, density, viscosity)", &options),
+            ("qpos0", self.slice(r.qpos0, nq)),
+            ("qpos_spring", self.slice(r.qpos_spring, nq)),
+            ("body_pos", self.slice(r.body_pos, 3 * nbody)),
+            ("body_quat", self.slice(r.body_quat, 4 * nbody)),
+            ("body_ipos", self.slice(r.body_ipos, 3 * nbody)),
+            ("body_mass", self.slice(r.body_mass, nbody)),
+            ("body_inertia", self.slice(r.body_inertia, 3 * nbody)),
+            ("jnt_pos", self.slice(r.jnt_pos, 3 * njnt)),
+            ("jnt_axis", self.slice(r.jnt_axis, 3 * njnt)),
+            ("jnt_range", self.slice(r.jnt_range, 2 * njnt)),
+            ("dof_damping", self.slice(r.dof_damping, nv)),
+            ("dof_armature", self.slice(r.dof_armature, nv)),
+            ("geom_size", self.slice(r.geom_size, 3 * ngeom)),
+            ("geom_pos", self.slice(r.geom_pos, 3 * ngeom)),
+            ("geom_quat", self.slice(r.geom_quat, 4 * ngeom)),
+            ("geom_friction", self.slice(r.geom_friction, 3 * ngeom)),
+            (
+                "actuator_gainprm",
+                self.slice(r.actuator_gainprm, ffi::mjNGAIN as usize * nu),
+            ),
+            (
+                "actuator_biasprm",
+                self.slice(r.actuator_biasprm, ffi::mjNBIAS as usize * nu),
+            ),
+            (
+                "actuator_ctrlrange",
+                self.slice(r.actuator_ctrlrange, 2 * nu),
+            ),
+            (
+                "actuator_forcerange",
+                self.slice(r.actuator_forcerange, 2 * nu),
+            ),
+        ];
+        fields.iter().find_map(|(name, values)| {
+            values
+                .iter()
+                .position(|v| !v.is_finite())
+                .map(|i| (*name, i))
+        })
+    }
+
+    /// Whether geom `id` is a plane (MuJoCo's `mjGEOM_PLANE`).
+    pub fn geom_is_plane(&self, id: usize) -> bool {
+        self.slice(self.raw().geom_type, self.ngeom())[id] == ffi::mjtGeom__mjGEOM_PLANE as i32
+    }
+    /// The body a geom belongs to (0: the world).
+    pub fn geom_body(&self, id: usize) -> usize {
+        self.slice(self.raw().geom_bodyid, self.ngeom())[id] as usize
+    }
+    /// A geom's position in its body's frame.
+    pub fn geom_pos(&self, id: usize) -> [f64; 3] {
+        let p = self.slice(self.raw().geom_pos, 3 * self.ngeom());
+        [p[3 * id], p[3 * id + 1], p[3 * id + 2]]
+    }
+    /// A geom's orientation in its body's frame (w, x, y, z).
+    pub fn geom_quat(&self, id: usize) -> [f64; 4] {
+        let q = self.slice(self.raw().geom_quat, 4 * self.ngeom());
+        [q[4 * id], q[4 * id + 1], q[4 * id + 2], q[4 * id + 3]]
+    }
+    /// Whether MuJoCo's collision filter lets geoms `a` and `b` touch (contype of one
+    /// and conaffinity of the other share a bit).
+    pub fn geoms_can_collide(&self, a: usize, b: usize) -> bool {
+        let t = self.slice(self.raw().geom_contype, self.ngeom());
+        let c = self.slice(self.raw().geom_conaffinity, self.ngeom());
+        (t[a] & c[b]) != 0 || (t[b] & c[a]) != 0
+    }
 }
 
 impl Drop for Model {
@@ -578,6 +695,28 @@ impl Simulation {
     /// own reset after BADQACC clears the counters and then counts that warning once).
     pub fn warning_count(&self, w: Warning) -> u32 {
         self.data().warning[w.index()].number.max(0) as u32
+    }
+
+    /// Whether MuJoCo raised, since the last [`Simulation::clear_warnings`], a warning
+    /// that makes the physics untrustworthy (SPEC §3): a bad acceleration, position or
+    /// velocity (MuJoCo then reset the state) or a full contact or constraint buffer
+    /// (MuJoCo then dropped contacts or constraints).
+    pub fn unstable(&self) -> bool {
+        let w = &self.data().warning;
+        [
+            Warning::BadQacc,
+            Warning::BadQpos,
+            Warning::BadQvel,
+            Warning::ContactFull,
+            Warning::ConstraintFull,
+        ]
+        .iter()
+        .any(|k| w[k.index()].number > 0)
+    }
+
+    /// Whether positions and velocities are all finite.
+    pub fn state_is_finite(&self) -> bool {
+        self.qpos().iter().chain(self.qvel()).all(|v| v.is_finite())
     }
 
     pub fn clear_warnings(&mut self) {
