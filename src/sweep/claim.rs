@@ -577,8 +577,12 @@ mod tests {
             host: "another-node".into(),
             ..Holder::new("theirs".into())
         };
-        // Replaced whole, as a taker does (a heartbeat must not read it half-written).
-        write_holder(&dir.join(CLAIM_FILE), &theirs).unwrap();
+        // Replaced whole, as a taker in another process does: under a temporary name of
+        // its own (write_holder's is this process's, which the heartbeat thread uses at the
+        // same moment), then renamed over the claim.
+        let taker_tmp = dir.join(".claim.json.taker");
+        std::fs::write(&taker_tmp, holder_json(&theirs)).unwrap();
+        std::fs::rename(&taker_tmp, dir.join(CLAIM_FILE)).unwrap();
         let err = trouble_of(&claim);
         assert!(matches!(err, ClaimError::Lost { .. }), "{err}");
         assert!(err.to_string().contains("another-node pid"), "{err}");
