@@ -358,10 +358,11 @@ pub fn read_archive(dir: &Path) -> Result<(Vec<ArchiveRow>, Vec<String>), LogErr
             .deserialize(None)
             .map_err(|e| invalid(row_error(&e, &headers, &record)))?;
         // Fitness is max(0, …) (SPEC §4): a NaN or negative one would turn comparisons.
-        if !(row.fitness.is_finite() && row.fitness >= 0.0)
-            || !row.turn_rate.is_finite()
-            || !row.forward_speed.is_finite()
-        {
+        let valid = row.fitness.is_finite()
+            && row.fitness >= 0.0
+            && row.turn_rate.is_finite()
+            && row.forward_speed.is_finite();
+        if !valid {
             return Err(invalid(format!(
                 "line {}: fitness {}, turn rate {}, forward speed {}: fitness must be a finite number ≥ 0 and the descriptors finite",
                 record.position().map_or(0, |p| p.line()),
