@@ -10,12 +10,13 @@ library only (tomllib: Python >= 3.11); an independent reading of the files, not
 """
 
 import argparse
-import csv
 import glob
 import os
 import statistics
 import sys
 import tomllib
+
+from progress_files import progress_file, whole_rows
 
 parser = argparse.ArgumentParser()
 parser.add_argument("out")
@@ -26,14 +27,6 @@ here = os.path.dirname(os.path.abspath(__file__))
 paper = tomllib.load(open(os.path.join(here, "..", "reference", "paper.toml"), "rb"))
 
 
-def progress_file(run):
-    for name in ("progress.csv", ".progress.csv.partial"):
-        path = os.path.join(run, name)
-        if os.path.exists(path):
-            return path
-    return None
-
-
 # Folder names: ROBOT-rRES-SELECTION-BOUNDS-sSIGMA-RUN (identity.rs).
 runs = []
 for run in sorted(glob.glob(os.path.join(args.out, "runs", f"{args.robot}-r*"))):
@@ -41,8 +34,7 @@ for run in sorted(glob.glob(os.path.join(args.out, "runs", f"{args.robot}-r*")))
     if path is None:
         continue
     parts = os.path.basename(run).split("-")
-    # A running run's last line may be half written: keep whole rows only.
-    rows = [r for r in csv.DictReader(open(path)) if None not in r.values() and r.get("unstable")]
+    rows = whole_rows(path)
     if not rows:
         continue
     runs.append(

@@ -20,18 +20,12 @@ import os
 import statistics
 import sys
 
+from progress_files import progress_file, whole_rows
+
 parser = argparse.ArgumentParser()
 parser.add_argument("out", nargs="?", default="results/robot-reach")
 parser.add_argument("--at", type=int, help="measures after this many evaluations")
 args = parser.parse_args()
-
-
-def progress_file(run):
-    for name in ("progress.csv", ".progress.csv.partial"):
-        path = os.path.join(run, name)
-        if os.path.exists(path):
-            return path
-    return None
 
 
 def runs():
@@ -42,15 +36,10 @@ def runs():
             yield r["robot"], float(r["sigma"]), float(r["coverage"]), float(r["precision"]), r["stop_reason"]
         return
     for run in sorted(glob.glob(os.path.join(args.out, "runs", "*"))):
-        meta = os.path.join(run, "meta.json")
         path = progress_file(run)
         if path is None:
             continue
-        row = None
-        for p in csv.DictReader(open(path)):
-            if int(p["evaluation"]) == args.at and p.get("unstable"):
-                row = p
-                break
+        row = next((p for p in whole_rows(path) if int(p["evaluation"]) == args.at), None)
         if row is None:
             print(f"{os.path.basename(run)}: not yet at {args.at} evaluations", file=sys.stderr)
             continue

@@ -11,12 +11,8 @@ const LIZARD_XML: &str = include_str!("../robots/examples/lizard.xml");
 const LIZARD_TOML: &str = include_str!("../robots/examples/lizard-mjcf.toml");
 const CRAB_TOML: &str = include_str!("../robots/examples/crab.toml");
 
-fn gaitmap(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_gaitmap"))
-        .args(args)
-        .output()
-        .unwrap()
-}
+mod common;
+use common::{fails_with_one_line, gaitmap};
 
 /// gaitmap under an address-space limit (`ulimit -v`, KiB), as the machine had:
 /// a model that asks for tens of GB then fails instead of swapping the machine.
@@ -44,20 +40,6 @@ fn own_robot(dir: &Path, name: &str, edit: impl Fn(&str) -> String) -> PathBuf {
     )
     .unwrap();
     toml
-}
-
-/// Asserts a failure with one line on stderr that contains every one of `want`.
-fn fails_with_one_line(out: &Output, want: &[&str], what: &str) {
-    let err = String::from_utf8_lossy(&out.stderr);
-    assert!(
-        !out.status.success() && out.status.code().is_some_and(|c| c != 134),
-        "{what}: exit {:?}, stderr {err}",
-        out.status.code()
-    );
-    assert_eq!(err.trim().lines().count(), 1, "{what}: {err}");
-    for w in want {
-        assert!(err.contains(w), "{what}: {err:?} lacks {w:?}");
-    }
 }
 
 fn with_size(size: &str) -> impl Fn(&str) -> String {

@@ -4,30 +4,9 @@
 //! be combined. Each case ends in one line naming the problem and a non-zero exit.
 
 use std::path::Path;
-use std::process::{Command, Output};
-
-fn gaitmap(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_gaitmap"))
-        .args(args)
-        .output()
-        .unwrap()
-}
-
-/// Asserts a failure with one line on stderr that contains every one of `want`.
-fn fails_with_one_line(out: &Output, want: &[&str], what: &str) {
-    let err = String::from_utf8_lossy(&out.stderr);
-    assert!(
-        !out.status.success() && out.status.code().is_some_and(|c| c != 134),
-        "{what}: exit {:?}, stderr {err}",
-        out.status.code()
-    );
-    assert_eq!(err.trim().lines().count(), 1, "{what}: {err}");
-    for w in want {
-        assert!(err.contains(w), "{what}: {err:?} lacks {w:?}");
-    }
-}
 
 mod common;
+use common::{fails_with_one_line, gaitmap};
 
 /// Rewrites field `column` of data line `line` (1 = the first after the header) of a CSV
 /// file.

@@ -12,6 +12,21 @@ pub fn gaitmap(args: &[&str]) -> Output {
         .expect("the binary runs")
 }
 
+/// Asserts a failure (not an abort, exit 134) with one line on stderr that contains every
+/// one of `want`.
+pub fn fails_with_one_line(out: &Output, want: &[&str], what: &str) {
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        !out.status.success() && out.status.code().is_some_and(|c| c != 134),
+        "{what}: exit {:?}, stderr {err}",
+        out.status.code()
+    );
+    assert_eq!(err.trim().lines().count(), 1, "{what}: {err}");
+    for w in want {
+        assert!(err.contains(w), "{what}: {err:?} lacks {w:?}");
+    }
+}
+
 /// The tiny sweep of `tests/sweep.rs` and `tests/reliability.rs`: 1 robot × 2 σ × 1
 /// resolution × 2 operators × 2 runs = 8 runs of 30 evaluations.
 pub const TINY: &str = r#"
