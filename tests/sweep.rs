@@ -174,7 +174,15 @@ fn a_killed_sweep_resumes_to_the_same_results() {
     let settings = tiny_config().run_settings();
     let mut finished_at_kill = Vec::new();
 
-    for (i, delay_ms) in [150u64, 700, 1500, 2600].into_iter().enumerate() {
+    // Each kill waits for a state of the sweep, not for a time: right after the first
+    // progress file appears (mid-run, nothing finished), and right after the 1st, 3rd
+    // and 6th finished marker (the next runs are mid-way). Timed kills missed every run
+    // on a slow machine.
+    let plan_dirs: Vec<PathBuf> = plan(&tiny_config())
+        .iter()
+        .map(|spec| run_dir(Path::new(""), spec))
+        .collect();
+    for (i, markers) in [0usize, 1, 3, 6].into_iter().enumerate() {
         let out = tmp.path().join(format!("killed-{i}"));
         let mut child = Command::new(BIN)
             .args(["sweep", "--quiet", "--config"])
@@ -186,7 +194,26 @@ fn a_killed_sweep_resumes_to_the_same_results() {
             .stderr(Stdio::null())
             .spawn()
             .unwrap();
-        std::thread::sleep(Duration::from_millis(delay_ms));
+        let reached = |out: &Path| {
+            let count = |file: &str| {
+                plan_dirs
+                    .iter()
+                    .filter(|d| out.join(d).join(file).exists())
+                    .count()
+            };
+            if markers == 0 {
+                count(".progress.csv.partial") + count("progress.csv") > 0
+            } else {
+                count("done.json") >= markers
+            }
+        };
+        let deadline = std::time::Instant::now() + Duration::from_secs(300);
+        while !reached(&out) && std::time::Instant::now() < deadline {
+            if child.try_wait().unwrap().is_some() {
+                break;
+            }
+            std::thread::sleep(Duration::from_millis(2));
+        }
         // Child::kill sends SIGKILL on Unix: no destructor, no flush, no cleanup.
         let _ = child.kill();
         child.wait().unwrap();
@@ -216,9 +243,13 @@ fn a_killed_sweep_resumes_to_the_same_results() {
         assert_eq!(
             summary_without_wall(&out),
             want_summary,
-            "after kill at {delay_ms} ms"
+            "after the kill at {markers} markers"
         );
-        assert_eq!(run_files(&out), want_files, "after kill at {delay_ms} ms");
+        assert_eq!(
+            run_files(&out),
+            want_files,
+            "after the kill at {markers} markers"
+        );
         // No temporary files are left behind in finished folders.
         for spec in plan(&tiny_config()) {
             for entry in std::fs::read_dir(run_dir(&out, &spec)).unwrap() {
