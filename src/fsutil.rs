@@ -51,16 +51,20 @@ pub struct AtomicFile {
     writer: Option<BufWriter<std::fs::File>>,
     tmp: PathBuf,
     path: PathBuf,
+    /// Removes the temporary file if the process is interrupted.
+    _interrupt: crate::interrupt::Registered,
 }
 
 impl AtomicFile {
     pub fn create(path: &Path) -> std::io::Result<AtomicFile> {
         let tmp = temporary_name(path);
-        let file = std::fs::File::create(&tmp)?;
+        let (file, registered) =
+            crate::interrupt::guard_file(&tmp, || std::fs::File::create(&tmp))?;
         Ok(AtomicFile {
             writer: Some(BufWriter::new(file)),
             tmp,
             path: path.to_path_buf(),
+            _interrupt: registered,
         })
     }
 
@@ -98,7 +102,8 @@ impl Drop for AtomicFile {
 pub fn write_atomically(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
     let tmp = temporary_name(path);
     let result = (|| {
-        let mut file = std::fs::File::create(&tmp)?;
+        let (mut file, _interrupt) =
+            crate::interrupt::guard_file(&tmp, || std::fs::File::create(&tmp))?;
         file.write_all(bytes)?;
         file.sync_all()?;
         std::fs::rename(&tmp, path)
@@ -123,13 +128,17 @@ pub fn create_new_atomically(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
     let mut tmp = temporary_name(path).into_os_string();
     tmp.push(format!(".{}", COUNTER.fetch_add(1, Ordering::Relaxed)));
     let tmp = PathBuf::from(tmp);
-    let written = (|| {
-        let mut file = std::fs::File::create(&tmp)?;
-        file.write_all(bytes)?;
-        file.sync_all()
-    })();
+    let (written, interrupt) =
+        match crate::interrupt::guard_file(&tmp, || std::fs::File::create(&tmp)) {
+            Ok((mut file, registered)) => (
+                file.write_all(bytes).and_then(|()| file.sync_all()),
+                Some(registered),
+            ),
+            Err(e) => (Err(e), None),
+        };
     let linked = written.and_then(|()| std::fs::hard_link(&tmp, path));
     let _ = std::fs::remove_file(&tmp);
+    drop(interrupt);
     match linked {
         Err(e)
             if e.kind() != std::io::ErrorKind::AlreadyExists

@@ -17,6 +17,7 @@ pub mod controller;
 pub mod evaluation;
 pub mod fsutil;
 pub mod identity;
+pub mod interrupt;
 pub mod logs;
 pub mod model;
 pub mod morphology;

@@ -49,6 +49,8 @@ fn main() {
         libc::signal(libc::SIGPIPE, libc::SIG_DFL);
     }
     let cli = Cli::try_parse().unwrap_or_else(|e| exit_on_parse_error(&e));
+    // SIGINT and SIGTERM remove this process's temporary files and claims, then exit.
+    gaitmap::interrupt::install();
     let result = match &cli.command {
         Command::Models(a) => commands::models::run(a),
         Command::Genome(a) => commands::genome::run(a),

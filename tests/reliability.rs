@@ -514,49 +514,77 @@ fn merge_with_the_wrong_config_refuses_and_touches_nothing() {
     assert!(String::from_utf8_lossy(&m.stdout).contains("8 of 8 runs finished"));
 }
 
+/// Every file under `dir` whose name says it belongs to a live writer: claims, partial
+/// progress logs, temporary files.
+fn writer_files(dir: &Path) -> Vec<String> {
+    let mut found = Vec::new();
+    let mut todo = vec![dir.to_path_buf()];
+    while let Some(d) = todo.pop() {
+        for entry in std::fs::read_dir(&d).unwrap() {
+            let path = entry.unwrap().path();
+            if path.is_dir() {
+                todo.push(path);
+                continue;
+            }
+            let name = path.file_name().unwrap().to_string_lossy().into_owned();
+            if name == "claim.json" || name.starts_with('.') {
+                found.push(path.display().to_string());
+            }
+        }
+    }
+    found
+}
+
 #[test]
-fn sigterm_ends_a_sweep_with_a_line_saying_how_to_resume() {
-    let tmp = tempfile::tempdir().unwrap();
-    let config = write_config(
-        tmp.path(),
-        "slow.toml",
-        &TINY.replace("evaluations = 30", "evaluations = 300"),
-    );
-    let out = tmp.path().join("out");
-    let child = Command::new(BIN)
-        .args(["sweep", "--no-media", "--threads", "1", "--config"])
-        .arg(&config)
-        .arg("--out")
-        .arg(&out)
-        .stdout(Stdio::null())
-        .stderr(Stdio::piped())
-        .spawn()
-        .unwrap();
-    // Wait for the work to have started (an outcome, not a time): a claimed run folder.
-    let first = run_dir(&out, &plan(&self::config(TINY))[0]);
-    while !first.join("claim.json").exists() {
-        std::thread::yield_now();
+fn sigterm_and_sigint_end_a_sweep_cleanly_with_a_line_saying_how_to_resume() {
+    for (signal, threads) in [(libc::SIGTERM, "1"), (libc::SIGINT, "2")] {
+        let tmp = tempfile::tempdir().unwrap();
+        let config = write_config(
+            tmp.path(),
+            "slow.toml",
+            &TINY.replace("evaluations = 30", "evaluations = 300"),
+        );
+        let out = tmp.path().join("out");
+        let child = Command::new(BIN)
+            .args(["sweep", "--no-media", "--threads", threads, "--config"])
+            .arg(&config)
+            .arg("--out")
+            .arg(&out)
+            .stdout(Stdio::null())
+            .stderr(Stdio::piped())
+            .spawn()
+            .unwrap();
+        // Wait for the work to have started (an outcome, not a time): a claimed run
+        // folder with its partial progress log.
+        let first = run_dir(&out, &plan(&self::config(TINY))[0]);
+        while !(first.join("claim.json").exists() && first.join(".progress.csv.partial").exists()) {
+            std::thread::yield_now();
+        }
+        // SAFETY: signalling our own child.
+        unsafe {
+            libc::kill(child.id() as libc::pid_t, signal);
+        }
+        let o = child.wait_with_output().unwrap();
+        assert_eq!(o.status.code(), Some(128 + signal));
+        let err = stderr(&o);
+        let last = err.lines().last().unwrap();
+        assert!(last.starts_with("gaitmap: interrupted;"), "{err}");
+        assert!(
+            last.contains(&format!(
+                "resume with: gaitmap sweep --no-media --threads {threads}"
+            )),
+            "{err}"
+        );
+        assert!(
+            err.contains("\ngaitmap: interrupted"),
+            "the progress line is ended: {err}"
+        );
+        // Its claims, partial logs and temporary files went with it.
+        assert_eq!(writer_files(&out), Vec::<String>::new(), "signal {signal}");
+        // The next start finishes.
+        let o = ok(sweep(&config, &out));
+        assert!(String::from_utf8_lossy(&o.stdout).contains("8 runs finished"));
     }
-    // SAFETY: signalling our own child.
-    unsafe {
-        libc::kill(child.id() as libc::pid_t, libc::SIGTERM);
-    }
-    let o = child.wait_with_output().unwrap();
-    assert_eq!(o.status.code(), Some(128 + libc::SIGTERM));
-    let err = stderr(&o);
-    let last = err.lines().last().unwrap();
-    assert!(last.starts_with("gaitmap: interrupted;"), "{err}");
-    assert!(
-        last.contains("resume with: gaitmap sweep --no-media"),
-        "{err}"
-    );
-    assert!(
-        err.contains("\ngaitmap: interrupted"),
-        "the progress line is ended: {err}"
-    );
-    // The next start takes over the dead process's claim and finishes.
-    let o = ok(sweep(&config, &out));
-    assert!(String::from_utf8_lossy(&o.stdout).contains("8 runs finished"));
 }
 
 #[test]

@@ -238,18 +238,22 @@ pub struct ProgressLog {
     writer: csv::Writer<BufWriter<File>>,
     partial: PathBuf,
     path: PathBuf,
+    /// Removes the partial log if the process is interrupted.
+    _interrupt: crate::interrupt::Registered,
 }
 
 impl ProgressLog {
     pub fn create(dir: &Path) -> Result<ProgressLog, LogError> {
         let partial = dir.join(PROGRESS_PARTIAL);
-        let file = File::create(&partial).map_err(write_err(&partial))?;
+        let (file, registered) = crate::interrupt::guard_file(&partial, || File::create(&partial))
+            .map_err(write_err(&partial))?;
         // The header comes from ProgressRow's field names with the first row.
         let writer = csv::Writer::from_writer(BufWriter::new(file));
         Ok(ProgressLog {
             writer,
             partial,
             path: dir.join(PROGRESS_FILE),
+            _interrupt: registered,
         })
     }
 

@@ -12,7 +12,10 @@
 //! A claim held by someone else is *live* unless it is stale: its holder is a process of
 //! this host that no longer exists (or has this process's pid without being one of its
 //! claims), or its heartbeat is older than [`STALE_AFTER`] (a holder on another node that
-//! died with it). A stale claim is taken over: renamed away atomically (so of two takers
+//! died with it). A heartbeat from the future (more than [`HEARTBEAT_INTERVAL`] ahead of
+//! this clock: a node whose clock is wrong, or a hand-made file) says nothing about the
+//! holder's age, so such a claim is judged by this process's own clock instead: it is
+//! stale once this process has seen it unchanged for [`STALE_AFTER`]. A stale claim is taken over: renamed away atomically (so of two takers
 //! exactly one gets it), then claimed anew. A live claim is never touched and neither is
 //! its folder.
 //!
@@ -23,7 +26,7 @@ use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use std::sync::mpsc::{self, RecvTimeoutError};
 use std::sync::{Arc, Mutex};
-use std::time::Duration;
+use std::time::{Duration, Instant};
 
 use serde::{Deserialize, Serialize};
 
@@ -63,13 +66,22 @@ impl Holder {
 
     /// `host pid N since T, heartbeat S s ago`, for one-line messages.
     pub fn describe(&self) -> String {
+        let now = unix_time_s();
+        let beat = if self.heartbeat_unix_s > now {
+            format!("heartbeat {} s in the future", self.heartbeat_unix_s - now)
+        } else {
+            format!("heartbeat {} s ago", now - self.heartbeat_unix_s)
+        };
         format!(
-            "{} pid {} since {}, heartbeat {} s ago",
-            self.host,
-            self.pid,
-            self.started,
-            unix_time_s().saturating_sub(self.heartbeat_unix_s)
+            "{} pid {} since {}, {beat}",
+            self.host, self.pid, self.started
         )
+    }
+
+    /// Whether the heartbeat lies further ahead of `now_s` than a renewal could put it:
+    /// its age cannot be told from it (see the module documentation).
+    pub fn is_from_the_future(&self, now_s: u64) -> bool {
+        self.heartbeat_unix_s > now_s + HEARTBEAT_INTERVAL.as_secs()
     }
 
     /// Whether this claim no longer protects anything (see the module documentation).
@@ -127,6 +139,11 @@ type Renew = fn(&Path, &Holder) -> std::io::Result<()>;
 /// stops the thread.
 pub struct Claims {
     held: Arc<Mutex<BTreeMap<PathBuf, Held>>>,
+    /// Claims with a heartbeat from the future, as this process first saw them unchanged:
+    /// (token, heartbeat) and when.
+    sightings: Mutex<BTreeMap<PathBuf, (String, u64, Instant)>>,
+    /// How long such a claim must stay unchanged to be stale ([`STALE_AFTER`]).
+    unchanged_for: Duration,
     stop: Option<mpsc::Sender<()>>,
     beat: Option<std::thread::JoinHandle<()>>,
 }
@@ -139,6 +156,14 @@ impl Claims {
     }
 
     pub(crate) fn with(interval: Duration, renew: Renew) -> std::io::Result<Claims> {
+        Self::with_unchanged_for(interval, renew, STALE_AFTER)
+    }
+
+    fn with_unchanged_for(
+        interval: Duration,
+        renew: Renew,
+        unchanged_for: Duration,
+    ) -> std::io::Result<Claims> {
         let held: Arc<Mutex<BTreeMap<PathBuf, Held>>> = Arc::default();
         let (stop, stopped) = mpsc::channel::<()>();
         let beating = Arc::clone(&held);
@@ -156,6 +181,8 @@ impl Claims {
             })?;
         Ok(Claims {
             held,
+            sightings: Mutex::default(),
+            unchanged_for,
             stop: Some(stop),
             beat: Some(beat),
         })
@@ -170,6 +197,14 @@ impl Claims {
         std::fs::create_dir_all(dir).map_err(io)?;
         let path = dir.join(CLAIM_FILE);
         let me = Holder::new(new_token());
+        // Registered before the claim is made (making it takes the registry's lock
+        // itself), so an interruption removes it if and only if it is this one.
+        let (dir_owned, token) = (dir.to_path_buf(), me.token.clone());
+        let interrupt = crate::interrupt::register(move || {
+            if read_holder(&dir_owned).is_some_and(|h| h.token == token) {
+                let _ = std::fs::remove_file(dir_owned.join(CLAIM_FILE));
+            }
+        });
         // Each turn either claims, finds a live holder, or removes one stale claim; a
         // few turns settle any race between takers.
         for _ in 0..4 {
@@ -184,6 +219,7 @@ impl Claims {
                         claims: self,
                         dir: dir.to_path_buf(),
                         token: me.token,
+                        _interrupt: interrupt,
                     });
                 }
                 Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists => {}
@@ -213,7 +249,10 @@ impl Claims {
                 .lock()
                 .get(dir)
                 .is_some_and(|h| h.holder.token == holder.token);
-            if ours || !holder.is_stale(&me.host, unix_time_s(), process_alive) {
+            if ours
+                || !(holder.is_stale(&me.host, unix_time_s(), process_alive)
+                    || self.unchanged_from_the_future(dir, &holder))
+            {
                 return Err(ClaimError::Held {
                     dir: dir.to_path_buf(),
                     holder,
@@ -224,6 +263,25 @@ impl Claims {
         Err(io(std::io::Error::other(
             "other processes keep claiming it; try again",
         )))
+    }
+
+    /// For a claim whose heartbeat is from the future: whether this process has seen it
+    /// unchanged for the stale interval (by this process's clock). Records a first
+    /// sighting, and forgets claims that changed or are no longer from the future.
+    fn unchanged_from_the_future(&self, dir: &Path, holder: &Holder) -> bool {
+        let mut sightings = self.sightings.lock().unwrap_or_else(|e| e.into_inner());
+        if !holder.is_from_the_future(unix_time_s()) {
+            sightings.remove(dir);
+            return false;
+        }
+        let now = Instant::now();
+        let seen = sightings
+            .entry(dir.to_path_buf())
+            .or_insert_with(|| (holder.token.clone(), holder.heartbeat_unix_s, now));
+        if seen.0 != holder.token || seen.1 != holder.heartbeat_unix_s {
+            *seen = (holder.token.clone(), holder.heartbeat_unix_s, now);
+        }
+        now.duration_since(seen.2) > self.unchanged_for
     }
 
     fn lock(&self) -> std::sync::MutexGuard<'_, BTreeMap<PathBuf, Held>> {
@@ -246,6 +304,8 @@ pub struct Claim<'a> {
     claims: &'a Claims,
     dir: PathBuf,
     token: String,
+    /// Removes `claim.json` if the process is interrupted while it holds the claim.
+    _interrupt: crate::interrupt::Registered,
 }
 
 impl Claim<'_> {
@@ -515,6 +575,53 @@ mod tests {
         std::fs::write(dir.join(CLAIM_FILE), holder_json(&live)).unwrap();
         assert!(claims.acquire(&dir).is_err());
         assert_eq!(read_holder(&dir).unwrap(), live);
+    }
+
+    #[test]
+    fn a_claim_from_the_future_is_taken_over_once_seen_unchanged_long_enough() {
+        let tmp = tempfile::tempdir().unwrap();
+        let dir = tmp.path().join("run");
+        std::fs::create_dir_all(&dir).unwrap();
+        let year = 365 * 24 * 3600;
+        let future = |token: &str, heartbeat_unix_s| Holder {
+            host: "another-node".into(),
+            heartbeat_unix_s,
+            ..Holder::new(token.into())
+        };
+        let claims = Claims::with_unchanged_for(
+            HEARTBEAT_INTERVAL,
+            write_holder,
+            Duration::from_millis(200),
+        )
+        .unwrap();
+        let stuck = future("stuck", unix_time_s() + year);
+        std::fs::write(dir.join(CLAIM_FILE), holder_json(&stuck)).unwrap();
+        // First seen: held, and described as it is.
+        let err = claims.acquire(&dir).err().expect("held when first seen");
+        assert!(err.to_string().contains("s in the future"), "{err}");
+        // A holder that renews (its heartbeat changes) stays live however far ahead.
+        std::thread::sleep(Duration::from_millis(300));
+        let renewing = Holder {
+            heartbeat_unix_s: stuck.heartbeat_unix_s + 30,
+            ..stuck.clone()
+        };
+        std::fs::write(dir.join(CLAIM_FILE), holder_json(&renewing)).unwrap();
+        assert!(
+            claims.acquire(&dir).is_err(),
+            "a changed claim is seen anew"
+        );
+        // Unchanged for longer than the interval: taken over.
+        std::thread::sleep(Duration::from_millis(300));
+        let claim = claims.acquire(&dir).expect("taken over");
+        assert_eq!(read_holder(&dir).unwrap().pid, std::process::id());
+        drop(claim);
+        // With the real interval (STALE_AFTER) the same claim is not taken at once.
+        std::fs::write(dir.join(CLAIM_FILE), holder_json(&stuck)).unwrap();
+        let patient = Claims::start().unwrap();
+        assert!(patient.acquire(&dir).is_err());
+        std::thread::sleep(Duration::from_millis(300));
+        assert!(patient.acquire(&dir).is_err());
+        assert_eq!(read_holder(&dir).unwrap(), stuck);
     }
 
     #[test]
