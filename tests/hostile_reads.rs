@@ -145,4 +145,32 @@ fn sizes_a_sweep_would_not_finish_are_refused_with_their_limit() {
     assert!(out.status.success());
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(err.contains("--threads 100000 is more than"), "{err}");
+    // The probe's flag too (it started 100 000 threads before), and 0 is refused.
+    let out = gaitmap(&[
+        "probe",
+        "--robot",
+        "robot2",
+        "--runs",
+        "1",
+        "--evaluations",
+        "101",
+        "--noise-elites",
+        "0",
+        "--threads",
+        "100000",
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("--threads 100000 is more than"), "{err}");
+    for command in [&["probe", "--robot", "robot2"][..], &["bench"], &["sweep"]] {
+        fails_with_one_line(
+            &gaitmap(&[command, &["--threads", "0"]].concat()),
+            &["--threads must be at least 1"],
+            command[0],
+        );
+    }
 }

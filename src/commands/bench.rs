@@ -42,12 +42,8 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     if !(args.seconds.is_finite() && args.seconds > 0.0) {
         anyhow::bail!("--seconds must be a positive number");
     }
-    let threads = args
-        .threads
+    let threads = super::threads_flag(args.threads)?
         .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
-    if threads == 0 {
-        anyhow::bail!("--threads must be at least 1");
-    }
     let options = BenchOptions {
         robots,
         seconds: args.seconds,

@@ -38,8 +38,8 @@ pub struct Args {
     #[arg(long, default_value_t = 40, value_parser = clap::value_parser!(u32).range(1..=1000))]
     pub fine_resolution: u32,
     /// Worker threads [default: all cores, at most one per run]
-    #[arg(long, value_parser = clap::value_parser!(u32).range(1..=4096))]
-    pub threads: Option<u32>,
+    #[arg(long)]
+    pub threads: Option<usize>,
     /// Elites of each run re-evaluated for the descriptor-noise and mutation-step lines
     /// (0: skip them)
     #[arg(long, default_value_t = 8, value_parser = clap::value_parser!(u32).range(0..=1000))]
@@ -73,9 +73,8 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     let mutation: MutationOperator = args.mutation.parse()?;
     let (robot, model) = compile_robot(&args.robot)?;
     let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
-    let threads = args
-        .threads
-        .map_or_else(|| cores.min(args.runs as usize), |t| t as usize);
+    let threads =
+        super::threads_flag(args.threads)?.unwrap_or_else(|| cores.min(args.runs as usize));
     let options = ProbeOptions {
         runs: args.runs,
         evaluations: args.evaluations,

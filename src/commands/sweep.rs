@@ -82,10 +82,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     if let Some(e) = args.evaluations {
         config.map_elites.evaluations = e;
     }
-    if args.threads == Some(0) {
-        anyhow::bail!("--threads must be at least 1");
-    }
-    let threads = args.threads.map(capped_threads);
+    let threads = super::threads_flag(args.threads)?;
     config.validate()?;
     config
         .run_settings()
@@ -299,20 +296,5 @@ impl Progress {
         if let Some(bar) = self.bar.get() {
             bar.finish_and_clear();
         }
-    }
-}
-
-/// `--threads`, at most one per core of this machine: more only adds contention (100 000
-/// threads had not started a run after 120 s), and results do not depend on the count.
-/// Says so on stderr when it caps.
-fn capped_threads(threads: usize) -> usize {
-    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
-    if threads > cores {
-        eprintln!(
-            "gaitmap: --threads {threads} is more than this machine's {cores} cores; using {cores}"
-        );
-        cores
-    } else {
-        threads
     }
 }
