@@ -7,8 +7,10 @@ use std::path::{Path, PathBuf};
 /// Opens `path` for reading if it is a regular file of at most `max_bytes`: a damaged or
 /// hostile results folder may hold a link to `/dev/zero` (read without end) or a sparse
 /// file of gigabytes where a sweep writes kilobytes. Refused before a byte is read, with
-/// an I/O error of kind `InvalidData` that says why.
-pub fn open_bounded(path: &Path, max_bytes: u64) -> std::io::Result<std::fs::File> {
+/// an I/O error of kind `InvalidData` that says why. What it reads must be text in lines
+/// of at most [`MAX_LINE_BYTES`] ([`TextReader`]), so a reader's memory stays bounded
+/// whatever the file holds.
+pub fn open_bounded(path: &Path, max_bytes: u64) -> std::io::Result<TextReader<std::fs::File>> {
     // Before opening: opening a named pipe would wait for a writer.
     let meta = std::fs::metadata(path)?;
     let refuse = |why: String| Err(std::io::Error::new(std::io::ErrorKind::InvalidData, why));
@@ -21,7 +23,60 @@ pub fn open_bounded(path: &Path, max_bytes: u64) -> std::io::Result<std::fs::Fil
             meta.len()
         ));
     }
-    std::fs::File::open(path)
+    Ok(TextReader::new(std::fs::File::open(path)?))
+}
+
+/// The longest line any file gaitmap writes can have, with room to spare (an archive row
+/// of a 38-gene robot is about 1 KB).
+pub const MAX_LINE_BYTES: usize = 64 << 10;
+
+/// A reader of text files: fails with `InvalidData` at a NUL byte (not a text file) or a
+/// line longer than [`MAX_LINE_BYTES`], instead of handing a CSV parser one record of
+/// gigabytes to hold.
+pub struct TextReader<R> {
+    inner: R,
+    /// Bytes read so far, and the length of the line being read.
+    offset: u64,
+    line: usize,
+}
+
+impl<R> TextReader<R> {
+    pub fn new(inner: R) -> TextReader<R> {
+        TextReader {
+            inner,
+            offset: 0,
+            line: 0,
+        }
+    }
+}
+
+impl<R: std::io::Read> std::io::Read for TextReader<R> {
+    fn read(&mut self, buf: &mut [u8]) -> std::io::Result<usize> {
+        let n = self.inner.read(buf)?;
+        for &byte in &buf[..n] {
+            let refuse = |why: String| std::io::Error::new(std::io::ErrorKind::InvalidData, why);
+            match byte {
+                b'\n' => self.line = 0,
+                0 => {
+                    return Err(refuse(format!(
+                        "a NUL byte at byte {}: not a text file",
+                        self.offset
+                    )));
+                }
+                _ => {
+                    self.line += 1;
+                    if self.line > MAX_LINE_BYTES {
+                        return Err(refuse(format!(
+                            "a line longer than {MAX_LINE_BYTES} bytes at byte {}: not a file gaitmap wrote",
+                            self.offset
+                        )));
+                    }
+                }
+            }
+            self.offset += 1;
+        }
+        Ok(n)
+    }
 }
 
 /// What every temporary file's name has after the target's: `.NAME.tmp-HOST-PID`.

@@ -84,6 +84,50 @@ fn damaged_summaries_and_archives_are_refused_before_they_count() {
         "a 2 GB sparse summary.csv",
     );
     assert!(clock.elapsed().as_secs() < 5, "{:?}", clock.elapsed());
+    // Within the size but not text, or one endless line: refused at the first bad byte
+    // (a 200 MB line of NULs took 736 MB to read, and was "a header but no runs").
+    let sparse = std::fs::File::create(&summary).unwrap();
+    sparse.set_len(200 << 20).unwrap();
+    drop(sparse);
+    fails_with_one_line(
+        &gaitmap(&["analyze", s]),
+        &["summary.csv", "a NUL byte at byte 0: not a text file"],
+        "a 200 MB summary.csv of NULs",
+    );
+    std::fs::write(&summary, format!("robot,{}", "x".repeat(100_000))).unwrap();
+    fails_with_one_line(
+        &gaitmap(&["analyze", s]),
+        &["summary.csv", "a line longer than 65536 bytes"],
+        "one line of 100 kB",
+    );
+    // Valid rows, but more than the comparisons can hold: 20 002 runs in two cells
+    // (1.6 M rows of this kind took 24 GB), or 65 values of σ.
+    let header = good.lines().next().unwrap();
+    let row = good.lines().nth(1).unwrap();
+    let sigma = header.split(',').position(|c| c == "sigma").unwrap();
+    let run = header.split(',').position(|c| c == "run").unwrap();
+    let rows = |n: usize, sigma_of: &dyn Fn(usize) -> String| {
+        let mut text = format!("{header}\n");
+        for i in 0..n {
+            let mut fields: Vec<String> = row.split(',').map(String::from).collect();
+            fields[sigma] = sigma_of(i);
+            fields[run] = i.to_string();
+            text += &(fields.join(",") + "\n");
+        }
+        text
+    };
+    std::fs::write(&summary, rows(20_002, &|i| ["0.2", "0.8"][i % 2].into())).unwrap();
+    fails_with_one_line(
+        &gaitmap(&["analyze", s]),
+        &["the comparisons would pair 100020001 runs", "100000000"],
+        "20 002 runs in two cells",
+    );
+    std::fs::write(&summary, rows(65 * 3, &|i| format!("0.{}", 100 + i % 65))).unwrap();
+    fails_with_one_line(
+        &gaitmap(&["analyze", s]),
+        &["65 values of sigma", "more than the 64"],
+        "65 values of σ",
+    );
     std::fs::write(&summary, &good).unwrap();
     // An archive's fitness must be finite and ≥ 0: NaN or −50 flipped a normalised δ.
     let run = std::fs::read_dir(sweep.join("runs"))

@@ -99,6 +99,8 @@ pub enum StatsError {
     },
     #[error("invalid option: {0}")]
     BadOption(String),
+    #[error("{0}")]
+    TooLarge(String),
 }
 
 /// The fewest runs of each value in every group for a comparison to count (see the

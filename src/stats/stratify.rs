@@ -39,10 +39,28 @@ pub fn analyze(runs: &[RunSummary], options: &AnalyzeOptions) -> Result<Analysis
         .into_iter()
         .map(|parameter| {
             let values = table_values(runs, parameter);
+            if values.len() > MAX_VALUES {
+                return Err(StatsError::TooLarge(format!(
+                    "{} values of {} in the runs, more than the {MAX_VALUES} a table compares",
+                    values.len(),
+                    parameter.name()
+                )));
+            }
             let cells = cells(runs, parameter, &values);
-            (parameter, values, cells)
+            Ok((parameter, values, cells))
         })
-        .collect();
+        .collect::<Result<_, _>>()?;
+    let pairings: u128 = layouts
+        .iter()
+        .map(|(_, _, cells)| run_pairings(cells))
+        .sum();
+    if pairings > MAX_RUN_PAIRINGS {
+        return Err(StatsError::TooLarge(format!(
+            "the comparisons would pair {pairings} runs' measures, more than the {MAX_RUN_PAIRINGS} \
+             one analysis makes (the paper's sweep: 535 680); analyze fewer runs per cell, or \
+             each robot's rows apart"
+        )));
+    }
     // Every pair, row a = the later value, column b = the earlier one.
     let pairs: Vec<_> = layouts
         .iter()
@@ -118,6 +136,29 @@ pub fn analyze(runs: &[RunSummary], options: &AnalyzeOptions) -> Result<Analysis
         tables,
         single_values,
     })
+}
+
+/// The most values one parameter may have: a table compares every pair of them.
+pub const MAX_VALUES: usize = 64;
+
+/// The most pairs of runs all comparisons may make together. Each pair is a dominance
+/// sign of the Pareto delta (4 bytes, held while its comparison is computed), recomputed
+/// for each of the `resamples`: the paper's sweep makes 535 680 pairs (2.7 s of analysis
+/// on two 2 GHz cores), this bound is about 190 times that (at most 400 MB, some minutes).
+/// A summary.csv of 1.6 M rows, legal by its size, took 24 GB before the bound.
+pub const MAX_RUN_PAIRINGS: u128 = 100_000_000;
+
+/// Pairs of runs that one parameter's comparisons hold: in every group, each run of a
+/// value with each run of every other value.
+fn run_pairings(cells: &Cells) -> u128 {
+    cells
+        .values()
+        .map(|by_value| {
+            let sizes = by_value.values().map(|runs| runs.len() as u128);
+            let (sum, squares) = sizes.fold((0, 0), |(s, q), n| (s + n, q + n * n));
+            (sum * sum - squares) / 2
+        })
+        .sum()
 }
 
 /// Runs of each (group, value index) cell: group key = robot and the `grouped_by` values.
