@@ -247,176 +247,202 @@ fn prepare(
 }
 
 /// Runs the sweep into `options.out`, skipping finished runs and redoing unfinished ones,
-/// then rebuilds `summary.csv` and analyses it.
+/// then rebuilds `summary.csv` and analyses it. The steps: [`prepare`] (check everything,
+/// find what is left), [`Work::all`] (the pending runs on the thread pool),
+/// [`Work::wait_for_held`] (a shard only), [`tally`] (failures and runs still held end
+/// the sweep with an error), then [`conclude`] (a whole sweep only; a shard leaves the
+/// whole-sweep outputs to the merge).
 pub fn execute(
     config: &Config,
     options: &SweepOptions,
     on_event: &(dyn Fn(SweepEvent) + Sync),
 ) -> Result<SweepReport, SweepError> {
     let clock = Instant::now();
-    let out = &options.out;
     let prepared = prepare(config, options, on_event)?;
+    // The plan's runs this process answers for: its shard's, or all.
+    let scope: Vec<usize> = (0..prepared.runs.len())
+        .filter(|&i| options.shard.is_none_or(|s| s.contains(i)))
+        .collect();
     let settings = config.run_settings();
-
-    let budget = settings.map_elites.evaluations;
     on_event(SweepEvent::Started {
         runs: prepared.pending.len(),
-        evaluations: budget * prepared.pending.len() as u64,
+        evaluations: settings.map_elites.evaluations * prepared.pending.len() as u64,
     });
-    let threads = options
-        .threads
-        .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(threads)
-        .build()
-        .map_err(|e| SweepError::Pool {
-            threads,
-            message: e.to_string(),
-        })?;
     let claims = Claims::start().map_err(SweepError::Heartbeat)?;
-    let attempt = |i: usize| -> Worked {
-        let spec = &prepared.runs[i];
-        let (robot, model) = &prepared.robots[&spec.robot];
-        make_one(spec, &settings, (robot, model), out, &claims, &|| {
-            on_event(SweepEvent::Evaluation);
-        })
+    let work = Work {
+        prepared: &prepared,
+        settings: &settings,
+        out: &options.out,
+        claims: &claims,
+        on_event,
+        pool: thread_pool(options.threads)?,
     };
-    let report_outcome = |spec: &RunSpec, result: &Worked| match result {
-        Worked::Made(d) => on_event(SweepEvent::RunEnded {
-            run: spec,
-            failed: false,
-            unused_evaluations: budget.saturating_sub(d.evaluations),
-        }),
-        Worked::Failed(_) => on_event(SweepEvent::RunEnded {
-            run: spec,
-            failed: true,
-            unused_evaluations: 0,
-        }),
-        Worked::Held(why) => on_event(SweepEvent::RunSkipped {
-            run: spec,
-            why,
-            unused_evaluations: budget,
-        }),
-        Worked::FinishedMeanwhile => on_event(SweepEvent::RunSkipped {
-            run: spec,
-            why: "finished by another process meanwhile",
-            unused_evaluations: budget,
-        }),
-    };
-    // A shard waits for runs another live process holds (below), so those are not
-    // reported as skipped yet.
+    // A shard waits for runs another live process holds, so those are not reported as
+    // skipped yet; a whole sweep reports them and fails.
     let waits = options.shard.is_some();
-    let mut results: Vec<Worked> = pool.install(|| {
-        prepared
-            .pending
-            .par_iter()
-            .map(|&i| {
-                let result = attempt(i);
-                if !(waits && matches!(result, Worked::Held(_))) {
-                    report_outcome(&prepared.runs[i], &result);
-                }
-                result
-            })
-            .collect()
-    });
+    let mut results = work.all(waits);
     if waits {
-        // A job array's task is judged by its exit status (the merge waits `afterok`
-        // on all of them), so a task must not fail a share another live copy of it (the
-        // same task submitted twice, or requeued while the old one still runs) is
-        // finishing. It waits for that copy to release each run, then checks its
-        // done.json like any finished run, or makes the run if the copy gave up (or
-        // died: its claim goes stale after `claim::STALE_AFTER` and is taken over).
-        for (k, &i) in prepared.pending.iter().enumerate() {
-            let spec = &prepared.runs[i];
-            let Worked::Held(why) = &results[k] else {
-                continue;
-            };
-            on_event(SweepEvent::RunWaiting { run: spec, why });
-            while matches!(results[k], Worked::Held(_)) {
-                std::thread::sleep(HELD_POLL);
-                results[k] = pool.install(|| attempt(i));
-            }
-            report_outcome(spec, &results[k]);
-        }
+        work.wait_for_held(&mut results);
     }
     drop(claims);
-    let made = results
-        .iter()
-        .filter(|r| matches!(r, Worked::Made(_)))
-        .count();
-    let mut failures = Vec::new();
-    let mut held = Vec::new();
-    for (&i, r) in prepared.pending.iter().zip(results) {
-        let spec = &prepared.runs[i];
-        match r {
-            Worked::Failed(source) => failures.push(RunFailed {
-                run: spec.clone(),
-                source,
-            }),
-            Worked::Held(why) => held.push(format!("{}: {why}", spec.name())),
-            Worked::Made(_) | Worked::FinishedMeanwhile => {}
-        }
-    }
-    if !failures.is_empty() {
-        return Err(SweepError::RunsFailed {
-            total: prepared.runs.len(),
-            failures,
-        });
-    }
-    if !held.is_empty() {
-        return Err(SweepError::Held {
-            total: prepared.runs.len(),
-            held,
-        });
-    }
-    let in_scope = (0..prepared.runs.len())
-        .filter(|&i| options.shard.is_none_or(|s| s.contains(i)))
-        .count();
-    let skipped = in_scope - made;
-    if options.shard.is_some() {
-        // Other shards may still be running: the whole-sweep outputs wait for the merge.
-        let in_shard: Vec<usize> = (0..prepared.runs.len())
-            .filter(|&i| options.shard.is_some_and(|s| s.contains(i)))
-            .collect();
-        let finished = completions(config, out, &prepared.runs, &in_shard)
-            .into_iter()
-            .filter_map(|c| match c {
-                Completion::Finished(d) => Some(*d),
-                _ => None,
-            })
-            .collect();
-        return Ok(SweepReport {
-            skipped,
-            made,
-            finished,
-            analysis: None,
-            report: None,
-            shard: options.shard,
-            wall_s: clock.elapsed().as_secs_f64(),
-        });
-    }
-    let all: Vec<usize> = (0..prepared.runs.len()).collect();
-    let finished = completions(config, out, &prepared.runs, &all)
+    let made = tally(&prepared, results)?;
+    let finished = completions(config, &options.out, &prepared.runs, &scope)
         .into_iter()
         .filter_map(|c| match c {
             Completion::Finished(d) => Some(*d),
             _ => None,
         })
         .collect();
-    let Conclusion {
-        finished,
-        analysis,
-        report,
-    } = conclude(config, out, finished, &options.report)?;
-    Ok(SweepReport {
-        skipped,
+    let mut report = SweepReport {
+        skipped: scope.len() - made,
         made,
         finished,
-        analysis,
-        report,
-        shard: None,
-        wall_s: clock.elapsed().as_secs_f64(),
-    })
+        analysis: None,
+        report: None,
+        shard: options.shard,
+        wall_s: 0.0,
+    };
+    if options.shard.is_none() {
+        let conclusion = conclude(config, &options.out, report.finished, &options.report)?;
+        report.finished = conclusion.finished;
+        report.analysis = conclusion.analysis;
+        report.report = conclusion.report;
+    }
+    report.wall_s = clock.elapsed().as_secs_f64();
+    Ok(report)
+}
+
+/// The pool of `threads` workers (default: one per core).
+fn thread_pool(threads: Option<usize>) -> Result<rayon::ThreadPool, SweepError> {
+    let threads =
+        threads.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
+    rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .map_err(|e| SweepError::Pool {
+            threads,
+            message: e.to_string(),
+        })
+}
+
+/// What making the pending runs needs, for each attempt at one.
+struct Work<'a> {
+    prepared: &'a Prepared,
+    settings: &'a crate::config::RunSettings,
+    out: &'a Path,
+    claims: &'a Claims,
+    on_event: &'a (dyn Fn(SweepEvent) + Sync),
+    pool: rayon::ThreadPool,
+}
+
+impl Work<'_> {
+    /// Every pending run once, on the pool, in plan order; each outcome is reported as it
+    /// comes, except runs held by another process when `held_later` (they are waited for).
+    fn all(&self, held_later: bool) -> Vec<Worked> {
+        self.pool.install(|| {
+            self.prepared
+                .pending
+                .par_iter()
+                .map(|&i| {
+                    let result = self.attempt(i);
+                    if !(held_later && matches!(result, Worked::Held(_))) {
+                        self.report(&self.prepared.runs[i], &result);
+                    }
+                    result
+                })
+                .collect()
+        })
+    }
+
+    /// A job array's task is judged by its exit status (the merge waits `afterok` on all
+    /// of them), so a task must not fail a share another live copy of it (the same task
+    /// submitted twice, or requeued while the old one still runs) is finishing. It waits
+    /// for that copy to release each run, then checks its done.json like any finished
+    /// run, or makes the run if the copy gave up (or died: its claim goes stale after
+    /// `claim::STALE_AFTER` and is taken over).
+    fn wait_for_held(&self, results: &mut [Worked]) {
+        for (k, &i) in self.prepared.pending.iter().enumerate() {
+            let spec = &self.prepared.runs[i];
+            let Worked::Held(why) = &results[k] else {
+                continue;
+            };
+            (self.on_event)(SweepEvent::RunWaiting { run: spec, why });
+            while matches!(results[k], Worked::Held(_)) {
+                std::thread::sleep(HELD_POLL);
+                results[k] = self.pool.install(|| self.attempt(i));
+            }
+            self.report(spec, &results[k]);
+        }
+    }
+
+    fn attempt(&self, i: usize) -> Worked {
+        let spec = &self.prepared.runs[i];
+        let (robot, model) = &self.prepared.robots[&spec.robot];
+        make_one(
+            spec,
+            self.settings,
+            (robot, model),
+            self.out,
+            self.claims,
+            &|| {
+                (self.on_event)(SweepEvent::Evaluation);
+            },
+        )
+    }
+
+    fn report(&self, spec: &RunSpec, result: &Worked) {
+        let budget = self.settings.map_elites.evaluations;
+        (self.on_event)(match result {
+            Worked::Made(d) => SweepEvent::RunEnded {
+                run: spec,
+                failed: false,
+                unused_evaluations: budget.saturating_sub(d.evaluations),
+            },
+            Worked::Failed(_) => SweepEvent::RunEnded {
+                run: spec,
+                failed: true,
+                unused_evaluations: 0,
+            },
+            Worked::Held(why) => SweepEvent::RunSkipped {
+                run: spec,
+                why,
+                unused_evaluations: budget,
+            },
+            Worked::FinishedMeanwhile => SweepEvent::RunSkipped {
+                run: spec,
+                why: "finished by another process meanwhile",
+                unused_evaluations: budget,
+            },
+        });
+    }
+}
+
+/// The runs made now; failed runs, or runs another process still holds, are the sweep's
+/// error (every one of them named).
+fn tally(prepared: &Prepared, results: Vec<Worked>) -> Result<usize, SweepError> {
+    let mut made = 0;
+    let mut failures = Vec::new();
+    let mut held = Vec::new();
+    for (&i, r) in prepared.pending.iter().zip(results) {
+        let spec = &prepared.runs[i];
+        match r {
+            Worked::Made(_) => made += 1,
+            Worked::Failed(source) => failures.push(RunFailed {
+                run: spec.clone(),
+                source,
+            }),
+            Worked::Held(why) => held.push(format!("{}: {why}", spec.name())),
+            Worked::FinishedMeanwhile => {}
+        }
+    }
+    let total = prepared.runs.len();
+    if !failures.is_empty() {
+        return Err(SweepError::RunsFailed { total, failures });
+    }
+    if !held.is_empty() {
+        return Err(SweepError::Held { total, held });
+    }
+    Ok(made)
 }
 
 /// How often a shard looks whether a run held by another process has been released.
