@@ -458,6 +458,9 @@ pub fn read_measures_at(dir: &Path, marks: &[u64]) -> Result<MeasuresAt, LogErro
         .headers()
         .map_err(|e| invalid(e.to_string()))?
         .clone();
+    if let Some(missing) = missing_columns::<ProgressRow>(&headers) {
+        return Err(invalid(missing));
+    }
     let mut at = Vec::with_capacity(marks.len());
     let mut last = MapMeasures::EMPTY;
     let mut record = csv::StringRecord::new();
@@ -509,13 +512,9 @@ pub fn row_error(
                 record.get(i as usize).unwrap_or(""),
                 err.kind()
             ),
-            None => {
-                let text = err.kind().to_string();
-                match text.strip_prefix("missing field ") {
-                    Some(column) => format!("it has no column {column}"),
-                    None => format!("line {line}: {text}"),
-                }
-            }
+            // Missing columns are found from the header before any row is read
+            // ([`missing_columns`]); what is left has no field to name.
+            None => format!("line {line}: {}", err.kind()),
         },
         _ => format!("line {line}: {e}"),
     }
@@ -603,9 +602,9 @@ pub struct Done {
     /// before hashes were recorded: those are checked by size only).
     #[serde(default)]
     pub file_blake3: Option<[String; 3]>,
-    /// BLAKE3 of this marker's JSON with this field absent, hex: a changed value of the
-    /// marker itself (a digit of `precision`) is caught too.
-    #[serde(default)]
+    /// BLAKE3 of this marker's canonical bytes without this field ([`Done::seal`]), hex:
+    /// a changed value of the marker itself (a digit of `precision`) is caught too.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub marker_blake3: Option<String>,
 }
 
@@ -625,9 +624,10 @@ pub enum Completion {
 
 const LOGGED_FILES: [&str; 3] = [PROGRESS_FILE, ARCHIVE_FILE, META_FILE];
 
-/// The seal of `done.json` as serde_json writes it, before and after sealing.
-const SEAL_KEY: &str = "\"marker_blake3\": ";
-const UNSEALED: &str = "\"marker_blake3\": null";
+/// The seal of `done.json` as the markers of earlier versions wrote it, before and after
+/// sealing (their seal was the hash of the file's text with the seal null).
+const LEGACY_SEAL_KEY: &str = "\"marker_blake3\": ";
+const LEGACY_UNSEALED: &str = "\"marker_blake3\": null";
 
 fn file_bytes(dir: &Path) -> Option<[u64; 3]> {
     let mut sizes = [0; 3];
@@ -688,24 +688,40 @@ impl Done {
         })
     }
 
-    /// The marker's text as written before sealing: its JSON with `marker_blake3` null.
-    fn unsealed_text(&self) -> String {
+    /// The marker's seal: the BLAKE3, hex, of its canonical bytes, which are its compact
+    /// JSON without the seal field. serde_json writes the fields in declaration order and
+    /// each float in its shortest form that parses back to the same value (and, with its
+    /// `float_roundtrip` feature, parses it back exactly), so the bytes are a function of
+    /// the values alone: a reader re-derives them from the struct it parsed, whatever the
+    /// file's layout.
+    pub fn seal(&self) -> String {
         let unsealed = Done {
             marker_blake3: None,
             ..self.clone()
         };
-        let text = serde_json::to_string_pretty(&unsealed).expect("marker serialises");
-        format!("{text}\n")
+        let bytes = serde_json::to_vec(&unsealed).expect("marker serialises");
+        blake3::hash(&bytes).to_hex().to_string()
     }
 
-    /// Writes `done.json`, sealed with the hash of its own text: the BLAKE3 of the text
-    /// with `"marker_blake3": null` goes in that place. The hash is of the text, not of
-    /// values parsed back, so it does not depend on how a reader parses floats.
+    /// Writes `done.json` (pretty JSON), sealed ([`Done::seal`]).
     pub fn write(&self, dir: &Path) -> Result<(), LogError> {
-        let text = self.unsealed_text();
-        let hash = blake3::hash(text.as_bytes()).to_hex().to_string();
-        let sealed = text.replacen(UNSEALED, &format!("{SEAL_KEY}\"{hash}\""), 1);
-        atomically(&dir.join(DONE_FILE), sealed.as_bytes())
+        let sealed = Done {
+            marker_blake3: Some(self.seal()),
+            ..self.clone()
+        };
+        let text = serde_json::to_string_pretty(&sealed).expect("marker serialises");
+        atomically(&dir.join(DONE_FILE), format!("{text}\n").as_bytes())
+    }
+
+    /// Whether `recorded` is the seal of `text` as earlier versions made it (the hash of
+    /// the text with the seal null), so that their finished runs are not redone.
+    fn legacy_seal_holds(text: &str, recorded: &str) -> bool {
+        let unsealed = text.replacen(
+            &format!("{LEGACY_SEAL_KEY}\"{recorded}\""),
+            LEGACY_UNSEALED,
+            1,
+        );
+        blake3::hash(unsealed.as_bytes()).to_hex().as_str() == recorded
     }
 
     /// Whether `dir` holds the finished run `spec` made with `settings`: the marker
@@ -721,11 +737,11 @@ impl Done {
             Ok(d) => d,
             Err(e) => return damaged(format!("done.json does not read back ({e})")),
         };
-        if let Some(recorded) = &done.marker_blake3 {
-            let unsealed = text.replacen(&format!("{SEAL_KEY}\"{recorded}\""), UNSEALED, 1);
-            if blake3::hash(unsealed.as_bytes()).to_hex().as_str() != recorded {
-                return damaged("done.json's values differ from its own hash".into());
-            }
+        if let Some(recorded) = &done.marker_blake3
+            && done.seal() != *recorded
+            && !Self::legacy_seal_holds(&text, recorded)
+        {
+            return damaged("done.json's values differ from its own hash".into());
         }
         for (i, name) in LOGGED_FILES.iter().enumerate() {
             let size = match std::fs::metadata(dir.join(name)) {
@@ -801,8 +817,75 @@ pub fn summary_columns() -> Vec<String> {
     field_names::<SummaryRow>()
 }
 
+/// A CSV row type read by column name: which of its columns a file may lack (the fields
+/// serde fills in when absent: `#[serde(default)]` and `Option`s). The other columns are
+/// required, and a file's header is checked for them before any row is read
+/// ([`missing_columns`]); a unit test checks each list against serde's own behaviour.
+pub trait Columns: for<'de> Deserialize<'de> {
+    const OPTIONAL: &'static [&'static str];
+}
+
+impl Columns for SummaryRow {
+    const OPTIONAL: &'static [&'static str] = &[
+        "run",
+        "seed",
+        "evaluations",
+        "stop_reason",
+        "qd_score",
+        "max_fitness",
+        "unstable_evaluations",
+        "wall_s",
+    ];
+}
+
+impl Columns for ProgressRow {
+    const OPTIONAL: &'static [&'static str] = &["cell"];
+}
+
+/// The required columns of `T` that `headers` lacks, as one message (e.g. "it has no
+/// columns `x`, `y`"), or None when none is missing.
+pub fn missing_columns<T: Columns>(headers: &csv::StringRecord) -> Option<String> {
+    let missing: Vec<String> = field_names::<T>()
+        .into_iter()
+        .filter(|c| !T::OPTIONAL.contains(&c.as_str()) && !headers.iter().any(|h| h == c))
+        .map(|c| format!("`{c}`"))
+        .collect();
+    match missing.len() {
+        0 => None,
+        1 => Some(format!("it has no column {}", missing[0])),
+        _ => Some(format!("it has no columns {}", missing.join(", "))),
+    }
+}
+
+/// The columns of `T` that serde lets a file lack: for each column, `sample` written as
+/// CSV without it and read back. For the tests of [`Columns::OPTIONAL`].
+#[cfg(test)]
+pub(crate) fn optional_by_serde<T: Columns + Serialize>(sample: &T) -> Vec<String> {
+    let mut w = csv::Writer::from_writer(Vec::new());
+    w.serialize(sample).unwrap();
+    let text = String::from_utf8(w.into_inner().unwrap()).unwrap();
+    let mut reader = csv::Reader::from_reader(text.as_bytes());
+    let headers = reader.headers().unwrap().clone();
+    let record = reader.records().next().unwrap().unwrap();
+    (0..headers.len())
+        .filter(|&drop| {
+            let keep = |r: &csv::StringRecord| -> csv::StringRecord {
+                r.iter()
+                    .enumerate()
+                    .filter(|&(i, _)| i != drop)
+                    .map(|(_, f)| f)
+                    .collect()
+            };
+            keep(&record)
+                .deserialize::<T>(Some(&keep(&headers)))
+                .is_ok()
+        })
+        .map(|i| headers[i].to_string())
+        .collect()
+}
+
 /// The field names of a row type, in order, as serde sees them (its CSV header).
-fn field_names<T: for<'de> Deserialize<'de>>() -> Vec<String> {
+pub fn field_names<T: for<'de> Deserialize<'de>>() -> Vec<String> {
     use serde::de::{self, Visitor};
     struct Names(Vec<String>);
     impl<'de> de::Deserializer<'de> for &mut Names {
@@ -862,6 +945,9 @@ pub fn parse_summary<R: std::io::Read>(
     if headers.iter().all(str::is_empty) {
         return Err(invalid("it is empty (no header line)".into()));
     }
+    if let Some(missing) = missing_columns::<SummaryRow>(&headers) {
+        return Err(invalid(missing));
+    }
     let mut rows = Vec::new();
     for record in reader.records() {
         let record = record.map_err(|e| read_or_invalid(path, "summary.csv", e))?;
@@ -884,5 +970,92 @@ mod tests {
             "robot,resolution,mutation,sigma,run,seed,evaluations,stop_reason,precision,\
              coverage,reliability,qd_score,max_fitness,unstable_evaluations,wall_s"
         );
+    }
+
+    #[test]
+    fn the_optional_columns_are_those_serde_fills_in() {
+        let summary = a_marker().summary_row();
+        let optional = optional_by_serde(&summary);
+        assert_eq!(optional, SummaryRow::OPTIONAL);
+        // A header without two required columns names both, before any row is read.
+        let headers =
+            csv::StringRecord::from(vec!["robot", "resolution", "mutation", "sigma", "coverage"]);
+        assert_eq!(
+            missing_columns::<SummaryRow>(&headers).as_deref(),
+            Some("it has no columns `precision`, `reliability`")
+        );
+        let progress = ProgressRow {
+            evaluation: 1,
+            coverage: 0.1,
+            precision: 2.0,
+            reliability: 0.5,
+            qd_score: 2.5,
+            fitness: 3.0,
+            turn_rate: 0.1,
+            forward_speed: 0.2,
+            cell: Some(4),
+            inserted: true,
+            tilted: false,
+            unstable: false,
+        };
+        assert_eq!(optional_by_serde(&progress), ProgressRow::OPTIONAL);
+    }
+
+    fn a_marker() -> Done {
+        let config = crate::config::Config::default();
+        Done {
+            run: crate::sweep::plan(&config)[0].clone(),
+            settings: config.run_settings(),
+            evaluations: 20_000,
+            stop_reason: StopReason::Budget,
+            precision: 5.123_456_789_012_345,
+            coverage: 0.1,
+            reliability: 1.0 / 3.0,
+            qd_score: 12.5,
+            max_fitness: 6.0,
+            unstable_evaluations: 0,
+            physics_steps: 12_800_000,
+            wall_s: 501.25,
+            file_bytes: [10, 20, 30],
+            file_blake3: None,
+            marker_blake3: None,
+        }
+    }
+
+    #[test]
+    fn the_seal_is_of_the_values_not_of_the_files_layout() {
+        let tmp = tempfile::tempdir().unwrap();
+        let done = a_marker();
+        done.write(tmp.path()).unwrap();
+        let text = std::fs::read_to_string(tmp.path().join(DONE_FILE)).unwrap();
+        let back: Done = serde_json::from_str(&text).unwrap();
+        let recorded = back.marker_blake3.clone().expect("sealed");
+        assert_eq!(back.seal(), recorded);
+        // The same values laid out otherwise (compact, no newline) keep their seal.
+        let compact: Done = serde_json::from_str(&serde_json::to_string(&back).unwrap()).unwrap();
+        assert_eq!(compact.seal(), recorded);
+        // One value changed in its last digit breaks it.
+        let changed: Done =
+            serde_json::from_str(&text.replace("5.123456789012345", "5.123456789012346")).unwrap();
+        assert_ne!(changed.seal(), recorded);
+    }
+
+    #[test]
+    fn markers_sealed_as_earlier_versions_did_still_hold() {
+        // The earlier rule: the hash of the pretty text with the seal null.
+        let unsealed = format!("{}\n", serde_json::to_string_pretty(&a_marker()).unwrap())
+            .replacen(
+                "\"file_blake3\": null",
+                "\"file_blake3\": null,\n  \"marker_blake3\": null",
+                1,
+            );
+        assert!(unsealed.contains(LEGACY_UNSEALED), "{unsealed}");
+        let hash = blake3::hash(unsealed.as_bytes()).to_hex().to_string();
+        let sealed = unsealed.replacen(LEGACY_UNSEALED, &format!("{LEGACY_SEAL_KEY}\"{hash}\""), 1);
+        assert!(Done::legacy_seal_holds(&sealed, &hash));
+        assert!(!Done::legacy_seal_holds(
+            &sealed.replace("501.25", "501.26"),
+            &hash
+        ));
     }
 }

@@ -80,6 +80,13 @@ pub fn read_effects(path: &Path, runs: usize) -> Result<Analysis, StatsError> {
         .from_path(path)
         .map_err(csv_error)?;
     let headers = reader.headers().map_err(csv_error)?.clone();
+    if let Some(message) = crate::logs::missing_columns::<EffectRow>(&headers) {
+        return Err(StatsError::Log(crate::logs::LogError::Invalid {
+            path: path.to_path_buf(),
+            what: "effects.csv",
+            message,
+        }));
+    }
     let mut options = AnalyzeOptions::default();
     let mut tables: BTreeMap<(Measure, Parameter), Vec<Comparison>> = BTreeMap::new();
     for record in reader.records() {

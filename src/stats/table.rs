@@ -49,6 +49,14 @@ pub struct EffectRow {
     pub insufficient_data: Option<String>,
 }
 
+impl crate::logs::Columns for EffectRow {
+    const OPTIONAL: &'static [&'static str] = &[
+        "fewest_runs_per_arm",
+        "min_runs_per_arm",
+        "insufficient_data",
+    ];
+}
+
 impl EffectRow {
     pub fn new(c: &Comparison, options: &AnalyzeOptions) -> EffectRow {
         let i = &c.interval;
@@ -381,6 +389,19 @@ mod tests {
     use crate::stats::bootstrap::Interval;
     use crate::stats::order::{PartialOrder, Significance};
     use crate::stats::{AnalyzeOptions, Parameter};
+
+    #[test]
+    fn the_optional_effect_columns_are_those_serde_fills_in() {
+        let a = paper_resolutions();
+        let c = &a.tables[0].comparisons[0];
+        // insufficient_data None is written as an empty field, read back as None whether
+        // the column is there or not.
+        let row = EffectRow::new(c, &a.options);
+        assert_eq!(
+            crate::logs::optional_by_serde(&row),
+            <EffectRow as crate::logs::Columns>::OPTIONAL
+        );
+    }
 
     /// The paper's resolution table (Table III), with made-up symmetric intervals of the
     /// printed half-widths.
