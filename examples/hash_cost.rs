@@ -66,7 +66,7 @@ fn main() {
         pool.install(|| {
             files.par_iter().for_each(|f| {
                 gaitmap::logs::file_blake3(f).unwrap();
-            })
+            });
         });
         let s = clock.elapsed().as_secs_f64();
         println!(

@@ -331,7 +331,7 @@ mod tests {
         assert_abs_diff_eq!(b.penalty, penalty, epsilon = 1e-12);
         assert_abs_diff_eq!(b.fitness, -5.0 * penalty.log10(), epsilon = 1e-12);
         // A penalty above 1 gives fitness 0, not a negative number.
-        for x in s.iter_mut() {
+        for x in &mut s {
             x.pitch_rad = 2.0;
         }
         assert_eq!(describe(&s, &cfg()).fitness, 0.0);

@@ -313,7 +313,10 @@ impl Default for SweepConfig {
     /// The paper's grid (SPEC §6).
     fn default() -> Self {
         SweepConfig {
-            robots: ROBOT_NAMES.iter().map(|s| s.to_string()).collect(),
+            robots: ROBOT_NAMES
+                .iter()
+                .map(std::string::ToString::to_string)
+                .collect(),
             sigmas: vec![0.05, 0.1, 0.2, 0.4, 0.8],
             resolutions: vec![5, 7, 9],
             mutations: MutationOperator::ALL.to_vec(),
@@ -364,10 +367,18 @@ impl SweepConfig {
                 "sweep.{name} is empty: the sweep would make no runs"
             )));
         }
-        check_unique("robots", &self.robots, |r| r.clone())?;
-        check_unique("sigmas", &self.sigmas, |s| s.to_string())?;
-        check_unique("resolutions", &self.resolutions, |r| r.to_string())?;
-        check_unique("mutations", &self.mutations, |m| m.to_string())?;
+        check_unique("robots", &self.robots, std::clone::Clone::clone)?;
+        check_unique("sigmas", &self.sigmas, std::string::ToString::to_string)?;
+        check_unique(
+            "resolutions",
+            &self.resolutions,
+            std::string::ToString::to_string,
+        )?;
+        check_unique(
+            "mutations",
+            &self.mutations,
+            std::string::ToString::to_string,
+        )?;
         if self.runs > MAX_RUNS {
             return Err(ConfigError::Invalid(format!(
                 "sweep.runs (--runs) must be at most {MAX_RUNS}, not {}",

@@ -88,7 +88,7 @@ pub const TEMPORARY_MARK: &str = ".tmp-";
 pub fn temporary_name(path: &Path) -> PathBuf {
     let file_name = path
         .file_name()
-        .map_or_else(Default::default, |n| n.to_os_string());
+        .map_or_else(Default::default, std::ffi::OsStr::to_os_string);
     let mut tmp_name = std::ffi::OsString::from(".");
     tmp_name.push(&file_name);
     tmp_name.push(format!(
@@ -126,7 +126,9 @@ impl AtomicFile {
     /// Flushes, syncs and renames the file to its name.
     pub fn commit(mut self) -> std::io::Result<()> {
         let writer = self.writer.take().expect("committed once");
-        let file = writer.into_inner().map_err(|e| e.into_error())?;
+        let file = writer
+            .into_inner()
+            .map_err(std::io::IntoInnerError::into_error)?;
         file.sync_all()?;
         drop(file);
         std::fs::rename(&self.tmp, &self.path)

@@ -24,7 +24,8 @@ static MESSAGE: Mutex<String> = Mutex::new(String::new());
 static PIPE: OnceLock<libc::c_int> = OnceLock::new();
 
 fn undo_list() -> MutexGuard<'static, BTreeMap<u64, Undo>> {
-    UNDO.lock().unwrap_or_else(|e| e.into_inner())
+    UNDO.lock()
+        .unwrap_or_else(std::sync::PoisonError::into_inner)
 }
 
 /// A registered undo; dropping it unregisters it (the thing is gone or no longer this
@@ -73,7 +74,9 @@ pub fn guard_file<T, E>(
 
 /// Sets the line printed when this process is interrupted (the last call wins).
 pub fn say_on_interrupt(message: &str) {
-    *MESSAGE.lock().unwrap_or_else(|e| e.into_inner()) = message.to_string();
+    *MESSAGE
+        .lock()
+        .unwrap_or_else(std::sync::PoisonError::into_inner) = message.to_string();
 }
 
 extern "C" fn on_signal(signal: libc::c_int) {
@@ -81,7 +84,7 @@ extern "C" fn on_signal(signal: libc::c_int) {
         let byte = signal as u8;
         // SAFETY: write(2) is async-signal-safe; the byte lives on this stack frame.
         unsafe {
-            libc::write(fd, (&byte as *const u8).cast(), 1);
+            libc::write(fd, (&raw const byte).cast(), 1);
         }
     }
 }
@@ -118,7 +121,7 @@ fn watch(read_end: libc::c_int) {
     let mut byte = 0u8;
     loop {
         // SAFETY: reads at most one byte into a live local.
-        let n = unsafe { libc::read(read_end, (&mut byte as *mut u8).cast(), 1) };
+        let n = unsafe { libc::read(read_end, (&raw mut byte).cast(), 1) };
         if n == 1 {
             break;
         }
@@ -131,14 +134,16 @@ fn watch(read_end: libc::c_int) {
     for (_, undo) in std::mem::take(&mut *list) {
         undo();
     }
-    let message = MESSAGE.lock().unwrap_or_else(|e| e.into_inner()).clone();
+    let message = MESSAGE
+        .lock()
+        .unwrap_or_else(std::sync::PoisonError::into_inner)
+        .clone();
     let text = if message.is_empty() {
         "\ngaitmap: interrupted\n".to_string()
     } else {
         format!("\ngaitmap: interrupted; {message}\n")
     };
-    use std::io::Write;
-    let _ = std::io::stderr().write_all(text.as_bytes());
+    let _ = std::io::Write::write_all(&mut std::io::stderr(), text.as_bytes());
     // SAFETY: _exit(2) ends the process without running destructors that other threads
     // may be in the middle of; stderr is unbuffered.
     unsafe { libc::_exit(128 + i32::from(byte)) }

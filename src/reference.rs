@@ -429,13 +429,13 @@ mod tests {
             );
             match b.measure {
                 Measure::Coverage => {
-                    assert!(0.0 <= b.whisker_low && b.whisker_high <= 1.0, "{what}")
+                    assert!(0.0 <= b.whisker_low && b.whisker_high <= 1.0, "{what}");
                 }
                 Measure::Reliability => assert!(0.0 <= b.whisker_low, "{what}"),
                 // Fitness is unbounded above (f = −5 log10 Penalty), but a mean of 20 would
                 // need a penalty of 1e-4 everywhere: beyond that the axis map is wrong.
                 Measure::Precision => {
-                    assert!(0.0 < b.whisker_low && b.whisker_high < 20.0, "{what}")
+                    assert!(0.0 < b.whisker_low && b.whisker_high < 20.0, "{what}");
                 }
                 Measure::Pareto | Measure::NormalisedPrecision | Measure::GlobalReliability => {
                     panic!("{what}: the figure has only the paper's three measures")

@@ -99,8 +99,8 @@ fn models_that_made_mujoco_abort_give_one_line_naming_the_file() {
 
 #[test]
 fn own_models_that_break_spec_section_1_are_refused_naming_the_check() {
-    let dir = tempfile::tempdir().unwrap();
     type Edit = Box<dyn Fn(&str) -> String>;
+    let dir = tempfile::tempdir().unwrap();
     let cases: Vec<(&str, Edit, &str)> = vec![
         (
             "upward",

@@ -406,7 +406,7 @@ fn a_same_size_change_is_found_by_resume_and_merge() {
         let at = match text.find("\"wall_s\": ") {
             // The last digit of the number.
             Some(i) => i + text[i..].find(',').unwrap() - 1,
-            None => bytes.iter().rposition(|b| b.is_ascii_digit()).unwrap(),
+            None => bytes.iter().rposition(u8::is_ascii_digit).unwrap(),
         };
         assert!(bytes[at].is_ascii_digit());
         bytes[at] = if bytes[at] == b'7' { b'3' } else { b'7' };

@@ -58,7 +58,7 @@ fn share(frame: &Frame, f: impl Fn([u8; 3]) -> bool) -> f64 {
         .chunks_exact(3)
         .filter(|p| f([p[0], p[1], p[2]]))
         .count();
-    n as f64 / (frame.width * frame.height) as f64
+    n as f64 / f64::from(frame.width * frame.height)
 }
 
 #[test]

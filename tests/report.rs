@@ -82,7 +82,7 @@ fn write_sweep(dir: &Path, grid: &Grid) {
                         let p_final = (if robot2 { 6.0 } else { 3.0 }) * (1.0 - 0.4 * s)
                             - 0.1 * f64::from(r - 5)
                             + 0.6 * noise.next();
-                        let cells = (r * r) as f64;
+                        let cells = f64::from(r * r);
                         let filled = (c_final * cells).round().max(1.0);
                         let c_final = filled / cells;
                         let (reliability, qd) = (p_final * c_final, p_final * filled);

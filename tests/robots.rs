@@ -181,7 +181,7 @@ fn a_fatal_mujoco_error_during_a_step_comes_back_as_an_error() {
             assert!(
                 message.to_lowercase().contains("stack") || message.contains("memory"),
                 "{message}"
-            )
+            );
         }
         other => panic!("expected a runtime error, got {other:?}"),
     }

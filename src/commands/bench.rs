@@ -37,13 +37,16 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
             super::eval::robot_arg(r)?;
             vec![r.clone()]
         }
-        None => ROBOT_NAMES.iter().map(|s| s.to_string()).collect(),
+        None => ROBOT_NAMES
+            .iter()
+            .map(std::string::ToString::to_string)
+            .collect(),
     };
     if !(args.seconds.is_finite() && args.seconds > 0.0) {
         anyhow::bail!("--seconds must be a positive number");
     }
     let threads = super::threads_flag(args.threads)?
-        .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
+        .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, std::num::NonZero::get));
     let options = BenchOptions {
         robots,
         seconds: args.seconds,

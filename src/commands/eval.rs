@@ -147,7 +147,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     }
     if let Some((w, path)) = trace {
         w.into_inner()
-            .map_err(|e| e.into_error())
+            .map_err(csv::IntoInnerError::into_error)
             .and_then(AtomicFile::commit)
             .with_context(|| format!("cannot write trace {}", path.display()))?;
     }

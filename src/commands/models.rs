@@ -32,7 +32,10 @@ pub struct Args {
 
 fn robots(args: &Args) -> anyhow::Result<Vec<Robot>> {
     let references: Vec<String> = if args.robots.is_empty() {
-        ROBOT_NAMES.iter().map(|s| s.to_string()).collect()
+        ROBOT_NAMES
+            .iter()
+            .map(std::string::ToString::to_string)
+            .collect()
     } else {
         args.robots.clone()
     };
@@ -81,7 +84,7 @@ pub fn check(dir: &Path, robots: &[Robot]) -> anyhow::Result<Vec<String>> {
             Ok(have) if have == want => {}
             Ok(_) => stale.push(path.display().to_string()),
             Err(e) if e.kind() == std::io::ErrorKind::NotFound => {
-                stale.push(format!("{} (missing)", path.display()))
+                stale.push(format!("{} (missing)", path.display()));
             }
             Err(e) => return Err(e).with_context(|| format!("cannot read {}", path.display())),
         }

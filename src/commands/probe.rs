@@ -72,7 +72,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     }
     let mutation: MutationOperator = args.mutation.parse()?;
     let (robot, model) = compile_robot(&args.robot)?;
-    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+    let cores = std::thread::available_parallelism().map_or(1, std::num::NonZero::get);
     let threads =
         super::threads_flag(args.threads)?.unwrap_or_else(|| cores.min(args.runs as usize));
     let options = ProbeOptions {

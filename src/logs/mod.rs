@@ -295,7 +295,7 @@ pub fn write_archive(dir: &Path, archive: &Archive, layout: &[Gene]) -> Result<(
         .from_writer(Vec::new());
     let header = ArchiveRow::FIXED_COLUMNS
         .iter()
-        .map(|s| s.to_string())
+        .map(std::string::ToString::to_string)
         .chain(layout.iter().map(|g| g.name.clone()));
     w.write_record(header).map_err(csv_err(&path))?;
     for (cell, e) in archive.elites() {
@@ -369,7 +369,7 @@ pub fn read_archive(dir: &Path) -> Result<(Vec<ArchiveRow>, Vec<String>), LogErr
         if !valid {
             return Err(invalid(format!(
                 "line {}: fitness {}, turn rate {}, forward speed {}: fitness must be a finite number ≥ 0 and the descriptors finite",
-                record.position().map_or(0, |p| p.line()),
+                record.position().map_or(0, csv::Position::line),
                 row.fitness,
                 row.turn_rate,
                 row.forward_speed
@@ -378,7 +378,7 @@ pub fn read_archive(dir: &Path) -> Result<(Vec<ArchiveRow>, Vec<String>), LogErr
         if row.genome.len() != genes.len() {
             return Err(invalid(format!(
                 "line {}: {} genes, the header names {}",
-                record.position().map_or(0, |p| p.line()),
+                record.position().map_or(0, csv::Position::line),
                 row.genome.len(),
                 genes.len()
             )));
@@ -503,7 +503,10 @@ pub fn row_error(
     headers: &csv::StringRecord,
     record: &csv::StringRecord,
 ) -> String {
-    let line = e.position().or(record.position()).map_or(0, |p| p.line());
+    let line = e
+        .position()
+        .or(record.position())
+        .map_or(0, csv::Position::line);
     match e.kind() {
         csv::ErrorKind::Deserialize { err, .. } => match err.field() {
             Some(i) => format!(
@@ -899,7 +902,10 @@ pub fn field_names<T: for<'de> Deserialize<'de>>() -> Vec<String> {
             fields: &'static [&'static str],
             _visitor: V,
         ) -> Result<V::Value, Self::Error> {
-            self.0 = fields.iter().map(|f| f.to_string()).collect();
+            self.0 = fields
+                .iter()
+                .map(std::string::ToString::to_string)
+                .collect();
             Err(de::Error::custom("names collected"))
         }
         serde::forward_to_deserialize_any! {

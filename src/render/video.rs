@@ -109,8 +109,7 @@ pub fn png_bytes(frame: &Frame) -> Result<Vec<u8>, png::EncodingError> {
 /// Writes one picture as PNG, atomically.
 pub fn write_png(path: &Path, frame: &Frame) -> Result<(), VideoError> {
     match OutputFormat::of(path)? {
-        OutputFormat::Png => {}
-        OutputFormat::PngFrames => {}
+        OutputFormat::Png | OutputFormat::PngFrames => {}
         _ => return Err(VideoError::NotAPicture(path.to_path_buf())),
     }
     let bytes = png_bytes(frame).map_err(|e| VideoError::Png {
@@ -360,7 +359,7 @@ fn spawn_ffmpeg(
         "yuv420p",
     ]
     .iter()
-    .map(|s| s.to_string())
+    .map(std::string::ToString::to_string)
     .collect();
     let codec: &[&str] = match format {
         // Realtime VP9: fast on two cores, and small for a floor, a grid and a robot.
@@ -390,7 +389,7 @@ fn spawn_ffmpeg(
         ],
         _ => unreachable!("only videos go through ffmpeg"),
     };
-    args.extend(codec.iter().map(|s| s.to_string()));
+    args.extend(codec.iter().map(std::string::ToString::to_string));
     let quality = settings.quality.unwrap_or(match format {
         OutputFormat::WebM => 36,
         _ => 23,

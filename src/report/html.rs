@@ -848,7 +848,7 @@ fn configuration_section(h: &mut String, data: &SweepData) {
             );
         }
         None => {
-            h.push_str("<p class=\"note\">No sweep configuration file in the sweep folder.</p>\n")
+            h.push_str("<p class=\"note\">No sweep configuration file in the sweep folder.</p>\n");
         }
     }
     // The settings every run depends on, from the first run's meta.json.

@@ -225,7 +225,7 @@ impl Egl {
         }
         let (mut major, mut minor) = (0, 0);
         // SAFETY: display came from EGL; major/minor are writable.
-        if unsafe { (api.initialize)(display, &mut major, &mut minor) } == 0 {
+        if unsafe { (api.initialize)(display, &raw mut major, &raw mut minor) } == 0 {
             return Err(api.error("EGL: eglInitialize failed"));
         }
         let fail = |api: &EglApi, what: &str| {
@@ -260,8 +260,9 @@ impl Egl {
         let mut config: EglConfig = ptr::null_mut();
         let mut n: EglInt = 0;
         // SAFETY: the attribute list ends with EGL_NONE; config has room for one config.
-        let ok =
-            unsafe { (api.choose_config)(display, attributes.as_ptr(), &mut config, 1, &mut n) };
+        let ok = unsafe {
+            (api.choose_config)(display, attributes.as_ptr(), &raw mut config, 1, &raw mut n)
+        };
         if ok == 0 || n < 1 {
             return Err(fail(
                 &api,
@@ -511,7 +512,7 @@ impl GlxThreadContext {
                 display,
                 (api.default_screen)(display),
                 attributes.as_ptr(),
-                &mut n,
+                &raw mut n,
             )
         };
         if configs.is_null() || n < 1 {

@@ -165,7 +165,7 @@ impl Model {
                 c_name.as_ptr(),
                 xml_ptr,
                 len,
-                &mut out,
+                &raw mut out,
                 err.as_mut_ptr(),
                 ERR_LEN as c_int,
             )
@@ -533,7 +533,7 @@ impl Simulation {
         let rc = unsafe {
             ffi::gm_make_data(
                 model.ptr.as_ptr(),
-                &mut out,
+                &raw mut out,
                 err.as_mut_ptr(),
                 ERR_LEN as c_int,
             )
@@ -584,7 +584,7 @@ impl Simulation {
     pub fn step(&mut self, n: u32) -> Result<(), SimError> {
         let n_c = c_int::try_from(n).unwrap_or(c_int::MAX);
         let mut done: c_int = 0;
-        let done_ptr: *mut c_int = &mut done;
+        let done_ptr: *mut c_int = &raw mut done;
         // SAFETY: model and data are valid and belong together (data was made from this
         // model); &mut self guarantees no other access to data during the call; done_ptr
         // points at a live local.
@@ -722,7 +722,7 @@ impl Simulation {
     pub fn clear_warnings(&mut self) {
         // SAFETY: exclusive access through &mut self; warning is a plain array in mjData.
         let d = unsafe { self.data.as_mut() };
-        for w in d.warning.iter_mut() {
+        for w in &mut d.warning {
             w.number = 0;
             w.lastinfo = 0;
         }

@@ -249,7 +249,7 @@ impl<'p> Renderer<'p> {
                 model,
                 sim.data.as_ptr(),
                 self.option.as_ref(),
-                &mut cam,
+                &raw mut cam,
                 self.scene.as_mut(),
                 e,
                 ERR_LEN as c_int,
@@ -309,7 +309,7 @@ impl<'p> Renderer<'p> {
                     pos.as_ptr(),
                     identity.as_ptr(),
                     rgba.as_ptr(),
-                )
+                );
             };
         };
         match *decor {
@@ -366,7 +366,7 @@ impl<'p> Renderer<'p> {
                         to_m[0],
                         to_m[1],
                         to_m[2],
-                    )
+                    );
                 };
             }
         }

@@ -60,7 +60,7 @@ pub fn pareto_delta<const K: usize>(a: &[[f64; K]], b: &[[f64; K]]) -> f64 {
     }
     let wins: i64 = a
         .iter()
-        .map(|x| b.iter().map(|y| pareto_sign(x, y) as i64).sum::<i64>())
+        .map(|x| b.iter().map(|y| i64::from(pareto_sign(x, y))).sum::<i64>())
         .sum();
     wins as f64 / (a.len() as f64 * b.len() as f64)
 }

@@ -108,23 +108,6 @@ impl PartialOrder {
         if transitive {
             let covers =
                 |c: usize, d: usize| above(c, d) && !(0..k).any(|e| above(c, e) && above(e, d));
-            fn extend(
-                path: &mut Vec<usize>,
-                k: usize,
-                covers: &dyn Fn(usize, usize) -> bool,
-                out: &mut Vec<Vec<usize>>,
-            ) {
-                let last = *path.last().expect("paths start non-empty");
-                let below: Vec<usize> = (0..k).filter(|&d| covers(last, d)).collect();
-                if below.is_empty() {
-                    out.push(path.clone());
-                }
-                for d in below {
-                    path.push(d);
-                    extend(path, k, covers, out);
-                    path.pop();
-                }
-            }
             for top in (0..k).filter(|&c| related(c) && !(0..k).any(|d| above(d, c))) {
                 extend(&mut vec![top], k, &covers, &mut chains);
             }
@@ -168,6 +151,26 @@ impl PartialOrder {
             .map(|chain| chain.iter().map(group).collect::<Vec<_>>().join(succ))
             .collect::<Vec<_>>()
             .join("; ")
+    }
+}
+
+/// Every maximal path down the cover relation `covers` from `path`'s last class, into
+/// `out`.
+fn extend(
+    path: &mut Vec<usize>,
+    k: usize,
+    covers: &dyn Fn(usize, usize) -> bool,
+    out: &mut Vec<Vec<usize>>,
+) {
+    let last = *path.last().expect("paths start non-empty");
+    let below: Vec<usize> = (0..k).filter(|&d| covers(last, d)).collect();
+    if below.is_empty() {
+        out.push(path.clone());
+    }
+    for d in below {
+        path.push(d);
+        extend(path, k, covers, out);
+        path.pop();
     }
 }
 

@@ -171,7 +171,9 @@ impl Claims {
             .name("gaitmap-heartbeat".into())
             .spawn(move || {
                 while let Err(RecvTimeoutError::Timeout) = stopped.recv_timeout(interval) {
-                    let mut held = beating.lock().unwrap_or_else(|e| e.into_inner());
+                    let mut held = beating
+                        .lock()
+                        .unwrap_or_else(std::sync::PoisonError::into_inner);
                     for (dir, claim) in held.iter_mut() {
                         if claim.trouble.is_none() {
                             claim.trouble = renew_one(dir, &mut claim.holder, renew).err();
@@ -269,7 +271,10 @@ impl Claims {
     /// unchanged for the stale interval (by this process's clock). Records a first
     /// sighting, and forgets claims that changed or are no longer from the future.
     fn unchanged_from_the_future(&self, dir: &Path, holder: &Holder) -> bool {
-        let mut sightings = self.sightings.lock().unwrap_or_else(|e| e.into_inner());
+        let mut sightings = self
+            .sightings
+            .lock()
+            .unwrap_or_else(std::sync::PoisonError::into_inner);
         if !holder.is_from_the_future(unix_time_s()) {
             sightings.remove(dir);
             return false;
@@ -285,7 +290,9 @@ impl Claims {
     }
 
     fn lock(&self) -> std::sync::MutexGuard<'_, BTreeMap<PathBuf, Held>> {
-        self.held.lock().unwrap_or_else(|e| e.into_inner())
+        self.held
+            .lock()
+            .unwrap_or_else(std::sync::PoisonError::into_inner)
     }
 }
 

@@ -102,7 +102,7 @@ mod tests {
     fn reference_seed(master: u64, identity: &str) -> u64 {
         let mut h = 14_695_981_039_346_656_037u64;
         for b in identity.bytes() {
-            h = (h ^ b as u64).wrapping_mul(1_099_511_628_211);
+            h = (h ^ u64::from(b)).wrapping_mul(1_099_511_628_211);
         }
         let mix = |x: u64| {
             let mut z = x.wrapping_add(11_400_714_819_323_198_485);

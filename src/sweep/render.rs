@@ -9,6 +9,9 @@ use super::{SweepError, SweepReport, plan, run_dir};
 use crate::config::Config;
 use crate::logs::{self, Completion, Done};
 
+/// How a summary line reads one parameter of a run.
+type Key = fn(&Done) -> String;
+
 /// The summary printed at the end of a sweep: mean final measures per parameter value and
 /// the partial orders the analysis found.
 pub fn render_summary(report: &SweepReport, out: &Path) -> String {
@@ -23,7 +26,6 @@ pub fn render_summary(report: &SweepReport, out: &Path) -> String {
         report.wall_s,
         out.join(logs::SUMMARY_FILE).display()
     );
-    type Key = fn(&Done) -> String;
     let parameters: [(&str, Key); 4] = [
         ("robot", |d| d.run.robot.clone()),
         ("resolution", |d| d.run.resolution.to_string()),
@@ -103,7 +105,7 @@ pub fn render_dry_run(config: &Config, out: &Path) -> Result<String, SweepError>
         .iter()
         .map(|r| format!("{r} {:.0}", steps_per_s(r)))
         .collect();
-    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+    let cores = std::thread::available_parallelism().map_or(1, std::num::NonZero::get);
     let _ = writeln!(
         s,
         "\n{} runs ({} finished) × {} evaluations = {} evaluations, {} physics steps;\n\

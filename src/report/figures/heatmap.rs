@@ -117,7 +117,10 @@ impl Plot for ArchiveHeatMap {
             .draw()?;
         let n = 120;
         bar.draw_series((0..n).map(|k| {
-            let (a, b) = (top * k as f64 / n as f64, top * (k + 1) as f64 / n as f64);
+            let (a, b) = (
+                top * f64::from(k) / f64::from(n),
+                top * f64::from(k + 1) / f64::from(n),
+            );
             Rectangle::new(
                 [(0.25, a), (1.0, b)],
                 plot::viridis((a + b) / 2.0 / top).filled(),

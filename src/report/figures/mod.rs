@@ -586,7 +586,7 @@ mod tests {
     fn values_are_in_table_order() {
         let mut v: Vec<String> = ["0.8", "0.05", "some-soft", "0.4", "all-hard", "0.10"]
             .iter()
-            .map(|s| s.to_string())
+            .map(std::string::ToString::to_string)
             .collect();
         crate::stats::sort_values(&mut v);
         assert_eq!(v, ["0.05", "0.10", "0.4", "0.8", "all-hard", "some-soft"]);
