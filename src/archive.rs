@@ -44,7 +44,7 @@ impl Grid {
     }
 
     /// (turn index, forward index) of a flat cell index.
-    pub fn coordinates(&self, cell: usize) -> (usize, usize) {
+    pub(crate) fn coordinates(&self, cell: usize) -> (usize, usize) {
         (cell / self.resolution, cell % self.resolution)
     }
 }
@@ -124,7 +124,7 @@ impl Archive {
     }
 
     /// The `index`-th filled cell in index order (for picking an elite uniformly).
-    pub fn nth_elite(&self, index: usize) -> Option<&Elite> {
+    pub(crate) fn nth_elite(&self, index: usize) -> Option<&Elite> {
         self.elites().nth(index).map(|(_, e)| e)
     }
 

@@ -7,7 +7,7 @@ use serde::Serialize;
 
 /// One sample of the body reference point.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
-pub struct Sample {
+pub(crate) struct Sample {
     pub x_m: f64,
     pub y_m: f64,
     /// Heading ψ (yaw of the torso, ZYX), unwrapped across the evaluation's samples.
@@ -165,7 +165,7 @@ fn curvature(samples: &[Sample], cfg: &BehaviourConfig) -> (f64, f64, f64) {
 }
 
 /// Descriptors and fitness of one evaluation from its samples x_0 … x_N (N ≥ 2).
-pub fn describe(samples: &[Sample], cfg: &BehaviourConfig) -> Behaviour {
+pub(crate) fn describe(samples: &[Sample], cfg: &BehaviourConfig) -> Behaviour {
     assert!(
         samples.len() >= 3,
         "an evaluation has at least three samples"
@@ -195,7 +195,7 @@ pub fn describe(samples: &[Sample], cfg: &BehaviourConfig) -> Behaviour {
 }
 
 /// Unwraps a heading sequence so that consecutive values differ by less than π.
-pub fn unwrap_angle(previous: f64, current: f64) -> f64 {
+pub(crate) fn unwrap_angle(previous: f64, current: f64) -> f64 {
     let tau = std::f64::consts::TAU;
     let mut d = (current - previous) % tau;
     if d > std::f64::consts::PI {

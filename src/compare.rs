@@ -18,18 +18,18 @@ use crate::stats::order::Notation;
 use crate::stats::{self, Analysis, Measure, Parameter, RunSummary, StatsError};
 
 /// The sub-tables of Table III, in the paper's order.
-pub const TABLE_PARAMETERS: [Parameter; 3] = [
+pub(crate) const TABLE_PARAMETERS: [Parameter; 3] = [
     Parameter::Resolution,
     Parameter::Selection,
     Parameter::Sigma,
 ];
 
 /// The measures of the box-plot figure.
-pub const BOX_MEASURES: [Measure; 3] =
+pub(crate) const BOX_MEASURES: [Measure; 3] =
     [Measure::Coverage, Measure::Reliability, Measure::Precision];
 
 /// The robot whose box plots the paper shows.
-pub const BOX_ROBOT: &str = "robot3";
+pub(crate) const BOX_ROBOT: &str = "robot3";
 
 /// How big a sweep is, against the paper's.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -124,7 +124,7 @@ pub struct PaperComparison {
 impl PaperComparison {
     /// `k/30 robot3 boxes: our median inside the paper's q1–q3` (the calibration's
     /// measure; boxes without our runs are named).
-    pub fn boxes_line(&self) -> String {
+    pub(crate) fn boxes_line(&self) -> String {
         let inside = self
             .medians
             .iter()
@@ -142,7 +142,7 @@ impl PaperComparison {
     }
 
     /// `k/n cells agree in sign and significance (of the paper's m)`.
-    pub fn summary_line(&self) -> String {
+    pub(crate) fn summary_line(&self) -> String {
         let mut s = format!(
             "{}/{} cells agree in sign and significance",
             self.agreeing, self.compared
@@ -171,7 +171,7 @@ fn distinct(rows: &[SummaryRow], f: impl Fn(&SummaryRow) -> String) -> Vec<Strin
 }
 
 /// The size of the sweep whose summary rows are `rows`.
-pub fn sweep_size(rows: &[SummaryRow]) -> SweepSize {
+pub(crate) fn sweep_size(rows: &[SummaryRow]) -> SweepSize {
     let mut combos: BTreeMap<(String, String, u32, String), usize> = BTreeMap::new();
     for r in rows {
         *combos
@@ -403,7 +403,10 @@ pub fn compare(
 
 /// [`compare`] on a sweep folder: its summary.csv and its effect sizes (effects.csv when
 /// current, else computed in memory).
-pub fn compare_dir(dir: &Path, reference: &Reference) -> Result<PaperComparison, StatsError> {
+pub(crate) fn compare_dir(
+    dir: &Path,
+    reference: &Reference,
+) -> Result<PaperComparison, StatsError> {
     let path = dir.join(logs::SUMMARY_FILE);
     let rows = logs::read_summary(&path)?;
     let runs = stats::from_rows(&rows, &path)?;
@@ -428,7 +431,7 @@ fn yes(b: bool) -> &'static str {
 }
 
 /// The comparison as text for a terminal (or a Markdown file).
-pub fn render_text(c: &PaperComparison) -> String {
+pub(crate) fn render_text(c: &PaperComparison) -> String {
     let mut s = String::new();
     let size = &c.size;
     let _ = writeln!(

@@ -17,24 +17,24 @@ use crate::mutation::MutationOperator;
 
 /// The largest evaluation budget of a run: 500 × the paper's 20 000, about a core-day of
 /// robot2 (10⁷ × 640 steps at ~74 000 steps/s). Anything larger cannot be meant.
-pub const MAX_EVALUATIONS: u64 = 10_000_000;
+pub(crate) const MAX_EVALUATIONS: u64 = 10_000_000;
 /// The finest map: 1 000 × 1 000 cells (the archive holds r² cells).
-pub const MAX_RESOLUTION: u32 = 1_000;
+pub(crate) const MAX_RESOLUTION: u32 = 1_000;
 /// The finest map of a sweep, whose report draws every final map: 100 × 100 cells (the
 /// paper's finest is 9 × 9; at 1 000 one heat map was a 172 MB SVG). `gaitmap probe`'s
 /// fine grid may go to [`MAX_RESOLUTION`].
-pub const MAX_SWEEP_RESOLUTION: u32 = 100;
+pub(crate) const MAX_SWEEP_RESOLUTION: u32 = 100;
 /// The range of a mutation's σ (the genes v0, v1 span [−1, 1]; the paper's largest σ is
 /// 0.8): beyond it a sweep makes noise, or folder names hundreds of digits long.
-pub const SIGMA_RANGE: (f64, f64) = (1e-4, 10.0);
+pub(crate) const SIGMA_RANGE: (f64, f64) = (1e-4, 10.0);
 /// Runs per combination of a sweep.
-pub const MAX_RUNS: u32 = 10_000;
+pub(crate) const MAX_RUNS: u32 = 10_000;
 /// Bootstrap resamples of an analysis.
-pub const MAX_RESAMPLES: usize = 10_000_000;
+pub(crate) const MAX_RESAMPLES: usize = 10_000_000;
 /// Periods of one evaluation (pre-evaluation and sampled), and the period's length, s:
 /// an evaluation keeps its samples in memory.
-pub const MAX_PERIODS: u32 = 1_000;
-pub const MAX_PERIOD_S: f64 = 60.0;
+pub(crate) const MAX_PERIODS: u32 = 1_000;
+pub(crate) const MAX_PERIOD_S: f64 = 60.0;
 
 /// Bad configuration: named, one line, before any work starts.
 #[derive(Debug, thiserror::Error)]
@@ -162,7 +162,7 @@ pub struct RunSettings {
 }
 
 impl RunSettings {
-    pub fn validate(&self) -> Result<(), ConfigError> {
+    pub(crate) fn validate(&self) -> Result<(), ConfigError> {
         let m = &self.map_elites;
         for (name, [lo, hi]) in [
             ("turn_rate_extent", m.turn_rate_extent),
@@ -261,7 +261,7 @@ impl RunSettings {
     /// Refuses a budget that ends before the initial population does, unless
     /// `allow_short_budget`: then every genome is an initial one and σ and the operator
     /// change nothing (a test or a timing may mean it; an experiment does not).
-    pub fn check_budget(&self, allow_short_budget: bool) -> Result<(), ConfigError> {
+    pub(crate) fn check_budget(&self, allow_short_budget: bool) -> Result<(), ConfigError> {
         let m = &self.map_elites;
         if m.evaluations < m.initial_population && !allow_short_budget {
             return Err(ConfigError::Invalid(format!(
@@ -276,7 +276,7 @@ impl RunSettings {
 }
 
 /// An evaluation budget a run could use: at most [`MAX_EVALUATIONS`].
-pub fn check_evaluations(evaluations: u64) -> Result<(), ConfigError> {
+pub(crate) fn check_evaluations(evaluations: u64) -> Result<(), ConfigError> {
     if evaluations > MAX_EVALUATIONS {
         return Err(ConfigError::Invalid(format!(
             "map_elites.evaluations (--evaluations) must be at most {MAX_EVALUATIONS} \
@@ -331,7 +331,7 @@ impl Default for SweepConfig {
 }
 
 impl SweepConfig {
-    pub fn validate(&self) -> Result<(), ConfigError> {
+    pub(crate) fn validate(&self) -> Result<(), ConfigError> {
         let mut names = std::collections::BTreeMap::new();
         for r in &self.robots {
             let robot = check_robot(r)?;
@@ -439,7 +439,7 @@ impl Config {
         }
     }
 
-    pub fn validate(&self) -> Result<(), ConfigError> {
+    pub(crate) fn validate(&self) -> Result<(), ConfigError> {
         self.run_settings().validate()?;
         self.sweep.validate()
     }
@@ -451,11 +451,11 @@ impl Config {
 
 /// A built-in robot's name, or the path of a robot description that reads and checks
 /// ([`crate::morphology::load`]).
-pub fn check_robot(reference: &str) -> Result<crate::morphology::Robot, ConfigError> {
+pub(crate) fn check_robot(reference: &str) -> Result<crate::morphology::Robot, ConfigError> {
     Ok(crate::morphology::load(reference)?)
 }
 
-pub fn check_sigma(sigma: f64) -> Result<(), ConfigError> {
+pub(crate) fn check_sigma(sigma: f64) -> Result<(), ConfigError> {
     if (SIGMA_RANGE.0..=SIGMA_RANGE.1).contains(&sigma) {
         Ok(())
     } else {
@@ -480,7 +480,7 @@ fn check_unique<T>(
     Ok(())
 }
 
-pub fn check_resolution(r: u32) -> Result<(), ConfigError> {
+pub(crate) fn check_resolution(r: u32) -> Result<(), ConfigError> {
     if (1..=MAX_RESOLUTION).contains(&r) {
         Ok(())
     } else {

@@ -9,7 +9,7 @@ use crate::morphology::{ControlUnit, Robot};
 use crate::sim::{Model, SimError};
 
 /// Smallest duty cycle; D is kept in [ε, 1 − ε] so the waveform never divides by zero.
-pub const DUTY_EPSILON: f64 = 1e-3;
+pub(crate) const DUTY_EPSILON: f64 = 1e-3;
 
 /// What a gene means, which decides how mutation treats it (SPEC §5: v0/v1 are bounded,
 /// phases and d are not).
@@ -90,7 +90,7 @@ pub fn neutral_genome(robot: &Robot) -> Vec<f64> {
 /// The triangle wrap of SPEC §2 mapping an unbounded d onto D ∈ [0, 1] without jumps:
 /// D = d − ⌊d⌋ when ⌊d⌋ is even, ⌈d⌉ − d otherwise. (⌊d⌋ + 1 stands for ⌈d⌉ so that the
 /// odd integers themselves map to 1, their limit from both sides, not to 0.)
-pub fn wrap_duty(d: f64) -> f64 {
+pub(crate) fn wrap_duty(d: f64) -> f64 {
     let fl = d.floor();
     if (fl as i64).rem_euclid(2) == 0 {
         d - fl
@@ -101,7 +101,7 @@ pub fn wrap_duty(d: f64) -> f64 {
 
 /// Set point in [−1, 1] units at phase position τ ∈ [0, 1) (SPEC §2): rising from v0 to v1
 /// over the duty cycle D, falling back over the rest.
-pub fn waveform(tau: f64, duty: f64, v0: f64, v1: f64) -> f64 {
+pub(crate) fn waveform(tau: f64, duty: f64, v0: f64, v1: f64) -> f64 {
     if tau < duty {
         v0 + (v1 - v0) * tau / duty
     } else {
@@ -121,7 +121,7 @@ struct JointWave {
 /// How a robot's genome reaches its actuators: actuator index and half-range of every
 /// joint of every unit. Built once per model.
 #[derive(Debug, Clone)]
-pub struct Controller {
+pub(crate) struct Controller {
     /// Per unit: the actuators it drives, left first for pairs.
     units: Vec<Vec<(usize, f64)>>,
     gene_names: Vec<String>,
@@ -214,14 +214,14 @@ impl Controller {
 
 /// A decoded genome: everything needed to compute set points at any time.
 #[derive(Debug, Clone)]
-pub struct Gait {
+pub(crate) struct Gait {
     waves: Vec<JointWave>,
     period_s: f64,
 }
 
 impl Gait {
     /// Writes every joint's set point (radians) at time `t_s` since the gait started.
-    pub fn set_points(&self, t_s: f64, ctrl: &mut [f64]) {
+    pub(crate) fn set_points(&self, t_s: f64, ctrl: &mut [f64]) {
         let cycles = t_s / self.period_s;
         for w in &self.waves {
             let x = cycles - w.phase;

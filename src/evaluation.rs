@@ -50,7 +50,7 @@ impl EvaluationConfig {
     }
 
     /// Physics steps of one evaluation at time step `dt`.
-    pub fn steps_per_evaluation(&self, dt_s: f64) -> Result<u64, EvalError> {
+    pub(crate) fn steps_per_evaluation(&self, dt_s: f64) -> Result<u64, EvalError> {
         let (period, _) = self.step_counts(dt_s)?;
         Ok(u64::from(period) * u64::from(self.pre_evaluation_periods + self.evaluation_periods))
     }
@@ -141,7 +141,7 @@ fn orientation(q: [f64; 4]) -> UnitQuaternion<f64> {
 }
 
 /// ZYX Euler angles (yaw, pitch, roll) of a unit quaternion (w, x, y, z).
-pub fn euler_zyx(q: [f64; 4]) -> (f64, f64, f64) {
+pub(crate) fn euler_zyx(q: [f64; 4]) -> (f64, f64, f64) {
     let (roll, pitch, yaw) = orientation(q).euler_angles();
     (yaw, pitch, roll)
 }
@@ -229,7 +229,7 @@ impl Evaluator {
         Ok(())
     }
 
-    pub fn simulation(&self) -> &Simulation {
+    pub(crate) fn simulation(&self) -> &Simulation {
         &self.sim
     }
 
@@ -265,7 +265,7 @@ impl Evaluator {
     /// step, with the number of steps of this evaluation done so far (1 ..= steps of an
     /// evaluation). The observer only reads, so the evaluation is the same bit for bit;
     /// this is how a gait is filmed exactly as it was evaluated.
-    pub fn evaluate_observed(
+    pub(crate) fn evaluate_observed(
         &mut self,
         genome: &[f64],
         mut observer: impl FnMut(&Simulation, u32),

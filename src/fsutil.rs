@@ -10,7 +10,10 @@ use std::path::{Path, PathBuf};
 /// an I/O error of kind `InvalidData` that says why. What it reads must be text in lines
 /// of at most [`MAX_LINE_BYTES`] ([`TextReader`]), so a reader's memory stays bounded
 /// whatever the file holds.
-pub fn open_bounded(path: &Path, max_bytes: u64) -> std::io::Result<TextReader<std::fs::File>> {
+pub(crate) fn open_bounded(
+    path: &Path,
+    max_bytes: u64,
+) -> std::io::Result<TextReader<std::fs::File>> {
     // Before opening: opening a named pipe would wait for a writer.
     let meta = std::fs::metadata(path)?;
     let refuse = |why: String| Err(std::io::Error::new(std::io::ErrorKind::InvalidData, why));
@@ -28,12 +31,12 @@ pub fn open_bounded(path: &Path, max_bytes: u64) -> std::io::Result<TextReader<s
 
 /// The longest line any file gaitmap writes can have, with room to spare (an archive row
 /// of a 38-gene robot is about 1 KB).
-pub const MAX_LINE_BYTES: usize = 64 << 10;
+pub(crate) const MAX_LINE_BYTES: usize = 64 << 10;
 
 /// A reader of text files: fails with `InvalidData` at a NUL byte (not a text file) or a
 /// line longer than [`MAX_LINE_BYTES`], instead of handing a CSV parser one record of
 /// gigabytes to hold.
-pub struct TextReader<R> {
+pub(crate) struct TextReader<R> {
     inner: R,
     /// Bytes read so far, and the length of the line being read.
     offset: u64,
@@ -80,12 +83,12 @@ impl<R: std::io::Read> std::io::Read for TextReader<R> {
 }
 
 /// What every temporary file's name has after the target's: `.NAME.tmp-HOST-PID`.
-pub const TEMPORARY_MARK: &str = ".tmp-";
+pub(crate) const TEMPORARY_MARK: &str = ".tmp-";
 
 /// The temporary name of `path` for this process. Host and pid in the name: shards on
 /// several nodes may write the same file of a shared sweep folder at once, and each must
 /// rename only its own temporary file.
-pub fn temporary_name(path: &Path) -> PathBuf {
+pub(crate) fn temporary_name(path: &Path) -> PathBuf {
     let file_name = path
         .file_name()
         .map_or_else(Default::default, std::ffi::OsStr::to_os_string);
@@ -102,7 +105,7 @@ pub fn temporary_name(path: &Path) -> PathBuf {
 /// A file written as a stream under its temporary name and renamed over `path` by
 /// [`AtomicFile::commit`]; dropped uncommitted, the temporary file is removed. For
 /// outputs too large to hold in memory (a trace of many evaluations).
-pub struct AtomicFile {
+pub(crate) struct AtomicFile {
     writer: Option<BufWriter<std::fs::File>>,
     tmp: PathBuf,
     path: PathBuf,
@@ -124,7 +127,7 @@ impl AtomicFile {
     }
 
     /// Flushes, syncs and renames the file to its name.
-    pub fn commit(mut self) -> std::io::Result<()> {
+    pub(crate) fn commit(mut self) -> std::io::Result<()> {
         let writer = self.writer.take().expect("committed once");
         let file = writer
             .into_inner()
@@ -156,7 +159,7 @@ impl Drop for AtomicFile {
 /// Writes `path` through a temporary file in the same folder, synced, then renamed over
 /// the target, so a reader (or a resumed sweep) sees either the old file or the whole new
 /// one. The temporary file is removed when anything fails.
-pub fn write_atomically(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
+pub(crate) fn write_atomically(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
     let tmp = temporary_name(path);
     let result = (|| {
         let (mut file, _interrupt) =
@@ -177,7 +180,7 @@ pub fn write_atomically(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
 /// alike, where `O_EXCL` and `flock` may not reach across nodes). File systems without
 /// hard links get an exclusive create instead. Of several creators exactly one succeeds;
 /// the others get `AlreadyExists`.
-pub fn create_new_atomically(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
+pub(crate) fn create_new_atomically(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
     use std::sync::atomic::{AtomicU64, Ordering};
     // Unique among this process's threads too; the suffix after the pid keeps it a
     // temporary name that [`remove_stale_temporaries`] recognises.
@@ -214,7 +217,7 @@ pub fn create_new_atomically(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
 
 /// The host and pid in a temporary file's name (see [`temporary_name`]; a suffix after
 /// the pid, as a video's `.webm`, is allowed), or `None` for any other name.
-pub fn temporary_owner(name: &str) -> Option<(&str, u32)> {
+pub(crate) fn temporary_owner(name: &str) -> Option<(&str, u32)> {
     let rest = name.strip_prefix('.')?;
     let (_, owner) = rest.rsplit_once(TEMPORARY_MARK)?;
     let (host, pid) = owner.rsplit_once('-')?;
@@ -226,7 +229,7 @@ pub fn temporary_owner(name: &str) -> Option<(&str, u32)> {
 /// Removes the temporary files in `dir` (not below it) that a process of this host left
 /// when it was killed: those whose pid no longer exists. Another host's, or a live
 /// process's, are left alone. Returns how many were removed; a missing folder is none.
-pub fn remove_stale_temporaries(dir: &Path) -> usize {
+pub(crate) fn remove_stale_temporaries(dir: &Path) -> usize {
     let Ok(entries) = std::fs::read_dir(dir) else {
         return 0;
     };

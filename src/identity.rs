@@ -53,7 +53,7 @@ impl RunSpec {
     }
 
     /// The robot is checked where it is loaded ([`crate::morphology::load`]).
-    pub fn validate(&self) -> Result<(), ConfigError> {
+    pub(crate) fn validate(&self) -> Result<(), ConfigError> {
         check_resolution(self.resolution)?;
         check_sigma(self.sigma)
     }
@@ -118,7 +118,7 @@ pub struct RunOutcome {
 }
 
 /// SplitMix64's finaliser: a bijective mix of 64 bits.
-pub fn splitmix64(mut z: u64) -> u64 {
+pub(crate) fn splitmix64(mut z: u64) -> u64 {
     z = z.wrapping_add(0x9E37_79B9_7F4A_7C15);
     z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
     z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
@@ -126,7 +126,7 @@ pub fn splitmix64(mut z: u64) -> u64 {
 }
 
 /// 64-bit FNV-1a of `bytes`.
-pub fn fnv1a64(bytes: &[u8]) -> u64 {
+pub(crate) fn fnv1a64(bytes: &[u8]) -> u64 {
     let mut h: u64 = 0xCBF2_9CE4_8422_2325;
     for &b in bytes {
         h ^= u64::from(b);

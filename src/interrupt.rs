@@ -31,7 +31,7 @@ fn undo_list() -> MutexGuard<'static, BTreeMap<u64, Undo>> {
 /// A registered undo; dropping it unregisters it (the thing is gone or no longer this
 /// process's to remove).
 #[must_use = "dropping the registration unregisters it at once"]
-pub struct Registered(u64);
+pub(crate) struct Registered(u64);
 
 impl Drop for Registered {
     fn drop(&mut self) {
@@ -42,7 +42,7 @@ impl Drop for Registered {
 /// Runs `make` (which creates something) and, if it succeeds, registers `undo` for it,
 /// both under the registry's lock: an interruption either comes before `make` (nothing
 /// made) or after the registration (undone).
-pub fn guard<T, E>(
+pub(crate) fn guard<T, E>(
     make: impl FnOnce() -> Result<T, E>,
     undo: impl FnOnce() + Send + 'static,
 ) -> Result<(T, Registered), E> {
@@ -55,14 +55,14 @@ pub fn guard<T, E>(
 
 /// Registers `undo` for something about to be made whose undo can tell whether it was
 /// made (and is still this process's): for what [`guard`] cannot make under its lock.
-pub fn register(undo: impl FnOnce() + Send + 'static) -> Registered {
+pub(crate) fn register(undo: impl FnOnce() + Send + 'static) -> Registered {
     let id = NEXT.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
     undo_list().insert(id, Box::new(undo));
     Registered(id)
 }
 
 /// [`guard`] for a file that `make` creates at `path`: removed on an interruption.
-pub fn guard_file<T, E>(
+pub(crate) fn guard_file<T, E>(
     path: &std::path::Path,
     make: impl FnOnce() -> Result<T, E>,
 ) -> Result<(T, Registered), E> {
@@ -73,7 +73,7 @@ pub fn guard_file<T, E>(
 }
 
 /// Sets the line printed when this process is interrupted (the last call wins).
-pub fn say_on_interrupt(message: &str) {
+pub(crate) fn say_on_interrupt(message: &str) {
     *MESSAGE
         .lock()
         .unwrap_or_else(std::sync::PoisonError::into_inner) = message.to_string();

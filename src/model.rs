@@ -41,13 +41,13 @@ pub enum ModelError {
 }
 
 /// Gravity's magnitude, m/s²: within an order of magnitude of the Earth's.
-pub const GRAVITY_RANGE: (f64, f64) = (1.0, 100.0);
+pub(crate) const GRAVITY_RANGE: (f64, f64) = (1.0, 100.0);
 /// How long the neutral gait must hold the robot up (SPEC §1), s.
-pub const STAND_S: f64 = 10.0;
+pub(crate) const STAND_S: f64 = 10.0;
 /// Standing: the torso's up axis at most this far from vertical after [`STAND_S`], degrees.
-pub const STAND_TILT_DEG: f64 = 30.0;
+pub(crate) const STAND_TILT_DEG: f64 = 30.0;
 /// Standing: the torso moves less than this in the last second, m (it has settled).
-pub const STAND_SETTLED_M: f64 = 0.01;
+pub(crate) const STAND_SETTLED_M: f64 = 0.01;
 
 /// Compiles `robot` and checks the model against its genome layout and torso.
 pub fn compile(robot: &Robot) -> Result<Arc<Model>, ModelError> {
@@ -164,7 +164,7 @@ fn file_of(robot: &Robot) -> String {
 /// values, gravity along −z, a plausible time step, a floor under the torso the robot can
 /// touch, and a 10 s stand on the neutral gait. Runs after [`check`] (which found the
 /// torso).
-pub fn check_physics(robot: &Robot, model: &Arc<Model>) -> Result<(), ModelError> {
+pub(crate) fn check_physics(robot: &Robot, model: &Arc<Model>) -> Result<(), ModelError> {
     let fail = |check: &'static str, message: String| ModelError::Physics {
         file: file_of(robot),
         check,

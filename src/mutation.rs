@@ -59,7 +59,7 @@ pub enum MutationOperator {
 }
 
 impl MutationOperator {
-    pub const ALL: [MutationOperator; 4] = [
+    pub(crate) const ALL: [MutationOperator; 4] = [
         MutationOperator::AllHard,
         MutationOperator::AllSoft,
         MutationOperator::SomeHard,
@@ -141,13 +141,13 @@ impl<'de> Deserialize<'de> for MutationOperator {
 }
 
 /// Clamps into [−1, 1].
-pub fn clamp_unit(x: f64) -> f64 {
+pub(crate) fn clamp_unit(x: f64) -> f64 {
     x.clamp(-1.0, 1.0)
 }
 
 /// Reflects into [−1, 1] as often as needed (a triangle wave of period 4): 1.3 → 0.7,
 /// −2.5 → 0.5, 3.2 → −1.2 → −0.8.
-pub fn reflect_unit(x: f64) -> f64 {
+pub(crate) fn reflect_unit(x: f64) -> f64 {
     if (-1.0..=1.0).contains(&x) {
         // Inside already: untouched (the fold below would round the last bit).
         return x;
@@ -193,7 +193,7 @@ impl Mutator {
 
     /// Writes a mutated copy of `parent` into `child` (resized, no allocation once it has
     /// the capacity). The random draws are made in gene order, so a seed fixes the child.
-    pub fn mutate<R: Rng + ?Sized>(
+    pub(crate) fn mutate<R: Rng + ?Sized>(
         &self,
         parent: &[f64],
         child: &mut Vec<f64>,

@@ -38,7 +38,7 @@ pub fn host_name() -> String {
 }
 
 /// RFC 3339 UTC time, e.g. `2024-05-01T12:00:00Z` (no date library needed).
-pub fn rfc3339(t: SystemTime) -> String {
+pub(crate) fn rfc3339(t: SystemTime) -> String {
     let secs = t
         .duration_since(SystemTime::UNIX_EPOCH)
         .map_or(0, |d| d.as_secs()) as i64;
@@ -63,7 +63,7 @@ pub fn rfc3339(t: SystemTime) -> String {
 
 /// Whether process `pid` exists on this machine (signal 0 probes without sending
 /// anything; a process of another user answers EPERM and counts as alive).
-pub fn process_alive(pid: u32) -> bool {
+pub(crate) fn process_alive(pid: u32) -> bool {
     let Ok(pid) = libc::pid_t::try_from(pid) else {
         return false;
     };
@@ -88,7 +88,7 @@ pub fn peak_rss_kib() -> Option<u64> {
 }
 
 /// The process's current resident set size (VmRSS), KiB, on Linux.
-pub fn rss_kib() -> Option<u64> {
+pub(crate) fn rss_kib() -> Option<u64> {
     proc_status_kib("VmRSS:")
 }
 

@@ -165,13 +165,13 @@ pub fn paper() -> Reference {
 }
 
 impl Reference {
-    pub fn table3_cells(&self, parameter: Parameter) -> impl Iterator<Item = &TableCell> {
+    pub(crate) fn table3_cells(&self, parameter: Parameter) -> impl Iterator<Item = &TableCell> {
         self.table3.iter().filter(move |c| c.parameter == parameter)
     }
 
     /// The values compared in `parameter`'s sub-table, in its order: the first column,
     /// then the rows (the table is a lower triangle).
-    pub fn table3_values(&self, parameter: Parameter) -> Vec<&str> {
+    pub(crate) fn table3_values(&self, parameter: Parameter) -> Vec<&str> {
         let mut values: Vec<&str> = Vec::new();
         for cell in self.table3_cells(parameter) {
             for v in [cell.b.as_str(), cell.a.as_str()] {

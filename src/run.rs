@@ -158,7 +158,7 @@ pub fn map_elites(
 /// through a temporary name. `on_step` sees every evaluation after it is logged (progress
 /// bars, benchmarks, a sweep's check that it still owns the folder); an error from it
 /// ends the run before anything more is written. Returns the completion marker.
-pub fn run_in_dir(
+pub(crate) fn run_in_dir(
     spec: &RunSpec,
     settings: &RunSettings,
     robot: &Robot,

@@ -37,12 +37,12 @@ pub struct Args {
 
 /// The robot a `--robot` value names: a built-in robot's name or the path of a robot
 /// description ([`crate::morphology::load`]).
-pub fn robot_arg(reference: &str) -> anyhow::Result<Robot> {
+pub(crate) fn robot_arg(reference: &str) -> anyhow::Result<Robot> {
     Ok(load(reference)?)
 }
 
 /// Reads a genome file: a JSON array of numbers.
-pub fn read_genome(path: &Path) -> anyhow::Result<Vec<f64>> {
+pub(crate) fn read_genome(path: &Path) -> anyhow::Result<Vec<f64>> {
     let text = std::fs::read_to_string(path)
         .with_context(|| format!("cannot read genome file {}", path.display()))?;
     serde_json::from_str(&text).with_context(|| {

@@ -25,7 +25,7 @@ pub struct Args {
 }
 
 /// Exit status when the sweep is not complete.
-pub const INCOMPLETE: i32 = 3;
+pub(crate) const INCOMPLETE: i32 = 3;
 
 pub fn run(args: &Args) -> anyhow::Result<()> {
     let config_path = args

@@ -6,12 +6,12 @@
 /// Sets what an interruption of this command says: what is kept and the command that
 /// resumes. The handler itself is installed for every command by `main`
 /// ([`crate::interrupt::install`]).
-pub fn end_with_resume_hint(what: &str, resume: &str) {
+pub(crate) fn end_with_resume_hint(what: &str, resume: &str) {
     crate::interrupt::say_on_interrupt(&format!("{what}; resume with: {resume}"));
 }
 
 /// The command line of this process, quoted where a shell would need it.
-pub fn this_command() -> String {
+pub(crate) fn this_command() -> String {
     std::env::args()
         .enumerate()
         .map(|(i, a)| {

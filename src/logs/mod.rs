@@ -35,19 +35,19 @@ use crate::provenance::{git_commit, host_name, peak_rss_kib, rfc3339};
 pub const PROGRESS_FILE: &str = "progress.csv";
 pub const ARCHIVE_FILE: &str = "archive.csv";
 pub const META_FILE: &str = "meta.json";
-pub const DONE_FILE: &str = "done.json";
-pub const SUMMARY_FILE: &str = "summary.csv";
+pub(crate) const DONE_FILE: &str = "done.json";
+pub(crate) const SUMMARY_FILE: &str = "summary.csv";
 
 /// The largest files a sweep writes, with room to spare, so that a damaged or hostile
 /// folder is refused before it is read ([`crate::fsutil::open_bounded`]). summary.csv:
 /// a row of about 250 bytes per run, a million runs.
-pub const MAX_SUMMARY_BYTES: u64 = 256 << 20;
+pub(crate) const MAX_SUMMARY_BYTES: u64 = 256 << 20;
 /// archive.csv: at most 100 × 100 cells of a few hundred genes.
-pub const MAX_ARCHIVE_BYTES: u64 = 1 << 30;
+pub(crate) const MAX_ARCHIVE_BYTES: u64 = 1 << 30;
 /// progress.csv: a row of about 250 bytes per evaluation, 10⁷ evaluations.
-pub const MAX_PROGRESS_BYTES: u64 = 4 << 30;
+pub(crate) const MAX_PROGRESS_BYTES: u64 = 4 << 30;
 /// The folder of a sweep that holds one folder per run.
-pub const RUNS_DIR: &str = "runs";
+pub(crate) const RUNS_DIR: &str = "runs";
 /// The streamed progress log's name until the run ends.
 const PROGRESS_PARTIAL: &str = ".progress.csv.partial";
 
@@ -74,7 +74,7 @@ pub enum LogError {
 /// One row of `progress.csv`: the map's measures after an evaluation, the candidate's
 /// descriptors and what became of it.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-pub struct ProgressRow {
+pub(crate) struct ProgressRow {
     pub evaluation: u64,
     #[serde(serialize_with = "format::float")]
     pub coverage: f64,
@@ -151,7 +151,7 @@ pub struct ArchiveRow {
 
 impl ArchiveRow {
     /// The columns before the genes, in the order of the fields above.
-    pub const FIXED_COLUMNS: [&'static str; 6] = [
+    pub(crate) const FIXED_COLUMNS: [&'static str; 6] = [
         "cell",
         "turn_index",
         "forward_index",
@@ -198,7 +198,7 @@ pub struct SummaryRow {
 impl SummaryRow {
     /// The name of the run's folder under `runs/` (as [`RunSpec::name`]), when the row has
     /// its run index.
-    pub fn run_name(&self) -> Option<String> {
+    pub(crate) fn run_name(&self) -> Option<String> {
         Some(
             RunSpec {
                 robot: self.robot.clone(),
@@ -234,7 +234,7 @@ fn atomically(path: &Path, bytes: &[u8]) -> Result<(), LogError> {
 }
 
 /// `progress.csv`, streamed row by row through a fixed-size buffer.
-pub struct ProgressLog {
+pub(crate) struct ProgressLog {
     writer: csv::Writer<BufWriter<File>>,
     partial: PathBuf,
     path: PathBuf,
@@ -286,7 +286,11 @@ impl ProgressLog {
 }
 
 /// `archive.csv`: one [`ArchiveRow`] per filled cell, in cell order.
-pub fn write_archive(dir: &Path, archive: &Archive, layout: &[Gene]) -> Result<(), LogError> {
+pub(crate) fn write_archive(
+    dir: &Path,
+    archive: &Archive,
+    layout: &[Gene],
+) -> Result<(), LogError> {
     let path = dir.join(ARCHIVE_FILE);
     // The gene columns are named after the genome layout, so the header is written by
     // hand: the fixed columns, then the genes.
@@ -320,7 +324,7 @@ pub fn write_archive(dir: &Path, archive: &Archive, layout: &[Gene]) -> Result<(
 
 /// Reads `dir/archive.csv` (see [`write_archive`]): its rows and the gene names of its
 /// header.
-pub fn read_archive(dir: &Path) -> Result<(Vec<ArchiveRow>, Vec<String>), LogError> {
+pub(crate) fn read_archive(dir: &Path) -> Result<(Vec<ArchiveRow>, Vec<String>), LogError> {
     let path = dir.join(ARCHIVE_FILE);
     let invalid = |message: String| LogError::Invalid {
         path: path.clone(),
@@ -410,7 +414,7 @@ fn read_or_invalid(path: &Path, what: &'static str, e: csv::Error) -> LogError {
 
 /// The map's measures after some evaluation of a run, from a `progress.csv` row.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct MapMeasures {
+pub(crate) struct MapMeasures {
     /// The evaluation of the row (0: before the first, an empty map).
     pub evaluations: u64,
     pub coverage: f64,
@@ -421,7 +425,7 @@ pub struct MapMeasures {
 
 impl MapMeasures {
     /// The map before the first evaluation.
-    pub const EMPTY: MapMeasures = MapMeasures {
+    pub(crate) const EMPTY: MapMeasures = MapMeasures {
         evaluations: 0,
         coverage: 0.0,
         precision: 0.0,
@@ -432,7 +436,7 @@ impl MapMeasures {
 
 /// A run's map after each of some evaluation counts, and after its last row.
 #[derive(Debug, Clone, PartialEq)]
-pub struct MeasuresAt {
+pub(crate) struct MeasuresAt {
     /// One per requested mark, in its order.
     pub at: Vec<MapMeasures>,
     pub last: MapMeasures,
@@ -441,7 +445,7 @@ pub struct MeasuresAt {
 /// Streams `dir/progress.csv` once (memory independent of its length) and returns the map
 /// after each of `marks` evaluations (ascending): the state after the last row whose
 /// evaluation is at most the mark. A run that ended before a mark keeps its final map.
-pub fn read_measures_at(dir: &Path, marks: &[u64]) -> Result<MeasuresAt, LogError> {
+pub(crate) fn read_measures_at(dir: &Path, marks: &[u64]) -> Result<MeasuresAt, LogError> {
     debug_assert!(marks.windows(2).all(|w| w[0] <= w[1]), "marks ascending");
     let path = dir.join(PROGRESS_FILE);
     let invalid = |message: String| LogError::Invalid {
@@ -498,7 +502,7 @@ pub fn read_measures_at(dir: &Path, marks: &[u64]) -> Result<MeasuresAt, LogErro
 
 /// Why a CSV row does not deserialise, in words for people: its line and, by header
 /// name, the column and the value that is wrong, or the column the header lacks.
-pub fn row_error(
+pub(crate) fn row_error(
     e: &csv::Error,
     headers: &csv::StringRecord,
     record: &csv::StringRecord,
@@ -569,7 +573,7 @@ pub fn write_meta(
 }
 
 /// Reads `dir/meta.json`.
-pub fn read_meta(dir: &Path) -> Result<Meta, LogError> {
+pub(crate) fn read_meta(dir: &Path) -> Result<Meta, LogError> {
     let path = dir.join(META_FILE);
     let text = std::fs::read_to_string(&path).map_err(|source| LogError::Read {
         path: path.clone(),
@@ -697,7 +701,7 @@ impl Done {
     /// `float_roundtrip` feature, parses it back exactly), so the bytes are a function of
     /// the values alone: a reader re-derives them from the struct it parsed, whatever the
     /// file's layout.
-    pub fn seal(&self) -> String {
+    pub(crate) fn seal(&self) -> String {
         let unsealed = Done {
             marker_blake3: None,
             ..self.clone()
@@ -775,7 +779,7 @@ impl Done {
     }
 
     /// The run's row of `summary.csv`.
-    pub fn summary_row(&self) -> SummaryRow {
+    pub(crate) fn summary_row(&self) -> SummaryRow {
         let r = &self.run;
         SummaryRow {
             robot: r.robot.clone(),
@@ -798,7 +802,7 @@ impl Done {
 }
 
 /// Writes `summary.csv` with one row per finished run, in the order given.
-pub fn write_summary(root: &Path, runs: &[&Done]) -> Result<(), LogError> {
+pub(crate) fn write_summary(root: &Path, runs: &[&Done]) -> Result<(), LogError> {
     let path = root.join(SUMMARY_FILE);
     let mut w = csv::WriterBuilder::new()
         .has_headers(false)
@@ -816,7 +820,7 @@ pub fn write_summary(root: &Path, runs: &[&Done]) -> Result<(), LogError> {
 }
 
 /// The columns of `summary.csv`: [`SummaryRow`]'s field names, in order.
-pub fn summary_columns() -> Vec<String> {
+pub(crate) fn summary_columns() -> Vec<String> {
     field_names::<SummaryRow>()
 }
 
@@ -824,7 +828,7 @@ pub fn summary_columns() -> Vec<String> {
 /// serde fills in when absent: `#[serde(default)]` and `Option`s). The other columns are
 /// required, and a file's header is checked for them before any row is read
 /// ([`missing_columns`]); a unit test checks each list against serde's own behaviour.
-pub trait Columns: for<'de> Deserialize<'de> {
+pub(crate) trait Columns: for<'de> Deserialize<'de> {
     const OPTIONAL: &'static [&'static str];
 }
 
@@ -847,7 +851,7 @@ impl Columns for ProgressRow {
 
 /// The required columns of `T` that `headers` lacks, as one message (e.g. "it has no
 /// columns `x`, `y`"), or None when none is missing.
-pub fn missing_columns<T: Columns>(headers: &csv::StringRecord) -> Option<String> {
+pub(crate) fn missing_columns<T: Columns>(headers: &csv::StringRecord) -> Option<String> {
     let missing: Vec<String> = field_names::<T>()
         .into_iter()
         .filter(|c| !T::OPTIONAL.contains(&c.as_str()) && !headers.iter().any(|h| h == c))

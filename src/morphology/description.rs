@@ -23,31 +23,31 @@ use super::{
 
 /// The period the time step must divide: the gait's set-point cycle (SPEC §3, 1 s), so
 /// that every period is a whole number of physics steps.
-pub const CONTROL_PERIOD_S: f64 = 1.0;
+pub(crate) const CONTROL_PERIOD_S: f64 = 1.0;
 
 /// Plausible ranges of a servo-driven robot's physical values, a few orders of magnitude
 /// around the built-in robots' (README "Your own robot"): beyond them a description is a
 /// typo or a trick, and the simulation would be unstable or take forever.
 /// Time step, s: from 1/10 000 s (a paper sweep's run is then 10⁹ steps) to 1/16 s; the
 /// built-in robots use 1/128 s, lizard 1/200 s.
-pub const TIMESTEP_RANGE_S: (f64, f64) = (1e-4, 0.0625);
+pub(crate) const TIMESTEP_RANGE_S: (f64, f64) = (1e-4, 0.0625);
 /// Masses of segments and links, kg (built-in: 0.03–1.2).
-pub const MASS_RANGE_KG: (f64, f64) = (1e-3, 100.0);
+pub(crate) const MASS_RANGE_KG: (f64, f64) = (1e-3, 100.0);
 /// Lengths, widths, heights, gaps, link lengths and the leg radius, m (built-in: 0.01–0.6).
-pub const LENGTH_RANGE_M: (f64, f64) = (1e-3, 10.0);
+pub(crate) const LENGTH_RANGE_M: (f64, f64) = (1e-3, 10.0);
 /// Servo position gain, N·m/rad (built-in: 25–80).
-pub const KP_RANGE: (f64, f64) = (0.01, 1e4);
+pub(crate) const KP_RANGE: (f64, f64) = (0.01, 1e4);
 /// Servo stall torque, N·m (built-in: 1.5–3).
-pub const STALL_TORQUE_RANGE_NM: (f64, f64) = (0.01, 1000.0);
+pub(crate) const STALL_TORQUE_RANGE_NM: (f64, f64) = (0.01, 1000.0);
 /// Servo no-load speed, rad/s, when finite (built-in: 6–8).
-pub const NO_LOAD_SPEED_RANGE_RAD_S: (f64, f64) = (0.1, 1000.0);
+pub(crate) const NO_LOAD_SPEED_RANGE_RAD_S: (f64, f64) = (0.1, 1000.0);
 /// Reflected rotor inertia, kg·m² (built-in: 0.005–0.01).
-pub const ARMATURE_RANGE: (f64, f64) = (0.0, 10.0);
+pub(crate) const ARMATURE_RANGE: (f64, f64) = (0.0, 10.0);
 /// Sliding friction coefficient (built-in: 0.3–0.5).
-pub const FRICTION_RANGE: (f64, f64) = (0.01, 10.0);
+pub(crate) const FRICTION_RANGE: (f64, f64) = (0.01, 10.0);
 /// Contact time constant, s (built-in: 0.02), and damping ratio (built-in: 1).
-pub const SOLREF_TIME_RANGE_S: (f64, f64) = (1e-3, 1.0);
-pub const SOLREF_DAMPING_RANGE: (f64, f64) = (0.01, 100.0);
+pub(crate) const SOLREF_TIME_RANGE_S: (f64, f64) = (1e-3, 1.0);
+pub(crate) const SOLREF_DAMPING_RANGE: (f64, f64) = (0.01, 100.0);
 
 /// Deserializes a fixed-length array of numbers, refusing extra or missing elements:
 /// serde's own `[f64; N]` takes the first N elements of a longer TOML array and drops the
@@ -135,7 +135,7 @@ impl Source {
 }
 
 /// See [`Source::hash`].
-pub fn content_hash(description: &str, mjcf: Option<&str>) -> String {
+pub(crate) fn content_hash(description: &str, mjcf: Option<&str>) -> String {
     let mut hasher = blake3::Hasher::new();
     hasher.update(description.as_bytes());
     if let Some(x) = mjcf {
@@ -147,7 +147,7 @@ pub fn content_hash(description: &str, mjcf: Option<&str>) -> String {
 
 /// Whether a robot argument names a file rather than a built-in robot: it contains a
 /// path separator or ends in `.toml`.
-pub fn is_path(reference: &str) -> bool {
+pub(crate) fn is_path(reference: &str) -> bool {
     reference.contains('/')
         || reference.contains(std::path::MAIN_SEPARATOR)
         || reference.ends_with(".toml")
@@ -182,7 +182,7 @@ pub fn load(reference: &str) -> Result<Robot, RobotError> {
 
 /// Rebuilds a robot from its recorded source (a run folder's `meta.json`), checking the
 /// hash against the text.
-pub fn from_source(source: &Source) -> Result<Robot, RobotError> {
+pub(crate) fn from_source(source: &Source) -> Result<Robot, RobotError> {
     let actual = content_hash(&source.description, source.mjcf.as_deref());
     if actual != source.hash {
         return Err(RobotError::HashMismatch {
@@ -204,7 +204,7 @@ pub fn from_source(source: &Source) -> Result<Robot, RobotError> {
 
 /// Parses and checks a description held in memory (the built-in ones); `[mjcf]` is not
 /// allowed, having no folder to resolve its file against.
-pub fn from_text(text: &str, origin: &str) -> Result<Robot, RobotError> {
+pub(crate) fn from_text(text: &str, origin: &str) -> Result<Robot, RobotError> {
     let file = parse(text, origin)?;
     if file.mjcf.is_some() {
         return Err(invalid(

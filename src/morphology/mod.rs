@@ -44,7 +44,7 @@ pub mod axis {
 
 /// Left or right member of a symmetric pair.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Side {
+pub(crate) enum Side {
     Left,
     Right,
 }
@@ -66,7 +66,7 @@ impl Side {
     }
 
     /// A point (or link vector) of the left leg, as this side's leg has it.
-    pub fn point(self, left: Vector3<f64>) -> Vector3<f64> {
+    pub(crate) fn point(self, left: Vector3<f64>) -> Vector3<f64> {
         match self {
             Side::Left => left,
             Side::Right => Vector3::new(left.x, -left.y, left.z),
@@ -158,7 +158,7 @@ pub struct Servo {
 
 impl Servo {
     /// Joint damping, N·m·s/rad: stall torque / no-load speed (0 for an unlimited speed).
-    pub fn damping(&self) -> f64 {
+    pub(crate) fn damping(&self) -> f64 {
         if self.no_load_speed_rad_s.is_finite() {
             self.stall_torque_nm / self.no_load_speed_rad_s
         } else {
@@ -278,7 +278,7 @@ impl Robot {
     /// The controller's units in genome order: leg pairs front to rear (each leg's joints
     /// from the hip outwards), then the spine joints front to rear; for a model of one's
     /// own, its pairs then its midline actuators as the description lists them.
-    pub fn control_units(&self) -> Vec<ControlUnit> {
+    pub(crate) fn control_units(&self) -> Vec<ControlUnit> {
         match &self.body {
             Body::Legged(l) => l.control_units(),
             Body::Mjcf(m) => m.units.clone(),
@@ -310,11 +310,11 @@ pub fn seed_key(name: &str, hash: &str) -> String {
 
 impl Legged {
     /// Name of a leg joint as it appears in the MJCF (joint and actuator alike).
-    pub fn leg_joint_name(leg: &LegPair, side: Side, joint: &LegJoint) -> String {
+    pub(crate) fn leg_joint_name(leg: &LegPair, side: Side, joint: &LegJoint) -> String {
         format!("{}_{}_{}", leg.name, side.name(), joint.name)
     }
 
-    pub fn spine_joint_name(index: usize) -> String {
+    pub(crate) fn spine_joint_name(index: usize) -> String {
         format!("spine{index}")
     }
 
@@ -357,7 +357,7 @@ impl Legged {
     }
 
     /// The lowest point of a leg in the standing pose, relative to its hip, m (≤ 0).
-    pub fn leg_depth_m(leg: &LegPair) -> f64 {
+    pub(crate) fn leg_depth_m(leg: &LegPair) -> f64 {
         let mut z = 0.0_f64;
         let mut lowest = 0.0_f64;
         for l in leg.joints.iter().flat_map(|j| &j.links) {
@@ -404,7 +404,7 @@ impl Legged {
     /// is the body reference point of SPEC §1: on a one-segment trunk its centre; with a
     /// spine, the first spine joint's axis, near the middle of the robot, so that turning
     /// on the spot moves the reference point little.
-    pub fn front_segment_centre_x_m(&self) -> f64 {
+    pub(crate) fn front_segment_centre_x_m(&self) -> f64 {
         match self.spine.first() {
             Some(sp) => self.segments[0].length_m / 2.0 + sp.gap_m / 2.0,
             None => 0.0,

@@ -48,10 +48,10 @@ const DESCRIPTIONS: [(&str, &str); 4] = [
 ];
 
 /// The origin recorded for a built-in robot's [`Source`].
-pub const BUILT_IN: &str = "built-in";
+pub(crate) const BUILT_IN: &str = "built-in";
 
 /// The text of the built-in description called `name`.
-pub fn builtin_description(name: &str) -> Option<&'static str> {
+pub(crate) fn builtin_description(name: &str) -> Option<&'static str> {
     DESCRIPTIONS
         .iter()
         .find(|(n, _)| *n == name)
@@ -59,7 +59,7 @@ pub fn builtin_description(name: &str) -> Option<&'static str> {
 }
 
 /// The content hash of the built-in description called `name`.
-pub fn builtin_hash(name: &str) -> Option<String> {
+pub(crate) fn builtin_hash(name: &str) -> Option<String> {
     builtin_description(name).map(|text| Source::new(BUILT_IN, text, None).hash)
 }
 

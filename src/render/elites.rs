@@ -12,7 +12,7 @@ use crate::logs::{self, ARCHIVE_FILE, ArchiveRow, DONE_FILE, Done, LogError, MET
 use crate::morphology::{Robot, description::from_source, robot};
 
 #[derive(Debug, thiserror::Error)]
-pub enum ElitesError {
+pub(crate) enum ElitesError {
     #[error("{} is not a run folder (no done.json or meta.json)", .0.display())]
     NotARun(PathBuf),
     #[error("cannot read {}: {message}", path.display())]
@@ -36,7 +36,7 @@ pub type Elite = ArchiveRow;
 
 /// A run folder's identity, settings and final map.
 #[derive(Debug, Clone, PartialEq)]
-pub struct RunElites {
+pub(crate) struct RunElites {
     pub dir: PathBuf,
     pub spec: RunSpec,
     /// The robot the run was made with.
@@ -73,7 +73,11 @@ fn identity(dir: &Path) -> Result<(PathBuf, RunSpec, RunSettings), ElitesError> 
 
 /// The robot a run folder was made with: the description its `meta.json` records, or,
 /// in folders made before robots were descriptions, the built-in robot of its name.
-pub fn run_robot(dir: &Path, spec: &RunSpec, identity_file: &Path) -> Result<Robot, ElitesError> {
+pub(crate) fn run_robot(
+    dir: &Path,
+    spec: &RunSpec,
+    identity_file: &Path,
+) -> Result<Robot, ElitesError> {
     if let Ok(meta) = logs::read_meta(dir)
         && let Some(source) = &meta.robot
     {
@@ -89,7 +93,7 @@ pub fn run_robot(dir: &Path, spec: &RunSpec, identity_file: &Path) -> Result<Rob
 }
 
 /// Reads the run folder `dir`.
-pub fn read_run(dir: &Path) -> Result<RunElites, ElitesError> {
+pub(crate) fn read_run(dir: &Path) -> Result<RunElites, ElitesError> {
     let (identity_file, spec, settings) = identity(dir)?;
     let r = run_robot(dir, &spec, &identity_file)?;
     let genes: Vec<String> = genome_layout(&r).into_iter().map(|g| g.name).collect();

@@ -35,7 +35,7 @@ pub enum VideoError {
 
 /// What an output path asks for.
 #[derive(Debug, Clone, PartialEq, Eq)]
-pub enum OutputFormat {
+pub(crate) enum OutputFormat {
     /// One picture.
     Png,
     /// Numbered pictures: the path with a printf-style `%d`/`%0Nd` for the frame number.
@@ -58,7 +58,7 @@ impl OutputFormat {
         }
     }
 
-    pub fn is_video(&self) -> bool {
+    pub(crate) fn is_video(&self) -> bool {
         matches!(self, OutputFormat::WebM | OutputFormat::Mp4)
     }
 }
@@ -94,7 +94,7 @@ fn temporary(path: &Path, suffix: &str) -> PathBuf {
 }
 
 /// Encodes RGB pixels as a PNG file's bytes.
-pub fn png_bytes(frame: &Frame) -> Result<Vec<u8>, png::EncodingError> {
+pub(crate) fn png_bytes(frame: &Frame) -> Result<Vec<u8>, png::EncodingError> {
     let mut out = Vec::new();
     {
         let mut encoder = png::Encoder::new(&mut out, frame.width, frame.height);
@@ -107,7 +107,7 @@ pub fn png_bytes(frame: &Frame) -> Result<Vec<u8>, png::EncodingError> {
 }
 
 /// Writes one picture as PNG, atomically.
-pub fn write_png(path: &Path, frame: &Frame) -> Result<(), VideoError> {
+pub(crate) fn write_png(path: &Path, frame: &Frame) -> Result<(), VideoError> {
     match OutputFormat::of(path)? {
         OutputFormat::Png | OutputFormat::PngFrames => {}
         _ => return Err(VideoError::NotAPicture(path.to_path_buf())),
@@ -124,7 +124,7 @@ pub fn write_png(path: &Path, frame: &Frame) -> Result<(), VideoError> {
 
 /// Encoder settings for a video.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct VideoSettings {
+pub(crate) struct VideoSettings {
     pub frames_per_s: u32,
     /// Constant-quality level for the encoder (VP9: 0–63, H.264: 0–51; lower is better).
     pub quality: Option<u32>,
@@ -132,7 +132,7 @@ pub struct VideoSettings {
 
 /// What was written.
 #[derive(Debug, Clone, PartialEq)]
-pub struct Written {
+pub(crate) struct Written {
     pub path: PathBuf,
     pub frames: u64,
     pub bytes: u64,
@@ -153,7 +153,7 @@ enum Sink {
 
 /// A video being written, frame by frame. Dropped before [`VideoWriter::finish`], it
 /// stops the encoder and removes what it wrote.
-pub struct VideoWriter {
+pub(crate) struct VideoWriter {
     path: PathBuf,
     sink: Sink,
     size: Option<(u32, u32)>,

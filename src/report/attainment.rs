@@ -9,7 +9,7 @@
 //! points, k = n their componentwise minimum. Pure geometry: no plotting, no I/O.
 
 /// A point of the objective plane, both coordinates maximised: `(x, y)`.
-pub type Point = (f64, f64);
+pub(crate) type Point = (f64, f64);
 
 /// The outer corners of the region attained by at least `k` of `points`, ordered by
 /// increasing x (so by decreasing y). Every corner is itself attained by at least `k`
@@ -17,7 +17,7 @@ pub type Point = (f64, f64);
 ///
 /// Empty when `k` is 0 or exceeds the number of points. Points with a NaN coordinate are
 /// ignored (they dominate nothing and are dominated by nothing).
-pub fn attainment_surface(points: &[Point], k: usize) -> Vec<Point> {
+pub(crate) fn attainment_surface(points: &[Point], k: usize) -> Vec<Point> {
     let points: Vec<Point> = points
         .iter()
         .copied()
@@ -53,7 +53,7 @@ pub fn attainment_surface(points: &[Point], k: usize) -> Vec<Point> {
 
 /// The median attainment surface: corners attained by at least half of the points,
 /// k = ⌈n/2⌉.
-pub fn median_attainment_surface(points: &[Point]) -> Vec<Point> {
+pub(crate) fn median_attainment_surface(points: &[Point]) -> Vec<Point> {
     let n = points
         .iter()
         .filter(|(x, y)| !x.is_nan() && !y.is_nan())
@@ -64,7 +64,7 @@ pub fn median_attainment_surface(points: &[Point]) -> Vec<Point> {
 /// The region between the reference point `origin` and the surface `corners` (as returned
 /// by [`attainment_surface`]) as a closed polygon, for shading: from `origin` up to the
 /// first corner's height, along the staircase, and down to the origin's height.
-pub fn dominated_polygon(corners: &[Point], origin: Point) -> Vec<Point> {
+pub(crate) fn dominated_polygon(corners: &[Point], origin: Point) -> Vec<Point> {
     let Some((&first, &last)) = corners.first().zip(corners.last()) else {
         return Vec::new();
     };

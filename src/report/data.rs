@@ -18,9 +18,9 @@ use crate::logs::{self, LogError, Meta, SummaryRow};
 use crate::stats::{self, Parameter, RunSummary};
 
 /// The paper's budget, against which the marks of the traces are placed (SPEC §8).
-pub const PAPER_BUDGET: u64 = 20_000;
+pub(crate) const PAPER_BUDGET: u64 = 20_000;
 /// The paper's marks: evaluations 350, 1250 and 5000 of 20 000.
-pub const PAPER_MARKS: [u64; 3] = [350, 1250, 5000];
+pub(crate) const PAPER_MARKS: [u64; 3] = [350, 1250, 5000];
 
 /// A run's value of `parameter`, spelled as `summary.csv` and the tables spell it.
 pub fn value(spec: &RunSpec, parameter: Parameter) -> String {
@@ -34,7 +34,7 @@ pub fn value(spec: &RunSpec, parameter: Parameter) -> String {
 }
 
 /// e.g. `r = 5, σ = 0.05, all-hard, run 3`.
-pub fn describe(spec: &RunSpec) -> String {
+pub(crate) fn describe(spec: &RunSpec) -> String {
     format!(
         "r = {}, σ = {}, {}, run {}",
         spec.resolution, spec.sigma, spec.mutation, spec.run
@@ -45,7 +45,7 @@ pub fn describe(spec: &RunSpec) -> String {
 /// averaged: dense early (where the measures move fastest), always including the marks
 /// and the last evaluation.
 #[derive(Debug, Clone, PartialEq)]
-pub struct SampleGrid {
+pub(crate) struct SampleGrid {
     pub evaluations: Vec<u64>,
     /// The mark evaluations (the paper's 350, 1250, 5000 scaled to the budget) and their
     /// positions in `evaluations`.
@@ -82,7 +82,7 @@ impl SampleGrid {
 }
 
 /// The paper's marks at 350/20000, 1250/20000 and 5000/20000 of `budget`, at least 1.
-pub fn mark_evaluations(budget: u64) -> [u64; 3] {
+pub(crate) fn mark_evaluations(budget: u64) -> [u64; 3] {
     PAPER_MARKS.map(|m| {
         let scaled = (m as f64 * budget as f64 / PAPER_BUDGET as f64).round() as u64;
         scaled.clamp(1, budget.max(1))
@@ -92,17 +92,17 @@ pub fn mark_evaluations(budget: u64) -> [u64; 3] {
 /// One run's coverage and precision at the evaluations of a [`SampleGrid`]. A run that
 /// stopped early keeps its last map, so its last values carry forward.
 #[derive(Debug, Clone, PartialEq)]
-pub struct Trace {
+pub(crate) struct Trace {
     pub coverage: Vec<f64>,
     pub precision: Vec<f64>,
 }
 
 /// The state after a run's last evaluation, from its last `progress.csv` row.
-pub type FinalMeasures = logs::MapMeasures;
+pub(crate) type FinalMeasures = logs::MapMeasures;
 
 /// A run folder under `DIR/runs/`.
 #[derive(Debug, Clone, PartialEq)]
-pub struct RunFolder {
+pub(crate) struct RunFolder {
     pub path: PathBuf,
     /// The run's meta.json: its identity and settings (budget, extents).
     pub meta: Meta,
@@ -114,6 +114,7 @@ impl RunFolder {
     pub fn spec(&self) -> &RunSpec {
         &self.meta.run
     }
+    #[cfg(test)]
     pub fn budget(&self) -> u64 {
         self.meta.settings.map_elites.evaluations
     }
@@ -121,7 +122,7 @@ impl RunFolder {
 
 /// One filled cell of a final map.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct ArchiveCell {
+pub(crate) struct ArchiveCell {
     pub turn_index: usize,
     pub forward_index: usize,
     pub fitness: f64,
@@ -129,7 +130,7 @@ pub struct ArchiveCell {
 
 /// Everything read from a sweep folder.
 #[derive(Debug)]
-pub struct SweepData {
+pub(crate) struct SweepData {
     pub dir: PathBuf,
     /// The rows of summary.csv.
     pub rows: Vec<SummaryRow>,
@@ -151,7 +152,7 @@ pub struct SweepData {
 const SWEEP_CONFIG_FILES: [&str; 3] = ["sweep.toml", "config.toml", "sweep.json"];
 
 /// Reads the sweep folder `dir`: summary.csv is required, run folders are optional.
-pub fn read_sweep(dir: &Path) -> Result<SweepData, ReportError> {
+pub(crate) fn read_sweep(dir: &Path) -> Result<SweepData, ReportError> {
     if !dir.is_dir() {
         return Err(ReportError::NoDir(dir.to_path_buf()));
     }
@@ -256,7 +257,7 @@ fn read_folder(folder: &Path, meta: Meta, grid: &SampleGrid) -> Result<RunFolder
 }
 
 /// The filled cells of `folder`'s archive.csv, on the run's own r × r grid.
-pub fn read_archive(folder: &RunFolder) -> Result<Vec<ArchiveCell>, ReportError> {
+pub(crate) fn read_archive(folder: &RunFolder) -> Result<Vec<ArchiveCell>, ReportError> {
     let (rows, _genes) = logs::read_archive(&folder.path).map_err(stats::StatsError::from)?;
     let r = folder.spec().resolution as usize;
     rows.into_iter()

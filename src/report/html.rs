@@ -17,7 +17,7 @@ use crate::compare::{BOX_MEASURES, BOX_ROBOT, PaperComparison};
 use crate::stats::{Analysis, EffectTable, Measure, Parameter};
 
 /// What the page is made of.
-pub struct Page<'a> {
+pub(crate) struct Page<'a> {
     pub data: &'a SweepData,
     pub analysis: &'a Analysis,
     pub source: &'a AnalysisSource,
@@ -30,7 +30,7 @@ pub struct Page<'a> {
 }
 
 /// Escapes text for HTML content and attribute values.
-pub fn escape(s: &str) -> String {
+pub(crate) fn escape(s: &str) -> String {
     let mut out = String::with_capacity(s.len());
     for c in s.chars() {
         match c {
@@ -101,7 +101,7 @@ document.querySelectorAll('.map-player').forEach(function (box) {
 ";
 
 /// The whole page.
-pub fn render_page(page: &Page) -> String {
+pub(crate) fn render_page(page: &Page) -> String {
     let mut h = String::new();
     let data = page.data;
     let _ = write!(

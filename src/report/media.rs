@@ -24,7 +24,7 @@ use crate::sim::Simulation;
 use crate::sim::render::Renderer;
 
 /// The folder inside the report folder that holds the media.
-pub const MEDIA_DIR: &str = "media";
+pub(crate) const MEDIA_DIR: &str = "media";
 
 /// How much a report may hold, and how its videos are made.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -139,7 +139,7 @@ fn file_safe(s: &str) -> String {
 
 /// Renders the media of a report into `out/media/` for `robots` and their best runs.
 /// Never fails: what could not be made is left out and said why.
-pub fn write_media(
+pub(crate) fn write_media(
     robots: &[String],
     best: &[(String, &RunFolder)],
     out: &Path,

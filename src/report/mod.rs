@@ -22,8 +22,8 @@ use crate::stats::StatsError;
 use figures::FigureFile;
 
 /// The folder inside the sweep folder that the report is written to.
-pub const REPORT_DIR: &str = "report";
-pub const INDEX_FILE: &str = "index.html";
+pub(crate) const REPORT_DIR: &str = "report";
+pub(crate) const INDEX_FILE: &str = "index.html";
 
 /// Everything that stops a report. Messages are one line; causes are the `source`.
 #[derive(Debug, thiserror::Error)]

@@ -18,7 +18,7 @@ use crate::fsutil::write_atomically;
 static FONT: &[u8] = include_bytes!("../../assets/fonts/DejaVuSans.ttf");
 
 /// Registers the bundled font as `sans-serif` (once per process).
-pub fn register_font() {
+pub(crate) fn register_font() {
     static REGISTER: Once = Once::new();
     REGISTER.call_once(|| {
         // Other styles fall back to this one.
@@ -47,7 +47,7 @@ impl<E: std::error::Error + Send + Sync> From<DrawingAreaErrorKind<E>> for PlotE
     }
 }
 
-pub type PlotResult = Result<(), PlotError>;
+pub(crate) type PlotResult = Result<(), PlotError>;
 
 /// A figure that can draw itself on any plotters backend.
 pub trait Plot {
@@ -109,7 +109,7 @@ fn encode_png(rgb: &[u8], w: u32, h: u32) -> Result<Vec<u8>, png::EncodingError>
 
 /// Colours of parameter values, in table order: the Okabe–Ito palette (distinguishable
 /// with the common colour-vision deficiencies), darkest first.
-pub const PALETTE: [RGBColor; 8] = [
+pub(crate) const PALETTE: [RGBColor; 8] = [
     RGBColor(0, 114, 178),
     RGBColor(213, 94, 0),
     RGBColor(0, 158, 115),
@@ -121,31 +121,31 @@ pub const PALETTE: [RGBColor; 8] = [
 ];
 
 /// The colour of the `i`-th value of a parameter.
-pub fn value_colour(i: usize) -> RGBColor {
+pub(crate) fn value_colour(i: usize) -> RGBColor {
     PALETTE[i % PALETTE.len()]
 }
 
-pub const GREY: RGBColor = RGBColor(120, 120, 120);
-pub const LIGHT_GREY: RGBColor = RGBColor(205, 205, 205);
-pub const EMPTY_CELL: RGBColor = RGBColor(232, 232, 232);
+pub(crate) const GREY: RGBColor = RGBColor(120, 120, 120);
+pub(crate) const LIGHT_GREY: RGBColor = RGBColor(205, 205, 205);
+pub(crate) const EMPTY_CELL: RGBColor = RGBColor(232, 232, 232);
 
 /// Font sizes in pixels.
-pub const TITLE: f64 = 22.0;
-pub const LABEL: f64 = 17.0;
-pub const TICK: f64 = 14.0;
-pub const SMALL: f64 = 12.5;
+pub(crate) const TITLE: f64 = 22.0;
+pub(crate) const LABEL: f64 = 17.0;
+pub(crate) const TICK: f64 = 14.0;
+pub(crate) const SMALL: f64 = 12.5;
 
 pub fn text(size: f64) -> TextStyle<'static> {
     ("sans-serif", size).into_font().color(&BLACK)
 }
 
 /// `style` anchored at (h, v).
-pub fn anchored(style: TextStyle<'_>, h: HPos, v: VPos) -> TextStyle<'_> {
+pub(crate) fn anchored(style: TextStyle<'_>, h: HPos, v: VPos) -> TextStyle<'_> {
     style.pos(Pos::new(h, v))
 }
 
 /// The viridis colour map (matplotlib's, sampled at nine stops), for fitness in [0, 1].
-pub fn viridis(t: f64) -> RGBColor {
+pub(crate) fn viridis(t: f64) -> RGBColor {
     const STOPS: [(u8, u8, u8); 9] = [
         (68, 1, 84),
         (71, 44, 122),
@@ -167,7 +167,7 @@ pub fn viridis(t: f64) -> RGBColor {
 }
 
 /// A "nice" step (1, 2 or 5 × 10^k) for about `count` ticks over `span`.
-pub fn nice_step(span: f64, count: usize) -> f64 {
+pub(crate) fn nice_step(span: f64, count: usize) -> f64 {
     if !(span.is_finite() && span > 0.0) {
         return 1.0;
     }
@@ -189,7 +189,7 @@ pub fn nice_step(span: f64, count: usize) -> f64 {
 /// A number for a tick label: at most four decimals, trailing zeros dropped, a real
 /// minus sign, no "−0". Plotters chooses the tick positions, so the label cannot assume a
 /// step.
-pub fn tick(x: f64) -> String {
+pub(crate) fn tick(x: f64) -> String {
     let s = format!("{x:.4}");
     let s = s.trim_end_matches('0').trim_end_matches('.');
     if s == "-0" || s.is_empty() {
@@ -200,7 +200,7 @@ pub fn tick(x: f64) -> String {
 }
 
 /// `[lo, hi]` padded by `pad` of its span, or a unit span around a single value.
-pub fn padded(lo: f64, hi: f64, pad: f64) -> (f64, f64) {
+pub(crate) fn padded(lo: f64, hi: f64, pad: f64) -> (f64, f64) {
     if !(lo.is_finite() && hi.is_finite()) {
         return (0.0, 1.0);
     }

@@ -41,7 +41,7 @@ pub enum GlError {
 
 /// Which platform to use.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum GlChoice {
+pub(crate) enum GlChoice {
     Auto,
     Egl,
     Glx,
@@ -49,7 +49,7 @@ pub enum GlChoice {
 
 impl GlChoice {
     /// From `GAITMAP_GL` (unset: auto).
-    pub fn from_env() -> Result<GlChoice, GlError> {
+    pub(crate) fn from_env() -> Result<GlChoice, GlError> {
         match std::env::var("GAITMAP_GL") {
             Err(_) => Ok(GlChoice::Auto),
             Ok(v) => match v.as_str() {
@@ -593,7 +593,7 @@ impl GlPlatform {
         Self::open_with(GlChoice::from_env()?)
     }
 
-    pub fn open_with(choice: GlChoice) -> Result<GlPlatform, GlError> {
+    pub(crate) fn open_with(choice: GlChoice) -> Result<GlPlatform, GlError> {
         let skipped = |what: &str| format!("{what}: not tried (GAITMAP_GL)");
         let egl = match choice {
             GlChoice::Glx => Err(skipped("EGL")),
@@ -638,7 +638,7 @@ enum ContextHandle {
 
 /// An OpenGL context (compatibility profile: MuJoCo 2.2 draws with fixed-function GL),
 /// current on the thread that made it for as long as it lives.
-pub struct GlContext<'p> {
+pub(crate) struct GlContext<'p> {
     platform: &'p GlPlatform,
     handle: ContextHandle,
     /// `!Send + !Sync`: a GL context is bound to its thread.

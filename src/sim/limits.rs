@@ -28,11 +28,11 @@ const SIZE_LIMITS: [(&str, f64); 13] = [
 
 /// How deep `<body>` elements may nest (MuJoCo's compiler and engine recurse over the
 /// tree and run out of stack far below 10 000).
-pub const MAX_BODY_DEPTH: usize = 1000;
+pub(crate) const MAX_BODY_DEPTH: usize = 1000;
 
 /// The first thing `xml` asks beyond a limit, as one sentence; None when nothing does
 /// (or when the scan cannot read the document: MuJoCo's parser then says why).
-pub fn excess(xml: &str) -> Option<String> {
+pub(crate) fn excess(xml: &str) -> Option<String> {
     let mut reader = Reader::from_str(xml);
     let mut depth = 0usize;
     loop {

@@ -34,7 +34,7 @@ enum Kernel {
 /// The two arms (runs with value a and runs with value b) of one group, with one kernel
 /// per measure. Arms must not be empty.
 #[derive(Debug, Clone)]
-pub struct GroupArms {
+pub(crate) struct GroupArms {
     n_a: usize,
     n_b: usize,
     kernels: Vec<Kernel>,
@@ -59,7 +59,7 @@ impl GroupArms {
     }
 
     /// Adds a Cliff's delta on one scalar measure; `a[i]` belongs to run i of arm a.
-    pub fn add_cliffs_delta(&mut self, a: &[f64], b: &[f64]) {
+    pub(crate) fn add_cliffs_delta(&mut self, a: &[f64], b: &[f64]) {
         assert_eq!((a.len(), b.len()), (self.n_a, self.n_b));
         let mut levels: Vec<f64> = a.iter().chain(b).copied().collect();
         levels.sort_unstable_by(f64::total_cmp);
@@ -73,7 +73,7 @@ impl GroupArms {
     }
 
     /// Adds a Pareto delta on objective vectors (all maximised).
-    pub fn add_pareto_delta<const K: usize>(&mut self, a: &[[f64; K]], b: &[[f64; K]]) {
+    pub(crate) fn add_pareto_delta<const K: usize>(&mut self, a: &[[f64; K]], b: &[[f64; K]]) {
         assert_eq!((a.len(), b.len()), (self.n_a, self.n_b));
         let signs = a
             .iter()
@@ -129,7 +129,9 @@ impl GroupArms {
         wins as f64 / (total_a as f64 * total_b as f64)
     }
 
-    /// Delta `k` on the original runs (every weight 1).
+    /// Delta `k` on the original runs (every weight 1): what the tests check the
+    /// weighted computation against.
+    #[cfg(test)]
     pub fn delta(&self, k: usize) -> f64 {
         let (w_a, w_b) = (vec![1; self.n_a], vec![1; self.n_b]);
         self.weighted_delta(k, &w_a, &w_b, &mut Vec::new())
@@ -149,14 +151,18 @@ pub struct Interval {
 
 impl Interval {
     /// Significant when the interval excludes 0 (SPEC §7).
-    pub fn excludes_zero(&self) -> bool {
+    pub(crate) fn excludes_zero(&self) -> bool {
         self.low > 0.0 || self.high < 0.0
     }
 }
 
 /// The stratified bootstrap: `resamples` replicates of the equally weighted group average
 /// of every measure. Returns one sorted distribution per measure.
-pub fn stratified_bootstrap(groups: &[GroupArms], resamples: usize, seed: u64) -> Vec<Vec<f64>> {
+pub(crate) fn stratified_bootstrap(
+    groups: &[GroupArms],
+    resamples: usize,
+    seed: u64,
+) -> Vec<Vec<f64>> {
     let measures = groups.first().map_or(0, GroupArms::measures);
     assert!(groups.iter().all(|g| g.measures() == measures));
     let max_a = groups.iter().map(GroupArms::n_a).max().unwrap_or(0);
@@ -222,7 +228,7 @@ pub(crate) fn mix(seed: u64, index: u64) -> u64 {
 /// The p-quantile of a sorted sample, at position (B + 1)·p with linear interpolation
 /// (Hyndman–Fan type 6), clamped to the extremes. With B = 9 999 the 0.5 % and 99.5 %
 /// points are exactly the 50th and 9 950th order statistics.
-pub fn percentile(sorted: &[f64], p: f64) -> f64 {
+pub(crate) fn percentile(sorted: &[f64], p: f64) -> f64 {
     assert!(!sorted.is_empty());
     let h = (sorted.len() as f64 + 1.0) * p;
     if h <= 1.0 {
@@ -237,7 +243,7 @@ pub fn percentile(sorted: &[f64], p: f64) -> f64 {
 }
 
 /// The central `confidence` interval and the quartiles of a sorted bootstrap distribution.
-pub fn percentile_interval(sorted: &[f64], confidence: f64) -> Interval {
+pub(crate) fn percentile_interval(sorted: &[f64], confidence: f64) -> Interval {
     let tail = (1.0 - confidence) / 2.0;
     Interval {
         low: percentile(sorted, tail),

@@ -17,8 +17,8 @@ use super::{Analysis, AnalyzeOptions, Measure, Parameter, RunSummary, StatsError
 use crate::logs::{self, SummaryRow, format};
 
 /// Where the budget analysis is written.
-pub const EFFECTS_AT_FILE: &str = "effects-at.csv";
-pub const EFFECTS_AT_MARKDOWN: &str = "effects-at.md";
+pub(crate) const EFFECTS_AT_FILE: &str = "effects-at.csv";
+pub(crate) const EFFECTS_AT_MARKDOWN: &str = "effects-at.md";
 
 /// After how many evaluations a run's map is measured.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash)]
@@ -60,7 +60,7 @@ impl std::str::FromStr for Mark {
 
 /// `350,1250,5000,final` → the marks, ascending, `final` last; duplicates and an empty
 /// list are errors.
-pub fn parse_marks(list: &str) -> Result<Vec<Mark>, StatsError> {
+pub(crate) fn parse_marks(list: &str) -> Result<Vec<Mark>, StatsError> {
     let bad = |why: String| StatsError::BadOption(format!("--at {list:?}: {why}"));
     let mut marks: Vec<Mark> = list
         .split(',')
@@ -99,7 +99,7 @@ pub enum Change {
 }
 
 impl Change {
-    pub fn describe(self) -> &'static str {
+    pub(crate) fn describe(self) -> &'static str {
         match self {
             Change::Reversed => "reverses (significant both times, opposite signs)",
             Change::SignFlip => "changes sign (significant at neither)",
@@ -121,7 +121,7 @@ pub struct VerdictChange {
 }
 
 impl VerdictChange {
-    pub fn sentence(&self) -> String {
+    pub(crate) fn sentence(&self) -> String {
         format!(
             "{} {} vs {} ({}) {} from {} ({:+.3}) to {} ({:+.3})",
             self.parameter.name(),
@@ -161,7 +161,7 @@ fn change(before: (f64, bool), after: (f64, bool)) -> Option<Change> {
 
 /// The verdicts in the rows of `effects-at.csv` that change from one mark to the next (the
 /// marks in the order the file lists them), in the file's order of comparisons.
-pub fn verdict_changes_in(rows: &[BudgetEffectRow]) -> Vec<VerdictChange> {
+pub(crate) fn verdict_changes_in(rows: &[BudgetEffectRow]) -> Vec<VerdictChange> {
     let mut marks: Vec<&str> = Vec::new();
     for r in rows {
         if !marks.contains(&r.at.as_str()) {
@@ -204,7 +204,7 @@ pub fn verdict_changes_in(rows: &[BudgetEffectRow]) -> Vec<VerdictChange> {
 
 /// The runs of `rows` with their measures after each mark: one vector of runs per mark.
 /// Run folders are `dir/runs/<name>`; each `progress.csv` is streamed once, in parallel.
-pub fn runs_at(
+pub(crate) fn runs_at(
     dir: &Path,
     rows: &[SummaryRow],
     marks: &[Mark],
@@ -253,7 +253,7 @@ pub fn runs_at(
 
 /// [`super::analyze`] at each mark on the sweep folder `dir`; writes `effects-at.csv` and
 /// `effects-at.md` there (atomically).
-pub fn analyze_dir_at(
+pub(crate) fn analyze_dir_at(
     dir: &Path,
     marks: &[Mark],
     options: &AnalyzeOptions,
@@ -310,7 +310,7 @@ pub struct BudgetEffectRow {
 }
 
 /// The rows of `effects-at.csv`: every comparison at every mark, mark by mark.
-pub fn effect_rows(b: &BudgetAnalysis) -> Vec<BudgetEffectRow> {
+pub(crate) fn effect_rows(b: &BudgetAnalysis) -> Vec<BudgetEffectRow> {
     let mut rows = Vec::new();
     for (mark, analysis) in b.marks.iter().zip(&b.analyses) {
         for c in analysis.comparisons() {
@@ -345,7 +345,7 @@ pub fn render_csv(rows: &[BudgetEffectRow]) -> String {
 }
 
 /// Reads `effects-at.csv` back.
-pub fn read_effects_at(path: &Path) -> Result<Vec<BudgetEffectRow>, StatsError> {
+pub(crate) fn read_effects_at(path: &Path) -> Result<Vec<BudgetEffectRow>, StatsError> {
     let mut reader = csv::Reader::from_path(path).map_err(|e| StatsError::Csv {
         path: path.to_path_buf(),
         source: e,

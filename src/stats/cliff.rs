@@ -9,7 +9,7 @@ use std::cmp::Ordering;
 /// every value of `a`, the values of `b` below and above it by binary search.
 ///
 /// Returns 0 when either sample is empty. Values must not be NaN.
-pub fn cliffs_delta(a: &[f64], b: &[f64]) -> f64 {
+pub(crate) fn cliffs_delta(a: &[f64], b: &[f64]) -> f64 {
     if a.is_empty() || b.is_empty() {
         return 0.0;
     }
@@ -28,7 +28,7 @@ pub fn cliffs_delta(a: &[f64], b: &[f64]) -> f64 {
 /// Pareto dominance between two objective vectors, all objectives maximised:
 /// `Greater` when `x ≻ y` (≥ in all, > in at least one), `Less` when `y ≻ x`, `Equal` when
 /// the vectors are equal or incomparable (SPEC §7).
-pub fn pareto_compare<const K: usize>(x: &[f64; K], y: &[f64; K]) -> Ordering {
+pub(crate) fn pareto_compare<const K: usize>(x: &[f64; K], y: &[f64; K]) -> Ordering {
     let mut better = false;
     let mut worse = false;
     for (xi, yi) in x.iter().zip(y) {
@@ -43,7 +43,7 @@ pub fn pareto_compare<const K: usize>(x: &[f64; K], y: &[f64; K]) -> Ordering {
 }
 
 /// The sign of [`pareto_compare`] as −1, 0 or +1.
-pub fn pareto_sign<const K: usize>(x: &[f64; K], y: &[f64; K]) -> i32 {
+pub(crate) fn pareto_sign<const K: usize>(x: &[f64; K], y: &[f64; K]) -> i32 {
     match pareto_compare(x, y) {
         Ordering::Greater => 1,
         Ordering::Less => -1,
@@ -54,7 +54,7 @@ pub fn pareto_sign<const K: usize>(x: &[f64; K], y: &[f64; K]) -> i32 {
 /// The Pareto delta d_ab = P(a ≻ b) − P(a ≺ b) over all pairs; equal or incomparable
 /// pairs count 0 (SPEC §7, paper §"Pareto Domination"). O(n·m): dominance does not rank a
 /// sample, so there is no sorting shortcut. Returns 0 when either sample is empty.
-pub fn pareto_delta<const K: usize>(a: &[[f64; K]], b: &[[f64; K]]) -> f64 {
+pub(crate) fn pareto_delta<const K: usize>(a: &[[f64; K]], b: &[[f64; K]]) -> f64 {
     if a.is_empty() || b.is_empty() {
         return 0.0;
     }
@@ -67,7 +67,7 @@ pub fn pareto_delta<const K: usize>(a: &[[f64; K]], b: &[[f64; K]]) -> f64 {
 
 /// The stratified delta of SPEC §7: the groups' deltas averaged with equal weight.
 /// Returns 0 for no groups.
-pub fn stratified_mean(group_deltas: &[f64]) -> f64 {
+pub(crate) fn stratified_mean(group_deltas: &[f64]) -> f64 {
     if group_deltas.is_empty() {
         0.0
     } else {

@@ -26,7 +26,7 @@ pub enum AnalysisSource {
 
 impl AnalysisSource {
     /// Where the effect sizes come from, in one line: the file, or why they were computed.
-    pub fn describe(&self) -> String {
+    pub(crate) fn describe(&self) -> String {
         match self {
             AnalysisSource::File(p) => p.display().to_string(),
             AnalysisSource::Computed { reason } => reason.clone(),

@@ -105,7 +105,7 @@ pub enum StatsError {
 
 /// The fewest runs of each value in every group for a comparison to count (see the
 /// module documentation, "Enough data").
-pub const MIN_RUNS_PER_ARM: usize = 3;
+pub(crate) const MIN_RUNS_PER_ARM: usize = 3;
 
 /// Settings of the bootstrap (SPEC §7 defaults).
 #[derive(Debug, Clone, PartialEq)]
@@ -176,7 +176,7 @@ impl EffectTable {
 
     /// The distinct reasons of this table's comparisons with insufficient data, and how
     /// many comparisons each covers.
-    pub fn insufficient_reasons(&self) -> Vec<(String, usize)> {
+    pub(crate) fn insufficient_reasons(&self) -> Vec<(String, usize)> {
         let mut reasons: Vec<(String, usize)> = Vec::new();
         for why in self
             .comparisons
@@ -193,7 +193,7 @@ impl EffectTable {
 
     /// What to write when the order is empty, or after it when some comparisons had
     /// too little data: `None` for a complete order with enough data everywhere.
-    pub fn order_note(&self) -> Option<String> {
+    pub(crate) fn order_note(&self) -> Option<String> {
         let insufficient: usize = self.insufficient_reasons().iter().map(|(_, n)| n).sum();
         let total = self.comparisons.len();
         match (self.order.is_empty(), insufficient) {
@@ -214,7 +214,7 @@ impl EffectTable {
     }
 
     /// The order line beneath a table, in Unicode: the order and any note.
-    pub fn order_line(&self) -> String {
+    pub(crate) fn order_line(&self) -> String {
         let order = self.order.render(&self.values, order::Notation::Unicode);
         match (order.is_empty(), self.order_note()) {
             (true, Some(note)) => note,
@@ -250,7 +250,7 @@ impl Analysis {
 
 /// Parameter values in table order: numbers ascending (then by spelling), anything else
 /// alphabetically after them.
-pub fn sort_values(values: &mut [String]) {
+pub(crate) fn sort_values(values: &mut [String]) {
     values.sort_by(|a, b| match (a.parse::<f64>(), b.parse::<f64>()) {
         (Ok(x), Ok(y)) => x.total_cmp(&y).then_with(|| a.cmp(b)),
         (Ok(_), Err(_)) => std::cmp::Ordering::Less,
@@ -260,7 +260,7 @@ pub fn sort_values(values: &mut [String]) {
 }
 
 /// The outputs [`analyze_dir`] writes next to `summary.csv`.
-pub const OUTPUT_FILES: [&str; 3] = ["effects.csv", "effects.md", "effects.tex"];
+pub(crate) const OUTPUT_FILES: [&str; 3] = ["effects.csv", "effects.md", "effects.tex"];
 
 /// Reads `dir/summary.csv`, analyses it and writes `dir/effects.csv`, `dir/effects.md` and
 /// `dir/effects.tex`, each atomically (temporary file, then rename). The sweep calls this
@@ -271,7 +271,7 @@ pub fn analyze_dir(dir: &Path, options: &AnalyzeOptions) -> Result<Analysis, Sta
 
 /// [`analyze_dir`], with Mouret & Clune's normalised measures as extra tables when
 /// `normalised` (read from every run's `archive.csv`, [`normalised`]).
-pub fn analyze_dir_with(
+pub(crate) fn analyze_dir_with(
     dir: &Path,
     options: &AnalyzeOptions,
     normalised: bool,

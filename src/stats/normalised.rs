@@ -29,13 +29,13 @@ pub struct Normalised {
 
 /// One run's final map: its group (robot, resolution) and (cell, fitness) per elite.
 #[derive(Debug, Clone, PartialEq)]
-pub struct FinalMap {
+pub(crate) struct FinalMap {
     pub group: (String, u32),
     pub cells: Vec<(usize, f64)>,
 }
 
 /// The normalised measures of every map, against the best of its group.
-pub fn normalise(maps: &[FinalMap]) -> Vec<Normalised> {
+pub(crate) fn normalise(maps: &[FinalMap]) -> Vec<Normalised> {
     let mut best: BTreeMap<&(String, u32), BTreeMap<usize, f64>> = BTreeMap::new();
     for m in maps {
         let cells = best.entry(&m.group).or_default();
@@ -66,7 +66,11 @@ pub fn normalise(maps: &[FinalMap]) -> Vec<Normalised> {
 
 /// Reads every run's `archive.csv` (folder `dir/runs/<name>` of each row) and sets the
 /// runs' normalised measures. `runs[i]` belongs to `rows[i]`.
-pub fn attach(dir: &Path, rows: &[SummaryRow], runs: &mut [RunSummary]) -> Result<(), StatsError> {
+pub(crate) fn attach(
+    dir: &Path,
+    rows: &[SummaryRow],
+    runs: &mut [RunSummary],
+) -> Result<(), StatsError> {
     let maps: Vec<FinalMap> = rows
         .par_iter()
         .enumerate()

@@ -36,13 +36,13 @@ impl Significance {
     }
 
     /// Records that `winner` is significantly better than `loser`.
-    pub fn set_better(&mut self, winner: usize, loser: usize) {
+    pub(crate) fn set_better(&mut self, winner: usize, loser: usize) {
         assert_ne!(winner, loser);
         self.better[winner * self.n + loser] = true;
         self.better[loser * self.n + winner] = false;
     }
 
-    pub fn is_better(&self, x: usize, y: usize) -> bool {
+    pub(crate) fn is_better(&self, x: usize, y: usize) -> bool {
         self.better[x * self.n + y]
     }
 
@@ -73,7 +73,7 @@ pub struct PartialOrder {
 
 impl PartialOrder {
     /// Derives the order by the rule in the module documentation.
-    pub fn from_significance(s: &Significance) -> Self {
+    pub(crate) fn from_significance(s: &Significance) -> Self {
         let n = s.len();
         let equivalent = |x: usize, y: usize| {
             !s.is_better(x, y)

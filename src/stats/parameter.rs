@@ -20,7 +20,7 @@ pub enum Parameter {
 
 impl Parameter {
     /// In the order of the tables.
-    pub const ALL: [Parameter; 5] = [
+    pub(crate) const ALL: [Parameter; 5] = [
         Parameter::Resolution,
         Parameter::Sigma,
         Parameter::Selection,
@@ -40,7 +40,7 @@ impl Parameter {
     }
 
     /// The heading of its table, in the paper's words where it has them.
-    pub fn title(self) -> &'static str {
+    pub(crate) fn title(self) -> &'static str {
         match self {
             Parameter::Resolution => "Map resolutions",
             Parameter::Sigma => "Mutation magnitudes σ",
@@ -51,7 +51,7 @@ impl Parameter {
     }
 
     /// What the runs are grouped by besides the robot (see the module documentation).
-    pub fn grouped_by(self) -> &'static [Parameter] {
+    pub(crate) fn grouped_by(self) -> &'static [Parameter] {
         match self {
             Parameter::Resolution => &[Parameter::Sigma],
             Parameter::Sigma => &[Parameter::Resolution],
@@ -64,7 +64,7 @@ impl Parameter {
     }
 
     /// The group description for the tables, e.g. `robot, sigma`.
-    pub fn grouping(self) -> String {
+    pub(crate) fn grouping(self) -> String {
         std::iter::once("robot")
             .chain(self.grouped_by().iter().map(|p| p.name()))
             .collect::<Vec<_>>()
@@ -117,7 +117,7 @@ pub enum Measure {
 
 impl Measure {
     /// The paper's measures, in the order of the tables.
-    pub const ALL: [Measure; 4] = [
+    pub(crate) const ALL: [Measure; 4] = [
         Measure::Pareto,
         Measure::Precision,
         Measure::Coverage,
@@ -128,7 +128,7 @@ impl Measure {
     pub const NORMALISED: [Measure; 2] = [Measure::NormalisedPrecision, Measure::GlobalReliability];
 
     /// Every measure a table may have, in the order of the tables.
-    pub const EVERY: [Measure; 6] = [
+    pub(crate) const EVERY: [Measure; 6] = [
         Measure::Pareto,
         Measure::Precision,
         Measure::Coverage,

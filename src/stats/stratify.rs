@@ -139,14 +139,14 @@ pub fn analyze(runs: &[RunSummary], options: &AnalyzeOptions) -> Result<Analysis
 }
 
 /// The most values one parameter may have: a table compares every pair of them.
-pub const MAX_VALUES: usize = 64;
+pub(crate) const MAX_VALUES: usize = 64;
 
 /// The most pairs of runs all comparisons may make together. Each pair is a dominance
 /// sign of the Pareto delta (4 bytes, held while its comparison is computed), recomputed
 /// for each of the `resamples`: the paper's sweep makes 535 680 pairs (2.7 s of analysis
 /// on two 2 GHz cores), this bound is about 190 times that (at most 400 MB, some minutes).
 /// A summary.csv of 1.6 M rows, legal by its size, took 24 GB before the bound.
-pub const MAX_RUN_PAIRINGS: u128 = 100_000_000;
+pub(crate) const MAX_RUN_PAIRINGS: u128 = 100_000_000;
 
 /// Pairs of runs that one parameter's comparisons hold: in every group, each run of a
 /// value with each run of every other value.

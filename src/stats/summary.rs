@@ -41,7 +41,11 @@ impl RunSummary {
     }
 
     /// A summary row for analysis, or why it cannot be one (`line` names it).
-    pub fn from_row(row: &SummaryRow, path: &Path, line: usize) -> Result<RunSummary, StatsError> {
+    pub(crate) fn from_row(
+        row: &SummaryRow,
+        path: &Path,
+        line: usize,
+    ) -> Result<RunSummary, StatsError> {
         let bad =
             |column: &'static str, value: String, expected: &'static str| StatsError::BadValue {
                 path: path.to_path_buf(),
@@ -135,7 +139,7 @@ pub fn from_rows(rows: &[SummaryRow], path: &Path) -> Result<Vec<RunSummary>, St
 
 /// The folder `dir/runs/<name>` of the run in `rows[i]` of `dir`'s summary.csv, which must
 /// name its run index; `needs` says what the folder is read for.
-pub fn run_folder(
+pub(crate) fn run_folder(
     dir: &Path,
     rows: &[SummaryRow],
     i: usize,

@@ -14,7 +14,7 @@ use crate::logs::format;
 /// One row of `effects.csv`: a comparison, its interval, how it was stratified and the
 /// analysis options. Written by [`render_csv`], read back by the report.
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
-pub struct EffectRow {
+pub(crate) struct EffectRow {
     pub parameter: Parameter,
     pub a: String,
     pub b: String,
@@ -204,7 +204,7 @@ fn markdown_table(md: &mut String, t: &EffectTable) {
 }
 
 /// Why an analysis has no tables, for the reader of an empty `effects.md`.
-pub fn no_tables_reason(analysis: &Analysis) -> String {
+pub(crate) fn no_tables_reason(analysis: &Analysis) -> String {
     if analysis.single_values.is_empty() {
         "No comparisons: no parameter has two values with runs in a common group.".into()
     } else {

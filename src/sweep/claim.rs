@@ -33,12 +33,12 @@ use serde::{Deserialize, Serialize};
 use crate::provenance::{host_name, process_alive, rfc3339, unix_time_s};
 
 /// The claim's name inside a run folder.
-pub const CLAIM_FILE: &str = "claim.json";
+pub(crate) const CLAIM_FILE: &str = "claim.json";
 /// How often a holder renews its claims' heartbeats.
-pub const HEARTBEAT_INTERVAL: Duration = Duration::from_secs(30);
+pub(crate) const HEARTBEAT_INTERVAL: Duration = Duration::from_secs(30);
 /// A heartbeat older than this means the holder is gone (20 missed beats: generous for
 /// clock skew between nodes and for a file system that stalls).
-pub const STALE_AFTER: Duration = Duration::from_secs(600);
+pub(crate) const STALE_AFTER: Duration = Duration::from_secs(600);
 
 /// Who holds a run folder: `claim.json`.
 #[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
@@ -65,7 +65,7 @@ impl Holder {
     }
 
     /// `host pid N since T, heartbeat S s ago`, for one-line messages.
-    pub fn describe(&self) -> String {
+    pub(crate) fn describe(&self) -> String {
         let now = unix_time_s();
         let beat = if self.heartbeat_unix_s > now {
             format!("heartbeat {} s in the future", self.heartbeat_unix_s - now)
@@ -80,13 +80,18 @@ impl Holder {
 
     /// Whether the heartbeat lies further ahead of `now_s` than a renewal could put it:
     /// its age cannot be told from it (see the module documentation).
-    pub fn is_from_the_future(&self, now_s: u64) -> bool {
+    pub(crate) fn is_from_the_future(&self, now_s: u64) -> bool {
         self.heartbeat_unix_s > now_s + HEARTBEAT_INTERVAL.as_secs()
     }
 
     /// Whether this claim no longer protects anything (see the module documentation).
     /// `alive` answers for pids of this host; `now_s` is the current Unix time.
-    pub fn is_stale(&self, this_host: &str, now_s: u64, alive: impl Fn(u32) -> bool) -> bool {
+    pub(crate) fn is_stale(
+        &self,
+        this_host: &str,
+        now_s: u64,
+        alive: impl Fn(u32) -> bool,
+    ) -> bool {
         if self.host == this_host && (self.pid == std::process::id() || !alive(self.pid)) {
             return true;
         }
@@ -137,7 +142,7 @@ type Renew = fn(&Path, &Holder) -> std::io::Result<()>;
 
 /// The claims of this process, with the thread that renews their heartbeats. Dropping it
 /// stops the thread.
-pub struct Claims {
+pub(crate) struct Claims {
     held: Arc<Mutex<BTreeMap<PathBuf, Held>>>,
     /// Claims with a heartbeat from the future, as this process first saw them unchanged:
     /// (token, heartbeat) and when.
@@ -191,7 +196,7 @@ impl Claims {
     }
 
     /// Claims `dir` (created if needed) for this process, taking over a stale claim.
-    pub fn acquire(&self, dir: &Path) -> Result<Claim<'_>, ClaimError> {
+    pub(crate) fn acquire(&self, dir: &Path) -> Result<Claim<'_>, ClaimError> {
         let io = |source| ClaimError::Io {
             dir: dir.to_path_buf(),
             source,
@@ -307,7 +312,7 @@ impl Drop for Claims {
 
 /// A held claim; dropping it releases the folder (removes `claim.json` if it is still
 /// this claim's).
-pub struct Claim<'a> {
+pub(crate) struct Claim<'a> {
     claims: &'a Claims,
     dir: PathBuf,
     token: String,
@@ -318,14 +323,14 @@ pub struct Claim<'a> {
 impl Claim<'_> {
     /// Whether someone else has taken this claim over (this process stalled for longer
     /// than [`STALE_AFTER`]): then the folder's files may be theirs.
-    pub fn is_lost(&self) -> bool {
+    pub(crate) fn is_lost(&self) -> bool {
         read_holder(&self.dir).is_none_or(|h| h.token != self.token)
     }
 
     /// What the heartbeat thread found at its last renewal: an error when the claim
     /// could not be renewed or is no longer this process's. Cheap (no file is read), for
     /// a run to ask after every evaluation and stop writing.
-    pub fn trouble(&self) -> Result<(), ClaimError> {
+    pub(crate) fn trouble(&self) -> Result<(), ClaimError> {
         let trouble = self
             .claims
             .lock()
@@ -346,7 +351,7 @@ impl Claim<'_> {
 
     /// [`Claim::trouble`], and whether the claim on disk is still this one: what a run
     /// asks before it counts as made.
-    pub fn verify(&self) -> Result<(), ClaimError> {
+    pub(crate) fn verify(&self) -> Result<(), ClaimError> {
         self.trouble()?;
         if self.is_lost() {
             return Err(ClaimError::Lost {
@@ -359,7 +364,7 @@ impl Claim<'_> {
 
     /// Removes everything in the folder except the claim: what an earlier, interrupted
     /// writer left (partial logs, temporary files).
-    pub fn clear_folder(&self) -> std::io::Result<()> {
+    pub(crate) fn clear_folder(&self) -> std::io::Result<()> {
         for entry in std::fs::read_dir(&self.dir)? {
             let entry = entry?;
             if entry.file_name() == CLAIM_FILE {

@@ -14,7 +14,7 @@ pub const MEASURED_STEPS_PER_S: [(&str, f64); 4] = [
     ("robot5", 53_400.0),
 ];
 
-pub fn steps_per_s(robot: &str) -> f64 {
+pub(crate) fn steps_per_s(robot: &str) -> f64 {
     MEASURED_STEPS_PER_S
         .iter()
         .find(|(r, _)| *r == robot)

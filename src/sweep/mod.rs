@@ -119,7 +119,7 @@ pub enum SweepError {
 
 /// What a sweep reports while it works, for the command to show.
 #[derive(Debug, Clone, Copy)]
-pub enum SweepEvent<'a> {
+pub(crate) enum SweepEvent<'a> {
     /// The runs still to make and their evaluation budget in all.
     Started { runs: usize, evaluations: u64 },
     /// One evaluation of some run is done (from any worker thread).
@@ -147,7 +147,7 @@ pub enum SweepEvent<'a> {
 
 /// How to carry out a sweep.
 #[derive(Debug, Clone)]
-pub struct SweepOptions {
+pub(crate) struct SweepOptions {
     pub out: PathBuf,
     /// Worker threads (None: all cores).
     pub threads: Option<usize>,
@@ -252,7 +252,7 @@ fn prepare(
 /// [`Work::wait_for_held`] (a shard only), [`tally`] (failures and runs still held end
 /// the sweep with an error), then [`conclude`] (a whole sweep only; a shard leaves the
 /// whole-sweep outputs to the merge).
-pub fn execute(
+pub(crate) fn execute(
     config: &Config,
     options: &SweepOptions,
     on_event: &(dyn Fn(SweepEvent) + Sync),
@@ -529,7 +529,7 @@ fn make_run(
 /// What a run asks after every evaluation: it goes on only while its claim is renewed
 /// and still this process's, so nothing is written on a folder someone else may have
 /// taken over ([`claim::Claim::trouble`]).
-pub fn stop_unless_owned(claim: &claim::Claim) -> Result<(), RunError> {
+pub(crate) fn stop_unless_owned(claim: &claim::Claim) -> Result<(), RunError> {
     claim
         .trouble()
         .map_err(|e| RunError::Stopped(e.to_string()))
@@ -537,7 +537,7 @@ pub fn stop_unless_owned(claim: &claim::Claim) -> Result<(), RunError> {
 
 /// The file that says which configuration a sweep folder belongs to: its resolved
 /// configuration, written when the first sweep starts there.
-pub const SWEEP_FILE: &str = "sweep.toml";
+pub(crate) const SWEEP_FILE: &str = "sweep.toml";
 
 /// Makes `out` this configuration's sweep folder, or refuses before anything is written
 /// when it is another's. The first sweep creates `sweep.toml` atomically (of two sweeps
@@ -756,7 +756,7 @@ pub fn run_dir(out: &Path, spec: &RunSpec) -> PathBuf {
 }
 
 /// Creates `dir` if needed and proves it writable by writing and removing a probe file.
-pub fn check_writable(dir: &Path) -> Result<(), SweepError> {
+pub(crate) fn check_writable(dir: &Path) -> Result<(), SweepError> {
     let unwritable = |source| SweepError::Unwritable {
         path: dir.to_path_buf(),
         source,

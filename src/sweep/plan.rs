@@ -52,7 +52,7 @@ impl Preset {
 pub const QUICK_EVALUATIONS: u64 = 800;
 
 /// Evaluations per run of the reproduce preset (one of the paper's trace marks).
-pub const REPRODUCE_EVALUATIONS: u64 = 5_000;
+pub(crate) const REPRODUCE_EVALUATIONS: u64 = 5_000;
 
 /// Every run of the sweep in its fixed order: robot, σ, resolution, operator, run index
 /// (each in the order the configuration lists them). A robot is named by its

@@ -72,7 +72,9 @@ impl Shard {
     /// `SLURM_ARRAY_TASK_ID` (less `SLURM_ARRAY_TASK_MIN`) of `SLURM_ARRAY_TASK_COUNT`, or
     /// Kubernetes' `JOB_COMPLETION_INDEX` of `GAITMAP_SHARD_COUNT` (an indexed Job's
     /// completions, which Kubernetes does not export). None outside a job array.
-    pub fn from_env(var: impl Fn(&str) -> Option<String>) -> Result<Option<Shard>, ShardError> {
+    pub(crate) fn from_env(
+        var: impl Fn(&str) -> Option<String>,
+    ) -> Result<Option<Shard>, ShardError> {
         let number = |name: &str| -> Result<Option<usize>, ShardError> {
             var(name)
                 .map(|v| {

@@ -37,7 +37,7 @@ const MEASURES: [&str; 3] = ["coverage C", "reliability G = P·C", "precision P"
 /// Tukey's box: quartiles (linear interpolation between order statistics), whiskers to
 /// the furthest runs within 1.5 IQR, the rest outliers.
 #[derive(Debug, Clone, PartialEq)]
-pub struct Tukey {
+pub(crate) struct Tukey {
     pub q1: f64,
     pub median: f64,
     pub q3: f64,

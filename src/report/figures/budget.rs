@@ -13,7 +13,7 @@ use crate::report::plot::{
 
 /// One pair's delta at one mark.
 #[derive(Debug, Clone, PartialEq)]
-pub struct BudgetPoint {
+pub(crate) struct BudgetPoint {
     pub delta: f64,
     pub low: f64,
     pub high: f64,
@@ -23,14 +23,14 @@ pub struct BudgetPoint {
 
 /// One pair a vs b over the marks (None where it has no comparison at a mark).
 #[derive(Debug, Clone, PartialEq)]
-pub struct BudgetLine {
+pub(crate) struct BudgetLine {
     /// e.g. "0.4 vs 0.1".
     pub label: String,
     pub points: Vec<Option<BudgetPoint>>,
 }
 
 #[derive(Debug, Clone, PartialEq)]
-pub struct BudgetEffects {
+pub(crate) struct BudgetEffects {
     /// e.g. "Mutation magnitudes σ".
     pub parameter: String,
     /// e.g. "grouped by robot, resolution".

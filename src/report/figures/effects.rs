@@ -15,7 +15,7 @@ use crate::report::plot::{
 
 /// δ_ab (or d_ab) of one pair with its intervals.
 #[derive(Debug, Clone, PartialEq)]
-pub struct IntervalLine {
+pub(crate) struct IntervalLine {
     pub a: String,
     pub colour_index: usize,
     pub delta: f64,
@@ -30,20 +30,20 @@ pub struct IntervalLine {
 
 /// The comparisons against one column value b.
 #[derive(Debug, Clone, PartialEq)]
-pub struct IntervalRow {
+pub(crate) struct IntervalRow {
     pub b: String,
     pub lines: Vec<IntervalLine>,
 }
 
 /// One table: a parameter on one measure.
 #[derive(Debug, Clone, PartialEq)]
-pub struct IntervalSection {
+pub(crate) struct IntervalSection {
     pub title: String,
     pub rows: Vec<IntervalRow>,
 }
 
 #[derive(Debug, Clone, PartialEq)]
-pub struct EffectIntervals {
+pub(crate) struct EffectIntervals {
     /// e.g. "Pareto delta d_ab over (precision, coverage)".
     pub measure: String,
     /// e.g. "d_ab".

@@ -15,7 +15,7 @@ use crate::report::plot::{
 };
 
 #[derive(Debug, Clone)]
-pub struct ArchiveHeatMap {
+pub(crate) struct ArchiveHeatMap {
     pub robot: String,
     pub title: String,
     pub subtitle: String,

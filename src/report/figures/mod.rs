@@ -79,7 +79,7 @@ const CP_PARAMETERS: [Parameter; 3] =
     [Parameter::Resolution, Parameter::Sigma, Parameter::Mutation];
 
 /// The parameter as the figures name it.
-pub fn parameter_label(p: Parameter) -> &'static str {
+pub(crate) fn parameter_label(p: Parameter) -> &'static str {
     match p {
         Parameter::Resolution => "map resolution r",
         Parameter::Sigma => "mutation magnitude σ",
@@ -111,7 +111,7 @@ impl Figure {
 }
 
 /// Builds and writes every figure into `out`; returns them in page order.
-pub fn write_figures(
+pub(crate) fn write_figures(
     data: &SweepData,
     analysis: &Analysis,
     budget: &[BudgetEffectRow],
@@ -307,7 +307,7 @@ pub fn robots(runs: &[RunSummary]) -> Vec<String> {
 
 /// Distinct values of `parameter` in table order: numbers ascending, names alphabetically
 /// (as [`crate::stats`] orders its tables).
-pub fn values_in_order(runs: &[RunSummary], parameter: Parameter) -> Vec<String> {
+pub(crate) fn values_in_order(runs: &[RunSummary], parameter: Parameter) -> Vec<String> {
     let mut values: Vec<String> = runs
         .iter()
         .map(|r| parameter.value(r).to_string())
