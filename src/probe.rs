@@ -377,9 +377,48 @@ pub fn probe(
     fine.map_elites.forward_speed_extent = widened(settings.map_elites.forward_speed_extent);
     fine.validate()?;
 
-    let done = AtomicU64::new(0);
-    let total = options.evaluations * u64::from(options.runs);
-    let one_run = |i: u32| -> Result<RunResult, RunError> {
+    let runs = ProbeRuns {
+        robot,
+        model,
+        fine,
+        options,
+        done: AtomicU64::new(0),
+        total: options.evaluations * u64::from(options.runs),
+        progress,
+    };
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(options.threads)
+        .build()
+        .map_err(|e| {
+            ConfigError::Invalid(format!("cannot start {} threads: {e}", options.threads))
+        })?;
+    let results: Vec<RunResult> = pool.install(|| {
+        (0..options.runs)
+            .into_par_iter()
+            .map(|i| runs.one(i))
+            .collect::<Result<_, _>>()
+    })?;
+    Ok(report(robot, settings, options, results))
+}
+
+/// What every run of one probe shares.
+struct ProbeRuns<'a> {
+    robot: &'a Robot,
+    model: Arc<Model>,
+    /// The sweep's settings on the fine, widened grid.
+    fine: RunSettings,
+    options: &'a ProbeOptions,
+    /// Evaluations done by all runs together, of `total`.
+    done: AtomicU64,
+    total: u64,
+    progress: &'a (dyn Fn(ProbeProgress) + Sync),
+}
+
+impl ProbeRuns<'_> {
+    /// Run `i`: an ordinary MAP-Elites run on the fine grid, what its initial genomes
+    /// reached, and its elites' noise and mutation steps.
+    fn one(&self, i: u32) -> Result<RunResult, RunError> {
+        let (robot, options, fine) = (self.robot, self.options, &self.fine);
         let spec = RunSpec {
             robot: robot.name.clone(),
             robot_hash: robot.source.hash.clone(),
@@ -394,25 +433,19 @@ pub fn probe(
         };
         let mut evaluator = Evaluator::new(
             robot,
-            model.clone(),
+            self.model.clone(),
             fine.evaluation,
             fine.behaviour.behaviour_config(&fine.evaluation),
         )?;
         let mut tilted = 0u64;
         let mut initial = Vec::new();
-        let outcome = map_elites(&spec, &fine, robot, &mut evaluator, |step| {
+        let outcome = map_elites(&spec, fine, robot, &mut evaluator, |step| {
             tilted += u64::from(step.result.tilted);
             if step.evaluation <= fine.map_elites.initial_population && !step.result.unstable {
                 let b = &step.result.behaviour;
                 initial.push((b.turn_rate, b.forward_speed));
             }
-            let n = done.fetch_add(1, Ordering::Relaxed) + 1;
-            if n.is_multiple_of(50) || n == total {
-                progress(ProbeProgress {
-                    evaluations_done: n,
-                    evaluations_total: total,
-                });
-            }
+            self.count_one();
             Ok(())
         })?;
         let (mut turn_rate, mut forward_speed) = (Range::empty(), Range::empty());
@@ -443,65 +476,79 @@ pub fn probe(
             initial,
             samples,
         })
-    };
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(options.threads)
-        .build()
-        .map_err(|e| {
-            ConfigError::Invalid(format!("cannot start {} threads: {e}", options.threads))
-        })?;
-    let results: Vec<RunResult> = pool.install(|| {
-        (0..options.runs)
-            .into_par_iter()
-            .map(one_run)
-            .collect::<Result<_, _>>()
-    })?;
+    }
 
-    let reach_of = |runs: Vec<Vec<(f64, f64)>>| -> Vec<Reach> {
-        options
-            .map_resolutions
-            .iter()
-            .map(|&r| {
-                let cells = f64::from(r * r);
-                Reach {
-                    resolution: r,
-                    union: reached_cells(runs.iter().flatten().copied(), settings, r) as f64
-                        / cells,
-                    median_run: median(
-                        runs.iter()
-                            .map(|p| reached_cells(p.iter().copied(), settings, r) as f64 / cells)
-                            .collect(),
-                    ),
-                }
-            })
-            .collect()
-    };
-    let initial_reach = reach_of(results.iter().map(|r| r.initial.clone()).collect());
+    /// Counts one evaluation, and tells `progress` every 50 and at the end.
+    fn count_one(&self) {
+        let n = self.done.fetch_add(1, Ordering::Relaxed) + 1;
+        if n.is_multiple_of(50) || n == self.total {
+            (self.progress)(ProbeProgress {
+                evaluations_done: n,
+                evaluations_total: self.total,
+            });
+        }
+    }
+}
+
+/// The fraction of the map's cells at each of `options.map_resolutions` that the points
+/// of all runs together, and of the median run, fall in.
+fn reach_of(
+    options: &ProbeOptions,
+    settings: &RunSettings,
+    runs: &[Vec<(f64, f64)>],
+) -> Vec<Reach> {
+    options
+        .map_resolutions
+        .iter()
+        .map(|&r| {
+            let cells = f64::from(r * r);
+            Reach {
+                resolution: r,
+                union: reached_cells(runs.iter().flatten().copied(), settings, r) as f64 / cells,
+                median_run: median(
+                    runs.iter()
+                        .map(|p| reached_cells(p.iter().copied(), settings, r) as f64 / cells)
+                        .collect(),
+                ),
+            }
+        })
+        .collect()
+}
+
+/// The probe's report from its runs' results.
+fn report(
+    robot: &Robot,
+    settings: &RunSettings,
+    options: &ProbeOptions,
+    results: Vec<RunResult>,
+) -> ProbeReport {
+    let initial: Vec<Vec<(f64, f64)>> = results.iter().map(|r| r.initial.clone()).collect();
+    let elites: Vec<Vec<(f64, f64)>> = results
+        .iter()
+        .map(|r| {
+            r.archive
+                .elites()
+                .map(|(_, e)| (e.turn_rate, e.forward_speed))
+                .collect()
+        })
+        .collect();
     let sensitivity = summarise_sensitivity(
         options,
         results.iter().flat_map(|r| r.samples.iter()).collect(),
     );
-    let points = |a: &Archive| -> Vec<(f64, f64)> {
-        a.elites()
-            .map(|(_, e)| (e.turn_rate, e.forward_speed))
-            .collect()
-    };
-    let reach = reach_of(results.iter().map(|r| points(&r.archive)).collect());
-    let results: Vec<(ProbeRun, Archive)> =
-        results.into_iter().map(|r| (r.run, r.archive)).collect();
+    let runs: Vec<ProbeRun> = results.into_iter().map(|r| r.run).collect();
     let (mut turn_rate, mut forward_speed) = (Range::empty(), Range::empty());
-    for (run, _) in &results {
+    for run in &runs {
         turn_rate.include(run.turn_rate.min);
         turn_rate.include(run.turn_rate.max);
         forward_speed.include(run.forward_speed.min);
         forward_speed.include(run.forward_speed.max);
     }
-    let evaluations: u64 = results.iter().map(|(r, _)| r.evaluations).sum();
-    let tilted: u64 = results.iter().map(|(r, _)| r.tilted_evaluations).sum();
+    let evaluations: u64 = runs.iter().map(|r| r.evaluations).sum();
+    let tilted: u64 = runs.iter().map(|r| r.tilted_evaluations).sum();
     let turn = round_out(turn_rate.min.abs().max(turn_rate.max.abs()), 0.25, true);
-    let runs: Vec<ProbeRun> = results.into_iter().map(|(r, _)| r).collect();
-    Ok(ProbeReport {
-        robot: robot.name.to_string(),
+    ProbeReport {
+        robot: robot.name.clone(),
         sigma: options.sigma,
         mutation: options.mutation,
         evaluations_per_run: options.evaluations,
@@ -511,8 +558,8 @@ pub fn probe(
         forward_speed_extent: settings.map_elites.forward_speed_extent,
         turn_rate,
         forward_speed,
-        reach,
-        initial_reach,
+        reach: reach_of(options, settings, &elites),
+        initial_reach: reach_of(options, settings, &initial),
         sensitivity,
         tilted_stops: runs
             .iter()
@@ -527,7 +574,7 @@ pub fn probe(
             round_out(forward_speed.max, 0.05, true),
         ],
         runs,
-    })
+    }
 }
 
 #[cfg(test)]
