@@ -458,6 +458,24 @@ pub(crate) fn render_text(c: &PaperComparison) -> String {
     if let Some(note) = &c.sigma_reading {
         let _ = writeln!(s, "σ: {note}.");
     }
+    table3_text(&mut s, c);
+    let _ = writeln!(s, "\n{}", c.summary_line());
+    let _ = writeln!(s, "\nOrders (paper | ours):");
+    for o in &c.orders {
+        let ours = match &o.ours {
+            Some(x) if x.is_empty() => "no significant difference".to_string(),
+            Some(x) => x.clone(),
+            None => "not in this sweep".into(),
+        };
+        let _ = writeln!(s, "  {:<11} {} | {ours}", o.parameter.name(), o.paper);
+    }
+    medians_text(&mut s, c);
+    let _ = writeln!(s, "\n{}", c.boxes_line());
+    s
+}
+
+/// Table III beside ours, cell by cell, with the reasons for insufficient data.
+fn table3_text(s: &mut String, c: &PaperComparison) {
     let _ = writeln!(
         s,
         "\nTable III, Pareto delta d_ab (paper: printed value ± half-width; ours: delta [99 % interval])"
@@ -509,16 +527,10 @@ pub(crate) fn render_text(c: &PaperComparison) -> String {
     for why in reasons {
         let _ = writeln!(s, "† insufficient data, never significant: {why}");
     }
-    let _ = writeln!(s, "\n{}", c.summary_line());
-    let _ = writeln!(s, "\nOrders (paper | ours):");
-    for o in &c.orders {
-        let ours = match &o.ours {
-            Some(x) if x.is_empty() => "no significant difference".to_string(),
-            Some(x) => x.clone(),
-            None => "not in this sweep".into(),
-        };
-        let _ = writeln!(s, "  {:<11} {} | {ours}", o.parameter.name(), o.paper);
-    }
+}
+
+/// The box robot's medians beside ours, one line per parameter value, each marked ✓/✗.
+fn medians_text(s: &mut String, c: &PaperComparison) {
     let _ = writeln!(
         s,
         "\n{BOX_ROBOT}'s final medians (paper, read off its box plots | ours, runs; \
@@ -565,8 +577,6 @@ pub(crate) fn render_text(c: &PaperComparison) -> String {
         }
         let _ = writeln!(s, "{line}");
     }
-    let _ = writeln!(s, "\n{}", c.boxes_line());
-    s
 }
 
 #[cfg(test)]
