@@ -17,52 +17,10 @@ use super::{
 /// All comparisons of SPEC §7 on `runs`: every pair of values of every parameter (with at
 /// least two values), every measure, stratified and bootstrapped.
 pub fn analyze(runs: &[RunSummary], options: &AnalyzeOptions) -> Result<Analysis, StatsError> {
-    if options.resamples == 0 {
-        return Err(StatsError::BadOption(
-            "--resamples must be at least 1".into(),
-        ));
-    }
-    if !(options.confidence > 0.0 && options.confidence < 1.0) {
-        return Err(StatsError::BadOption(format!(
-            "--confidence must be strictly between 0 and 1, not {}",
-            options.confidence
-        )));
-    }
-    if options.min_runs_per_arm == 0 {
-        return Err(StatsError::BadOption(
-            "--min-runs must be at least 1".into(),
-        ));
-    }
-
-    // Per parameter: its values in table order and its group × value cells.
-    let layouts: Vec<(Parameter, Vec<String>, Cells)> = Parameter::ALL
-        .into_iter()
-        .map(|parameter| {
-            let values = table_values(runs, parameter);
-            if values.len() > MAX_VALUES {
-                return Err(StatsError::TooLarge(format!(
-                    "{} values of {} in the runs, more than the {MAX_VALUES} a table compares",
-                    values.len(),
-                    parameter.name()
-                )));
-            }
-            let cells = cells(runs, parameter, &values);
-            Ok((parameter, values, cells))
-        })
-        .collect::<Result<_, _>>()?;
-    let pairings: u128 = layouts
-        .iter()
-        .map(|(_, _, cells)| run_pairings(cells))
-        .sum();
-    if pairings > MAX_RUN_PAIRINGS {
-        return Err(StatsError::TooLarge(format!(
-            "the comparisons would pair {pairings} runs' measures, more than the {MAX_RUN_PAIRINGS} \
-             one analysis makes (the paper's sweep: 535 680); analyze fewer runs per cell, or \
-             each robot's rows apart"
-        )));
-    }
+    check_options(options)?;
+    let layouts = layouts(runs)?;
     // Every pair, row a = the later value, column b = the earlier one.
-    let pairs: Vec<_> = layouts
+    let pairs: Vec<Pair> = layouts
         .iter()
         .flat_map(|(parameter, values, cells)| {
             (0..values.len()).flat_map(move |i| {
@@ -93,15 +51,99 @@ pub fn analyze(runs: &[RunSummary], options: &AnalyzeOptions) -> Result<Analysis
         })
         .collect();
 
+    let tables = effect_tables(&measures, &layouts, &pairs, &results);
+    let single_values = layouts
+        .iter()
+        .filter(|(_, values, _)| values.len() == 1)
+        .map(|(parameter, values, _)| format!("{} {}", parameter.name(), values[0]))
+        .collect();
+    Ok(Analysis {
+        options: options.clone(),
+        runs: runs.len(),
+        tables,
+        single_values,
+    })
+}
+
+/// The options' own limits: at least one resample and one run per arm, a confidence
+/// strictly inside (0, 1).
+fn check_options(options: &AnalyzeOptions) -> Result<(), StatsError> {
+    if options.resamples == 0 {
+        return Err(StatsError::BadOption(
+            "--resamples must be at least 1".into(),
+        ));
+    }
+    if !(options.confidence > 0.0 && options.confidence < 1.0) {
+        return Err(StatsError::BadOption(format!(
+            "--confidence must be strictly between 0 and 1, not {}",
+            options.confidence
+        )));
+    }
+    if options.min_runs_per_arm == 0 {
+        return Err(StatsError::BadOption(
+            "--min-runs must be at least 1".into(),
+        ));
+    }
+    Ok(())
+}
+
+/// A parameter, its values in table order, and its group × value cells.
+type Layout = (Parameter, Vec<String>, Cells);
+
+/// Every parameter's layout, refused when a parameter has more values than a table
+/// compares or the comparisons would pair more runs than one analysis makes.
+fn layouts(runs: &[RunSummary]) -> Result<Vec<Layout>, StatsError> {
+    // Per parameter: its values in table order and its group × value cells.
+    let layouts: Vec<Layout> = Parameter::ALL
+        .into_iter()
+        .map(|parameter| {
+            let values = table_values(runs, parameter);
+            if values.len() > MAX_VALUES {
+                return Err(StatsError::TooLarge(format!(
+                    "{} values of {} in the runs, more than the {MAX_VALUES} a table compares",
+                    values.len(),
+                    parameter.name()
+                )));
+            }
+            let cells = cells(runs, parameter, &values);
+            Ok((parameter, values, cells))
+        })
+        .collect::<Result<_, _>>()?;
+    let pairings: u128 = layouts
+        .iter()
+        .map(|(_, _, cells)| run_pairings(cells))
+        .sum();
+    if pairings > MAX_RUN_PAIRINGS {
+        return Err(StatsError::TooLarge(format!(
+            "the comparisons would pair {pairings} runs' measures, more than the {MAX_RUN_PAIRINGS} \
+             one analysis makes (the paper's sweep: 535 680); analyze fewer runs per cell, or \
+             each robot's rows apart"
+        )));
+    }
+    Ok(layouts)
+}
+
+/// One comparison to make: the parameter, the indices of values a and b, and the
+/// parameter's values and cells.
+type Pair<'a> = (Parameter, usize, usize, &'a Vec<String>, &'a Cells);
+
+/// The tables, measure by measure and parameter by parameter, from the comparisons'
+/// `results` (in the order of `pairs`), each with the partial order they imply.
+fn effect_tables(
+    measures: &[Measure],
+    layouts: &[Layout],
+    pairs: &[Pair],
+    results: &[Option<Vec<Comparison>>],
+) -> Vec<EffectTable> {
     let mut tables = Vec::new();
-    for &measure in &measures {
-        for (parameter, values, _) in &layouts {
+    for &measure in measures {
+        for (parameter, values, _) in layouts {
             if values.len() < 2 {
                 continue;
             }
             let comparisons: Vec<Comparison> = pairs
                 .iter()
-                .zip(&results)
+                .zip(results)
                 .filter(|((p, ..), _)| p == parameter)
                 .filter_map(|(_, r)| r.as_ref())
                 .map(|r| r[measures.iter().position(|&m| m == measure).unwrap()].clone())
@@ -125,17 +167,7 @@ pub fn analyze(runs: &[RunSummary], options: &AnalyzeOptions) -> Result<Analysis
             });
         }
     }
-    let single_values = layouts
-        .iter()
-        .filter(|(_, values, _)| values.len() == 1)
-        .map(|(parameter, values, _)| format!("{} {}", parameter.name(), values[0]))
-        .collect();
-    Ok(Analysis {
-        options: options.clone(),
-        runs: runs.len(),
-        tables,
-        single_values,
-    })
+    tables
 }
 
 /// The most values one parameter may have: a table compares every pair of them.
