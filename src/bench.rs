@@ -277,60 +277,9 @@ pub fn run(options: &BenchOptions, progress: &dyn Fn(&str)) -> Result<BenchRepor
     let mut single = Vec::new();
     let mut parallel = Vec::new();
     for name in &options.robots {
-        let (robot, model) = compile_robot(name)?;
-        // Size the runs from a short calibration so each side takes about `seconds`.
-        let mut config = Config::default();
-        config.map_elites.evaluations = 120;
-        let mut calibration = Replay::new(&robot, &model, &config.run_settings())?;
-        let neutral = crate::controller::neutral_genome(&robot);
-        for _ in 0..20 {
-            calibration.evaluate(&robot.name, &neutral);
-        }
-        let steps_per_s = calibration.sim.steps() as f64 / calibration.seconds;
-        let evaluations =
-            (options.seconds * steps_per_s / 640.0 / options.rounds as f64).max(120.0) as u64;
-        config.map_elites.evaluations = evaluations;
-        let settings = config.run_settings();
-
-        // Single and parallel rounds alternate, so the scaling compares like moments too.
-        let mut single_rounds = Vec::new();
-        let mut parallel_rounds = Vec::new();
-        let mut scalings = Vec::new();
-        for round in 0..options.rounds as u64 {
-            let one = paired_run(&robot, &model, &settings, 1 + round, &tmp.join("single"))?;
-            let many = paired_parallel(
-                &robot,
-                &model,
-                &settings,
-                options.threads,
-                100 + round,
-                &tmp,
-            )?;
-            let many_rate: f64 = many.iter().map(|p| p.steps as f64 / p.pipeline_s).sum();
-            scalings.push(many_rate / (one.steps as f64 / one.pipeline_s));
-            single_rounds.push(vec![one]);
-            parallel_rounds.push(many);
-        }
-        let one = throughput(name, 1, &single_rounds);
-        let per_round: Vec<String> = single_rounds
-            .iter()
-            .map(|r| format!("{:.3}", r[0].raw_s / r[0].pipeline_s))
-            .collect();
-        progress(&format!(
-            "{name}, 1 thread: raw {:.0} steps/s, pipeline {:.0} steps/s, ratio {:.4} (rounds {}; {evaluations} evaluations each)",
-            one.raw_steps_per_s,
-            one.pipeline_steps_per_s,
-            one.ratio,
-            per_round.join(" "),
-        ));
-        let many = throughput(name, options.threads, &parallel_rounds);
-        let scaling = median(scalings);
-        progress(&format!(
-            "{name}, {} threads: raw {:.0} steps/s, pipeline {:.0} steps/s, ratio {:.4}, scaling {scaling:.3}",
-            options.threads, many.raw_steps_per_s, many.pipeline_steps_per_s, many.ratio
-        ));
+        let (one, many) = bench_robot(name, options, &tmp, progress)?;
         single.push(one);
-        parallel.push((many, scaling));
+        parallel.push(many);
     }
     let _ = std::fs::remove_dir_all(&tmp);
 
@@ -339,21 +288,7 @@ pub fn run(options: &BenchOptions, progress: &dyn Fn(&str)) -> Result<BenchRepor
     let scalings: Vec<f64> = parallel.iter().map(|(_, s)| *s).collect();
     let parallel: Vec<Throughput> = parallel.into_iter().map(|(t, _)| t).collect();
 
-    // The paper preset at the measured single-thread pipeline rates (robots not measured
-    // here are projected at the mean rate).
-    let mean_rate = sum(&single, |t| t.pipeline_steps_per_s) / single.len() as f64;
-    let paper = Preset::Paper.config();
-    let per_run = paper.map_elites.evaluations as f64 * 640.0;
-    let paper_core_hours = plan(&paper)
-        .iter()
-        .map(|spec| {
-            let rate = single
-                .iter()
-                .find(|t| t.robot == spec.robot)
-                .map_or(mean_rate, |t| t.pipeline_steps_per_s);
-            per_run / rate / 3600.0
-        })
-        .sum();
+    let paper_core_hours = paper_core_hours(&single);
 
     let memory = if options.memory_evaluations > 0 {
         let name = options.robots.first().map_or("robot2", String::as_str);
@@ -381,6 +316,88 @@ pub fn run(options: &BenchOptions, progress: &dyn Fn(&str)) -> Result<BenchRepor
         memory,
         mujoco: crate::sim::version_string(),
     })
+}
+
+/// One robot's single-thread throughput, and its throughput on `options.threads` threads
+/// with the scaling over the single thread (the median over rounds).
+fn bench_robot(
+    name: &str,
+    options: &BenchOptions,
+    tmp: &Path,
+    progress: &dyn Fn(&str),
+) -> Result<(Throughput, (Throughput, f64)), BenchError> {
+    let (robot, model) = compile_robot(name)?;
+    // Size the runs from a short calibration so each side takes about `seconds`.
+    let mut config = Config::default();
+    config.map_elites.evaluations = 120;
+    let mut calibration = Replay::new(&robot, &model, &config.run_settings())?;
+    let neutral = crate::controller::neutral_genome(&robot);
+    for _ in 0..20 {
+        calibration.evaluate(&robot.name, &neutral);
+    }
+    let steps_per_s = calibration.sim.steps() as f64 / calibration.seconds;
+    let evaluations =
+        (options.seconds * steps_per_s / 640.0 / options.rounds as f64).max(120.0) as u64;
+    config.map_elites.evaluations = evaluations;
+    let settings = config.run_settings();
+
+    // Single and parallel rounds alternate, so the scaling compares like moments too.
+    let mut single_rounds = Vec::new();
+    let mut parallel_rounds = Vec::new();
+    let mut scalings = Vec::new();
+    for round in 0..options.rounds as u64 {
+        let one = paired_run(&robot, &model, &settings, 1 + round, &tmp.join("single"))?;
+        let many = paired_parallel(
+            &robot,
+            &model,
+            &settings,
+            options.threads,
+            100 + round,
+            tmp,
+        )?;
+        let many_rate: f64 = many.iter().map(|p| p.steps as f64 / p.pipeline_s).sum();
+        scalings.push(many_rate / (one.steps as f64 / one.pipeline_s));
+        single_rounds.push(vec![one]);
+        parallel_rounds.push(many);
+    }
+    let one = throughput(name, 1, &single_rounds);
+    let per_round: Vec<String> = single_rounds
+        .iter()
+        .map(|r| format!("{:.3}", r[0].raw_s / r[0].pipeline_s))
+        .collect();
+    progress(&format!(
+        "{name}, 1 thread: raw {:.0} steps/s, pipeline {:.0} steps/s, ratio {:.4} (rounds {}; {evaluations} evaluations each)",
+        one.raw_steps_per_s,
+        one.pipeline_steps_per_s,
+        one.ratio,
+        per_round.join(" "),
+    ));
+    let many = throughput(name, options.threads, &parallel_rounds);
+    let scaling = median(scalings);
+    progress(&format!(
+        "{name}, {} threads: raw {:.0} steps/s, pipeline {:.0} steps/s, ratio {:.4}, scaling {scaling:.3}",
+        options.threads, many.raw_steps_per_s, many.pipeline_steps_per_s, many.ratio
+    ));
+    Ok((one, (many, scaling)))
+}
+
+/// Core-hours of the paper preset at the measured single-thread pipeline rates (robots
+/// not measured here are projected at the mean rate).
+fn paper_core_hours(single: &[Throughput]) -> f64 {
+    let mean_rate =
+        single.iter().map(|t| t.pipeline_steps_per_s).sum::<f64>() / single.len() as f64;
+    let paper = Preset::Paper.config();
+    let per_run = paper.map_elites.evaluations as f64 * 640.0;
+    plan(&paper)
+        .iter()
+        .map(|spec| {
+            let rate = single
+                .iter()
+                .find(|t| t.robot == spec.robot)
+                .map_or(mean_rate, |t| t.pipeline_steps_per_s);
+            per_run / rate / 3600.0
+        })
+        .sum()
 }
 
 /// One worker's resident memory over a long run through the real code path.
