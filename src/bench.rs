@@ -347,14 +347,7 @@ fn bench_robot(
     let mut scalings = Vec::new();
     for round in 0..options.rounds as u64 {
         let one = paired_run(&robot, &model, &settings, 1 + round, &tmp.join("single"))?;
-        let many = paired_parallel(
-            &robot,
-            &model,
-            &settings,
-            options.threads,
-            100 + round,
-            tmp,
-        )?;
+        let many = paired_parallel(&robot, &model, &settings, options.threads, 100 + round, tmp)?;
         let many_rate: f64 = many.iter().map(|p| p.steps as f64 / p.pipeline_s).sum();
         scalings.push(many_rate / (one.steps as f64 / one.pipeline_s));
         single_rounds.push(vec![one]);

@@ -164,38 +164,7 @@ pub fn render(r: &ProbeReport) -> String {
         );
     }
     if let Some(sens) = &r.sensitivity {
-        let widths = |x: f64, [lo, hi]: [f64; 2]| -> String {
-            r.reach
-                .iter()
-                .map(|reach| format!("{:.2}", x * f64::from(reach.resolution) / (hi - lo)))
-                .collect::<Vec<_>>()
-                .join("/")
-        };
-        let at: Vec<String> = r.reach.iter().map(|x| x.resolution.to_string()).collect();
-        let at = at.join("/");
-        let _ = writeln!(
-            s,
-            "  descriptor noise (sd over {} re-evaluations of {} elites, each after another elite): \
-             b_T {:.3} rad/s = {} cells, b_F {:.3} m/s = {} cells at {at}",
-            sens.repeats,
-            sens.elites,
-            sens.noise_turn_rate,
-            widths(sens.noise_turn_rate, r.turn_rate_extent),
-            sens.noise_forward_speed,
-            widths(sens.noise_forward_speed, r.forward_speed_extent),
-        );
-        for step in &sens.steps {
-            let _ = writeln!(
-                s,
-                "  one {} mutation at σ {}: median |Δb_T| {:.3} rad/s = {} cells, |Δb_F| {:.3} m/s = {} cells at {at}",
-                r.mutation,
-                step.sigma,
-                step.turn_rate,
-                widths(step.turn_rate, r.turn_rate_extent),
-                step.forward_speed,
-                widths(step.forward_speed, r.forward_speed_extent),
-            );
-        }
+        sensitivity_lines(&mut s, r, sens);
     }
     let _ = writeln!(
         s,
@@ -219,4 +188,42 @@ pub fn render(r: &ProbeReport) -> String {
         r.suggested_forward_speed_extent[1]
     );
     s
+}
+
+/// The descriptor-noise line and one line per mutation step, in cell widths at each of
+/// the report's map resolutions.
+fn sensitivity_lines(s: &mut String, r: &ProbeReport, sens: &crate::probe::Sensitivity) {
+    use std::fmt::Write;
+    let widths = |x: f64, [lo, hi]: [f64; 2]| -> String {
+        r.reach
+            .iter()
+            .map(|reach| format!("{:.2}", x * f64::from(reach.resolution) / (hi - lo)))
+            .collect::<Vec<_>>()
+            .join("/")
+    };
+    let at: Vec<String> = r.reach.iter().map(|x| x.resolution.to_string()).collect();
+    let at = at.join("/");
+    let _ = writeln!(
+        s,
+        "  descriptor noise (sd over {} re-evaluations of {} elites, each after another elite): \
+         b_T {:.3} rad/s = {} cells, b_F {:.3} m/s = {} cells at {at}",
+        sens.repeats,
+        sens.elites,
+        sens.noise_turn_rate,
+        widths(sens.noise_turn_rate, r.turn_rate_extent),
+        sens.noise_forward_speed,
+        widths(sens.noise_forward_speed, r.forward_speed_extent),
+    );
+    for step in &sens.steps {
+        let _ = writeln!(
+            s,
+            "  one {} mutation at σ {}: median |Δb_T| {:.3} rad/s = {} cells, |Δb_F| {:.3} m/s = {} cells at {at}",
+            r.mutation,
+            step.sigma,
+            step.turn_rate,
+            widths(step.turn_rate, r.turn_rate_extent),
+            step.forward_speed,
+            widths(step.forward_speed, r.forward_speed_extent),
+        );
+    }
 }
