@@ -162,7 +162,15 @@ pub struct RunSettings {
 }
 
 impl RunSettings {
+    /// Every setting within its range, with the range in the error.
     pub(crate) fn validate(&self) -> Result<(), ConfigError> {
+        self.validate_map_elites()?;
+        self.validate_evaluation()?;
+        self.validate_behaviour()
+    }
+
+    /// The map's extents, the initial σ, the budget and the initial population.
+    fn validate_map_elites(&self) -> Result<(), ConfigError> {
         let m = &self.map_elites;
         for (name, [lo, hi]) in [
             ("turn_rate_extent", m.turn_rate_extent),
@@ -187,6 +195,12 @@ impl RunSettings {
                     .into(),
             ));
         }
+        Ok(())
+    }
+
+    /// The evaluation's period, periods, tilt limit and samples, and that a sample is a
+    /// whole number of every built-in robot's time steps.
+    fn validate_evaluation(&self) -> Result<(), ConfigError> {
         let e = &self.evaluation;
         if !(e.period_s.is_finite() && e.period_s > 0.0 && e.period_s <= MAX_PERIOD_S) {
             return Err(ConfigError::Invalid(format!(
@@ -238,6 +252,11 @@ impl RunSettings {
                 )));
             }
         }
+        Ok(())
+    }
+
+    /// The fitness's scales and weights.
+    fn validate_behaviour(&self) -> Result<(), ConfigError> {
         let b = &self.behaviour;
         if !(b.height_scale_m > 0.0 && b.straight_radius_m >= 0.0) {
             return Err(ConfigError::Invalid(
