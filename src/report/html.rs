@@ -826,6 +826,92 @@ fn version_rows(data: &SweepData) -> [(&'static str, String); 5] {
 mod tests {
     use super::*;
 
+    /// A value a sweep could bring in (a folder, robot, reason or note), hostile.
+    const HOSTILE: &str = "<script>alert(\"x\" & 'y')</script>";
+    const ESCAPED: &str = "&lt;script&gt;alert(&quot;x&quot; &amp; 'y')&lt;/script&gt;";
+
+    fn hostile_page(render: impl FnOnce(&Page) -> String) -> String {
+        let data = SweepData {
+            dir: std::path::PathBuf::from(HOSTILE),
+            rows: Vec::new(),
+            runs: Vec::new(),
+            stop_reasons: BTreeMap::from([(HOSTILE.to_string(), 2)]),
+            unstable_evaluations: None,
+            grid: super::super::data::SampleGrid::new(30),
+            folders: Vec::new(),
+            unreadable: Vec::new(),
+            sweep_config: Some((HOSTILE.to_string(), HOSTILE.to_string())),
+        };
+        let analysis = Analysis {
+            options: Default::default(),
+            runs: 0,
+            tables: Vec::new(),
+            single_values: vec![HOSTILE.to_string()],
+        };
+        let source = AnalysisSource::Computed {
+            reason: HOSTILE.to_string(),
+        };
+        let media = Media {
+            stills: vec![super::super::media::Still {
+                robot: HOSTILE.to_string(),
+                file: HOSTILE.to_string(),
+                size: (4, 3),
+            }],
+            unavailable: Some(HOSTILE.to_string()),
+            ..Media::default()
+        };
+        let paper = PaperComparison {
+            size: crate::compare::SweepSize {
+                runs: 0,
+                robots: Vec::new(),
+                sigmas: Vec::new(),
+                resolutions: Vec::new(),
+                mutations: Vec::new(),
+                runs_per_combination: [0, 0],
+                evaluations: None,
+            },
+            smaller: vec![HOSTILE.to_string()],
+            cells: Vec::new(),
+            orders: vec![crate::compare::OrderComparison {
+                parameter: Parameter::Sigma,
+                paper: HOSTILE.to_string(),
+                ours: Some(HOSTILE.to_string()),
+            }],
+            medians: Vec::new(),
+            compared: 0,
+            agreeing: 0,
+            analysis: HOSTILE.to_string(),
+            sigma_reading: Some(HOSTILE.to_string()),
+        };
+        render(&Page {
+            data: &data,
+            analysis: &analysis,
+            source: &source,
+            figures: &[],
+            media: &media,
+            paper: &paper,
+            budget: &[],
+        })
+    }
+
+    #[test]
+    fn every_value_from_the_sweep_is_escaped() {
+        let page = hostile_page(render_page);
+        // The page's own script is its only one: no value opened another.
+        assert_eq!(page.matches("<script").count(), 1, "{page}");
+        assert!(!page.contains("alert(\""), "{page}");
+        // Folder (title, heading note), stop reason, configuration name and text, media
+        // reason, robot (caption, alt), picture file, analysis reason, paper notes, orders.
+        let places = page.matches(ESCAPED).count();
+        assert!(places >= 14, "{places} escaped values in {page}");
+        assert!(page.contains(&format!("src=\"{ESCAPED}\"")), "{page}");
+        assert!(
+            page.contains(&format!("alt=\"{ESCAPED} standing\"")),
+            "{page}"
+        );
+        assert!(page.contains(&format!("<pre>{ESCAPED}</pre>")), "{page}");
+    }
+
     #[test]
     fn signs_are_typographic() {
         assert_eq!(signed(-0.0001), "+0.000");
