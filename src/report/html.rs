@@ -308,7 +308,9 @@ fn cell_link(geometry: &MapGeometry, m: &MapVideos, v: &CellVideo) -> Markup {
     // Forward speed grows upwards; pixel rows grow downwards.
     let y = bottom - (e.forward_index as f64 + 1.0) * ch;
     let info = format!(
-        "{} cell {} (turn rate cell {}, forward speed cell {}). In the run: b_T = {:.3} rad/s,              b_F = {:.3} m/s, fitness {:.3}. This replay from standing: b_T = {:.3} rad/s,              b_F = {:.3} m/s, fitness {:.3}. Video {:.2} s, {} frames.",
+        "{} cell {} (turn rate cell {}, forward speed cell {}). In the run: b_T = {:.3} rad/s, \
+         b_F = {:.3} m/s, fitness {:.3}. This replay from standing: b_T = {:.3} rad/s, \
+         b_F = {:.3} m/s, fitness {:.3}. Video {:.2} s, {} frames.",
         m.robot,
         e.cell,
         e.turn_index,
