@@ -62,26 +62,7 @@ pub struct Args {
 }
 
 pub fn run(args: &Args) -> anyhow::Result<()> {
-    if args.preset.is_some() && args.config.is_some() {
-        anyhow::bail!("give either --preset or --config, not both");
-    }
-    let (mut config, label) = match (&args.config, args.preset) {
-        (Some(path), _) => (
-            Config::from_file(path)?,
-            path.file_stem()
-                .map_or("config".into(), |s| s.to_string_lossy().into_owned()),
-        ),
-        (None, preset) => {
-            let p = preset.unwrap_or(Preset::Quick);
-            (p.config(), p.name().to_string())
-        }
-    };
-    if let Some(r) = args.runs {
-        config.sweep.runs = r;
-    }
-    if let Some(e) = args.evaluations {
-        config.map_elites.evaluations = e;
-    }
+    let (config, label) = configuration(args)?;
     let threads = super::threads_flag(args.threads)?;
     config.validate()?;
     config
@@ -134,6 +115,39 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         }
         other => other?,
     };
+    print_outcome(&report, &out);
+    Ok(())
+}
+
+/// The sweep's configuration (the file's, or the preset's, with the flags that override
+/// it) and the label of its default output folder.
+fn configuration(args: &Args) -> anyhow::Result<(Config, String)> {
+    if args.preset.is_some() && args.config.is_some() {
+        anyhow::bail!("give either --preset or --config, not both");
+    }
+    let (mut config, label) = match (&args.config, args.preset) {
+        (Some(path), _) => (
+            Config::from_file(path)?,
+            path.file_stem()
+                .map_or("config".into(), |s| s.to_string_lossy().into_owned()),
+        ),
+        (None, preset) => {
+            let p = preset.unwrap_or(Preset::Quick);
+            (p.config(), p.name().to_string())
+        }
+    };
+    if let Some(r) = args.runs {
+        config.sweep.runs = r;
+    }
+    if let Some(e) = args.evaluations {
+        config.map_elites.evaluations = e;
+    }
+    Ok((config, label))
+}
+
+/// What a finished sweep or shard prints: the summary and the report's place, or the
+/// shard's line with the merge to run next.
+fn print_outcome(report: &sweep::SweepReport, out: &std::path::Path) {
     match report.shard {
         Some(shard) => println!(
             "shard {shard}: {} runs finished ({} made now, {} already done) in {:.1} s; when every shard is done: gaitmap merge {}",
@@ -144,7 +158,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
             out.display()
         ),
         None => {
-            print!("{}", sweep::render_summary(&report, &out));
+            print!("{}", sweep::render_summary(report, out));
             if let Some(r) = &report.report {
                 if let Some(why) = &r.media.unavailable {
                     eprintln!("note: report without pictures and videos: {why}");
@@ -153,7 +167,6 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
             }
         }
     }
-    Ok(())
 }
 
 /// Evaluations done across all runs, as a bar on a terminal or as a plain line on stderr
