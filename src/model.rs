@@ -105,42 +105,7 @@ pub fn check(robot: &Robot, model: &Model) -> Result<(), ModelError> {
                 .actuator_id(name)
                 .map_err(|_| fail(format!("the model has no actuator named {name:?}")))?;
             in_genome[a] = true;
-            if model.actuator_position_gain(a).is_none() {
-                return Err(fail(format!(
-                    "actuator {name:?} is not a position servo on a joint (MJCF <position joint=… kp=…/>)"
-                )));
-            }
-            let j = model.actuator_joint(a);
-            let kind = model.joint_type(j);
-            if kind != HINGE_JOINT && kind != SLIDE_JOINT {
-                return Err(fail(format!(
-                    "actuator {name:?} drives joint {:?}, which is neither a hinge nor a slide",
-                    model.joint_name(j)
-                )));
-            }
-            let [lo, hi] = model.joint_range(j);
-            if !model.joint_limited(j) || hi <= 0.0 || (lo + hi).abs() > 1e-9 * hi {
-                return Err(fail(format!(
-                    "joint {:?} of actuator {name:?} has range [{lo}, {hi}]{}: joint ranges must be limited and symmetric about the standing pose 0",
-                    model.joint_name(j),
-                    if model.joint_limited(j) {
-                        ""
-                    } else {
-                        " (not limited)"
-                    }
-                )));
-            }
-            let [clo, chi] = model.actuator_ctrl_range(a);
-            if !model.actuator_ctrl_limited(a) || chi <= 0.0 || (clo + chi).abs() > 1e-9 * chi {
-                return Err(fail(format!(
-                    "actuator {name:?} has ctrlrange [{clo}, {chi}]{}: the genome's set points span a ctrlrange symmetric about 0",
-                    if model.actuator_ctrl_limited(a) {
-                        ""
-                    } else {
-                        " (not ctrllimited)"
-                    }
-                )));
-            }
+            check_servo(model, name, a).map_err(fail)?;
         }
     }
     if let Some(a) = in_genome.iter().position(|used| !used) {
@@ -148,6 +113,48 @@ pub fn check(robot: &Robot, model: &Model) -> Result<(), ModelError> {
             "actuator {:?} is in neither mjcf.pairs nor mjcf.midline",
             model.actuator_name(a)
         )));
+    }
+    Ok(())
+}
+
+/// That actuator `a` (named `name`) is a position servo on a hinge or slide joint, with
+/// joint range and control range limited and symmetric about 0; else why not.
+fn check_servo(model: &Model, name: &str, a: usize) -> Result<(), String> {
+    if model.actuator_position_gain(a).is_none() {
+        return Err(format!(
+            "actuator {name:?} is not a position servo on a joint (MJCF <position joint=… kp=…/>)"
+        ));
+    }
+    let j = model.actuator_joint(a);
+    let kind = model.joint_type(j);
+    if kind != HINGE_JOINT && kind != SLIDE_JOINT {
+        return Err(format!(
+            "actuator {name:?} drives joint {:?}, which is neither a hinge nor a slide",
+            model.joint_name(j)
+        ));
+    }
+    let [lo, hi] = model.joint_range(j);
+    if !model.joint_limited(j) || hi <= 0.0 || (lo + hi).abs() > 1e-9 * hi {
+        return Err(format!(
+            "joint {:?} of actuator {name:?} has range [{lo}, {hi}]{}: joint ranges must be limited and symmetric about the standing pose 0",
+            model.joint_name(j),
+            if model.joint_limited(j) {
+                ""
+            } else {
+                " (not limited)"
+            }
+        ));
+    }
+    let [clo, chi] = model.actuator_ctrl_range(a);
+    if !model.actuator_ctrl_limited(a) || chi <= 0.0 || (clo + chi).abs() > 1e-9 * chi {
+        return Err(format!(
+            "actuator {name:?} has ctrlrange [{clo}, {chi}]{}: the genome's set points span a ctrlrange symmetric about 0",
+            if model.actuator_ctrl_limited(a) {
+                ""
+            } else {
+                " (not ctrllimited)"
+            }
+        ));
     }
     Ok(())
 }
