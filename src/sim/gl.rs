@@ -193,33 +193,7 @@ impl Egl {
         let lib = unsafe { libloading::Library::new("libEGL.so.1") }
             .map_err(|e| format!("EGL: cannot load libEGL.so.1 ({e})"))?;
         let api = EglApi::load(&lib).map_err(|e| format!("EGL: {e}"))?;
-        // Without a display server, Mesa's surfaceless platform; else the default display.
-        let client = egl_string(&api, ptr::null_mut(), EGL_EXTENSIONS);
-        let mut display: EglDisplay = ptr::null_mut();
-        if client.contains("EGL_MESA_platform_surfaceless") {
-            // SAFETY: the name is NUL-terminated; the result is NULL or the function.
-            let f = unsafe { (api.get_proc_address)(c"eglGetPlatformDisplayEXT".as_ptr()) };
-            if !f.is_null() {
-                // SAFETY: eglGetPlatformDisplayEXT has this signature (EGL_EXT_platform_base).
-                let get_platform_display: unsafe extern "C" fn(
-                    c_uint,
-                    *mut c_void,
-                    *const EglInt,
-                ) -> EglDisplay = unsafe { std::mem::transmute(f) };
-                // SAFETY: surfaceless takes EGL_DEFAULT_DISPLAY and no attributes.
-                display = unsafe {
-                    get_platform_display(
-                        EGL_PLATFORM_SURFACELESS_MESA,
-                        ptr::null_mut(),
-                        ptr::null(),
-                    )
-                };
-            }
-        }
-        if display.is_null() {
-            // SAFETY: EGL_DEFAULT_DISPLAY is the null native display.
-            display = unsafe { (api.get_display)(ptr::null_mut()) };
-        }
+        let display = egl_display(&api);
         if display.is_null() {
             return Err(api.error("EGL: no display"));
         }
@@ -278,6 +252,34 @@ impl Egl {
             _lib: lib,
         })
     }
+}
+
+/// Mesa's surfaceless display when the client offers it (no display server needed), else
+/// the default display; NULL when neither opens.
+fn egl_display(api: &EglApi) -> EglDisplay {
+    let client = egl_string(api, ptr::null_mut(), EGL_EXTENSIONS);
+    let mut display: EglDisplay = ptr::null_mut();
+    if client.contains("EGL_MESA_platform_surfaceless") {
+        // SAFETY: the name is NUL-terminated; the result is NULL or the function.
+        let f = unsafe { (api.get_proc_address)(c"eglGetPlatformDisplayEXT".as_ptr()) };
+        if !f.is_null() {
+            // SAFETY: eglGetPlatformDisplayEXT has this signature (EGL_EXT_platform_base).
+            let get_platform_display: unsafe extern "C" fn(
+                c_uint,
+                *mut c_void,
+                *const EglInt,
+            ) -> EglDisplay = unsafe { std::mem::transmute(f) };
+            // SAFETY: surfaceless takes EGL_DEFAULT_DISPLAY and no attributes.
+            display = unsafe {
+                get_platform_display(EGL_PLATFORM_SURFACELESS_MESA, ptr::null_mut(), ptr::null())
+            };
+        }
+    }
+    if display.is_null() {
+        // SAFETY: EGL_DEFAULT_DISPLAY is the null native display.
+        display = unsafe { (api.get_display)(ptr::null_mut()) };
+    }
+    display
 }
 
 // SAFETY: an EGL display and config are process-wide handles that EGL allows on any
