@@ -296,22 +296,7 @@ impl<'p> Renderer<'p> {
         }
         // SAFETY: ngeom < maxgeom, so the slot is inside the scene's geom buffer.
         let geom = unsafe { &mut *scene.geoms.add(scene.ngeom as usize) };
-        let identity: [f64; 9] = [1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0];
-        let init = |geom: &mut ffi::mjvGeom, kind: u32, size: [f64; 3], pos: [f64; 3], rgba| {
-            let rgba: [f32; 4] = rgba;
-            // SAFETY: mjv_initGeom writes every field of the geom from the arrays given,
-            // which have the lengths it reads (3, 3, 9, 4).
-            unsafe {
-                ffi::mjv_initGeom(
-                    geom,
-                    kind as c_int,
-                    size.as_ptr(),
-                    pos.as_ptr(),
-                    identity.as_ptr(),
-                    rgba.as_ptr(),
-                );
-            };
-        };
+        let init = init_geom;
         match *decor {
             Decor::Disc {
                 centre_m,
@@ -373,6 +358,23 @@ impl<'p> Renderer<'p> {
         geom.category = ffi::mjtCatBit__mjCAT_DECOR as c_int;
         scene.ngeom += 1;
     }
+}
+
+/// Initialises `geom` as a geom of `kind`, `size` and `rgba` at `pos`, unrotated.
+fn init_geom(geom: &mut ffi::mjvGeom, kind: u32, size: [f64; 3], pos: [f64; 3], rgba: [f32; 4]) {
+    let identity: [f64; 9] = [1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0];
+    // SAFETY: mjv_initGeom writes every field of the geom from the arrays given, which
+    // have the lengths it reads (3, 3, 9, 4).
+    unsafe {
+        ffi::mjv_initGeom(
+            geom,
+            kind as c_int,
+            size.as_ptr(),
+            pos.as_ptr(),
+            identity.as_ptr(),
+            rgba.as_ptr(),
+        );
+    };
 }
 
 impl Drop for Renderer<'_> {
