@@ -1019,7 +1019,9 @@ mod tests {
             evaluations: 20_000,
             stop_reason: StopReason::Budget,
             precision: 5.123_456_789_012_345,
-            coverage: 0.1,
+            // serde_json without float_roundtrip read this back as …515 (one ULP off):
+            // the quick preset's summary.csv had 27 such values.
+            coverage: 0.185_185_185_185_185_17,
             reliability: 1.0 / 3.0,
             qd_score: 12.5,
             max_fitness: 6.0,
@@ -1039,6 +1041,9 @@ mod tests {
         done.write(tmp.path()).unwrap();
         let text = std::fs::read_to_string(tmp.path().join(DONE_FILE)).unwrap();
         let back: Done = serde_json::from_str(&text).unwrap();
+        // Every float reads back to the same bits (summary.csv is made from these).
+        assert_eq!(back.coverage.to_bits(), done.coverage.to_bits());
+        assert_eq!(back.precision.to_bits(), done.precision.to_bits());
         let recorded = back.marker_blake3.clone().expect("sealed");
         assert_eq!(back.seal(), recorded);
         // The same values laid out otherwise (compact, no newline) keep their seal.
