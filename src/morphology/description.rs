@@ -515,12 +515,38 @@ fn build(file: RobotFile, source: Source) -> Result<Robot, RobotError> {
     })
 }
 
+/// A model of one's own: the `[mjcf]` table checked, the legged fields refused, the
+/// genome's control units listed.
 fn own_mjcf(
     c: &Checker,
     file: &RobotFile,
     m: &MjcfFile,
     source: &Source,
 ) -> Result<OwnMjcf, RobotError> {
+    refuse_legged_fields(c, file)?;
+    check_mjcf_table(c, m)?;
+    let units = control_units(c, m)?;
+    let xml = source
+        .mjcf
+        .clone()
+        .ok_or_else(|| c.fail("mjcf.file", "the MJCF text is missing"))?;
+    let file = Path::new(&source.origin)
+        .parent()
+        .unwrap_or(Path::new(""))
+        .join(&m.file)
+        .display()
+        .to_string();
+    Ok(OwnMjcf {
+        xml,
+        file,
+        torso: m.torso.clone(),
+        units,
+    })
+}
+
+/// Refuses the first field of a legged description given beside `[mjcf]`, whose file
+/// describes the body instead.
+fn refuse_legged_fields(c: &Checker, file: &RobotFile) -> Result<(), RobotError> {
     let unused = [
         ("timestep_s", file.timestep_s.is_some()),
         ("friction", file.friction.is_some()),
@@ -537,6 +563,11 @@ fn own_mjcf(
             "not used with [mjcf]: the MJCF file describes the body",
         ));
     }
+    Ok(())
+}
+
+/// Checks that `[mjcf]` names its file, its torso and at least one actuator.
+fn check_mjcf_table(c: &Checker, m: &MjcfFile) -> Result<(), RobotError> {
     if m.file.is_empty() {
         return Err(c.fail(
             "mjcf.file",
@@ -555,6 +586,12 @@ fn own_mjcf(
             "no actuators in the genome: give pairs (left/right) or midline",
         ));
     }
+    Ok(())
+}
+
+/// The genome's control units of an own model: its pairs, then its midline actuators,
+/// each actuator named once and each pair's name once.
+fn control_units(c: &Checker, m: &MjcfFile) -> Result<Vec<ControlUnit>, RobotError> {
     let mut seen = BTreeSet::new();
     let mut once = |field: String, actuator: &str| -> Result<(), RobotError> {
         if actuator.is_empty() {
@@ -590,24 +627,11 @@ fn own_mjcf(
             joint: a.clone(),
         });
     }
-    let xml = source
-        .mjcf
-        .clone()
-        .ok_or_else(|| c.fail("mjcf.file", "the MJCF text is missing"))?;
-    let file = Path::new(&source.origin)
-        .parent()
-        .unwrap_or(Path::new(""))
-        .join(&m.file)
-        .display()
-        .to_string();
-    Ok(OwnMjcf {
-        xml,
-        file,
-        torso: m.torso.clone(),
-        units,
-    })
+    Ok(units)
 }
 
+/// A legged robot: its whole-body values, servos, trunk segments, spine and legs, checked
+/// in that order (so the first error named is the first in the file's usual layout).
 fn legged(c: &Checker, file: &RobotFile) -> Result<Legged, RobotError> {
     let required = |field: &str, x: Option<f64>| {
         x.ok_or_else(|| {
@@ -640,9 +664,28 @@ fn legged(c: &Checker, file: &RobotFile) -> Result<Legged, RobotError> {
         c.within("contact_solref[0]", tau, SOLREF_TIME_RANGE_S, "s")?,
         c.within("contact_solref[1]", zeta, SOLREF_DAMPING_RANGE, "")?,
     ];
+    let servos = servos(c, &file.servos)?;
+    let segments = segments(c, &file.segments)?;
+    let spine = spine(c, &file.spine, segments.len(), &servos)?;
+    let legs = leg_pairs(c, &file.legs, &segments, &servos)?;
+    Ok(Legged {
+        segments,
+        spine,
+        legs,
+        leg_radius_m,
+        friction,
+        contact_solref,
+        timestep_s,
+    })
+}
 
+/// The `[servos]` tables, by name.
+fn servos(
+    c: &Checker,
+    files: &BTreeMap<String, ServoFile>,
+) -> Result<BTreeMap<String, Servo>, RobotError> {
     let mut servos = BTreeMap::new();
-    for (name, s) in &file.servos {
+    for (name, s) in files {
         let f = |k: &str| format!("servos.{name}.{k}");
         c.name(&format!("servos.{name}"), name)?;
         if s.no_load_speed_rad_s != f64::INFINITY {
@@ -668,15 +711,19 @@ fn legged(c: &Checker, file: &RobotFile) -> Result<Legged, RobotError> {
             },
         );
     }
+    Ok(servos)
+}
 
-    if file.segments.is_empty() {
+/// The trunk segments (`[[segments]]`), at least one.
+fn segments(c: &Checker, files: &[SegmentFile]) -> Result<Vec<Segment>, RobotError> {
+    if files.is_empty() {
         return Err(c.fail(
             "segments",
             "a robot needs at least one trunk segment ([[segments]])",
         ));
     }
     let mut segments = Vec::new();
-    for (i, s) in file.segments.iter().enumerate() {
+    for (i, s) in files.iter().enumerate() {
         let f = |k: &str| format!("segments[{i}].{k}");
         segments.push(Segment {
             length_m: c.within(&f("length_m"), s.length_m, LENGTH_RANGE_M, "m")?,
@@ -685,120 +732,159 @@ fn legged(c: &Checker, file: &RobotFile) -> Result<Legged, RobotError> {
             mass_kg: c.within(&f("mass_kg"), s.mass_kg, MASS_RANGE_KG, "kg")?,
         });
     }
-    if file.spine.len() + 1 != segments.len() {
+    Ok(segments)
+}
+
+/// The spine joints (`[[spine]]`), one between each two of `segment_count` segments.
+fn spine(
+    c: &Checker,
+    files: &[SpineFile],
+    segment_count: usize,
+    servos: &BTreeMap<String, Servo>,
+) -> Result<Vec<SpineJoint>, RobotError> {
+    if files.len() + 1 != segment_count {
         return Err(c.fail(
             "spine",
             format!(
                 "{} spine joints for {} segments: there is one between each two segments",
-                file.spine.len(),
-                segments.len()
+                files.len(),
+                segment_count
             ),
         ));
     }
     let mut spine = Vec::new();
-    for (i, s) in file.spine.iter().enumerate() {
+    for (i, s) in files.iter().enumerate() {
         let f = |k: &str| format!("spine[{i}].{k}");
         spine.push(SpineJoint {
             axis: c.axis(&f("axis"), s.axis)?,
             range_rad: c.range(&f("range_rad"), s.range_rad)?,
-            servo: c.servo(&f("servo"), &servos, &s.servo)?,
+            servo: c.servo(&f("servo"), servos, &s.servo)?,
             gap_m: c.within(&f("gap_m"), s.gap_m, LENGTH_RANGE_M, "m")?,
         });
     }
+    Ok(spine)
+}
 
-    if file.legs.is_empty() {
+/// The leg pairs (`[[legs]]`), at least one, each named once.
+fn leg_pairs(
+    c: &Checker,
+    files: &[LegPairFile],
+    segments: &[Segment],
+    servos: &BTreeMap<String, Servo>,
+) -> Result<Vec<LegPair>, RobotError> {
+    if files.is_empty() {
         return Err(c.fail("legs", "a robot needs at least one leg pair ([[legs]])"));
     }
     let mut legs = Vec::new();
     let mut leg_names = BTreeSet::new();
-    for (i, l) in file.legs.iter().enumerate() {
-        let f = |k: &str| format!("legs[{i}].{k}");
-        c.name(&f("name"), &l.name)?;
+    for (i, l) in files.iter().enumerate() {
+        c.name(&format!("legs[{i}].name"), &l.name)?;
         if !leg_names.insert(l.name.clone()) {
-            return Err(c.fail(f("name"), format!("{:?} names two leg pairs", l.name)));
-        }
-        let Some(segment) = segments.get(l.segment) else {
             return Err(c.fail(
-                f("segment"),
-                format!(
-                    "no segment {} (the robot has {}, from 0)",
-                    l.segment,
-                    segments.len()
-                ),
-            ));
-        };
-        if !(l.x_m.is_finite() && l.x_m.abs() <= segment.length_m / 2.0) {
-            return Err(c.fail(
-                f("x_m"),
-                format!(
-                    "{} m is off segment {} (within ±{} m of its centre)",
-                    l.x_m,
-                    l.segment,
-                    segment.length_m / 2.0
-                ),
+                format!("legs[{i}].name"),
+                format!("{:?} names two leg pairs", l.name),
             ));
         }
-        if !l.heading_rad.is_finite() {
-            return Err(c.fail(f("heading_rad"), "must be a finite number"));
-        }
-        if l.joints.is_empty() {
+        legs.push(leg_pair(c, i, l, segments, servos)?);
+    }
+    Ok(legs)
+}
+
+/// Leg pair `i`: where it sits on its segment, and its joints, the last of which moves
+/// at least one link.
+fn leg_pair(
+    c: &Checker,
+    i: usize,
+    l: &LegPairFile,
+    segments: &[Segment],
+    servos: &BTreeMap<String, Servo>,
+) -> Result<LegPair, RobotError> {
+    let f = |k: &str| format!("legs[{i}].{k}");
+    let Some(segment) = segments.get(l.segment) else {
+        return Err(c.fail(
+            f("segment"),
+            format!(
+                "no segment {} (the robot has {}, from 0)",
+                l.segment,
+                segments.len()
+            ),
+        ));
+    };
+    if !(l.x_m.is_finite() && l.x_m.abs() <= segment.length_m / 2.0) {
+        return Err(c.fail(
+            f("x_m"),
+            format!(
+                "{} m is off segment {} (within ±{} m of its centre)",
+                l.x_m,
+                l.segment,
+                segment.length_m / 2.0
+            ),
+        ));
+    }
+    if !l.heading_rad.is_finite() {
+        return Err(c.fail(f("heading_rad"), "must be a finite number"));
+    }
+    if l.joints.is_empty() {
+        return Err(c.fail(
+            f("joints"),
+            "a leg needs at least one joint ([[legs.joints]])",
+        ));
+    }
+    let mut joints = Vec::new();
+    let mut joint_names = BTreeSet::new();
+    for (k, j) in l.joints.iter().enumerate() {
+        let name_field = format!("legs[{i}].joints[{k}].name");
+        c.name(&name_field, &j.name)?;
+        if !joint_names.insert(j.name.clone()) {
             return Err(c.fail(
-                f("joints"),
-                "a leg needs at least one joint ([[legs.joints]])",
+                name_field,
+                format!("{:?} names two joints of this leg", j.name),
             ));
         }
-        let mut joints = Vec::new();
-        let mut joint_names = BTreeSet::new();
-        for (k, j) in l.joints.iter().enumerate() {
-            let f = |key: &str| format!("legs[{i}].joints[{k}].{key}");
-            c.name(&f("name"), &j.name)?;
-            if !joint_names.insert(j.name.clone()) {
-                return Err(c.fail(
-                    f("name"),
-                    format!("{:?} names two joints of this leg", j.name),
-                ));
-            }
-            let mut links = Vec::new();
-            for (n, link) in j.links.iter().enumerate() {
-                let g = |key: &str| format!("legs[{i}].joints[{k}].links[{n}].{key}");
-                let v = c
-                    .axis(&g("vector_m"), link.vector_m)
-                    .map_err(|_| c.fail(g("vector_m"), "a link needs a positive, finite length"))?;
-                c.within(&g("vector_m"), v.norm(), LENGTH_RANGE_M, "m long")?;
-                links.push(Link {
-                    vector_m: turned(l.heading_rad, v),
-                    mass_kg: c.within(&g("mass_kg"), link.mass_kg, MASS_RANGE_KG, "kg")?,
-                });
-            }
-            joints.push(LegJoint {
-                name: j.name.clone(),
-                axis: turned(l.heading_rad, c.axis(&f("axis"), j.axis)?),
-                range_rad: c.range(&f("range_rad"), j.range_rad)?,
-                servo: c.servo(&f("servo"), &servos, &j.servo)?,
-                links,
-            });
-        }
-        if joints.last().is_some_and(|j| j.links.is_empty()) {
-            return Err(c.fail(
-                format!("legs[{i}].joints[{}].links", joints.len() - 1),
-                "the last joint of a leg must move at least one link",
-            ));
-        }
-        legs.push(LegPair {
-            name: l.name.clone(),
-            segment: l.segment,
-            x_m: l.x_m,
-            joints,
+        joints.push(leg_joint(c, (i, k), j, l.heading_rad, servos)?);
+    }
+    if joints.last().is_some_and(|j| j.links.is_empty()) {
+        return Err(c.fail(
+            format!("legs[{i}].joints[{}].links", joints.len() - 1),
+            "the last joint of a leg must move at least one link",
+        ));
+    }
+    Ok(LegPair {
+        name: l.name.clone(),
+        segment: l.segment,
+        x_m: l.x_m,
+        joints,
+    })
+}
+
+/// Joint `k` of leg pair `i` with the links it moves, its axis and links turned by the
+/// leg's heading.
+fn leg_joint(
+    c: &Checker,
+    (i, k): (usize, usize),
+    j: &LegJointFile,
+    heading_rad: f64,
+    servos: &BTreeMap<String, Servo>,
+) -> Result<LegJoint, RobotError> {
+    let f = |key: &str| format!("legs[{i}].joints[{k}].{key}");
+    let mut links = Vec::new();
+    for (n, link) in j.links.iter().enumerate() {
+        let g = |key: &str| format!("legs[{i}].joints[{k}].links[{n}].{key}");
+        let v = c
+            .axis(&g("vector_m"), link.vector_m)
+            .map_err(|_| c.fail(g("vector_m"), "a link needs a positive, finite length"))?;
+        c.within(&g("vector_m"), v.norm(), LENGTH_RANGE_M, "m long")?;
+        links.push(Link {
+            vector_m: turned(heading_rad, v),
+            mass_kg: c.within(&g("mass_kg"), link.mass_kg, MASS_RANGE_KG, "kg")?,
         });
     }
-    Ok(Legged {
-        segments,
-        spine,
-        legs,
-        leg_radius_m,
-        friction,
-        contact_solref,
-        timestep_s,
+    Ok(LegJoint {
+        name: j.name.clone(),
+        axis: turned(heading_rad, c.axis(&f("axis"), j.axis)?),
+        range_rad: c.range(&f("range_rad"), j.range_rad)?,
+        servo: c.servo(&f("servo"), servos, &j.servo)?,
+        links,
     })
 }
 

@@ -184,8 +184,38 @@ pub fn to_mjcf(robot: &Robot) -> String {
     }
 }
 
+/// A legged robot's MJCF document: settings, ground and light, the body tree and the
+/// actuators, under a comment that names where it came from.
 fn legged_mjcf(whole: &Robot, robot: &Legged) -> String {
-    let f = num(robot.friction);
+    let doc = Element::new("mujoco")
+        .attr("model", whole.name.as_str())
+        .child(Element::new("compiler").attr("angle", "radian"))
+        .child(
+            Element::new("option")
+                .attr("timestep", num(robot.timestep_s))
+                .attr("gravity", "0 0 -9.81")
+                .attr("integrator", "Euler"),
+        )
+        .child(contact_defaults(robot))
+        .child(floor_assets())
+        .child(
+            Element::new("worldbody")
+                .child(
+                    Element::new("light")
+                        .attr("directional", "true")
+                        .attr("pos", "0 0 3")
+                        .attr("dir", "0 0 -1"),
+                )
+                .child(floor(robot))
+                .child(torso(robot)),
+        )
+        .child(actuators(robot));
+    serialise(&doc, &generated_comment(whole))
+}
+
+/// The free-floating torso standing just above the floor, holding the trunk segments and
+/// their legs.
+fn torso(robot: &Legged) -> Element {
     let mut torso = Element::new("body")
         .attr("name", "torso")
         .attr(
@@ -203,7 +233,12 @@ fn legged_mjcf(whole: &Robot, robot: &Legged) -> String {
     for p in segment_parts(robot, 0, robot.front_segment_centre_x_m()) {
         torso.push(p);
     }
+    torso
+}
 
+/// One position servo per joint: the legs' joints (left, then right, of each), then the
+/// spine's.
+fn actuators(robot: &Legged) -> Element {
     let mut actuators = Element::new("actuator");
     for l in &robot.legs {
         for j in &l.joints {
@@ -223,87 +258,76 @@ fn legged_mjcf(whole: &Robot, robot: &Legged) -> String {
             &sp.servo,
         ));
     }
+    actuators
+}
 
-    let doc = Element::new("mujoco")
-        .attr("model", whole.name.as_str())
-        .child(Element::new("compiler").attr("angle", "radian"))
-        .child(
-            Element::new("option")
-                .attr("timestep", num(robot.timestep_s))
-                .attr("gravity", "0 0 -9.81")
-                .attr("integrator", "Euler"),
-        )
-        .child(
-            Element::new("default").child(
-                Element::new("geom")
-                    .attr("contype", "1")
-                    .attr("conaffinity", "0")
-                    .attr("condim", "3")
-                    .attr(
-                        "solref",
-                        format!(
-                            "{} {}",
-                            num(robot.contact_solref[0]),
-                            num(robot.contact_solref[1])
-                        ),
-                    )
-                    .attr("friction", format!("{f} 0.005 0.0001")),
-            ),
-        )
-        .child(
-            Element::new("asset")
-                .child(
-                    Element::new("texture")
-                        .attr("name", "grid")
-                        .attr("type", "2d")
-                        .attr("builtin", "checker")
-                        .attr("width", "512")
-                        .attr("height", "512")
-                        .attr("rgb1", "0.25 0.3 0.35")
-                        .attr("rgb2", "0.35 0.4 0.45")
-                        .attr("mark", "edge")
-                        .attr("markrgb", "0.5 0.55 0.6"),
-                )
-                .child(
-                    // Uniform: one texture (2 × 2 squares) per metre wherever the robot
-                    // walks, so 0.5 m squares measure speed and turning in the videos.
-                    Element::new("material")
-                        .attr("name", "grid")
-                        .attr("texture", "grid")
-                        .attr("texuniform", "true")
-                        .attr("texrepeat", "2 2")
-                        .attr("reflectance", "0.1"),
+/// The default geom: the robot's contact softness and friction; its geoms touch the
+/// floor but not each other.
+fn contact_defaults(robot: &Legged) -> Element {
+    Element::new("default").child(
+        Element::new("geom")
+            .attr("contype", "1")
+            .attr("conaffinity", "0")
+            .attr("condim", "3")
+            .attr(
+                "solref",
+                format!(
+                    "{} {}",
+                    num(robot.contact_solref[0]),
+                    num(robot.contact_solref[1])
                 ),
+            )
+            .attr("friction", format!("{} 0.005 0.0001", num(robot.friction))),
+    )
+}
+
+/// The floor's checker texture and material.
+fn floor_assets() -> Element {
+    Element::new("asset")
+        .child(
+            Element::new("texture")
+                .attr("name", "grid")
+                .attr("type", "2d")
+                .attr("builtin", "checker")
+                .attr("width", "512")
+                .attr("height", "512")
+                .attr("rgb1", "0.25 0.3 0.35")
+                .attr("rgb2", "0.35 0.4 0.45")
+                .attr("mark", "edge")
+                .attr("markrgb", "0.5 0.55 0.6"),
         )
         .child(
-            Element::new("worldbody")
-                .child(
-                    Element::new("light")
-                        .attr("directional", "true")
-                        .attr("pos", "0 0 3")
-                        .attr("dir", "0 0 -1"),
-                )
-                .child(
-                    // Planes are infinite for collisions; the size only sets how it is
-                    // drawn: 50 m × 50 m, so a camera following the robot never sees its
-                    // edge, in quads of 0.5 m (finer ones are slow in software rendering).
-                    Element::new("geom")
-                        .attr("name", "floor")
-                        .attr("type", "plane")
-                        .attr("size", "25 25 0.5")
-                        .attr("material", "grid")
-                        .attr("contype", "0")
-                        .attr("conaffinity", "1")
-                        .attr("friction", format!("{f} 0.005 0.0001")),
-                )
-                .child(torso),
+            // Uniform: one texture (2 × 2 squares) per metre wherever the robot
+            // walks, so 0.5 m squares measure speed and turning in the videos.
+            Element::new("material")
+                .attr("name", "grid")
+                .attr("texture", "grid")
+                .attr("texuniform", "true")
+                .attr("texrepeat", "2 2")
+                .attr("reflectance", "0.1"),
         )
-        .child(actuators);
+}
 
-    let mut w = Writer::new_with_indent(Vec::new(), b' ', 2);
+/// The floor plane, with the robot's friction.
+fn floor(robot: &Legged) -> Element {
+    // Planes are infinite for collisions; the size only sets how it is
+    // drawn: 50 m × 50 m, so a camera following the robot never sees its
+    // edge, in quads of 0.5 m (finer ones are slow in software rendering).
+    Element::new("geom")
+        .attr("name", "floor")
+        .attr("type", "plane")
+        .attr("size", "25 25 0.5")
+        .attr("material", "grid")
+        .attr("contype", "0")
+        .attr("conaffinity", "1")
+        .attr("friction", format!("{} 0.005 0.0001", num(robot.friction)))
+}
+
+/// The comment at the top of a generated file: what made it and what to edit instead.
+fn generated_comment(whole: &Robot) -> String {
     // The built-in robots' files keep the words they had before the descriptions moved
     // out of the source, so that `models/` stays byte for byte what it was.
-    let comment = if whole.seed_key() == whole.name {
+    if whole.seed_key() == whole.name {
         format!(
             " {} — generated by `gaitmap models`; edit src/morphology, not this file ",
             whole.name
@@ -315,9 +339,14 @@ fn legged_mjcf(whole: &Robot, robot: &Legged) -> String {
             // "--" may not appear inside an XML comment.
             whole.source.origin.replace("--", "- -")
         )
-    };
+    }
+}
+
+/// `doc` as an indented XML file: declaration, `comment`, the tree, a final newline.
+fn serialise(doc: &Element, comment: &str) -> String {
+    let mut w = Writer::new_with_indent(Vec::new(), b' ', 2);
     w.write_event(Event::Decl(BytesDecl::new("1.0", Some("utf-8"), None)))
-        .and_then(|_| w.write_event(Event::Comment(quick_xml::events::BytesText::new(&comment))))
+        .and_then(|_| w.write_event(Event::Comment(quick_xml::events::BytesText::new(comment))))
         .and_then(|_| doc.write(&mut w))
         .expect("writing XML into a Vec cannot fail");
     let mut s = String::from_utf8(w.into_inner()).expect("all our text is UTF-8");
