@@ -63,6 +63,16 @@ pub struct MapGeometry {
 }
 
 impl FigureFile {
+    /// A figure's file before it is drawn: its size and map are known only after.
+    fn planned(kind: FigureKind, stem: String, caption: String) -> FigureFile {
+        FigureFile {
+            kind,
+            stem,
+            caption,
+            size: (0, 0),
+            map: None,
+        }
+    }
     pub fn svg(&self) -> String {
         format!("{}.svg", self.stem)
     }
@@ -110,6 +120,9 @@ impl Figure {
     }
 }
 
+/// A figure's file and what it draws, before it is drawn.
+type Planned = (FigureFile, Figure);
+
 /// Builds and writes every figure into `out`; returns them in page order.
 pub(crate) fn write_figures(
     data: &SweepData,
@@ -117,41 +130,64 @@ pub(crate) fn write_figures(
     budget: &[BudgetEffectRow],
     out: &Path,
 ) -> Result<Vec<FigureFile>, ReportError> {
-    let mut figures: Vec<(FigureFile, Figure)> = Vec::new();
     let robots = robots(&data.runs);
     let values: BTreeMap<Parameter, Vec<String>> = BOX_PARAMETERS
         .into_iter()
         .chain(CP_PARAMETERS)
         .map(|p| (p, values_in_order(&data.runs, p)))
         .collect();
+    let mut figures = box_plot_figures(data, &robots, &values);
+    figures.extend(coverage_precision_figures(data, &robots, &values));
+    figures.extend(effect_size_figures(analysis));
+    figures.extend(budget_figures(budget));
+    figures.extend(archive_figures(data, &robots)?);
+    draw_all(&figures, out)?;
+    Ok(figures
+        .into_iter()
+        .map(|(file, figure)| as_drawn(file, &figure))
+        .collect())
+}
 
-    for robot in &robots {
-        let plots = box_plots(data, robot, &values);
-        figures.push((
-            FigureFile {
-                kind: FigureKind::BoxPlots,
-                stem: format!("boxplots-{}", file_safe(robot)),
-                caption: format!(
+/// One box-plot figure per robot.
+fn box_plot_figures(
+    data: &SweepData,
+    robots: &[String],
+    values: &BTreeMap<Parameter, Vec<String>>,
+) -> Vec<Planned> {
+    robots
+        .iter()
+        .map(|robot| {
+            let plots = box_plots(data, robot, values);
+            let file = FigureFile::planned(
+                FigureKind::BoxPlots,
+                format!("boxplots-{}", file_safe(robot)),
+                format!(
                     "Box plots of the final coverage, reliability and precision of {robot}'s \
                      {} runs, grouped by σ, map resolution and mutation operator (boxes: \
                      quartiles and median; whiskers: 1.5 IQR; circles: outliers).",
                     plots.runs
                 ),
-                size: (0, 0),
-                map: None,
-            },
-            Figure::BoxPlots(plots),
-        ));
-    }
+            );
+            (file, Figure::BoxPlots(plots))
+        })
+        .collect()
+}
 
+/// One coverage–precision figure per parameter of [`CP_PARAMETERS`].
+fn coverage_precision_figures(
+    data: &SweepData,
+    robots: &[String],
+    values: &BTreeMap<Parameter, Vec<String>>,
+) -> Vec<Planned> {
     let marks = data.grid.marks.map(|(e, _)| e);
-    for parameter in CP_PARAMETERS {
-        let plot = coverage_precision(data, parameter, &robots, &values[&parameter]);
-        figures.push((
-            FigureFile {
-                kind: FigureKind::CoveragePrecision,
-                stem: format!("coverage-precision-{}", parameter.name()),
-                caption: format!(
+    CP_PARAMETERS
+        .into_iter()
+        .map(|parameter| {
+            let plot = coverage_precision(data, parameter, robots, &values[&parameter]);
+            let file = FigureFile::planned(
+                FigureKind::CoveragePrecision,
+                format!("coverage-precision-{}", parameter.name()),
+                format!(
                     "Coverage and precision grouped by {}, one panel per robot. Lines trace \
                      the mean of each group as the evaluations go on, with marks at \
                      evaluations {}, {} and {} (the paper's 350, 1250 and 5000 of 20 000, \
@@ -164,44 +200,45 @@ pub(crate) fn write_figures(
                     marks[2],
                     data.grid.budget
                 ),
-                size: (0, 0),
-                map: None,
-            },
-            Figure::CoveragePrecision(plot),
-        ));
-    }
+            );
+            (file, Figure::CoveragePrecision(plot))
+        })
+        .collect()
+}
 
-    for measure in Measure::EVERY {
-        if let Some(plot) = effect_intervals(analysis, measure) {
-            figures.push((
-                FigureFile {
-                    kind: FigureKind::EffectSizes,
-                    stem: format!("effects-{}", measure.name()),
-                    caption: format!(
-                        "Graphical representation of the effect sizes ({}). Each row is a \
-                         column b of the tables; colour and label give a. Thin lines: {} % \
-                         bootstrap interval; thick lines: the central 50 %; a thin line that \
-                         misses the zero line marks a significant difference; grey lines \
-                         labelled \"insufficient data\" have too few runs to count.",
-                        plot.measure,
-                        (plot.confidence * 1000.0).round() / 10.0
-                    ),
-                    size: (0, 0),
-                    map: None,
-                },
-                Figure::EffectSizes(plot),
-            ));
-        }
-    }
+/// One effect-size interval figure per measure the analysis has tables for.
+fn effect_size_figures(analysis: &Analysis) -> Vec<Planned> {
+    Measure::EVERY
+        .into_iter()
+        .filter_map(|measure| {
+            let plot = effect_intervals(analysis, measure)?;
+            let file = FigureFile::planned(
+                FigureKind::EffectSizes,
+                format!("effects-{}", measure.name()),
+                format!(
+                    "Graphical representation of the effect sizes ({}). Each row is a \
+                     column b of the tables; colour and label give a. Thin lines: {} % \
+                     bootstrap interval; thick lines: the central 50 %; a thin line that \
+                     misses the zero line marks a significant difference; grey lines \
+                     labelled \"insufficient data\" have too few runs to count.",
+                    plot.measure,
+                    (plot.confidence * 1000.0).round() / 10.0
+                ),
+            );
+            Some((file, Figure::EffectSizes(plot)))
+        })
+        .collect()
+}
 
-    for plot in budget_effects(budget) {
-        let stem = format!("budget-{}", plot.0.name());
-        let plot = plot.1;
-        figures.push((
-            FigureFile {
-                kind: FigureKind::Budget,
-                stem,
-                caption: format!(
+/// One figure of Pareto deltas over the budget per parameter in `effects-at.csv`.
+fn budget_figures(budget: &[BudgetEffectRow]) -> Vec<Planned> {
+    budget_effects(budget)
+        .into_iter()
+        .map(|(parameter, plot)| {
+            let file = FigureFile::planned(
+                FigureKind::Budget,
+                format!("budget-{}", parameter.name()),
+                format!(
                     "{}: each pair's Pareto delta d_ab and its {} % interval after {} \
                      evaluations (effects-at.csv, gaitmap analyze --at). Filled: \
                      significant; hollow: not; grey: insufficient data.",
@@ -209,14 +246,16 @@ pub(crate) fn write_figures(
                     (plot.confidence * 1000.0).round() / 10.0,
                     plot.marks.join(", ")
                 ),
-                size: (0, 0),
-                map: None,
-            },
-            Figure::Budget(plot),
-        ));
-    }
+            );
+            (file, Figure::Budget(plot))
+        })
+        .collect()
+}
 
-    for robot in &robots {
+/// The final map of each robot's best run (robots without one have none).
+fn archive_figures(data: &SweepData, robots: &[String]) -> Result<Vec<Planned>, ReportError> {
+    let mut figures = Vec::new();
+    for robot in robots {
         let Some(best) = best_run(&data.folders, robot) else {
             continue;
         };
@@ -227,39 +266,40 @@ pub(crate) fn write_figures(
             .file_name()
             .map(|n| n.to_string_lossy().into_owned())
             .unwrap_or_default();
-        figures.push((
-            FigureFile {
-                kind: FigureKind::Archive,
-                stem: format!("archive-{}", file_safe(robot)),
-                caption: format!(
-                    "Final map of {robot}'s best run (highest final reliability, then \
-                     QD-score): {}, runs/{name}. Colour: the elite's fitness; grey: empty cell.",
-                    data::describe(best.spec())
-                ),
-                size: (0, 0),
-                map: None,
-            },
-            Figure::Archive(ArchiveHeatMap {
-                robot: robot.clone(),
-                title: format!("{robot}: final map of the best run"),
-                subtitle: format!(
-                    "{}; G = {:.3}, C = {:.3}, P = {:.3}, QD-score {:.2} after {} evaluations",
-                    data::describe(best.spec()),
-                    l.reliability,
-                    l.coverage,
-                    l.precision,
-                    l.qd_score,
-                    l.evaluations
-                ),
-                resolution: best.spec().resolution as usize,
-                turn_rate_extent: best.meta.settings.map_elites.turn_rate_extent,
-                forward_speed_extent: best.meta.settings.map_elites.forward_speed_extent,
-                cells,
-                grid_pixels: OnceLock::new(),
-            }),
-        ));
+        let file = FigureFile::planned(
+            FigureKind::Archive,
+            format!("archive-{}", file_safe(robot)),
+            format!(
+                "Final map of {robot}'s best run (highest final reliability, then \
+                 QD-score): {}, runs/{name}. Colour: the elite's fitness; grey: empty cell.",
+                data::describe(best.spec())
+            ),
+        );
+        let map = ArchiveHeatMap {
+            robot: robot.clone(),
+            title: format!("{robot}: final map of the best run"),
+            subtitle: format!(
+                "{}; G = {:.3}, C = {:.3}, P = {:.3}, QD-score {:.2} after {} evaluations",
+                data::describe(best.spec()),
+                l.reliability,
+                l.coverage,
+                l.precision,
+                l.qd_score,
+                l.evaluations
+            ),
+            resolution: best.spec().resolution as usize,
+            turn_rate_extent: best.meta.settings.map_elites.turn_rate_extent,
+            forward_speed_extent: best.meta.settings.map_elites.forward_speed_extent,
+            cells,
+            grid_pixels: OnceLock::new(),
+        };
+        figures.push((file, Figure::Archive(map)));
     }
+    Ok(figures)
+}
 
+/// Draws every figure into `out` as SVG and PNG, in parallel.
+fn draw_all(figures: &[Planned], out: &Path) -> Result<(), ReportError> {
     figures
         .par_iter()
         .map(|(file, figure)| match figure {
@@ -270,30 +310,31 @@ pub(crate) fn write_figures(
             Figure::Budget(p) => plot::render(p, out, &file.stem),
         })
         .collect::<Result<Vec<()>, ReportError>>()?;
-    Ok(figures
-        .into_iter()
-        .map(|(file, figure)| {
-            let (w, h) = figure.size();
-            let map = match &figure {
-                Figure::Archive(p) => p.grid_pixels.get().map(|&[l, t, r, b]| MapGeometry {
-                    robot: p.robot.clone(),
-                    resolution: p.resolution,
-                    grid: [
-                        f64::from(l) / f64::from(w),
-                        f64::from(t) / f64::from(h),
-                        f64::from(r) / f64::from(w),
-                        f64::from(b) / f64::from(h),
-                    ],
-                }),
-                _ => None,
-            };
-            FigureFile {
-                size: (w, h),
-                map,
-                ..file
-            }
-        })
-        .collect())
+    Ok(())
+}
+
+/// A drawn figure's file with its size and, for a final map, where its grid lies as
+/// fractions of the picture.
+fn as_drawn(file: FigureFile, figure: &Figure) -> FigureFile {
+    let (w, h) = figure.size();
+    let map = match figure {
+        Figure::Archive(p) => p.grid_pixels.get().map(|&[l, t, r, b]| MapGeometry {
+            robot: p.robot.clone(),
+            resolution: p.resolution,
+            grid: [
+                f64::from(l) / f64::from(w),
+                f64::from(t) / f64::from(h),
+                f64::from(r) / f64::from(w),
+                f64::from(b) / f64::from(h),
+            ],
+        }),
+        _ => None,
+    };
+    FigureFile {
+        size: (w, h),
+        map,
+        ..file
+    }
 }
 
 /// Robot names in file order of first appearance, sorted.
