@@ -2,10 +2,13 @@
 //! by parameter value, the parameters side by side and separated by vertical lines (the
 //! paper's Fig. "Box plots").
 
+use std::ops::Range;
+
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, VPos};
 
+use super::Chart;
 use crate::report::plot::{self, GREY, LABEL, Plot, PlotResult, TICK, TITLE, anchored, text};
 
 /// The runs of one parameter value: its label, colour and final measures.
@@ -83,6 +86,165 @@ const WIDTH: u32 = 1200;
 const PANEL_HEIGHT: u32 = 330;
 const HEADER: u32 = 50;
 
+/// Where a group's box stands: its section, its group in the section, and its x.
+type Slot = (usize, usize, f64);
+
+impl BoxPlots {
+    /// The slots of all groups, sections side by side with one empty slot between them,
+    /// and the x just past the last.
+    fn slots(&self) -> (Vec<Slot>, f64) {
+        let mut slots = Vec::new();
+        let mut x = 0.0f64;
+        for (s, section) in self.sections.iter().enumerate() {
+            if s > 0 {
+                x += 1.0;
+            }
+            for g in 0..section.groups.len() {
+                slots.push((s, g, x));
+                x += 1.0;
+            }
+        }
+        (slots, x)
+    }
+
+    /// The panel of measure `m`: its axes, the separators between the parameters, a box
+    /// per group with its value beneath, and the parameters' names beneath those.
+    fn draw_panel<DB: DrawingBackend>(
+        &self,
+        root: &DrawingArea<DB, Shift>,
+        panel: &DrawingArea<DB, Shift>,
+        m: usize,
+        slots: &[Slot],
+        x_range: Range<f64>,
+    ) -> PlotResult {
+        let all = self
+            .sections
+            .iter()
+            .flat_map(|s| &s.groups)
+            .flat_map(|g| g.measures[m].iter().copied());
+        let (lo, hi) = all.fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| {
+            (lo.min(v), hi.max(v))
+        });
+        let (y0, y1) = plot::padded(lo, hi, 0.06);
+        let mut chart = ChartBuilder::on(panel)
+            .margin_left(15)
+            .margin_right(25)
+            .margin_top(10)
+            .x_label_area_size(62)
+            .y_label_area_size(80)
+            .build_cartesian_2d(x_range, y0..y1)?;
+        chart
+            .configure_mesh()
+            .disable_x_mesh()
+            .x_labels(0)
+            .y_labels(6)
+            .y_label_formatter(&|v| plot::tick(*v))
+            .y_desc(MEASURES[m])
+            .label_style(text(TICK))
+            .axis_desc_style(text(LABEL))
+            .light_line_style(WHITE)
+            .bold_line_style(RGBColor(235, 235, 235))
+            .draw()?;
+        draw_separators(&mut chart, slots, (y0, y1))?;
+        for &(s, g, x) in slots {
+            let group = &self.sections[s].groups[g];
+            if let Some(t) = Tukey::of(&group.measures[m]) {
+                draw_box(&mut chart, &t, x, plot::value_colour(group.colour_index))?;
+            }
+            // Value labels beneath the axis, on the root's pixel grid.
+            let (px, py) = chart.backend_coord(&(x, y0));
+            root.draw(&Text::new(
+                group.label.clone(),
+                (px, py + 8),
+                anchored(text(TICK), HPos::Center, VPos::Top),
+            ))?;
+        }
+        self.draw_parameter_names(root, &chart, slots, y0)
+    }
+
+    /// Each parameter's name beneath the middle of its values.
+    fn draw_parameter_names<DB: DrawingBackend>(
+        &self,
+        root: &DrawingArea<DB, Shift>,
+        chart: &Chart<'_, DB>,
+        slots: &[Slot],
+        y0: f64,
+    ) -> PlotResult {
+        for (s, section) in self.sections.iter().enumerate() {
+            let xs: Vec<f64> = slots.iter().filter(|t| t.0 == s).map(|t| t.2).collect();
+            let (Some(first), Some(last)) = (xs.first(), xs.last()) else {
+                continue;
+            };
+            let (px, py) = chart.backend_coord(&((first + last) / 2.0, y0));
+            root.draw(&Text::new(
+                section.title.clone(),
+                (px, py + 32),
+                anchored(text(LABEL).color(&GREY), HPos::Center, VPos::Top),
+            ))?;
+        }
+        Ok(())
+    }
+}
+
+/// Grey vertical lines between the slots of two parameters, from `y0` to `y1`.
+fn draw_separators<DB: DrawingBackend>(
+    chart: &mut Chart<'_, DB>,
+    slots: &[Slot],
+    (y0, y1): (f64, f64),
+) -> PlotResult {
+    for w in slots.windows(2) {
+        if w[0].0 != w[1].0 {
+            let sx = (w[0].2 + w[1].2) / 2.0;
+            chart.draw_series(std::iter::once(PathElement::new(
+                vec![(sx, y0), (sx, y1)],
+                GREY.stroke_width(1),
+            )))?;
+        }
+    }
+    Ok(())
+}
+
+/// One Tukey box at `x`: whiskers with their caps, the box filled in `colour`, the
+/// median, the outliers.
+fn draw_box<DB: DrawingBackend>(
+    chart: &mut Chart<'_, DB>,
+    t: &Tukey,
+    x: f64,
+    colour: RGBColor,
+) -> PlotResult {
+    let line = BLACK.mix(0.8).stroke_width(1);
+    let half = 0.32;
+    chart.draw_series([
+        PathElement::new(vec![(x, t.q3), (x, t.high_whisker)], line),
+        PathElement::new(vec![(x, t.q1), (x, t.low_whisker)], line),
+        PathElement::new(
+            vec![(x - 0.12, t.high_whisker), (x + 0.12, t.high_whisker)],
+            line,
+        ),
+        PathElement::new(
+            vec![(x - 0.12, t.low_whisker), (x + 0.12, t.low_whisker)],
+            line,
+        ),
+    ])?;
+    chart.draw_series([
+        Rectangle::new(
+            [(x - half, t.q1), (x + half, t.q3)],
+            colour.mix(0.6).filled(),
+        ),
+        Rectangle::new([(x - half, t.q1), (x + half, t.q3)], line),
+    ])?;
+    chart.draw_series(std::iter::once(PathElement::new(
+        vec![(x - half, t.median), (x + half, t.median)],
+        BLACK.stroke_width(3),
+    )))?;
+    chart.draw_series(
+        t.outliers
+            .iter()
+            .map(|&o| Circle::new((x, o), 3, BLACK.mix(0.7).stroke_width(1))),
+    )?;
+    Ok(())
+}
+
 impl Plot for BoxPlots {
     fn size(&self) -> (u32, u32) {
         (WIDTH, HEADER + 3 * PANEL_HEIGHT)
@@ -98,116 +260,10 @@ impl Plot for BoxPlots {
             (20, 16),
             text(TITLE),
         ))?;
-        // Slot positions: sections side by side with one empty slot between them.
-        let mut slots = Vec::new();
-        let mut x = 0.0f64;
-        for (s, section) in self.sections.iter().enumerate() {
-            if s > 0 {
-                x += 1.0;
-            }
-            for g in 0..section.groups.len() {
-                slots.push((s, g, x));
-                x += 1.0;
-            }
-        }
-        let x_range = -0.7..(x - 0.3).max(0.7);
-
+        let (slots, end) = self.slots();
+        let x_range = -0.7..(end - 0.3).max(0.7);
         for (m, panel) in body.split_evenly((3, 1)).iter().enumerate() {
-            let all = self
-                .sections
-                .iter()
-                .flat_map(|s| &s.groups)
-                .flat_map(|g| g.measures[m].iter().copied());
-            let (lo, hi) = all.fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| {
-                (lo.min(v), hi.max(v))
-            });
-            let (y0, y1) = plot::padded(lo, hi, 0.06);
-            let mut chart = ChartBuilder::on(panel)
-                .margin_left(15)
-                .margin_right(25)
-                .margin_top(10)
-                .x_label_area_size(62)
-                .y_label_area_size(80)
-                .build_cartesian_2d(x_range.clone(), y0..y1)?;
-            chart
-                .configure_mesh()
-                .disable_x_mesh()
-                .x_labels(0)
-                .y_labels(6)
-                .y_label_formatter(&|v| plot::tick(*v))
-                .y_desc(MEASURES[m])
-                .label_style(text(TICK))
-                .axis_desc_style(text(LABEL))
-                .light_line_style(WHITE)
-                .bold_line_style(RGBColor(235, 235, 235))
-                .draw()?;
-
-            // Separators between the parameters.
-            for w in slots.windows(2) {
-                if w[0].0 != w[1].0 {
-                    let sx = (w[0].2 + w[1].2) / 2.0;
-                    chart.draw_series(std::iter::once(PathElement::new(
-                        vec![(sx, y0), (sx, y1)],
-                        GREY.stroke_width(1),
-                    )))?;
-                }
-            }
-            for &(s, g, x) in &slots {
-                let group = &self.sections[s].groups[g];
-                let colour = plot::value_colour(group.colour_index);
-                if let Some(t) = Tukey::of(&group.measures[m]) {
-                    let line = BLACK.mix(0.8).stroke_width(1);
-                    let half = 0.32;
-                    chart.draw_series([
-                        PathElement::new(vec![(x, t.q3), (x, t.high_whisker)], line),
-                        PathElement::new(vec![(x, t.q1), (x, t.low_whisker)], line),
-                        PathElement::new(
-                            vec![(x - 0.12, t.high_whisker), (x + 0.12, t.high_whisker)],
-                            line,
-                        ),
-                        PathElement::new(
-                            vec![(x - 0.12, t.low_whisker), (x + 0.12, t.low_whisker)],
-                            line,
-                        ),
-                    ])?;
-                    chart.draw_series([
-                        Rectangle::new(
-                            [(x - half, t.q1), (x + half, t.q3)],
-                            colour.mix(0.6).filled(),
-                        ),
-                        Rectangle::new([(x - half, t.q1), (x + half, t.q3)], line),
-                    ])?;
-                    chart.draw_series(std::iter::once(PathElement::new(
-                        vec![(x - half, t.median), (x + half, t.median)],
-                        BLACK.stroke_width(3),
-                    )))?;
-                    chart.draw_series(
-                        t.outliers
-                            .iter()
-                            .map(|&o| Circle::new((x, o), 3, BLACK.mix(0.7).stroke_width(1))),
-                    )?;
-                }
-                // Value labels beneath the axis, on the root's pixel grid.
-                let (px, py) = chart.backend_coord(&(x, y0));
-                root.draw(&Text::new(
-                    group.label.clone(),
-                    (px, py + 8),
-                    anchored(text(TICK), HPos::Center, VPos::Top),
-                ))?;
-            }
-            // Parameter names beneath their values.
-            for (s, section) in self.sections.iter().enumerate() {
-                let xs: Vec<f64> = slots.iter().filter(|t| t.0 == s).map(|t| t.2).collect();
-                let (Some(first), Some(last)) = (xs.first(), xs.last()) else {
-                    continue;
-                };
-                let (px, py) = chart.backend_coord(&((first + last) / 2.0, y0));
-                root.draw(&Text::new(
-                    section.title.clone(),
-                    (px, py + 32),
-                    anchored(text(LABEL).color(&GREY), HPos::Center, VPos::Top),
-                ))?;
-            }
+            self.draw_panel(root, panel, m, &slots, x_range.clone())?;
         }
         Ok(())
     }

@@ -8,9 +8,10 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, VPos};
 
+use super::Chart;
 use crate::report::attainment::{Point, dominated_polygon};
 use crate::report::plot::{
-    self, GREY, LABEL, LIGHT_GREY, Plot, PlotResult, SMALL, TICK, TITLE, anchored, text,
+    self, GREY, LABEL, LIGHT_GREY, Plot, PlotError, PlotResult, SMALL, TICK, TITLE, anchored, text,
 };
 
 /// One parameter value's runs on one robot.
@@ -142,8 +143,46 @@ impl Plot for CoveragePrecision {
     }
 }
 
+/// One robot's panel: the axes, the reliability isocurves, each group's dominated area,
+/// then their mean traces, then their marks.
 fn draw_panel<DB: DrawingBackend>(panel: &CpPanel, area: &DrawingArea<DB, Shift>) -> PlotResult {
-    // Axes from 0 to a little beyond every trace and surface.
+    let (mut chart, (c_max, p_max)) = panel_axes(panel, area)?;
+    draw_isocurves(&mut chart, c_max, p_max)?;
+    for g in &panel.groups {
+        draw_dominated_area(&mut chart, g)?;
+    }
+    for g in &panel.groups {
+        let colour = plot::value_colour(g.colour_index);
+        if g.trace.len() > 1 {
+            chart.draw_series(std::iter::once(PathElement::new(
+                g.trace.clone(),
+                colour.stroke_width(2),
+            )))?;
+        }
+    }
+    let (ax, ay) = area.get_base_pixel();
+    for g in &panel.groups {
+        if let Some(marks) = g.marks {
+            for (k, m) in marks.iter().enumerate() {
+                let (x, y) = chart.backend_coord(m);
+                mark(
+                    area,
+                    k,
+                    (x - ax, y - ay),
+                    plot::value_colour(g.colour_index),
+                )?;
+            }
+        }
+    }
+    Ok(())
+}
+
+/// The panel's chart, its axes from 0 to a little beyond every trace and surface; also
+/// returns those ends (coverage, precision).
+fn panel_axes<'a, DB: DrawingBackend>(
+    panel: &CpPanel,
+    area: &'a DrawingArea<DB, Shift>,
+) -> Result<(Chart<'a, DB>, (f64, f64)), PlotError> {
     let points = panel
         .groups
         .iter()
@@ -171,8 +210,16 @@ fn draw_panel<DB: DrawingBackend>(panel: &CpPanel, area: &DrawingArea<DB, Shift>
         .light_line_style(WHITE)
         .bold_line_style(RGBColor(240, 240, 240))
         .draw()?;
+    Ok((chart, (c_max, p_max)))
+}
 
-    // Reliability isocurves G = P·C at nice levels below the top-right corner.
+/// Reliability isocurves G = P·C at nice levels below the top-right corner
+/// (`c_max`, `p_max`), each labelled where it leaves through the right edge.
+fn draw_isocurves<DB: DrawingBackend>(
+    chart: &mut Chart<'_, DB>,
+    c_max: f64,
+    p_max: f64,
+) -> PlotResult {
     let g_max = c_max * p_max;
     let g_step = plot::nice_step(g_max, 6);
     let mut level = g_step;
@@ -186,7 +233,6 @@ fn draw_panel<DB: DrawingBackend>(panel: &CpPanel, area: &DrawingArea<DB, Shift>
             curve,
             LIGHT_GREY.stroke_width(1),
         )))?;
-        // Label where the curve leaves through the right edge.
         let at_edge = level / c_max;
         if at_edge > p_max * 0.04 {
             chart.draw_series(std::iter::once(Text::new(
@@ -197,45 +243,24 @@ fn draw_panel<DB: DrawingBackend>(panel: &CpPanel, area: &DrawingArea<DB, Shift>
         }
         level += g_step;
     }
+    Ok(())
+}
 
-    for g in &panel.groups {
-        let colour = plot::value_colour(g.colour_index);
-        let polygon = dominated_polygon(&g.surface, (0.0, 0.0));
-        if !polygon.is_empty() {
-            chart.draw_series(std::iter::once(Polygon::new(
-                polygon.clone(),
-                colour.mix(0.10).filled(),
-            )))?;
-            // The staircase itself, without the axes' edges.
-            let stairs = polygon[1..polygon.len() - 1].to_vec();
-            chart.draw_series(std::iter::once(PathElement::new(
-                stairs,
-                colour.mix(0.85).stroke_width(1),
-            )))?;
-        }
-    }
-    for g in &panel.groups {
-        let colour = plot::value_colour(g.colour_index);
-        if g.trace.len() > 1 {
-            chart.draw_series(std::iter::once(PathElement::new(
-                g.trace.clone(),
-                colour.stroke_width(2),
-            )))?;
-        }
-    }
-    let (ax, ay) = area.get_base_pixel();
-    for g in &panel.groups {
-        if let Some(marks) = g.marks {
-            for (k, m) in marks.iter().enumerate() {
-                let (x, y) = chart.backend_coord(m);
-                mark(
-                    area,
-                    k,
-                    (x - ax, y - ay),
-                    plot::value_colour(g.colour_index),
-                )?;
-            }
-        }
+/// The area a group's median attainment surface dominates, shaded, with its staircase.
+fn draw_dominated_area<DB: DrawingBackend>(chart: &mut Chart<'_, DB>, g: &CpGroup) -> PlotResult {
+    let colour = plot::value_colour(g.colour_index);
+    let polygon = dominated_polygon(&g.surface, (0.0, 0.0));
+    if !polygon.is_empty() {
+        chart.draw_series(std::iter::once(Polygon::new(
+            polygon.clone(),
+            colour.mix(0.10).filled(),
+        )))?;
+        // The staircase itself, without the axes' edges.
+        let stairs = polygon[1..polygon.len() - 1].to_vec();
+        chart.draw_series(std::iter::once(PathElement::new(
+            stairs,
+            colour.mix(0.85).stroke_width(1),
+        )))?;
     }
     Ok(())
 }

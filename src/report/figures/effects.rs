@@ -9,8 +9,9 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, VPos};
 
+use super::Chart;
 use crate::report::plot::{
-    self, GREY, LABEL, Plot, PlotResult, SMALL, TICK, TITLE, anchored, text,
+    self, GREY, LABEL, Plot, PlotError, PlotResult, SMALL, TICK, TITLE, anchored, text,
 };
 
 /// δ_ab (or d_ab) of one pair with its intervals.
@@ -86,14 +87,9 @@ impl EffectIntervals {
     }
 }
 
-impl Plot for EffectIntervals {
-    fn size(&self) -> (u32, u32) {
-        let (_, _, total) = self.layout();
-        (WIDTH, HEADER + FOOTER + (total * UNIT_PX).ceil() as u32)
-    }
-
-    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> PlotResult {
-        let (header, body) = root.split_vertically(HEADER);
+impl EffectIntervals {
+    /// The title and, beneath it, how to read the lines.
+    fn draw_header<DB: DrawingBackend>(&self, header: &DrawingArea<DB, Shift>) -> PlotResult {
         header.draw(&Text::new(
             format!("Effect sizes: {}", self.measure),
             (20, 10),
@@ -109,7 +105,12 @@ impl Plot for EffectIntervals {
             (20, 44),
             anchored(text(SMALL).color(&GREY), HPos::Left, VPos::Center),
         ))?;
-        let (ys, titles, total) = self.layout();
+        Ok(())
+    }
+
+    /// The deltas' axis: every interval and delta with a margin, always showing 0, within
+    /// the deltas' [−1, 1].
+    fn delta_range(&self) -> (f64, f64) {
         let all = self
             .sections
             .iter()
@@ -119,8 +120,18 @@ impl Plot for EffectIntervals {
             (lo.min(l.low).min(l.delta), hi.max(l.high).max(l.delta))
         });
         let (x0, x1) = plot::padded(lo, hi, 0.12);
-        let (x0, x1) = (x0.max(-1.05), x1.min(1.05));
-        let mut chart = ChartBuilder::on(&body)
+        (x0.max(-1.05), x1.min(1.05))
+    }
+
+    /// The chart over `body`: deltas across, line units down to `total`, with the zero
+    /// line.
+    fn axes<'a, DB: DrawingBackend>(
+        &self,
+        body: &'a DrawingArea<DB, Shift>,
+        (x0, x1): (f64, f64),
+        total: f64,
+    ) -> Result<Chart<'a, DB>, PlotError> {
+        let mut chart = ChartBuilder::on(body)
             .margin_right(120)
             .margin_top(0)
             .x_label_area_size(FOOTER)
@@ -142,7 +153,92 @@ impl Plot for EffectIntervals {
             vec![(0.0, 0.0), (0.0, total)],
             BLACK.stroke_width(1),
         )))?;
+        Ok(chart)
+    }
+}
 
+/// One row (column value b): its label left of the axis at `left` px, a faint band from
+/// `x0` to `x1` behind its lines (at heights `ys`), and the lines.
+fn draw_row<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    chart: &mut Chart<'_, DB>,
+    row: &IntervalRow,
+    ys: &[f64],
+    left: i32,
+    (x0, x1): (f64, f64),
+) -> PlotResult {
+    let (first, last) = (ys[0], ys[ys.len() - 1]);
+    let (_, py) = chart.backend_coord(&(x0, (first + last) / 2.0));
+    root.draw(&Text::new(
+        format!("b = {}", row.b),
+        (left - 12, py),
+        anchored(text(TICK), HPos::Right, VPos::Center),
+    ))?;
+    // A faint band behind each row keeps its lines together.
+    chart.draw_series(std::iter::once(Rectangle::new(
+        [(x0, first - 0.5 * LINE), (x1, last + 0.5 * LINE)],
+        RGBColor(246, 246, 246).filled(),
+    )))?;
+    chart.draw_series(std::iter::once(PathElement::new(
+        vec![(0.0, first - 0.5 * LINE), (0.0, last + 0.5 * LINE)],
+        BLACK.stroke_width(1),
+    )))?;
+    for (line, &y) in row.lines.iter().zip(ys) {
+        draw_line(root, chart, line, y)?;
+    }
+    Ok(())
+}
+
+/// One pair's line at height `y`: thin interval, thick central half, the delta's tick,
+/// and its label (a, and whether it is significant or has too little data).
+fn draw_line<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    chart: &mut Chart<'_, DB>,
+    line: &IntervalLine,
+    y: f64,
+) -> PlotResult {
+    let colour = if line.insufficient_data {
+        GREY
+    } else {
+        plot::value_colour(line.colour_index)
+    };
+    chart.draw_series([
+        PathElement::new(vec![(line.low, y), (line.high, y)], colour.stroke_width(2)),
+        PathElement::new(vec![(line.q25, y), (line.q75, y)], colour.stroke_width(8)),
+    ])?;
+    let (dx, dy) = chart.backend_coord(&(line.delta, y));
+    root.draw(&PathElement::new(
+        vec![(dx, dy - 6), (dx, dy + 6)],
+        BLACK.stroke_width(2),
+    ))?;
+    let (hx, _) = chart.backend_coord(&(line.high, y));
+    let label = if line.insufficient_data {
+        format!("a = {} (insufficient data)", line.a)
+    } else if line.significant {
+        format!("a = {} *", line.a)
+    } else {
+        format!("a = {}", line.a)
+    };
+    root.draw(&Text::new(
+        label,
+        (hx + 6, dy),
+        anchored(text(SMALL).color(&colour), HPos::Left, VPos::Center),
+    ))?;
+    Ok(())
+}
+
+impl Plot for EffectIntervals {
+    fn size(&self) -> (u32, u32) {
+        let (_, _, total) = self.layout();
+        (WIDTH, HEADER + FOOTER + (total * UNIT_PX).ceil() as u32)
+    }
+
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> PlotResult {
+        let (header, body) = root.split_vertically(HEADER);
+        self.draw_header(&header)?;
+        let (ys, titles, total) = self.layout();
+        let (x0, x1) = self.delta_range();
+        let mut chart = self.axes(&body, (x0, x1), total)?;
         let left = chart.backend_coord(&(x0, 0.0)).0;
         for ((section, rows), &title_y) in self.sections.iter().zip(&ys).zip(&titles) {
             let (_, py) = chart.backend_coord(&(x0, title_y));
@@ -152,57 +248,7 @@ impl Plot for EffectIntervals {
                 anchored(text(LABEL), HPos::Left, VPos::Center),
             ))?;
             for (row, lines) in section.rows.iter().zip(rows) {
-                let (first, last) = (lines[0], lines[lines.len() - 1]);
-                let (_, py) = chart.backend_coord(&(x0, (first + last) / 2.0));
-                root.draw(&Text::new(
-                    format!("b = {}", row.b),
-                    (left - 12, py),
-                    anchored(text(TICK), HPos::Right, VPos::Center),
-                ))?;
-                // A faint band behind each row keeps its lines together.
-                chart.draw_series(std::iter::once(Rectangle::new(
-                    [(x0, first - 0.5 * LINE), (x1, last + 0.5 * LINE)],
-                    RGBColor(246, 246, 246).filled(),
-                )))?;
-                chart.draw_series(std::iter::once(PathElement::new(
-                    vec![(0.0, first - 0.5 * LINE), (0.0, last + 0.5 * LINE)],
-                    BLACK.stroke_width(1),
-                )))?;
-                for (line, &y) in row.lines.iter().zip(lines) {
-                    let colour = if line.insufficient_data {
-                        GREY
-                    } else {
-                        plot::value_colour(line.colour_index)
-                    };
-                    chart.draw_series([
-                        PathElement::new(
-                            vec![(line.low, y), (line.high, y)],
-                            colour.stroke_width(2),
-                        ),
-                        PathElement::new(
-                            vec![(line.q25, y), (line.q75, y)],
-                            colour.stroke_width(8),
-                        ),
-                    ])?;
-                    let (dx, dy) = chart.backend_coord(&(line.delta, y));
-                    root.draw(&PathElement::new(
-                        vec![(dx, dy - 6), (dx, dy + 6)],
-                        BLACK.stroke_width(2),
-                    ))?;
-                    let (hx, _) = chart.backend_coord(&(line.high, y));
-                    let label = if line.insufficient_data {
-                        format!("a = {} (insufficient data)", line.a)
-                    } else if line.significant {
-                        format!("a = {} *", line.a)
-                    } else {
-                        format!("a = {}", line.a)
-                    };
-                    root.draw(&Text::new(
-                        label,
-                        (hx + 6, dy),
-                        anchored(text(SMALL).color(&colour), HPos::Left, VPos::Center),
-                    ))?;
-                }
+                draw_row(root, &mut chart, row, lines, left, (x0, x1))?;
             }
         }
         Ok(())

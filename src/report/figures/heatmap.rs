@@ -40,24 +40,15 @@ impl ArchiveHeatMap {
     }
 }
 
-impl Plot for ArchiveHeatMap {
-    fn size(&self) -> (u32, u32) {
-        (WIDTH, HEIGHT)
-    }
-
-    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> PlotResult {
-        let (header, body) = root.split_vertically(HEADER);
-        header.draw(&Text::new(self.title.clone(), (20, 10), text(TITLE)))?;
-        header.draw(&Text::new(
-            self.subtitle.clone(),
-            (20, 48),
-            anchored(text(SMALL).color(&GREY), HPos::Left, VPos::Center),
-        ))?;
-        let (map_area, bar_area) = body.split_horizontally(WIDTH - BAR);
+impl ArchiveHeatMap {
+    /// The map on `area`: turn rate across, forward speed up, a square per cell coloured
+    /// by its elite's fitness on the scale to `top` (grey when empty). Records where the
+    /// grid lies in [`ArchiveHeatMap::grid_pixels`].
+    fn draw_map<DB: DrawingBackend>(&self, area: &DrawingArea<DB, Shift>, top: f64) -> PlotResult {
         let [t0, t1] = self.turn_rate_extent;
         let [f0, f1] = self.forward_speed_extent;
         let r = self.resolution.max(1);
-        let mut chart = ChartBuilder::on(&map_area)
+        let mut chart = ChartBuilder::on(area)
             .margin(12)
             .x_label_area_size(56)
             .y_label_area_size(76)
@@ -74,9 +65,9 @@ impl Plot for ArchiveHeatMap {
             .label_style(text(TICK))
             .axis_desc_style(text(LABEL))
             .draw()?;
-        let (left, top) = chart.backend_coord(&(t0, f1));
+        let (left, grid_top) = chart.backend_coord(&(t0, f1));
         let (right, bottom) = chart.backend_coord(&(t1, f0));
-        let _ = self.grid_pixels.set([left, top, right, bottom]);
+        let _ = self.grid_pixels.set([left, grid_top, right, bottom]);
         let (dt, df) = ((t1 - t0) / r as f64, (f1 - f0) / r as f64);
         let corner = |i: usize, j: usize| (t0 + i as f64 * dt, f0 + j as f64 * df);
         let mut filled = vec![None; r * r];
@@ -85,7 +76,6 @@ impl Plot for ArchiveHeatMap {
                 filled[c.turn_index * r + c.forward_index] = Some(c.fitness);
             }
         }
-        let top = self.fitness_max();
         for i in 0..r {
             for j in 0..r {
                 let colour = match filled[i * r + j] {
@@ -99,48 +89,76 @@ impl Plot for ArchiveHeatMap {
                 ])?;
             }
         }
-
-        // Colour bar.
-        let mut bar = ChartBuilder::on(&bar_area)
-            .margin_top(12)
-            .margin_right(10)
-            .x_label_area_size(56)
-            .right_y_label_area_size(58)
-            .build_cartesian_2d(0.0..1.0, 0.0..top)?;
-        bar.configure_mesh()
-            .disable_mesh()
-            .disable_x_axis()
-            .x_labels(0)
-            .y_labels(7)
-            .y_label_formatter(&|v| plot::tick(*v))
-            .label_style(text(TICK))
-            .draw()?;
-        let n = 120;
-        bar.draw_series((0..n).map(|k| {
-            let (a, b) = (
-                top * f64::from(k) / f64::from(n),
-                top * f64::from(k + 1) / f64::from(n),
-            );
-            Rectangle::new(
-                [(0.25, a), (1.0, b)],
-                plot::viridis((a + b) / 2.0 / top).filled(),
-            )
-        }))?;
-        let (bx, by) = bar.backend_coord(&(0.25, 0.0));
-        root.draw(&Text::new(
-            "fitness f",
-            (bx, by + 10),
-            anchored(text(TICK), HPos::Left, VPos::Top),
-        ))?;
-        root.draw(&Rectangle::new(
-            [(bx, by + 32), (bx + 14, by + 46)],
-            EMPTY_CELL.filled(),
-        ))?;
-        root.draw(&Text::new(
-            "empty",
-            (bx + 20, by + 39),
-            anchored(text(SMALL), HPos::Left, VPos::Center),
-        ))?;
         Ok(())
+    }
+}
+
+/// The colour bar from 0 to `top` on `area`, with its name and the empty cells' grey
+/// beneath it (on `root`'s pixel grid).
+fn draw_colour_bar<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    area: &DrawingArea<DB, Shift>,
+    top: f64,
+) -> PlotResult {
+    let mut bar = ChartBuilder::on(area)
+        .margin_top(12)
+        .margin_right(10)
+        .x_label_area_size(56)
+        .right_y_label_area_size(58)
+        .build_cartesian_2d(0.0..1.0, 0.0..top)?;
+    bar.configure_mesh()
+        .disable_mesh()
+        .disable_x_axis()
+        .x_labels(0)
+        .y_labels(7)
+        .y_label_formatter(&|v| plot::tick(*v))
+        .label_style(text(TICK))
+        .draw()?;
+    let n = 120;
+    bar.draw_series((0..n).map(|k| {
+        let (a, b) = (
+            top * f64::from(k) / f64::from(n),
+            top * f64::from(k + 1) / f64::from(n),
+        );
+        Rectangle::new(
+            [(0.25, a), (1.0, b)],
+            plot::viridis((a + b) / 2.0 / top).filled(),
+        )
+    }))?;
+    let (bx, by) = bar.backend_coord(&(0.25, 0.0));
+    root.draw(&Text::new(
+        "fitness f",
+        (bx, by + 10),
+        anchored(text(TICK), HPos::Left, VPos::Top),
+    ))?;
+    root.draw(&Rectangle::new(
+        [(bx, by + 32), (bx + 14, by + 46)],
+        EMPTY_CELL.filled(),
+    ))?;
+    root.draw(&Text::new(
+        "empty",
+        (bx + 20, by + 39),
+        anchored(text(SMALL), HPos::Left, VPos::Center),
+    ))?;
+    Ok(())
+}
+
+impl Plot for ArchiveHeatMap {
+    fn size(&self) -> (u32, u32) {
+        (WIDTH, HEIGHT)
+    }
+
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> PlotResult {
+        let (header, body) = root.split_vertically(HEADER);
+        header.draw(&Text::new(self.title.clone(), (20, 10), text(TITLE)))?;
+        header.draw(&Text::new(
+            self.subtitle.clone(),
+            (20, 48),
+            anchored(text(SMALL).color(&GREY), HPos::Left, VPos::Center),
+        ))?;
+        let (map_area, bar_area) = body.split_horizontally(WIDTH - BAR);
+        let top = self.fitness_max();
+        self.draw_map(&map_area, top)?;
+        draw_colour_bar(root, &bar_area, top)
     }
 }

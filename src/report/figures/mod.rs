@@ -15,6 +15,7 @@ use std::collections::{BTreeMap, BTreeSet};
 use std::path::Path;
 use std::sync::OnceLock;
 
+use plotters::coord::types::RangedCoordf64;
 use rayon::prelude::*;
 
 use super::ReportError;
@@ -80,6 +81,13 @@ impl FigureFile {
         format!("{}.png", self.stem)
     }
 }
+
+/// A chart with numbers on both axes, as the figures draw them.
+pub(crate) type Chart<'a, DB> = plotters::chart::ChartContext<
+    'a,
+    DB,
+    plotters::coord::cartesian::Cartesian2d<RangedCoordf64, RangedCoordf64>,
+>;
 
 /// The parameters of the box plots, in the paper's order, and of the coverage–precision
 /// plots.
