@@ -18,7 +18,7 @@ pub mod video;
 
 use std::sync::Arc;
 
-use crate::evaluation::{EvalError, Evaluation, Evaluator};
+use crate::evaluation::{EvalError, Evaluation, EvaluationConfig, Evaluator};
 use crate::morphology::Robot;
 use crate::sim::render::{Camera, Decor, Frame, RenderError, Renderer};
 use crate::sim::{SimError, Simulation};
@@ -159,7 +159,7 @@ pub fn film(
     evaluator: &mut Evaluator,
     genome: &[f64],
     settings: &FilmSettings,
-    mut on_frame: impl FnMut(&Frame) -> Result<(), FilmError>,
+    on_frame: impl FnMut(&Frame) -> Result<(), FilmError>,
 ) -> Result<Film, FilmError> {
     if !(1..=120).contains(&settings.frames_per_s) {
         return Err(FilmError::FrameRate(settings.frames_per_s));
@@ -168,123 +168,178 @@ pub fn film(
     let sim = evaluator.simulation();
     let model = Arc::clone(sim.model());
     let torso = model.body_id(robot.torso())?;
-    let dt_s = model.timestep_s();
-    let steps_per_evaluation = evaluator.config().steps_per_evaluation(dt_s)?;
-
-    let timing = *evaluator.config();
-    let steps_per_period = (timing.period_s / dt_s).round() as u64;
-    let pre_steps = steps_per_period * u64::from(timing.pre_evaluation_periods);
-    let sample_steps = steps_per_period / u64::from(timing.samples_per_period);
-    let sampled_periods = u64::from(timing.evaluation_periods);
-    let total_steps = steps_per_evaluation * u64::from(settings.evaluations);
-    let duration_s = total_steps as f64 * dt_s;
-    let frames = (duration_s * f64::from(settings.frames_per_s)).round() as u64;
-    // Frame i shows the state at the step nearest to i / fps.
-    let step_of_frame =
-        |i: u64| ((i as f64 / f64::from(settings.frames_per_s)) / dt_s).round() as u64;
-
+    let clock = FilmClock::new(evaluator.config(), model.timestep_s(), settings)?;
     let (start, heading) = torso_pose(sim, torso);
     let mut fixed = Vec::new();
     start_marker(start, heading, &mut fixed);
-    let mut state = FilmState {
-        lookat: centre(sim),
-        path: vec![start],
-        samples: Vec::new(),
-        next_frame: 0,
-        error: None,
+    let mut filming = Filming {
+        renderer,
+        robot,
+        torso,
+        clock,
+        overlay: settings.overlay,
+        fixed,
+        on_frame,
+        state: FilmState {
+            lookat: centre(sim),
+            path: vec![start],
+            samples: Vec::new(),
+            next_frame: 0,
+            error: None,
+        },
     };
-    let mut draw = |state: &mut FilmState, sim: &Simulation, step: u64| {
-        let mut decor = fixed.clone();
-        let z = 0.003;
-        for w in state.path.windows(2) {
-            decor.push(Decor::Segment {
-                from_m: [w[0][0], w[0][1], z],
-                to_m: [w[1][0], w[1][1], z],
-                radius_m: 0.006,
-                rgba: PATH_RGBA,
-            });
-        }
-        for s in &state.samples {
-            decor.push(Decor::Sphere {
-                centre_m: [s[0], s[1], z],
-                radius_m: 0.014,
-                rgba: SAMPLE_RGBA,
-            });
-        }
-        let overlay = if settings.overlay {
-            let evaluation = (step / steps_per_evaluation).min(u64::from(settings.evaluations) - 1);
-            let in_evaluation = step - evaluation * steps_per_evaluation;
-            let phase = if in_evaluation < pre_steps {
-                "pre-evaluation".to_string()
-            } else {
-                let period =
-                    ((in_evaluation - pre_steps) / steps_per_period).min(sampled_periods - 1);
-                format!("sampled period {} of {sampled_periods}", period + 1)
-            };
-            format!(
-                "{}   t = {:.2} s   evaluation {}   {phase}",
-                robot.name,
-                step as f64 * dt_s,
-                evaluation + 1
-            )
-        } else {
-            String::new()
-        };
-        let cam = camera(state.lookat, robot);
-        match renderer.render(sim, &cam, &decor, &overlay) {
-            Ok(frame) => {
-                if let Err(e) = on_frame(&frame) {
-                    state.error = Some(e);
-                }
-            }
-            Err(e) => state.error = Some(e.into()),
-        }
-    };
-    let alpha = (dt_s / FOLLOW_TIME_S).min(1.0);
-    let mut step_frames = |state: &mut FilmState, sim: &Simulation, step: u64| {
-        while state.error.is_none()
-            && state.next_frame < frames
-            && step_of_frame(state.next_frame) == step
-        {
-            draw(state, sim, step);
-            state.next_frame += 1;
-        }
-    };
-    step_frames(&mut state, evaluator.simulation(), 0);
+    filming.frames_at(evaluator.simulation(), 0);
 
     let mut evaluations = Vec::with_capacity(settings.evaluations as usize);
     for e in 0..u64::from(settings.evaluations) {
-        let base = e * steps_per_evaluation;
-        let evaluation = evaluator.evaluate_observed(genome, |sim, done| {
-            let step = base + u64::from(done);
-            let (at, _) = torso_pose(sim, torso);
-            for (l, a) in state.lookat.iter_mut().zip(centre(sim)) {
-                *l += alpha * (a - *l);
-            }
-            if u64::from(done) % u64::from(TRAIL_EVERY_STEPS) == 0 {
-                state.path.push(at);
-            }
-            let in_evaluation = u64::from(done);
-            if in_evaluation >= pre_steps
-                && (in_evaluation - pre_steps).is_multiple_of(sample_steps)
-            {
-                state.samples.push(at);
-            }
-            step_frames(&mut state, sim, step);
-        })?;
+        let base = e * filming.clock.steps_per_evaluation;
+        let evaluation =
+            evaluator.evaluate_observed(genome, |sim, done| filming.observe(sim, base, done))?;
         evaluations.push(evaluation);
-        if let Some(e) = state.error.take() {
+        if let Some(e) = filming.state.error.take() {
             return Err(e);
         }
     }
-    if let Some(e) = state.error.take() {
+    if let Some(e) = filming.state.error.take() {
         return Err(e);
     }
     Ok(Film {
         evaluations,
-        frames: state.next_frame,
-        duration_s: state.next_frame as f64 / f64::from(settings.frames_per_s),
+        frames: filming.state.next_frame,
+        duration_s: filming.state.next_frame as f64 / f64::from(settings.frames_per_s),
     })
+}
+
+/// A film's clock, in physics steps: the phases of an evaluation and which step each
+/// frame shows.
+struct FilmClock {
+    dt_s: f64,
+    frames_per_s: u32,
+    evaluations: u32,
+    steps_per_evaluation: u64,
+    steps_per_period: u64,
+    pre_steps: u64,
+    sample_steps: u64,
+    sampled_periods: u64,
+    /// Frames in the whole film.
+    frames: u64,
+}
+
+impl FilmClock {
+    /// The clock of `settings.evaluations` evaluations timed by `timing` at time step `dt_s`.
+    fn new(
+        timing: &EvaluationConfig,
+        dt_s: f64,
+        settings: &FilmSettings,
+    ) -> Result<FilmClock, FilmError> {
+        let steps_per_evaluation = timing.steps_per_evaluation(dt_s)?;
+        let steps_per_period = (timing.period_s / dt_s).round() as u64;
+        let total_steps = steps_per_evaluation * u64::from(settings.evaluations);
+        let duration_s = total_steps as f64 * dt_s;
+        Ok(FilmClock {
+            dt_s,
+            frames_per_s: settings.frames_per_s,
+            evaluations: settings.evaluations,
+            steps_per_evaluation,
+            steps_per_period,
+            pre_steps: steps_per_period * u64::from(timing.pre_evaluation_periods),
+            sample_steps: steps_per_period / u64::from(timing.samples_per_period),
+            sampled_periods: u64::from(timing.evaluation_periods),
+            frames: (duration_s * f64::from(settings.frames_per_s)).round() as u64,
+        })
+    }
+
+    /// The step frame `i` shows: the one nearest to `i / fps`.
+    fn step_of_frame(&self, i: u64) -> u64 {
+        ((i as f64 / f64::from(self.frames_per_s)) / self.dt_s).round() as u64
+    }
+
+    /// Whether step `in_evaluation` of an evaluation is one of its samples (SPEC §3).
+    fn is_sample(&self, in_evaluation: u64) -> bool {
+        in_evaluation >= self.pre_steps
+            && (in_evaluation - self.pre_steps).is_multiple_of(self.sample_steps)
+    }
+
+    /// The text in the picture at film step `step`: robot, time, evaluation and its phase.
+    fn overlay(&self, robot: &str, step: u64) -> String {
+        let evaluation = (step / self.steps_per_evaluation).min(u64::from(self.evaluations) - 1);
+        let in_evaluation = step - evaluation * self.steps_per_evaluation;
+        let phase = if in_evaluation < self.pre_steps {
+            "pre-evaluation".to_string()
+        } else {
+            let period = ((in_evaluation - self.pre_steps) / self.steps_per_period)
+                .min(self.sampled_periods - 1);
+            format!("sampled period {} of {}", period + 1, self.sampled_periods)
+        };
+        format!(
+            "{robot}   t = {:.2} s   evaluation {}   {phase}",
+            step as f64 * self.dt_s,
+            evaluation + 1
+        )
+    }
+}
+
+/// A film being made: what draws the frames, where they go, and what they show so far.
+struct Filming<'a, 'p, F> {
+    renderer: &'a mut Renderer<'p>,
+    robot: &'a Robot,
+    torso: usize,
+    clock: FilmClock,
+    overlay: bool,
+    /// The start marker, in every frame.
+    fixed: Vec<Decor>,
+    on_frame: F,
+    state: FilmState,
+}
+
+impl<F: FnMut(&Frame) -> Result<(), FilmError>> Filming<'_, '_, F> {
+    /// After step `done` of the evaluation that began at film step `base`: the camera
+    /// follows, the path and the samples grow, and the frames of that step are drawn.
+    fn observe(&mut self, sim: &Simulation, base: u64, done: u32) {
+        let in_evaluation = u64::from(done);
+        let (at, _) = torso_pose(sim, self.torso);
+        let alpha = (self.clock.dt_s / FOLLOW_TIME_S).min(1.0);
+        for (l, a) in self.state.lookat.iter_mut().zip(centre(sim)) {
+            *l += alpha * (a - *l);
+        }
+        if in_evaluation % u64::from(TRAIL_EVERY_STEPS) == 0 {
+            self.state.path.push(at);
+        }
+        if self.clock.is_sample(in_evaluation) {
+            self.state.samples.push(at);
+        }
+        self.frames_at(sim, base + in_evaluation);
+    }
+
+    /// Draws every frame that shows film step `step`, until one fails.
+    fn frames_at(&mut self, sim: &Simulation, step: u64) {
+        while self.state.error.is_none()
+            && self.state.next_frame < self.clock.frames
+            && self.clock.step_of_frame(self.state.next_frame) == step
+        {
+            self.draw(sim, step);
+            self.state.next_frame += 1;
+        }
+    }
+
+    /// Renders one frame and hands it on; a failure is kept in the state.
+    fn draw(&mut self, sim: &Simulation, step: u64) {
+        let decor = self.state.decor(&self.fixed);
+        let overlay = if self.overlay {
+            self.clock.overlay(&self.robot.name, step)
+        } else {
+            String::new()
+        };
+        let cam = camera(self.state.lookat, self.robot);
+        match self.renderer.render(sim, &cam, &decor, &overlay) {
+            Ok(frame) => {
+                if let Err(e) = (self.on_frame)(&frame) {
+                    self.state.error = Some(e);
+                }
+            }
+            Err(e) => self.state.error = Some(e.into()),
+        }
+    }
 }
 
 struct FilmState {
@@ -293,4 +348,28 @@ struct FilmState {
     samples: Vec<[f64; 2]>,
     next_frame: u64,
     error: Option<FilmError>,
+}
+
+impl FilmState {
+    /// What a frame draws over the scene: `fixed`, the torso's path so far and its samples.
+    fn decor(&self, fixed: &[Decor]) -> Vec<Decor> {
+        let mut decor = fixed.to_vec();
+        let z = 0.003;
+        for w in self.path.windows(2) {
+            decor.push(Decor::Segment {
+                from_m: [w[0][0], w[0][1], z],
+                to_m: [w[1][0], w[1][1], z],
+                radius_m: 0.006,
+                rgba: PATH_RGBA,
+            });
+        }
+        for s in &self.samples {
+            decor.push(Decor::Sphere {
+                centre_m: [s[0], s[1], z],
+                radius_m: 0.014,
+                rgba: SAMPLE_RGBA,
+            });
+        }
+        decor
+    }
 }
