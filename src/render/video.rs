@@ -327,6 +327,8 @@ impl Drop for VideoWriter {
     }
 }
 
+/// Starts ffmpeg encoding the raw frames it will read on its stdin into a temporary file
+/// beside `path`, its messages into a log file beside that.
 fn spawn_ffmpeg(
     path: &Path,
     format: &OutputFormat,
@@ -336,66 +338,7 @@ fn spawn_ffmpeg(
 ) -> Result<Sink, VideoError> {
     let temporary = temporary(path, "");
     let stderr_file = temporary.with_extension("log");
-    let size = format!("{width}x{height}");
-    let rate = settings.frames_per_s.to_string();
-    let mut args: Vec<String> = [
-        "-hide_banner",
-        "-nostdin",
-        "-loglevel",
-        "error",
-        "-y",
-        "-f",
-        "rawvideo",
-        "-pix_fmt",
-        "rgb24",
-        "-s",
-        &size,
-        "-r",
-        &rate,
-        "-i",
-        "pipe:0",
-        "-an",
-        "-pix_fmt",
-        "yuv420p",
-    ]
-    .iter()
-    .map(std::string::ToString::to_string)
-    .collect();
-    let codec: &[&str] = match format {
-        // Realtime VP9: fast on two cores, and small for a floor, a grid and a robot.
-        OutputFormat::WebM => &[
-            "-c:v",
-            "libvpx-vp9",
-            "-deadline",
-            "realtime",
-            "-cpu-used",
-            "8",
-            "-row-mt",
-            "1",
-            "-b:v",
-            "0",
-            "-f",
-            "webm",
-        ],
-        OutputFormat::Mp4 => &[
-            "-c:v",
-            "libx264",
-            "-preset",
-            "veryfast",
-            "-movflags",
-            "+faststart",
-            "-f",
-            "mp4",
-        ],
-        _ => unreachable!("only videos go through ffmpeg"),
-    };
-    args.extend(codec.iter().map(std::string::ToString::to_string));
-    let quality = settings.quality.unwrap_or(match format {
-        OutputFormat::WebM => 36,
-        _ => 23,
-    });
-    args.extend(["-crf".to_string(), quality.to_string()]);
-    args.push(temporary.to_string_lossy().into_owned());
+    let args = ffmpeg_args(format, (width, height), settings, &temporary);
     let stderr = std::fs::File::create(&stderr_file).map_err(|source| VideoError::Write {
         path: path.to_path_buf(),
         source,
@@ -427,6 +370,85 @@ fn spawn_ffmpeg(
         stderr_file,
         temporary,
     })
+}
+
+/// ffmpeg's command line: raw RGB frames of `width` × `height` on stdin, encoded as
+/// `format` at the settings' rate and quality into `output`.
+fn ffmpeg_args(
+    format: &OutputFormat,
+    (width, height): (u32, u32),
+    settings: VideoSettings,
+    output: &Path,
+) -> Vec<String> {
+    let size = format!("{width}x{height}");
+    let rate = settings.frames_per_s.to_string();
+    let mut args: Vec<String> = [
+        "-hide_banner",
+        "-nostdin",
+        "-loglevel",
+        "error",
+        "-y",
+        "-f",
+        "rawvideo",
+        "-pix_fmt",
+        "rgb24",
+        "-s",
+        &size,
+        "-r",
+        &rate,
+        "-i",
+        "pipe:0",
+        "-an",
+        "-pix_fmt",
+        "yuv420p",
+    ]
+    .iter()
+    .map(std::string::ToString::to_string)
+    .collect();
+    args.extend(
+        codec_args(format)
+            .iter()
+            .map(std::string::ToString::to_string),
+    );
+    let quality = settings.quality.unwrap_or(match format {
+        OutputFormat::WebM => 36,
+        _ => 23,
+    });
+    args.extend(["-crf".to_string(), quality.to_string()]);
+    args.push(output.to_string_lossy().into_owned());
+    args
+}
+
+/// The encoder and container options of a video format.
+fn codec_args(format: &OutputFormat) -> &'static [&'static str] {
+    match format {
+        // Realtime VP9: fast on two cores, and small for a floor, a grid and a robot.
+        OutputFormat::WebM => &[
+            "-c:v",
+            "libvpx-vp9",
+            "-deadline",
+            "realtime",
+            "-cpu-used",
+            "8",
+            "-row-mt",
+            "1",
+            "-b:v",
+            "0",
+            "-f",
+            "webm",
+        ],
+        OutputFormat::Mp4 => &[
+            "-c:v",
+            "libx264",
+            "-preset",
+            "veryfast",
+            "-movflags",
+            "+faststart",
+            "-f",
+            "mp4",
+        ],
+        _ => unreachable!("only videos go through ffmpeg"),
+    }
 }
 
 #[cfg(test)]
