@@ -9,11 +9,13 @@ use std::time::Instant;
 use anyhow::bail;
 
 use crate::commands::eval::{read_genome, robot_arg};
-use crate::evaluation::Evaluator;
+use crate::config::BehaviourSettings;
+use crate::evaluation::{EvaluationConfig, Evaluator};
+use crate::morphology::Robot;
 use crate::render::video::{OutputFormat, VideoSettings, VideoWriter, write_png};
-use crate::render::{FilmSettings, GlPlatform, RenderSettings, elites, film, still};
-use crate::sim::Simulation;
+use crate::render::{Film, FilmSettings, GlPlatform, RenderSettings, elites, film, still};
 use crate::sim::render::Renderer;
+use crate::sim::{Model, Simulation};
 
 #[derive(Debug, clap::Args)]
 #[command(after_help = "Examples:\n  \
@@ -74,92 +76,36 @@ pub struct Args {
 
 pub fn run(args: &Args) -> anyhow::Result<()> {
     let format = OutputFormat::of(&args.out)?;
-    let mut settings = RenderSettings {
+    let subject = subject(args)?;
+    check_output(args, &format, &subject)?;
+    let settings = RenderSettings {
         width: args.width,
         height: args.height,
+        samples: args
+            .samples
+            .unwrap_or(if subject.genome.is_some() { 0 } else { 4 }),
         ..RenderSettings::default()
     };
-    // What to film: a robot (standing or with a genome), or an elite of a run.
-    let (robot, genome, evaluation, behaviour, label) = match (&args.robot, &args.run) {
-        (Some(name), _) => {
-            let robot = robot_arg(name)?;
-            let genome = match &args.genome {
-                Some(path) => Some(read_genome(path)?),
-                None => None,
-            };
-            (robot, genome, Default::default(), Default::default(), None)
-        }
-        (None, Some(dir)) => {
-            let run = elites::read_run(dir)?;
-            let elite = match args.cell {
-                Some(c) => run.cell(c)?,
-                None => run.best()?,
-            };
-            let robot = run.robot.clone();
-            let label = format!(
-                "cell {} of {} (in the run: turn rate {:.3} rad/s, forward speed {:.3} m/s, fitness {:.3})",
-                elite.cell,
-                dir.display(),
-                elite.turn_rate,
-                elite.forward_speed,
-                elite.fitness
-            );
-            (
-                robot,
-                Some(elite.genome.clone()),
-                run.settings.evaluation,
-                run.settings.behaviour,
-                Some(label),
-            )
-        }
-        (None, None) => bail!("give --robot R or --run DIR"),
-    };
-    if let Some(g) = &genome {
-        if g.len() != robot.genome_len() {
-            bail!(
-                "genome has {} genes but {} needs {}",
-                g.len(),
-                robot.name,
-                robot.genome_len()
-            );
-        }
-        if !format.is_video() && format != OutputFormat::PngFrames {
-            bail!(
-                "{} holds one picture, but a gait is a video: use .webm, .mp4 or a pattern such as frames/%04d.png",
-                args.out.display()
-            );
-        }
-    } else if format != OutputFormat::Png {
-        bail!(
-            "a still of {} is one picture: use --out FILE.png (or give --genome for a video)",
-            robot.name
-        );
-    }
-    settings.samples = args.samples.unwrap_or(if genome.is_some() { 0 } else { 4 });
-    let model = crate::model::compile(&robot)?;
+    let model = crate::model::compile(&subject.robot)?;
     let platform = GlPlatform::open()?;
     let mut renderer = Renderer::new(&platform, &model, settings)?;
     let started = Instant::now();
-    let Some(genome) = genome else {
-        let mut sim = Simulation::new(model)?;
-        let frame = still(&mut renderer, &robot, &mut sim)?;
-        write_png(&args.out, &frame)?;
-        eprintln!(
-            "wrote {}: {} standing, {} × {} ({}; {:.2} s)",
-            args.out.display(),
-            robot.name,
-            args.width,
-            args.height,
-            platform.description(),
-            started.elapsed().as_secs_f64()
+    let Some(genome) = &subject.genome else {
+        return write_still(
+            args,
+            &subject.robot,
+            &mut renderer,
+            model,
+            &platform,
+            started,
         );
-        return Ok(());
     };
+    let robot = &subject.robot;
     let mut evaluator = Evaluator::new(
-        &robot,
+        robot,
         Arc::clone(&model),
-        evaluation,
-        behaviour.behaviour_config(&evaluation),
+        subject.evaluation,
+        subject.behaviour.behaviour_config(&subject.evaluation),
     )?;
     let mut writer = VideoWriter::create(
         &args.out,
@@ -177,17 +123,140 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     };
     let film = film(
         &mut renderer,
-        &robot,
+        robot,
         &mut evaluator,
-        &genome,
+        genome,
         &film_settings,
         |frame| Ok(writer.push(frame)?),
     )?;
     let written = writer.finish()?;
     let wall = started.elapsed().as_secs_f64();
-    if let Some(label) = label {
+    if let Some(label) = &subject.label {
         eprintln!("{label}");
     }
+    print_evaluations(&film);
+    eprintln!(
+        "wrote {}: {} frames, {:.2} s at {} frames/s, {} × {}, {} kB; {:.1} frames/s rendered and encoded ({})",
+        written.path.display(),
+        written.frames,
+        film.duration_s,
+        args.fps,
+        args.width,
+        args.height,
+        written.bytes.div_ceil(1000),
+        written.frames as f64 / wall,
+        platform.description()
+    );
+    Ok(())
+}
+
+/// Draws the robot standing into `args.out` and says so.
+fn write_still(
+    args: &Args,
+    robot: &Robot,
+    renderer: &mut Renderer,
+    model: Arc<Model>,
+    platform: &GlPlatform,
+    started: Instant,
+) -> anyhow::Result<()> {
+    let mut sim = Simulation::new(model)?;
+    let frame = still(renderer, robot, &mut sim)?;
+    write_png(&args.out, &frame)?;
+    eprintln!(
+        "wrote {}: {} standing, {} × {} ({}; {:.2} s)",
+        args.out.display(),
+        robot.name,
+        args.width,
+        args.height,
+        platform.description(),
+        started.elapsed().as_secs_f64()
+    );
+    Ok(())
+}
+
+/// What to film: a robot (standing, or with a genome a gait), or an elite of a run.
+struct Subject {
+    robot: Robot,
+    /// None: a still of the robot standing.
+    genome: Option<Vec<f64>>,
+    evaluation: EvaluationConfig,
+    behaviour: BehaviourSettings,
+    /// For an elite of a run: which one, and what the run measured.
+    label: Option<String>,
+}
+
+/// The subject `--robot` (with `--genome`) or `--run` (with `--cell` or `--best`) names.
+fn subject(args: &Args) -> anyhow::Result<Subject> {
+    match (&args.robot, &args.run) {
+        (Some(name), _) => {
+            let robot = robot_arg(name)?;
+            let genome = match &args.genome {
+                Some(path) => Some(read_genome(path)?),
+                None => None,
+            };
+            Ok(Subject {
+                robot,
+                genome,
+                evaluation: EvaluationConfig::default(),
+                behaviour: BehaviourSettings::default(),
+                label: None,
+            })
+        }
+        (None, Some(dir)) => {
+            let run = elites::read_run(dir)?;
+            let elite = match args.cell {
+                Some(c) => run.cell(c)?,
+                None => run.best()?,
+            };
+            let label = format!(
+                "cell {} of {} (in the run: turn rate {:.3} rad/s, forward speed {:.3} m/s, fitness {:.3})",
+                elite.cell,
+                dir.display(),
+                elite.turn_rate,
+                elite.forward_speed,
+                elite.fitness
+            );
+            Ok(Subject {
+                robot: run.robot.clone(),
+                genome: Some(elite.genome.clone()),
+                evaluation: run.settings.evaluation,
+                behaviour: run.settings.behaviour,
+                label: Some(label),
+            })
+        }
+        (None, None) => bail!("give --robot R or --run DIR"),
+    }
+}
+
+/// Refuses a genome of the wrong length, a gait into one picture, or a still into a video.
+fn check_output(args: &Args, format: &OutputFormat, subject: &Subject) -> anyhow::Result<()> {
+    let robot = &subject.robot;
+    if let Some(g) = &subject.genome {
+        if g.len() != robot.genome_len() {
+            bail!(
+                "genome has {} genes but {} needs {}",
+                g.len(),
+                robot.name,
+                robot.genome_len()
+            );
+        }
+        if !format.is_video() && *format != OutputFormat::PngFrames {
+            bail!(
+                "{} holds one picture, but a gait is a video: use .webm, .mp4 or a pattern such as frames/%04d.png",
+                args.out.display()
+            );
+        }
+    } else if *format != OutputFormat::Png {
+        bail!(
+            "a still of {} is one picture: use --out FILE.png (or give --genome for a video)",
+            robot.name
+        );
+    }
+    Ok(())
+}
+
+/// One JSON line per filmed evaluation: its descriptors, fitness and flags.
+fn print_evaluations(film: &Film) {
     for (i, e) in film.evaluations.iter().enumerate() {
         let b = &e.behaviour;
         println!(
@@ -202,17 +271,4 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
             })
         );
     }
-    eprintln!(
-        "wrote {}: {} frames, {:.2} s at {} frames/s, {} × {}, {} kB; {:.1} frames/s rendered and encoded ({})",
-        written.path.display(),
-        written.frames,
-        film.duration_s,
-        args.fps,
-        args.width,
-        args.height,
-        written.bytes.div_ceil(1000),
-        written.frames as f64 / wall,
-        platform.description()
-    );
-    Ok(())
 }
