@@ -164,108 +164,18 @@ pub(crate) fn write_media(
     }
     media.platform = platform.description();
 
-    // A robot as its runs recorded it (any description), else the built-in one.
-    let described = |name: &String| -> Option<Robot> {
-        best.iter()
-            .filter(|(n, _)| n == name)
-            .find_map(|(_, f)| f.meta.robot.as_ref().and_then(|s| from_source(s).ok()))
-            .or_else(|| robot(name))
-    };
-    let mut jobs: Vec<Job> = robots
-        .iter()
-        .filter_map(described)
-        .map(|r| Job::Still { robot: Box::new(r) })
-        .collect();
+    let mut jobs = still_jobs(robots, best);
     for (name, folder) in best {
-        let mut map = MapVideos {
-            robot: name.clone(),
-            run: folder
-                .path
-                .file_name()
-                .map(|n| n.to_string_lossy().into_owned())
-                .unwrap_or_default(),
-            filled: 0,
-            videos: Vec::new(),
-            left_out: Vec::new(),
-        };
-        match read_run(&folder.path) {
-            Err(e) => map.left_out.push((usize::MAX, e.to_string())),
-            Ok(run) => {
-                map.filled = run.elites.len();
-                let mut elites = run.elites.clone();
-                // The fittest first; ties by cell.
-                elites.sort_by(|a, b| b.fitness.total_cmp(&a.fitness).then(a.cell.cmp(&b.cell)));
-                for (rank, elite) in elites.into_iter().enumerate() {
-                    if rank < limits.videos_per_robot {
-                        jobs.push(Job::Video {
-                            robot: Box::new(run.robot.clone()),
-                            elite,
-                            settings: Box::new(run.settings.clone()),
-                        });
-                    } else {
-                        map.left_out.push((
-                            elite.cell,
-                            format!("beyond the {} fittest", limits.videos_per_robot),
-                        ));
-                    }
-                }
-            }
-        }
-        media.maps.push(map);
+        media.maps.push(video_jobs(name, folder, limits, &mut jobs));
     }
-
     let results: Vec<JobResult> = jobs
         .par_iter()
         .map(|job| make(job, &platform, &dir, limits))
         .collect();
     for result in results {
-        match result {
-            Ok(Done::Still(s)) => media.stills.push(s),
-            Ok(Done::Video(robot, v)) => {
-                if let Some(m) = media.maps.iter_mut().find(|m| m.robot == robot) {
-                    media.frames += v.frames;
-                    m.videos.push(v);
-                }
-            }
-            Err((Some((robot, cell)), why)) => {
-                if let Some(m) = media.maps.iter_mut().find(|m| m.robot == robot) {
-                    m.left_out.push((cell, why));
-                }
-            }
-            Err((None, why)) => {
-                media.unavailable.get_or_insert(why);
-            }
-        }
+        media.add(result);
     }
-
-    // The size bound: drop the least fit videos of all maps until the rest fits.
-    let mut total: u64 = media.stills.iter().map(|s| file_size(&dir, &s.file)).sum();
-    total += media
-        .maps
-        .iter()
-        .flat_map(|m| &m.videos)
-        .map(|v| v.bytes)
-        .sum::<u64>();
-    while total > limits.total_bytes {
-        let Some((m, i)) = media
-            .maps
-            .iter()
-            .enumerate()
-            .flat_map(|(m, map)| map.videos.iter().enumerate().map(move |(i, v)| (m, i, v)))
-            .min_by(|a, b| a.2.elite.fitness.total_cmp(&b.2.elite.fitness))
-            .map(|(m, i, _)| (m, i))
-        else {
-            break;
-        };
-        let v = media.maps[m].videos.remove(i);
-        let _ = std::fs::remove_file(dir.join(Path::new(&v.file).file_name().unwrap_or_default()));
-        total -= v.bytes;
-        media.maps[m].left_out.push((
-            v.elite.cell,
-            format!("the report's {} MB bound", limits.total_bytes / 1_000_000),
-        ));
-    }
-    media.total_bytes = total;
+    media.total_bytes = media.bound_size(&dir, limits.total_bytes);
     for m in &mut media.maps {
         m.videos.sort_by_key(|v| v.elite.cell);
         m.left_out.sort();
@@ -273,6 +183,124 @@ pub(crate) fn write_media(
     remove_stale(&dir, &media);
     media.wall_s = clock.elapsed().as_secs_f64();
     media
+}
+
+/// A still of each robot, as its runs recorded it (any description), else the built-in
+/// one; a robot known as neither gets none.
+fn still_jobs(robots: &[String], best: &[(String, &RunFolder)]) -> Vec<Job> {
+    let described = |name: &String| -> Option<Robot> {
+        best.iter()
+            .filter(|(n, _)| n == name)
+            .find_map(|(_, f)| f.meta.robot.as_ref().and_then(|s| from_source(s).ok()))
+            .or_else(|| robot(name))
+    };
+    robots
+        .iter()
+        .filter_map(described)
+        .map(|r| Job::Still { robot: Box::new(r) })
+        .collect()
+}
+
+/// Adds to `jobs` a video of each of the fittest elites of robot `name`'s best run
+/// `folder`, up to the limit per robot; returns its map with the elites left out.
+fn video_jobs(
+    name: &str,
+    folder: &RunFolder,
+    limits: &MediaLimits,
+    jobs: &mut Vec<Job>,
+) -> MapVideos {
+    let mut map = MapVideos {
+        robot: name.to_string(),
+        run: folder
+            .path
+            .file_name()
+            .map(|n| n.to_string_lossy().into_owned())
+            .unwrap_or_default(),
+        filled: 0,
+        videos: Vec::new(),
+        left_out: Vec::new(),
+    };
+    match read_run(&folder.path) {
+        Err(e) => map.left_out.push((usize::MAX, e.to_string())),
+        Ok(run) => {
+            map.filled = run.elites.len();
+            let mut elites = run.elites.clone();
+            // The fittest first; ties by cell.
+            elites.sort_by(|a, b| b.fitness.total_cmp(&a.fitness).then(a.cell.cmp(&b.cell)));
+            for (rank, elite) in elites.into_iter().enumerate() {
+                if rank < limits.videos_per_robot {
+                    jobs.push(Job::Video {
+                        robot: Box::new(run.robot.clone()),
+                        elite,
+                        settings: Box::new(run.settings.clone()),
+                    });
+                } else {
+                    map.left_out.push((
+                        elite.cell,
+                        format!("beyond the {} fittest", limits.videos_per_robot),
+                    ));
+                }
+            }
+        }
+    }
+    map
+}
+
+impl Media {
+    /// Files a finished job's still or video where it belongs, or its failure: beside its
+    /// map's elites, or (the first one) as why the report has no media.
+    fn add(&mut self, result: JobResult) {
+        match result {
+            Ok(Done::Still(s)) => self.stills.push(s),
+            Ok(Done::Video(robot, v)) => {
+                if let Some(m) = self.maps.iter_mut().find(|m| m.robot == robot) {
+                    self.frames += v.frames;
+                    m.videos.push(v);
+                }
+            }
+            Err((Some((robot, cell)), why)) => {
+                if let Some(m) = self.maps.iter_mut().find(|m| m.robot == robot) {
+                    m.left_out.push((cell, why));
+                }
+            }
+            Err((None, why)) => {
+                self.unavailable.get_or_insert(why);
+            }
+        }
+    }
+
+    /// The size bound: drops the least fit videos of all maps (deleting their files in
+    /// `dir`) until the rest fits in `total_bytes`; returns the size of what is left.
+    fn bound_size(&mut self, dir: &Path, total_bytes: u64) -> u64 {
+        let mut total: u64 = self.stills.iter().map(|s| file_size(dir, &s.file)).sum();
+        total += self
+            .maps
+            .iter()
+            .flat_map(|m| &m.videos)
+            .map(|v| v.bytes)
+            .sum::<u64>();
+        while total > total_bytes {
+            let Some((m, i)) = self
+                .maps
+                .iter()
+                .enumerate()
+                .flat_map(|(m, map)| map.videos.iter().enumerate().map(move |(i, v)| (m, i, v)))
+                .min_by(|a, b| a.2.elite.fitness.total_cmp(&b.2.elite.fitness))
+                .map(|(m, i, _)| (m, i))
+            else {
+                break;
+            };
+            let v = self.maps[m].videos.remove(i);
+            let _ =
+                std::fs::remove_file(dir.join(Path::new(&v.file).file_name().unwrap_or_default()));
+            total -= v.bytes;
+            self.maps[m].left_out.push((
+                v.elite.cell,
+                format!("the report's {} MB bound", total_bytes / 1_000_000),
+            ));
+        }
+        total
+    }
 }
 
 fn file_size(dir: &Path, file: &str) -> u64 {
@@ -311,88 +339,103 @@ fn remove_stale(dir: &Path, media: &Media) {
 /// report (None: no ffmpeg, no robot picture), with the message.
 type JobResult = Result<Done, (Option<(String, usize)>, String)>;
 
+/// Makes one job's still or video in `dir`.
 fn make(job: &Job, platform: &GlPlatform, dir: &Path, limits: &MediaLimits) -> JobResult {
     match job {
-        Job::Still { robot: r } => {
-            let name = &r.name;
-            let fail = |e: String| (None, format!("{name}'s picture: {e}"));
-            let model = compile(r).map_err(|e| fail(e.to_string()))?;
-            let mut renderer =
-                Renderer::new(platform, &model, limits.still).map_err(|e| fail(e.to_string()))?;
-            let mut sim = Simulation::new(model).map_err(|e| fail(e.to_string()))?;
-            let frame = still(&mut renderer, r, &mut sim).map_err(|e| fail(e.to_string()))?;
-            let file = format!("robot-{}.png", file_safe(name));
-            write_png(&dir.join(&file), &frame).map_err(|e| fail(e.to_string()))?;
-            Ok(Done::Still(Still {
-                robot: name.clone(),
-                file: format!("{MEDIA_DIR}/{file}"),
-                size: (frame.width, frame.height),
-            }))
-        }
+        Job::Still { robot } => make_still(robot, platform, dir, limits),
         Job::Video {
-            robot: r,
+            robot,
             elite,
             settings,
-        } => {
-            let name = &r.name;
-            let fail = |e: String| (Some((name.clone(), elite.cell)), e);
-            let model = compile(r).map_err(|e| fail(e.to_string()))?;
-            let mut renderer =
-                Renderer::new(platform, &model, limits.video).map_err(|e| fail(e.to_string()))?;
-            let mut evaluator = Evaluator::new(
-                r,
-                model,
-                settings.evaluation,
-                settings.behaviour.behaviour_config(&settings.evaluation),
-            )
-            .map_err(|e| fail(e.to_string()))?;
-            let file = format!("{}-cell{}.webm", file_safe(name), elite.cell);
-            let path = dir.join(&file);
-            let mut writer = VideoWriter::create(
-                &path,
-                limits.video.width,
-                limits.video.height,
-                VideoSettings {
-                    frames_per_s: limits.frames_per_s,
-                    quality: None,
-                },
-            )
-            .map_err(|e| {
-                // No ffmpeg means no video at all: say so once for the whole report.
-                if matches!(e, crate::render::video::VideoError::NoFfmpeg(_)) {
-                    (None, e.to_string())
-                } else {
-                    fail(e.to_string())
-                }
-            })?;
-            let made = film(
-                &mut renderer,
-                r,
-                &mut evaluator,
-                &elite.genome,
-                &FilmSettings {
-                    frames_per_s: limits.frames_per_s,
-                    evaluations: 1,
-                    overlay: true,
-                },
-                |frame| Ok(writer.push(frame)?),
-            )
-            .map_err(|e| fail(e.to_string()))?;
-            let written = writer.finish().map_err(|e| fail(e.to_string()))?;
-            let replay = made.evaluations[0].behaviour;
-            Ok(Done::Video(
-                name.clone(),
-                CellVideo {
-                    elite: elite.clone(),
-                    replay_turn_rate: replay.turn_rate,
-                    replay_forward_speed: replay.forward_speed,
-                    replay_fitness: replay.fitness,
-                    file: format!("{MEDIA_DIR}/{file}"),
-                    bytes: written.bytes,
-                    frames: written.frames,
-                    duration_s: made.duration_s,
-                },
-            ))
-        }
+        } => make_video(robot, elite, settings, platform, dir, limits),
     }
+}
+
+/// A picture of robot `r` standing, `robot-NAME.png` in `dir`.
+fn make_still(r: &Robot, platform: &GlPlatform, dir: &Path, limits: &MediaLimits) -> JobResult {
+    let name = &r.name;
+    let fail = |e: String| (None, format!("{name}'s picture: {e}"));
+    let model = compile(r).map_err(|e| fail(e.to_string()))?;
+    let mut renderer =
+        Renderer::new(platform, &model, limits.still).map_err(|e| fail(e.to_string()))?;
+    let mut sim = Simulation::new(model).map_err(|e| fail(e.to_string()))?;
+    let frame = still(&mut renderer, r, &mut sim).map_err(|e| fail(e.to_string()))?;
+    let file = format!("robot-{}.png", file_safe(name));
+    write_png(&dir.join(&file), &frame).map_err(|e| fail(e.to_string()))?;
+    Ok(Done::Still(Still {
+        robot: name.clone(),
+        file: format!("{MEDIA_DIR}/{file}"),
+        size: (frame.width, frame.height),
+    }))
+}
+
+/// A video of `elite`'s gait on robot `r`, replayed under its run's `settings` from the
+/// standing pose, `NAME-cellN.webm` in `dir`.
+fn make_video(
+    r: &Robot,
+    elite: &Elite,
+    settings: &crate::config::RunSettings,
+    platform: &GlPlatform,
+    dir: &Path,
+    limits: &MediaLimits,
+) -> JobResult {
+    let name = &r.name;
+    let fail = |e: String| (Some((name.clone(), elite.cell)), e);
+    let model = compile(r).map_err(|e| fail(e.to_string()))?;
+    let mut renderer =
+        Renderer::new(platform, &model, limits.video).map_err(|e| fail(e.to_string()))?;
+    let mut evaluator = Evaluator::new(
+        r,
+        model,
+        settings.evaluation,
+        settings.behaviour.behaviour_config(&settings.evaluation),
+    )
+    .map_err(|e| fail(e.to_string()))?;
+    let file = format!("{}-cell{}.webm", file_safe(name), elite.cell);
+    let path = dir.join(&file);
+    let mut writer = VideoWriter::create(
+        &path,
+        limits.video.width,
+        limits.video.height,
+        VideoSettings {
+            frames_per_s: limits.frames_per_s,
+            quality: None,
+        },
+    )
+    .map_err(|e| {
+        // No ffmpeg means no video at all: say so once for the whole report.
+        if matches!(e, crate::render::video::VideoError::NoFfmpeg(_)) {
+            (None, e.to_string())
+        } else {
+            fail(e.to_string())
+        }
+    })?;
+    let made = film(
+        &mut renderer,
+        r,
+        &mut evaluator,
+        &elite.genome,
+        &FilmSettings {
+            frames_per_s: limits.frames_per_s,
+            evaluations: 1,
+            overlay: true,
+        },
+        |frame| Ok(writer.push(frame)?),
+    )
+    .map_err(|e| fail(e.to_string()))?;
+    let written = writer.finish().map_err(|e| fail(e.to_string()))?;
+    let replay = made.evaluations[0].behaviour;
+    Ok(Done::Video(
+        name.clone(),
+        CellVideo {
+            elite: elite.clone(),
+            replay_turn_rate: replay.turn_rate,
+            replay_forward_speed: replay.forward_speed,
+            replay_fitness: replay.fitness,
+            file: format!("{MEDIA_DIR}/{file}"),
+            bytes: written.bytes,
+            frames: written.frames,
+            duration_s: made.duration_s,
+        },
+    ))
 }
