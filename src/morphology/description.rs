@@ -515,8 +515,7 @@ fn build(file: RobotFile, source: Source) -> Result<Robot, RobotError> {
     })
 }
 
-/// A model of one's own: the `[mjcf]` table checked, the legged fields refused, the
-/// genome's control units listed.
+/// A model of one's own (`[mjcf]`): its table checked, its control units listed.
 fn own_mjcf(
     c: &Checker,
     file: &RobotFile,
@@ -544,8 +543,7 @@ fn own_mjcf(
     })
 }
 
-/// Refuses the first field of a legged description given beside `[mjcf]`, whose file
-/// describes the body instead.
+/// Refuses the first legged-robot field given beside `[mjcf]`.
 fn refuse_legged_fields(c: &Checker, file: &RobotFile) -> Result<(), RobotError> {
     let unused = [
         ("timestep_s", file.timestep_s.is_some()),
@@ -589,8 +587,7 @@ fn check_mjcf_table(c: &Checker, m: &MjcfFile) -> Result<(), RobotError> {
     Ok(())
 }
 
-/// The genome's control units of an own model: its pairs, then its midline actuators,
-/// each actuator named once and each pair's name once.
+/// The genome's control units of an own model: its pairs, then its midline actuators.
 fn control_units(c: &Checker, m: &MjcfFile) -> Result<Vec<ControlUnit>, RobotError> {
     let mut seen = BTreeSet::new();
     let mut once = |field: String, actuator: &str| -> Result<(), RobotError> {
@@ -630,8 +627,7 @@ fn control_units(c: &Checker, m: &MjcfFile) -> Result<Vec<ControlUnit>, RobotErr
     Ok(units)
 }
 
-/// A legged robot: its whole-body values, servos, trunk segments, spine and legs, checked
-/// in that order (so the first error named is the first in the file's usual layout).
+/// A legged robot, checked in the file's order: body values, servos, segments, spine, legs.
 fn legged(c: &Checker, file: &RobotFile) -> Result<Legged, RobotError> {
     let required = |field: &str, x: Option<f64>| {
         x.ok_or_else(|| {
@@ -790,8 +786,7 @@ fn leg_pairs(
     Ok(legs)
 }
 
-/// Leg pair `i`: where it sits on its segment, and its joints, the last of which moves
-/// at least one link.
+/// Leg pair `i`: where it sits on its segment, and its joints.
 fn leg_pair(
     c: &Checker,
     i: usize,
@@ -857,8 +852,7 @@ fn leg_pair(
     })
 }
 
-/// Joint `k` of leg pair `i` with the links it moves, its axis and links turned by the
-/// leg's heading.
+/// Joint `k` of leg pair `i` and its links, turned by the leg's heading.
 fn leg_joint(
     c: &Checker,
     (i, k): (usize, usize),

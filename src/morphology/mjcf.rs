@@ -184,8 +184,7 @@ pub fn to_mjcf(robot: &Robot) -> String {
     }
 }
 
-/// A legged robot's MJCF document: settings, ground and light, the body tree and the
-/// actuators, under a comment that names where it came from.
+/// A legged robot's MJCF document: options, defaults, floor, light, body tree, actuators.
 fn legged_mjcf(whole: &Robot, robot: &Legged) -> String {
     let doc = Element::new("mujoco")
         .attr("model", whole.name.as_str())
@@ -213,8 +212,7 @@ fn legged_mjcf(whole: &Robot, robot: &Legged) -> String {
     serialise(&doc, &generated_comment(whole))
 }
 
-/// The free-floating torso standing just above the floor, holding the trunk segments and
-/// their legs.
+/// The free-floating torso just above the floor, holding the trunk segments and legs.
 fn torso(robot: &Legged) -> Element {
     let mut torso = Element::new("body")
         .attr("name", "torso")
@@ -236,8 +234,7 @@ fn torso(robot: &Legged) -> Element {
     torso
 }
 
-/// One position servo per joint: the legs' joints (left, then right, of each), then the
-/// spine's.
+/// One position servo per joint: each leg's joints (left, then right), then the spine's.
 fn actuators(robot: &Legged) -> Element {
     let mut actuators = Element::new("actuator");
     for l in &robot.legs {
@@ -261,8 +258,7 @@ fn actuators(robot: &Legged) -> Element {
     actuators
 }
 
-/// The default geom: the robot's contact softness and friction; its geoms touch the
-/// floor but not each other.
+/// The default geom: contact softness and friction; the robot's geoms touch only the floor.
 fn contact_defaults(robot: &Legged) -> Element {
     Element::new("default").child(
         Element::new("geom")

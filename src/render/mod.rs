@@ -210,8 +210,7 @@ pub fn film(
     })
 }
 
-/// A film's clock, in physics steps: the phases of an evaluation and which step each
-/// frame shows.
+/// A film's clock in physics steps: an evaluation's phases and the step each frame shows.
 struct FilmClock {
     dt_s: f64,
     frames_per_s: u32,
@@ -293,8 +292,7 @@ struct Filming<'a, 'p, F> {
 }
 
 impl<F: FnMut(&Frame) -> Result<(), FilmError>> Filming<'_, '_, F> {
-    /// After step `done` of the evaluation that began at film step `base`: the camera
-    /// follows, the path and the samples grow, and the frames of that step are drawn.
+    /// After step `done` of the evaluation begun at film step `base`: follow, trace, draw frames.
     fn observe(&mut self, sim: &Simulation, base: u64, done: u32) {
         let in_evaluation = u64::from(done);
         let (at, _) = torso_pose(sim, self.torso);

@@ -327,8 +327,7 @@ impl Drop for VideoWriter {
     }
 }
 
-/// Starts ffmpeg encoding the raw frames it will read on its stdin into a temporary file
-/// beside `path`, its messages into a log file beside that.
+/// Starts ffmpeg reading raw frames on stdin into a temporary file beside `path`.
 fn spawn_ffmpeg(
     path: &Path,
     format: &OutputFormat,
@@ -372,8 +371,7 @@ fn spawn_ffmpeg(
     })
 }
 
-/// ffmpeg's command line: raw RGB frames of `width` × `height` on stdin, encoded as
-/// `format` at the settings' rate and quality into `output`.
+/// ffmpeg's command line: raw RGB frames on stdin, encoded as `format` into `output`.
 fn ffmpeg_args(
     format: &OutputFormat,
     (width, height): (u32, u32),

@@ -185,8 +185,7 @@ pub(crate) fn write_media(
     media
 }
 
-/// A still of each robot, as its runs recorded it (any description), else the built-in
-/// one; a robot known as neither gets none.
+/// A still of each robot as its runs recorded it, else the built-in one.
 fn still_jobs(robots: &[String], best: &[(String, &RunFolder)]) -> Vec<Job> {
     let described = |name: &String| -> Option<Robot> {
         best.iter()
@@ -201,8 +200,7 @@ fn still_jobs(robots: &[String], best: &[(String, &RunFolder)]) -> Vec<Job> {
         .collect()
 }
 
-/// Adds to `jobs` a video of each of the fittest elites of robot `name`'s best run
-/// `folder`, up to the limit per robot; returns its map with the elites left out.
+/// Queues videos of the fittest elites of `name`'s best run; returns its map with those left out.
 fn video_jobs(
     name: &str,
     folder: &RunFolder,
@@ -247,8 +245,7 @@ fn video_jobs(
 }
 
 impl Media {
-    /// Files a finished job's still or video where it belongs, or its failure: beside its
-    /// map's elites, or (the first one) as why the report has no media.
+    /// Files a finished job's still, video or failure where the page shows it.
     fn add(&mut self, result: JobResult) {
         match result {
             Ok(Done::Still(s)) => self.stills.push(s),
@@ -269,8 +266,7 @@ impl Media {
         }
     }
 
-    /// The size bound: drops the least fit videos of all maps (deleting their files in
-    /// `dir`) until the rest fits in `total_bytes`; returns the size of what is left.
+    /// Drops the least fit videos (and their files) until the rest fits; returns the size left.
     fn bound_size(&mut self, dir: &Path, total_bytes: u64) -> u64 {
         let mut total: u64 = self.stills.iter().map(|s| file_size(dir, &s.file)).sum();
         total += self
@@ -369,8 +365,7 @@ fn make_still(r: &Robot, platform: &GlPlatform, dir: &Path, limits: &MediaLimits
     }))
 }
 
-/// A video of `elite`'s gait on robot `r`, replayed under its run's `settings` from the
-/// standing pose, `NAME-cellN.webm` in `dir`.
+/// A video of `elite`'s gait on `r`, replayed from the standing pose, in `dir`.
 fn make_video(
     r: &Robot,
     elite: &Elite,

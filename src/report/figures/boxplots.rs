@@ -90,8 +90,7 @@ const HEADER: u32 = 50;
 type Slot = (usize, usize, f64);
 
 impl BoxPlots {
-    /// The slots of all groups, sections side by side with one empty slot between them,
-    /// and the x just past the last.
+    /// Each group's slot (sections apart by one empty slot) and the x just past the last.
     fn slots(&self) -> (Vec<Slot>, f64) {
         let mut slots = Vec::new();
         let mut x = 0.0f64;
@@ -107,8 +106,7 @@ impl BoxPlots {
         (slots, x)
     }
 
-    /// The panel of measure `m`: its axes, the separators between the parameters, a box
-    /// per group with its value beneath, and the parameters' names beneath those.
+    /// The panel of measure `m`: axes, separators, a labelled box per group, parameter names.
     fn draw_panel<DB: DrawingBackend>(
         &self,
         root: &DrawingArea<DB, Shift>,
@@ -204,8 +202,7 @@ fn draw_separators<DB: DrawingBackend>(
     Ok(())
 }
 
-/// One Tukey box at `x`: whiskers with their caps, the box filled in `colour`, the
-/// median, the outliers.
+/// One Tukey box at `x`: whiskers with caps, the box in `colour`, median, outliers.
 fn draw_box<DB: DrawingBackend>(
     chart: &mut Chart<'_, DB>,
     t: &Tukey,

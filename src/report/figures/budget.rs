@@ -68,8 +68,7 @@ impl BudgetEffects {
         Ok(())
     }
 
-    /// The chart over `area`: the marks across (up to `x1`), the deltas' range with a
-    /// margin up, within d's [−1, 1] and always showing 0, with the zero line.
+    /// The chart over `area` (marks across to `x1`, deltas up, showing 0) with the zero line.
     fn axes<'a, DB: DrawingBackend>(
         &self,
         area: &'a DrawingArea<DB, Shift>,
@@ -117,8 +116,7 @@ impl BudgetEffects {
     }
 }
 
-/// Pair `i` of `k`: its line through the deltas, each mark's bar and dot (shifted beside
-/// the other pairs'), and its legend row.
+/// Pair `i` of `k`: its line, each mark's bar and dot (shifted beside the others'), its legend row.
 fn draw_pair<DB: DrawingBackend>(
     chart: &mut Chart<'_, DB>,
     legend: &DrawingArea<DB, Shift>,

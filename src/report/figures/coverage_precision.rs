@@ -143,8 +143,7 @@ impl Plot for CoveragePrecision {
     }
 }
 
-/// One robot's panel: the axes, the reliability isocurves, each group's dominated area,
-/// then their mean traces, then their marks.
+/// One robot's panel: axes, isocurves, dominated areas, then mean traces, then marks.
 fn draw_panel<DB: DrawingBackend>(panel: &CpPanel, area: &DrawingArea<DB, Shift>) -> PlotResult {
     let (mut chart, (c_max, p_max)) = panel_axes(panel, area)?;
     draw_isocurves(&mut chart, c_max, p_max)?;
@@ -177,8 +176,7 @@ fn draw_panel<DB: DrawingBackend>(panel: &CpPanel, area: &DrawingArea<DB, Shift>
     Ok(())
 }
 
-/// The panel's chart, its axes from 0 to a little beyond every trace and surface; also
-/// returns those ends (coverage, precision).
+/// The panel's chart from 0 to a little beyond every point, and those ends (coverage, precision).
 fn panel_axes<'a, DB: DrawingBackend>(
     panel: &CpPanel,
     area: &'a DrawingArea<DB, Shift>,
@@ -213,8 +211,7 @@ fn panel_axes<'a, DB: DrawingBackend>(
     Ok((chart, (c_max, p_max)))
 }
 
-/// Reliability isocurves G = P·C at nice levels below the top-right corner
-/// (`c_max`, `p_max`), each labelled where it leaves through the right edge.
+/// Reliability isocurves G = P·C at nice levels, each labelled at the right edge.
 fn draw_isocurves<DB: DrawingBackend>(
     chart: &mut Chart<'_, DB>,
     c_max: f64,

@@ -108,8 +108,7 @@ impl EffectIntervals {
         Ok(())
     }
 
-    /// The deltas' axis: every interval and delta with a margin, always showing 0, within
-    /// the deltas' [−1, 1].
+    /// The deltas' axis range: every interval and 0, with a margin, within [−1.05, 1.05].
     fn delta_range(&self) -> (f64, f64) {
         let all = self
             .sections
@@ -123,8 +122,7 @@ impl EffectIntervals {
         (x0.max(-1.05), x1.min(1.05))
     }
 
-    /// The chart over `body`: deltas across, line units down to `total`, with the zero
-    /// line.
+    /// The chart over `body` (deltas across, line units down to `total`) with the zero line.
     fn axes<'a, DB: DrawingBackend>(
         &self,
         body: &'a DrawingArea<DB, Shift>,
@@ -157,8 +155,7 @@ impl EffectIntervals {
     }
 }
 
-/// One row (column value b): its label left of the axis at `left` px, a faint band from
-/// `x0` to `x1` behind its lines (at heights `ys`), and the lines.
+/// One row (column value b): its label, a faint band behind its lines, and the lines.
 fn draw_row<DB: DrawingBackend>(
     root: &DrawingArea<DB, Shift>,
     chart: &mut Chart<'_, DB>,
@@ -189,8 +186,7 @@ fn draw_row<DB: DrawingBackend>(
     Ok(())
 }
 
-/// One pair's line at height `y`: thin interval, thick central half, the delta's tick,
-/// and its label (a, and whether it is significant or has too little data).
+/// One pair's line at height `y`: interval, central half, the delta's tick and its label.
 fn draw_line<DB: DrawingBackend>(
     root: &DrawingArea<DB, Shift>,
     chart: &mut Chart<'_, DB>,

@@ -41,9 +41,7 @@ impl ArchiveHeatMap {
 }
 
 impl ArchiveHeatMap {
-    /// The map on `area`: turn rate across, forward speed up, a square per cell coloured
-    /// by its elite's fitness on the scale to `top` (grey when empty). Records where the
-    /// grid lies in [`ArchiveHeatMap::grid_pixels`].
+    /// The map: a square per cell coloured by fitness up to `top`; records `grid_pixels`.
     fn draw_map<DB: DrawingBackend>(&self, area: &DrawingArea<DB, Shift>, top: f64) -> PlotResult {
         let [t0, t1] = self.turn_rate_extent;
         let [f0, f1] = self.forward_speed_extent;
@@ -93,8 +91,7 @@ impl ArchiveHeatMap {
     }
 }
 
-/// The colour bar from 0 to `top` on `area`, with its name and the empty cells' grey
-/// beneath it (on `root`'s pixel grid).
+/// The colour bar from 0 to `top`, with its name and the empty cells' grey beneath it.
 fn draw_colour_bar<DB: DrawingBackend>(
     root: &DrawingArea<DB, Shift>,
     area: &DrawingArea<DB, Shift>,

@@ -321,8 +321,7 @@ fn draw_all(figures: &[Planned], out: &Path) -> Result<(), ReportError> {
     Ok(())
 }
 
-/// A drawn figure's file with its size and, for a final map, where its grid lies as
-/// fractions of the picture.
+/// A drawn figure's file with its size and, for a final map, where its grid lies.
 fn as_drawn(file: FigureFile, figure: &Figure) -> FigureFile {
     let (w, h) = figure.size();
     let map = match figure {
