@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The project's test command (also what .ci/run runs): checks that the module graph flows
-# one way (scripts/module-graph), builds the release binary, runs
-# every cargo test in release mode, checks that models/ matches the generator, checks the
+# one way (scripts/module-graph) and that no function of src/ is over 80 lines
+# (scripts/function-lengths), builds the release binary, runs every cargo test in release
+# mode, runs clippy with the [lints] of Cargo.toml (warnings are errors), checks that models/ matches the generator, checks the
 # models in MuJoCo >= 3, makes a small sweep, checks its report in headless Chromium and
 # recomputes its Pareto deltas by brute force (scripts/check-stratified-delta),
 # and runs the sweep as a Slurm job array on a one-node cluster (scripts/test-slurm).
@@ -21,11 +22,17 @@ start=$SECONDS
 step "scripts/module-graph"
 python3 scripts/module-graph
 
+step "scripts/function-lengths"
+python3 scripts/function-lengths --most 5
+
 step "cargo build --release --locked"
 cargo build --release --locked
 
 step "cargo test --release --locked"
 cargo test --release --locked
+
+step "cargo clippy --release --locked --all-targets -- -D warnings"
+cargo clippy --release --locked --all-targets -- -D warnings
 
 step "gaitmap models --check"
 cargo run --release --locked -q -- models --check
