@@ -48,7 +48,7 @@ pub enum ConfigError {
     Parse { path: PathBuf, message: String },
     #[error(transparent)]
     Robot(#[from] crate::morphology::RobotError),
-    #[error("sigma must be in [{lo}, {hi}], not {0}", lo = SIGMA_RANGE.0, hi = SIGMA_RANGE.1)]
+    #[error("sigma must be in [{lo}, {hi}], not {0:?}", lo = SIGMA_RANGE.0, hi = SIGMA_RANGE.1)]
     BadSigma(f64),
     #[error("resolution must be between 1 and {MAX_RESOLUTION}, not {0}")]
     BadResolution(u32),
