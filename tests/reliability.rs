@@ -516,23 +516,15 @@ fn merge_with_the_wrong_config_refuses_and_touches_nothing() {
 
 /// Every file under `dir` whose name says it belongs to a live writer: claims, partial
 /// progress logs, temporary files.
-fn writer_files(dir: &Path) -> Vec<String> {
-    let mut found = Vec::new();
-    let mut todo = vec![dir.to_path_buf()];
-    while let Some(d) = todo.pop() {
-        for entry in std::fs::read_dir(&d).unwrap() {
-            let path = entry.unwrap().path();
-            if path.is_dir() {
-                todo.push(path);
-                continue;
-            }
-            let name = path.file_name().unwrap().to_string_lossy().into_owned();
-            if name == "claim.json" || name.starts_with('.') {
-                found.push(path.display().to_string());
-            }
-        }
-    }
-    found
+fn writer_files(dir: &Path) -> Vec<PathBuf> {
+    tree(dir)
+        .into_iter()
+        .map(|(path, _)| path)
+        .filter(|path| {
+            let name = path.file_name().unwrap().to_string_lossy();
+            name == "claim.json" || name.starts_with('.')
+        })
+        .collect()
 }
 
 #[test]
@@ -580,7 +572,7 @@ fn sigterm_and_sigint_end_a_sweep_cleanly_with_a_line_saying_how_to_resume() {
             "the progress line is ended: {err}"
         );
         // Its claims, partial logs and temporary files went with it.
-        assert_eq!(writer_files(&out), Vec::<String>::new(), "signal {signal}");
+        assert_eq!(writer_files(&out), Vec::<PathBuf>::new(), "signal {signal}");
         // The next start finishes.
         let o = ok(sweep(&config, &out));
         assert!(String::from_utf8_lossy(&o.stdout).contains("8 runs finished"));
