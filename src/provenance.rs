@@ -27,6 +27,11 @@ pub fn git_commit() -> String {
         .clone()
 }
 
+/// The cores this process may use (1 when the system cannot tell).
+pub(crate) fn cores() -> usize {
+    std::thread::available_parallelism().map_or(1, std::num::NonZero::get)
+}
+
 /// The host name from the kernel (Linux) or `HOSTNAME`.
 pub fn host_name() -> String {
     std::fs::read_to_string("/proc/sys/kernel/hostname")

@@ -45,8 +45,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     if !(args.seconds.is_finite() && args.seconds > 0.0) {
         anyhow::bail!("--seconds must be a positive number");
     }
-    let threads = super::threads_flag(args.threads)?
-        .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, std::num::NonZero::get));
+    let threads = super::threads_flag(args.threads)?.unwrap_or_else(crate::provenance::cores);
     let options = BenchOptions {
         robots,
         seconds: args.seconds,

@@ -19,7 +19,7 @@ pub mod sweep;
 /// only adds contention: 100 000 threads had not started a run after 120 s, and results
 /// do not depend on the count). Says so on stderr when it caps.
 pub(crate) fn threads_flag(threads: Option<usize>) -> anyhow::Result<Option<usize>> {
-    let cores = std::thread::available_parallelism().map_or(1, std::num::NonZero::get);
+    let cores = crate::provenance::cores();
     match threads {
         Some(0) => anyhow::bail!("--threads must be at least 1"),
         Some(t) if t > cores => {

@@ -72,9 +72,8 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     }
     let mutation: MutationOperator = args.mutation.parse()?;
     let (robot, model) = compile_robot(&args.robot)?;
-    let cores = std::thread::available_parallelism().map_or(1, std::num::NonZero::get);
-    let threads =
-        super::threads_flag(args.threads)?.unwrap_or_else(|| cores.min(args.runs as usize));
+    let threads = super::threads_flag(args.threads)?
+        .unwrap_or_else(|| crate::provenance::cores().min(args.runs as usize));
     let options = ProbeOptions {
         runs: args.runs,
         evaluations: args.evaluations,

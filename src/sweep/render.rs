@@ -105,7 +105,7 @@ pub fn render_dry_run(config: &Config, out: &Path) -> Result<String, SweepError>
         .iter()
         .map(|r| format!("{r} {:.0}", steps_per_s(r)))
         .collect();
-    let cores = std::thread::available_parallelism().map_or(1, std::num::NonZero::get);
+    let cores = crate::provenance::cores();
     let _ = writeln!(
         s,
         "\n{} runs ({} finished) × {} evaluations = {} evaluations, {} physics steps;\n\
