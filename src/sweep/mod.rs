@@ -293,29 +293,32 @@ pub(crate) fn execute(
             _ => None,
         })
         .collect();
-    let mut report = SweepReport {
+    let Conclusion {
+        finished,
+        analysis,
+        report,
+    } = match options.shard {
+        None => conclude(config, &options.out, finished, &options.report)?,
+        Some(_) => Conclusion {
+            finished,
+            analysis: None,
+            report: None,
+        },
+    };
+    Ok(SweepReport {
         skipped: scope.len() - made,
         made,
         finished,
-        analysis: None,
-        report: None,
+        analysis,
+        report,
         shard: options.shard,
-        wall_s: 0.0,
-    };
-    if options.shard.is_none() {
-        let conclusion = conclude(config, &options.out, report.finished, &options.report)?;
-        report.finished = conclusion.finished;
-        report.analysis = conclusion.analysis;
-        report.report = conclusion.report;
-    }
-    report.wall_s = clock.elapsed().as_secs_f64();
-    Ok(report)
+        wall_s: clock.elapsed().as_secs_f64(),
+    })
 }
 
 /// The pool of `threads` workers (default: one per core).
 fn thread_pool(threads: Option<usize>) -> Result<rayon::ThreadPool, SweepError> {
-    let threads = threads
-        .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, std::num::NonZero::get));
+    let threads = threads.unwrap_or_else(crate::provenance::cores);
     rayon::ThreadPoolBuilder::new()
         .num_threads(threads)
         .build()
