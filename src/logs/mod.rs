@@ -892,7 +892,7 @@ pub(crate) fn optional_by_serde<T: Columns + Serialize>(sample: &T) -> Vec<Strin
 }
 
 /// The field names of a row type, in order, as serde sees them (its CSV header).
-pub fn field_names<T: for<'de> Deserialize<'de>>() -> Vec<String> {
+fn field_names<T: for<'de> Deserialize<'de>>() -> Vec<String> {
     use serde::de::{self, Visitor};
     struct Names(Vec<String>);
     impl<'de> de::Deserializer<'de> for &mut Names {

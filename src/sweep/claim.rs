@@ -15,9 +15,9 @@
 //! died with it). A heartbeat from the future (more than [`HEARTBEAT_INTERVAL`] ahead of
 //! this clock: a node whose clock is wrong, or a hand-made file) says nothing about the
 //! holder's age, so such a claim is judged by this process's own clock instead: it is
-//! stale once this process has seen it unchanged for [`STALE_AFTER`]. A stale claim is taken over: renamed away atomically (so of two takers
-//! exactly one gets it), then claimed anew. A live claim is never touched and neither is
-//! its folder.
+//! stale once this process has seen it unchanged for [`STALE_AFTER`]. A stale claim is
+//! taken over: renamed away atomically (so of two takers exactly one gets it), then
+//! claimed anew. A live claim is never touched and neither is its folder.
 //!
 //! This module decides who may write a folder; what is written there is the run's
 //! business, and which runs there are the plan's.
