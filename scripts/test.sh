@@ -42,7 +42,10 @@ bash scripts/check-mujoco3
 
 step "small sweep, then scripts/check-report on its report"
 bash scripts/setup.sh --with report
-target/release/gaitmap sweep --quiet --runs 2 --evaluations 60 --allow-short-budget --out target/ci-sweep | head -n 1
+# To a file first: piped straight into `head -n 1`, gaitmap died of SIGPIPE (141, as a CLI
+# should) whenever head exited before the summary's later lines were written.
+target/release/gaitmap sweep --quiet --runs 2 --evaluations 60 --allow-short-budget --out target/ci-sweep > target/ci-sweep.txt
+head -n 1 target/ci-sweep.txt
 bash scripts/check-report target/ci-sweep
 for parameter in resolution sigma selection bounds mutation; do
     python3 scripts/check-stratified-delta target/ci-sweep --parameter "$parameter" | tail -n 1
