@@ -160,14 +160,10 @@ impl PaperComparison {
 }
 
 fn distinct(rows: &[SummaryRow], f: impl Fn(&SummaryRow) -> String) -> Vec<String> {
-    let mut v: Vec<String> = rows
-        .iter()
-        .map(f)
-        .collect::<BTreeSet<_>>()
+    stats::in_order(rows.iter().map(|r| stats::Value::new(f(r))))
         .into_iter()
-        .collect();
-    stats::sort_values(&mut v);
-    v
+        .map(|v| v.text().to_string())
+        .collect()
 }
 
 /// The size of the sweep whose summary rows are `rows`.

@@ -15,23 +15,12 @@ use rayon::prelude::*;
 use super::ReportError;
 use crate::identity::RunSpec;
 use crate::logs::{self, LogError, Meta, SummaryRow};
-use crate::stats::{self, Parameter, RunSummary};
+use crate::stats::{self, RunSummary};
 
 /// The paper's budget, against which the marks of the traces are placed (SPEC §8).
 pub(crate) const PAPER_BUDGET: u64 = 20_000;
 /// The paper's marks: evaluations 350, 1250 and 5000 of 20 000.
 pub(crate) const PAPER_MARKS: [u64; 3] = [350, 1250, 5000];
-
-/// A run's value of `parameter`, spelled as `summary.csv` and the tables spell it.
-pub fn value(spec: &RunSpec, parameter: Parameter) -> String {
-    match parameter {
-        Parameter::Resolution => spec.resolution.to_string(),
-        Parameter::Sigma => spec.sigma.to_string(),
-        Parameter::Mutation => spec.mutation.name().to_string(),
-        Parameter::Selection => spec.mutation.selection().name().to_string(),
-        Parameter::Bounds => spec.mutation.bounds().name().to_string(),
-    }
-}
 
 /// e.g. `r = 5, σ = 0.05, all-hard, run 3`.
 pub(crate) fn describe(spec: &RunSpec) -> String {
@@ -294,24 +283,6 @@ mod tests {
         assert_eq!(grid.evaluations.first(), Some(&1));
         assert_eq!(grid.evaluations.last(), Some(&20_000));
         assert!(grid.evaluations.windows(2).all(|w| w[0] < w[1]));
-    }
-
-    #[test]
-    fn values_are_spelled_like_the_summary() {
-        let spec = RunSpec {
-            robot: "robot3".into(),
-            robot_hash: String::new(),
-            resolution: 7,
-            sigma: 0.1,
-            mutation: crate::mutation::MutationOperator::SomeSoft,
-            run: 2,
-            seed: 99,
-        };
-        assert_eq!(value(&spec, Parameter::Sigma), 0.1f64.to_string());
-        assert_eq!(value(&spec, Parameter::Selection), "some");
-        assert_eq!(value(&spec, Parameter::Bounds), "soft");
-        assert_eq!(value(&spec, Parameter::Resolution), "7");
-        assert_eq!(value(&spec, Parameter::Mutation), "some-soft");
     }
 
     #[test]

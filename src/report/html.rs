@@ -20,7 +20,7 @@ use super::data::SweepData;
 use super::figures::{FigureFile, FigureKind, MapGeometry, robots, values_in_order};
 use super::media::{CellVideo, MapVideos, Media};
 use crate::compare::{BOX_MEASURES, BOX_ROBOT, CellComparison, PaperComparison};
-use crate::stats::{Analysis, EffectTable, Measure, Parameter};
+use crate::stats::{Analysis, EffectTable, Measure, Parameter, Value};
 
 /// What the page is made of.
 pub(crate) struct Page<'a> {
@@ -676,12 +676,12 @@ fn effect_cell(t: &EffectTable, a: &str, b: &str) -> Markup {
 }
 
 fn runs_section(data: &SweepData) -> Markup {
-    let combos: BTreeMap<(&str, &str, &str, String), usize> =
+    let combos: BTreeMap<(&str, &Value, &Value, String), usize> =
         data.runs.iter().fold(BTreeMap::new(), |mut m, r| {
             let key = (
                 r.robot.as_str(),
-                r.resolution.as_str(),
-                r.sigma.as_str(),
+                &r.resolution,
+                &r.sigma,
                 r.mutation.to_string(),
             );
             *m.entry(key).or_insert(0) += 1;
@@ -730,7 +730,7 @@ fn runs_table(data: &SweepData) -> Markup {
             let label = match p {
                 Parameter::Resolution => format!("r = {v}"),
                 Parameter::Sigma => format!("σ = {v}"),
-                _ => v.clone(),
+                _ => v.to_string(),
             };
             columns.push((p, v, label));
         }
@@ -743,7 +743,7 @@ fn runs_table(data: &SweepData) -> Markup {
                 tr {
                     td.left { (robot) }
                     @for (p, v, _) in &columns {
-                        td { (mine.iter().filter(|r| p.value(r) == v).count()) }
+                        td { (mine.iter().filter(|r| p.value(r) == *v).count()) }
                     }
                     td { (mine.len()) }
                 }

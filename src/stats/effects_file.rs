@@ -158,10 +158,8 @@ mod tests {
                 ([5u32, 7, 9][i as usize % 3], ["0.1", "0.4"][i as usize % 2]);
             runs.push(RunSummary {
                 robot: ["robot2", "robot3"][i as usize % 4 / 2].into(),
-                resolution: resolution.to_string(),
-                resolution_cells: resolution,
-                sigma: sigma.into(),
-                sigma_value: sigma.parse().unwrap(),
+                resolution: crate::stats::Value::new(resolution.to_string()),
+                sigma: crate::stats::Value::new(sigma),
                 mutation: ["all-hard", "some-soft"][i as usize / 18].parse().unwrap(),
                 precision: 3.0 - f64::from(resolution) * 0.2 + (x * 0.7).sin() * 0.1,
                 coverage: 0.3 + (x * 1.3).cos() * 0.1,

@@ -45,6 +45,7 @@ mod parameter;
 mod stratify;
 pub mod summary;
 pub mod table;
+mod value;
 
 use std::path::{Path, PathBuf};
 
@@ -55,6 +56,8 @@ pub use parameter::{Measure, Parameter};
 pub use stratify::analyze;
 pub use summary::{RunSummary, from_rows, read_summary};
 pub use table::{render_csv, render_latex, render_markdown};
+pub use value::Value;
+pub(crate) use value::in_order;
 
 /// Everything that can go wrong reading a summary and writing the tables. Messages are
 /// one line; the underlying error, if any, is the `source`.
@@ -248,15 +251,10 @@ impl Analysis {
     }
 }
 
-/// Parameter values in table order: numbers ascending (then by spelling), anything else
-/// alphabetically after them.
+/// Parameter values spelled as strings, in [`Value`]'s order (for values read back from a
+/// table, which carries spellings only).
 pub(crate) fn sort_values(values: &mut [String]) {
-    values.sort_by(|a, b| match (a.parse::<f64>(), b.parse::<f64>()) {
-        (Ok(x), Ok(y)) => x.total_cmp(&y).then_with(|| a.cmp(b)),
-        (Ok(_), Err(_)) => std::cmp::Ordering::Less,
-        (Err(_), Ok(_)) => std::cmp::Ordering::Greater,
-        _ => a.cmp(b),
-    });
+    values.sort_by_cached_key(|v| Value::new(v.as_str()));
 }
 
 /// The outputs [`analyze_dir`] writes next to `summary.csv`.
@@ -313,10 +311,8 @@ mod tests {
     ) -> RunSummary {
         RunSummary {
             robot: robot.into(),
-            resolution: resolution.to_string(),
-            resolution_cells: resolution,
-            sigma: sigma.into(),
-            sigma_value: sigma.parse().unwrap(),
+            resolution: Value::new(resolution.to_string()),
+            sigma: Value::new(sigma),
             mutation: mutation.parse().unwrap(),
             precision: p,
             coverage: c,

@@ -2,7 +2,8 @@
 //! stratified (the grouping table in [`crate::stats`]), and the measures (SPEC §5, §7).
 //! Vocabulary only; nothing is computed here.
 
-use super::RunSummary;
+use super::{RunSummary, Value};
+use crate::identity::RunSpec;
 
 /// A parameter of the sweep whose values are compared (SPEC §6, §7). Deserialized by its
 /// [`Parameter::name`], as `reference/paper.toml` names it.
@@ -71,24 +72,26 @@ impl Parameter {
             .join(", ")
     }
 
-    /// This parameter's value in `run`, as written in summary.csv.
-    pub fn value(self, run: &RunSummary) -> &str {
+    /// This parameter's value in `run`, spelled as in summary.csv.
+    pub fn value(self, run: &RunSummary) -> Value {
         match self {
-            Parameter::Resolution => &run.resolution,
-            Parameter::Sigma => &run.sigma,
-            Parameter::Selection => run.selection(),
-            Parameter::Bounds => run.bounds(),
-            Parameter::Mutation => run.mutation.name(),
+            Parameter::Resolution => run.resolution.clone(),
+            Parameter::Sigma => run.sigma.clone(),
+            Parameter::Selection => Value::new(run.selection()),
+            Parameter::Bounds => Value::new(run.bounds()),
+            Parameter::Mutation => Value::new(run.mutation.name()),
         }
     }
 
-    /// The numeric value that orders the table, for numeric parameters.
-    pub(super) fn number(self, run: &RunSummary) -> Option<f64> {
-        match self {
-            Parameter::Resolution => Some(f64::from(run.resolution_cells)),
-            Parameter::Sigma => Some(run.sigma_value),
-            _ => None,
-        }
+    /// This parameter's value in the run `spec` identifies, spelled as in summary.csv.
+    pub fn of_spec(self, spec: &RunSpec) -> Value {
+        Value::new(match self {
+            Parameter::Resolution => spec.resolution.to_string(),
+            Parameter::Sigma => spec.sigma.to_string(),
+            Parameter::Mutation => spec.mutation.name().to_string(),
+            Parameter::Selection => spec.mutation.selection().name().to_string(),
+            Parameter::Bounds => spec.mutation.bounds().name().to_string(),
+        })
     }
 }
 
@@ -165,5 +168,28 @@ impl Measure {
                 }
             }
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn values_are_spelled_like_the_summary() {
+        let spec = RunSpec {
+            robot: "robot3".into(),
+            robot_hash: String::new(),
+            resolution: 7,
+            sigma: 0.1,
+            mutation: crate::mutation::MutationOperator::SomeSoft,
+            run: 2,
+            seed: 99,
+        };
+        assert_eq!(Parameter::Sigma.of_spec(&spec), 0.1f64.to_string());
+        assert_eq!(Parameter::Selection.of_spec(&spec), "some");
+        assert_eq!(Parameter::Bounds.of_spec(&spec), "soft");
+        assert_eq!(Parameter::Resolution.of_spec(&spec), "7");
+        assert_eq!(Parameter::Mutation.of_spec(&spec), "some-soft");
     }
 }

@@ -11,7 +11,7 @@ use super::bootstrap::{GroupArms, mix, percentile_interval, stratified_bootstrap
 use super::order::{PartialOrder, Significance};
 use super::{
     Analysis, AnalyzeOptions, Comparison, EffectTable, Measure, Parameter, RunSummary, StatsError,
-    cliff,
+    Value, cliff,
 };
 
 /// All comparisons of SPEC §7 on `runs`: every pair of values of every parameter (with at
@@ -194,22 +194,18 @@ fn run_pairings(cells: &Cells) -> u128 {
 }
 
 /// Runs of each (group, value index) cell: group key = robot and the `grouped_by` values.
-type Cells = BTreeMap<Vec<String>, BTreeMap<usize, Vec<usize>>>;
+type Cells = BTreeMap<Vec<Value>, BTreeMap<usize, Vec<usize>>>;
 
 pub(super) fn cells(runs: &[RunSummary], parameter: Parameter, values: &[String]) -> Cells {
     let mut cells = Cells::new();
     for (i, run) in runs.iter().enumerate() {
-        let key = std::iter::once(run.robot.clone())
-            .chain(
-                parameter
-                    .grouped_by()
-                    .iter()
-                    .map(|g| g.value(run).to_string()),
-            )
+        let key = std::iter::once(Value::new(run.robot.as_str()))
+            .chain(parameter.grouped_by().iter().map(|g| g.value(run)))
             .collect();
+        let value = parameter.value(run);
         let value = values
             .iter()
-            .position(|v| v == parameter.value(run))
+            .position(|v| value == *v)
             .expect("values come from the runs");
         cells
             .entry(key)
@@ -221,19 +217,12 @@ pub(super) fn cells(runs: &[RunSummary], parameter: Parameter, values: &[String]
     cells
 }
 
-/// Distinct values of `parameter` in table order: numeric parameters by number (then by
-/// spelling), names alphabetically.
+/// Distinct values of `parameter` in table order ([`Value`]'s order), spelled.
 pub(super) fn table_values(runs: &[RunSummary], parameter: Parameter) -> Vec<String> {
-    let mut values: BTreeMap<&str, Option<f64>> = BTreeMap::new();
-    for run in runs {
-        values.insert(parameter.value(run), parameter.number(run));
-    }
-    let mut values: Vec<(&str, Option<f64>)> = values.into_iter().collect();
-    values.sort_by(|(sa, na), (sb, nb)| match (na, nb) {
-        (Some(x), Some(y)) => x.total_cmp(y).then_with(|| sa.cmp(sb)),
-        _ => sa.cmp(sb),
-    });
-    values.into_iter().map(|(s, _)| s.to_string()).collect()
+    super::in_order(runs.iter().map(|run| parameter.value(run)))
+        .into_iter()
+        .map(|v| v.text().to_string())
+        .collect()
 }
 
 /// Value `a` against value `b` on each of `measures`; `None` when no group holds both.

@@ -5,21 +5,19 @@
 
 use std::path::{Path, PathBuf};
 
-use super::StatsError;
+use super::{StatsError, Value};
 use crate::logs::{self, SummaryRow};
 use crate::mutation::MutationOperator;
 
 /// The final state of one run, as far as the statistics of SPEC §7 need it.
 ///
-/// Parameter values are kept as the strings the tables show (as `summary.csv` spells
-/// them); the numeric ones are kept as numbers too, for ordering.
+/// Parameter values are [`Value`]s: spelled as `summary.csv` spells them, ordered by
+/// number.
 #[derive(Debug, Clone, PartialEq)]
 pub struct RunSummary {
     pub robot: String,
-    pub resolution: String,
-    pub resolution_cells: u32,
-    pub sigma: String,
-    pub sigma_value: f64,
+    pub resolution: Value,
+    pub sigma: Value,
     pub mutation: MutationOperator,
     pub precision: f64,
     pub coverage: f64,
@@ -91,10 +89,8 @@ impl RunSummary {
         }
         Ok(RunSummary {
             robot: row.robot.clone(),
-            resolution: row.resolution.to_string(),
-            resolution_cells: row.resolution,
-            sigma: row.sigma.to_string(),
-            sigma_value: row.sigma,
+            resolution: Value::new(row.resolution.to_string()),
+            sigma: Value::new(row.sigma.to_string()),
             mutation: row.mutation,
             precision: row.precision,
             coverage: row.coverage,
@@ -220,9 +216,9 @@ mod tests {
         let r = &runs[0];
         assert_eq!(r.robot, "robot3");
         assert_eq!(r.resolution, "7");
-        assert_eq!(r.resolution_cells, 7);
+        assert_eq!(r.resolution.number(), Some(7.0));
         assert_eq!(r.sigma, "0.4");
-        assert_eq!(r.sigma_value, 0.4);
+        assert_eq!(r.sigma.number(), Some(0.4));
         assert_eq!((r.selection(), r.bounds()), ("some", "soft"));
         assert_eq!(r.mutation, MutationOperator::SomeSoft);
         assert_eq!((r.precision, r.coverage, r.reliability), (1.5, 0.25, 0.375));

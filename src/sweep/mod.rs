@@ -736,11 +736,17 @@ fn analyze(
     out: &Path,
     finished: &[Done],
 ) -> Result<Option<stats::Analysis>, SweepError> {
-    let distinct =
-        |f: &dyn Fn(&Done) -> String| finished.iter().map(f).collect::<BTreeSet<String>>().len();
-    let varied = distinct(&|d| d.run.resolution.to_string()) >= 2
-        || distinct(&|d| d.run.sigma.to_string()) >= 2
-        || distinct(&|d| d.run.mutation.to_string()) >= 2;
+    let varies = |parameter: stats::Parameter| {
+        let values = finished.iter().map(|d| parameter.of_spec(&d.run));
+        stats::in_order(values).len() >= 2
+    };
+    let varied = [
+        stats::Parameter::Resolution,
+        stats::Parameter::Sigma,
+        stats::Parameter::Mutation,
+    ]
+    .into_iter()
+    .any(varies);
     if !varied {
         return Ok(None);
     }

@@ -8,9 +8,10 @@ use super::cost::{duration, projection, steps_per_s};
 use super::{SweepError, SweepReport, plan, run_dir};
 use crate::config::Config;
 use crate::logs::{self, Completion, Done};
+use crate::stats::{Parameter, Value};
 
 /// How a summary line reads one parameter of a run.
-type Key = fn(&Done) -> String;
+type Key = fn(&Done) -> Value;
 
 /// The summary printed at the end of a sweep: mean final measures per parameter value and
 /// the partial orders the analysis found.
@@ -27,10 +28,10 @@ pub fn render_summary(report: &SweepReport, out: &Path) -> String {
         out.join(logs::SUMMARY_FILE).display()
     );
     let parameters: [(&str, Key); 4] = [
-        ("robot", |d| d.run.robot.clone()),
-        ("resolution", |d| d.run.resolution.to_string()),
-        ("sigma", |d| d.run.sigma.to_string()),
-        ("mutation", |d| d.run.mutation.to_string()),
+        ("robot", |d| Value::new(d.run.robot.as_str())),
+        ("resolution", |d| Parameter::Resolution.of_spec(&d.run)),
+        ("sigma", |d| Parameter::Sigma.of_spec(&d.run)),
+        ("mutation", |d| Parameter::Mutation.of_spec(&d.run)),
     ];
     let _ = writeln!(
         s,
@@ -38,7 +39,7 @@ pub fn render_summary(report: &SweepReport, out: &Path) -> String {
         "parameter", "value", "runs", "precision", "coverage", "reliability", "max_fitness"
     );
     for (name, key) in parameters {
-        let mut groups: BTreeMap<String, Vec<&Done>> = BTreeMap::new();
+        let mut groups: BTreeMap<Value, Vec<&Done>> = BTreeMap::new();
         for d in &report.finished {
             groups.entry(key(d)).or_default().push(d);
         }

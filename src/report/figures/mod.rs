@@ -23,7 +23,7 @@ use super::attainment::{Point, median_attainment_surface};
 use super::data::{self, RunFolder, SweepData};
 use super::plot::{self, Plot};
 use crate::stats::budget::BudgetEffectRow;
-use crate::stats::{Analysis, Measure, Parameter, RunSummary};
+use crate::stats::{Analysis, Measure, Parameter, RunSummary, Value};
 use boxplots::{BoxGroup, BoxPlots, BoxSection};
 use budget::{BudgetEffects, BudgetLine, BudgetPoint};
 use coverage_precision::{CoveragePrecision, CpGroup, CpPanel};
@@ -139,7 +139,7 @@ pub(crate) fn write_figures(
     out: &Path,
 ) -> Result<Vec<FigureFile>, ReportError> {
     let robots = robots(&data.runs);
-    let values: BTreeMap<Parameter, Vec<String>> = BOX_PARAMETERS
+    let values: BTreeMap<Parameter, Vec<Value>> = BOX_PARAMETERS
         .into_iter()
         .chain(CP_PARAMETERS)
         .map(|p| (p, values_in_order(&data.runs, p)))
@@ -160,7 +160,7 @@ pub(crate) fn write_figures(
 fn box_plot_figures(
     data: &SweepData,
     robots: &[String],
-    values: &BTreeMap<Parameter, Vec<String>>,
+    values: &BTreeMap<Parameter, Vec<Value>>,
 ) -> Vec<Planned> {
     robots
         .iter()
@@ -185,7 +185,7 @@ fn box_plot_figures(
 fn coverage_precision_figures(
     data: &SweepData,
     robots: &[String],
-    values: &BTreeMap<Parameter, Vec<String>>,
+    values: &BTreeMap<Parameter, Vec<Value>>,
 ) -> Vec<Planned> {
     let marks = data.grid.marks.map(|(e, _)| e);
     CP_PARAMETERS
@@ -355,15 +355,8 @@ pub fn robots(runs: &[RunSummary]) -> Vec<String> {
 
 /// Distinct values of `parameter` in table order: numbers ascending, names alphabetically
 /// (as [`crate::stats`] orders its tables).
-pub(crate) fn values_in_order(runs: &[RunSummary], parameter: Parameter) -> Vec<String> {
-    let mut values: Vec<String> = runs
-        .iter()
-        .map(|r| parameter.value(r).to_string())
-        .collect::<BTreeSet<_>>()
-        .into_iter()
-        .collect();
-    crate::stats::sort_values(&mut values);
-    values
+pub(crate) fn values_in_order(runs: &[RunSummary], parameter: Parameter) -> Vec<Value> {
+    crate::stats::in_order(runs.iter().map(|r| parameter.value(r)))
 }
 
 /// A name usable in a file name.
@@ -379,7 +372,7 @@ fn file_safe(s: &str) -> String {
         .collect()
 }
 
-fn box_plots(data: &SweepData, robot: &str, values: &BTreeMap<Parameter, Vec<String>>) -> BoxPlots {
+fn box_plots(data: &SweepData, robot: &str, values: &BTreeMap<Parameter, Vec<Value>>) -> BoxPlots {
     let runs: Vec<&RunSummary> = data.runs.iter().filter(|r| r.robot == robot).collect();
     let sections = BOX_PARAMETERS
         .into_iter()
@@ -390,9 +383,9 @@ fn box_plots(data: &SweepData, robot: &str, values: &BTreeMap<Parameter, Vec<Str
                 .enumerate()
                 .filter_map(|(i, v)| {
                     let group: Vec<&&RunSummary> =
-                        runs.iter().filter(|r| p.value(r) == v).collect();
+                        runs.iter().filter(|r| p.value(r) == *v).collect();
                     (!group.is_empty()).then(|| BoxGroup {
-                        label: v.clone(),
+                        label: v.to_string(),
                         colour_index: i,
                         measures: [
                             group.iter().map(|r| r.coverage).collect(),
@@ -415,7 +408,7 @@ fn coverage_precision(
     data: &SweepData,
     parameter: Parameter,
     robots: &[String],
-    values: &[String],
+    values: &[Value],
 ) -> CoveragePrecision {
     let panels = robots
         .iter()
@@ -428,7 +421,7 @@ fn coverage_precision(
                     let finals: Vec<Point> = data
                         .runs
                         .iter()
-                        .filter(|r| &r.robot == robot && parameter.value(r) == v)
+                        .filter(|r| &r.robot == robot && parameter.value(r) == *v)
                         .map(|r| (r.coverage, r.precision))
                         .collect();
                     if finals.is_empty() {
@@ -437,9 +430,7 @@ fn coverage_precision(
                     let folders: Vec<&RunFolder> = data
                         .folders
                         .iter()
-                        .filter(|f| {
-                            &f.spec().robot == robot && data::value(f.spec(), parameter) == *v
-                        })
+                        .filter(|f| &f.spec().robot == robot && parameter.of_spec(f.spec()) == *v)
                         .collect();
                     let trace = mean_trace(&folders);
                     let marks =
@@ -457,7 +448,7 @@ fn coverage_precision(
         .collect();
     CoveragePrecision {
         parameter: parameter_label(parameter).to_string(),
-        values: values.to_vec(),
+        values: values.iter().map(ToString::to_string).collect(),
         marks: data.grid.marks.map(|(e, _)| e),
         panels,
     }
