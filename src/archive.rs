@@ -3,7 +3,7 @@
 //! QD-score). Fixed size: it never grows after construction beyond one genome per cell.
 //! It does not evaluate or mutate.
 
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 /// The grid's extents and resolution.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -58,19 +58,39 @@ pub struct Elite {
     pub fitness: f64,
 }
 
-/// The measures of SPEC §5 for one map, with m(x) the elite's fitness or 0.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+/// The measures of SPEC §5 for one map, with m(x) the elite's fitness or 0: their one
+/// definition. A row that logs a map carries this struct (`progress.csv`'s rows, the map
+/// after some evaluation in the statistics and the report); `summary.csv` and `done.json`
+/// spell the final ones in their own column order, each converted in one place
+/// ([`crate::logs::Done::new`]).
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
 pub struct Measures {
-    /// P = QD-score / n, 0 for an empty map.
-    pub precision: f64,
-    /// C = n / N.
+    /// C = n / N, with n the filled cells and N all cells.
+    #[serde(serialize_with = "crate::spelling::float")]
     pub coverage: f64,
+    /// P = QD-score / n, 0 for an empty map.
+    #[serde(serialize_with = "crate::spelling::float")]
+    pub precision: f64,
     /// G = QD-score / N = P·C.
+    #[serde(serialize_with = "crate::spelling::float")]
     pub reliability: f64,
     /// Σ m(x) over all cells.
+    #[serde(serialize_with = "crate::spelling::float")]
     pub qd_score: f64,
-    /// n, the filled cells.
-    pub filled: usize,
+}
+
+impl Measures {
+    /// Every measure is a finite number.
+    pub fn is_finite(&self) -> bool {
+        [
+            self.coverage,
+            self.precision,
+            self.reliability,
+            self.qd_score,
+        ]
+        .iter()
+        .all(|v| v.is_finite())
+    }
 }
 
 /// What [`Archive::insert`] did.
@@ -186,7 +206,6 @@ impl Archive {
             coverage: n as f64 / total,
             reliability: qd_score / total,
             qd_score,
-            filled: n,
         }
     }
 
@@ -289,7 +308,7 @@ mod tests {
         a.insert(&[0.0], 0.0, 0.0, 0.5);
         a.insert(&[0.0], 3.0, 0.75, 4.5);
         let m = a.measures();
-        assert_eq!(m.filled, 3);
+        assert_eq!(a.filled(), 3);
         assert_abs_diff_eq!(m.qd_score, 7.5);
         assert_abs_diff_eq!(m.precision, 2.5);
         assert_abs_diff_eq!(m.coverage, 3.0 / 25.0);

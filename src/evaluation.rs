@@ -98,7 +98,7 @@ pub enum EvalError {
 }
 
 /// One sample of the body reference point as MuJoCo reports it, for traces.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
 pub struct TracePoint {
     /// Simulated time since the simulation was created (counted in steps), s.
     pub t: f64,
@@ -312,22 +312,14 @@ impl Evaluator {
     }
 }
 
-/// One row of a trace file (`gaitmap eval --trace`).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+/// One row of a trace file (`gaitmap eval --trace`): a sample and where it was taken.
+/// Written and read by position under the header [`TraceRow::columns`] (the sample's
+/// fields stand in place of `point`).
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
 pub struct TraceRow {
     pub evaluation: usize,
     pub sample: usize,
-    pub t: f64,
-    pub x: f64,
-    pub y: f64,
-    pub z: f64,
-    pub yaw: f64,
-    pub pitch: f64,
-    pub roll: f64,
-    pub qw: f64,
-    pub qx: f64,
-    pub qy: f64,
-    pub qz: f64,
+    pub point: TracePoint,
 }
 
 impl TraceRow {
@@ -335,18 +327,13 @@ impl TraceRow {
         TraceRow {
             evaluation,
             sample,
-            t: p.t,
-            x: p.x,
-            y: p.y,
-            z: p.z,
-            yaw: p.yaw,
-            pitch: p.pitch,
-            roll: p.roll,
-            qw: p.qw,
-            qx: p.qx,
-            qy: p.qy,
-            qz: p.qz,
+            point: *p,
         }
+    }
+
+    /// The header of a trace file: `evaluation,sample,t,x,y,z,yaw,pitch,roll,qw,qx,qy,qz`.
+    pub fn columns() -> Vec<&'static str> {
+        crate::spelling::column_names(&TraceRow::default())
     }
 }
 

@@ -29,5 +29,6 @@ pub mod render;
 pub mod report;
 pub mod run;
 pub mod sim;
+pub mod spelling;
 pub mod stats;
 pub mod sweep;

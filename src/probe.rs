@@ -459,7 +459,7 @@ impl ProbeRuns<'_> {
             stop_reason: outcome.stop_reason,
             tilted_evaluations: tilted,
             unstable_evaluations: outcome.unstable_evaluations,
-            elites: outcome.measures.filled,
+            elites: outcome.archive.filled(),
             precision: outcome.measures.precision,
             turn_rate,
             forward_speed,

@@ -32,7 +32,16 @@ fn genome(robot: &str, gait: &str) -> Vec<f64> {
 fn stored(robot: &str, gait: &str) -> Vec<TraceRow> {
     let path = data(&format!("trajectories/{robot}-{gait}.csv"));
     let mut r = csv::Reader::from_path(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
-    r.deserialize().map(|row| row.unwrap()).collect()
+    // Trace rows are read by position under their header.
+    let header = r.headers().unwrap().clone();
+    assert!(
+        header.iter().eq(TraceRow::columns()),
+        "{}: header {header:?}",
+        path.display()
+    );
+    r.records()
+        .map(|record| record.unwrap().deserialize(None).unwrap())
+        .collect()
 }
 
 fn simulate(r: &Robot, genome: &[f64]) -> Vec<TraceRow> {
@@ -45,8 +54,12 @@ fn simulate(r: &Robot, genome: &[f64]) -> Vec<TraceRow> {
 fn max_difference(a: &[TraceRow], b: &[TraceRow]) -> (f64, String) {
     assert_eq!(a.len(), b.len(), "sample counts differ");
     let mut worst = (0.0, String::new());
-    for (x, y) in a.iter().zip(b) {
-        assert_eq!((x.evaluation, x.sample), (y.evaluation, y.sample));
+    for (row, other) in a.iter().zip(b) {
+        assert_eq!(
+            (row.evaluation, row.sample),
+            (other.evaluation, other.sample)
+        );
+        let (x, y) = (&row.point, &other.point);
         let fields = [
             ("t", x.t, y.t),
             ("x", x.x, y.x),
@@ -67,7 +80,7 @@ fn max_difference(a: &[TraceRow], b: &[TraceRow]) -> (f64, String) {
                     d,
                     format!(
                         "evaluation {} sample {} {name}: {u} vs {v}",
-                        x.evaluation, x.sample
+                        row.evaluation, row.sample
                     ),
                 );
             }
@@ -102,13 +115,16 @@ fn the_gaits_really_move() {
         let turn = stored(name, "turn");
         let first = &forward[0];
         let last = forward.last().unwrap();
-        let dist = (last.x - first.x).hypot(last.y - first.y);
+        let dist = (last.point.x - first.point.x).hypot(last.point.y - first.point.y);
         assert!(
             dist > 0.2,
             "{name}: forward gait moved only {dist:.3} m in 3 evaluations"
         );
         // Heading is unwrapped within an evaluation: add up each evaluation's turn.
-        let yaw: f64 = turn.chunks(17).map(|e| e[16].yaw - e[0].yaw).sum();
+        let yaw: f64 = turn
+            .chunks(17)
+            .map(|e| e[16].point.yaw - e[0].point.yaw)
+            .sum();
         assert!(
             yaw.abs() > 1.5,
             "{name}: turning gait turned only {yaw:.3} rad in 12 s"

@@ -115,13 +115,17 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     )?;
     // Streamed, evaluation by evaluation: memory does not grow with --evaluations.
     let mut trace = match &args.trace {
-        Some(path) => Some((
-            csv::Writer::from_writer(
-                AtomicFile::create(path)
-                    .with_context(|| format!("cannot write trace {}", path.display()))?,
-            ),
-            path,
-        )),
+        Some(path) => {
+            let file = AtomicFile::create(path)
+                .with_context(|| format!("cannot write trace {}", path.display()))?;
+            // Rows are written by position under the header of their flattened fields.
+            let mut w = csv::WriterBuilder::new()
+                .has_headers(false)
+                .from_writer(file);
+            w.write_record(TraceRow::columns())
+                .context("writing the trace header")?;
+            Some((w, path))
+        }
         None => None,
     };
     evaluator.reset()?;

@@ -15,7 +15,7 @@
 //! merge, statistics, report), so a renamed column is a compile error, not a silent
 //! mismatch. The file names are defined here too.
 
-pub mod format;
+pub use crate::spelling as format;
 
 use std::fs::File;
 use std::io::BufWriter;
@@ -24,7 +24,7 @@ use std::time::SystemTime;
 
 use serde::{Deserialize, Serialize};
 
-use crate::archive::Archive;
+use crate::archive::{Archive, Measures};
 use crate::config::RunSettings;
 use crate::controller::Gene;
 use crate::fsutil::write_atomically;
@@ -72,18 +72,12 @@ pub enum LogError {
 }
 
 /// One row of `progress.csv`: the map's measures after an evaluation, the candidate's
-/// descriptors and what became of it.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+/// descriptors and what became of it. Written and read by position under the header
+/// [`ProgressRow::columns`] (the measures' fields stand in place of `measures`).
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
 pub(crate) struct ProgressRow {
     pub evaluation: u64,
-    #[serde(serialize_with = "format::float")]
-    pub coverage: f64,
-    #[serde(serialize_with = "format::float")]
-    pub precision: f64,
-    #[serde(serialize_with = "format::float")]
-    pub reliability: f64,
-    #[serde(serialize_with = "format::float")]
-    pub qd_score: f64,
+    pub measures: Measures,
     /// The candidate's fitness and descriptors.
     #[serde(serialize_with = "format::float")]
     pub fitness: f64,
@@ -112,14 +106,10 @@ pub(crate) struct ProgressRow {
 
 impl ProgressRow {
     pub fn new(step: &Step) -> ProgressRow {
-        let m = &step.measures;
         let b = &step.result.behaviour;
         ProgressRow {
             evaluation: step.evaluation,
-            coverage: m.coverage,
-            precision: m.precision,
-            reliability: m.reliability,
-            qd_score: m.qd_score,
+            measures: step.measures,
             fitness: b.fitness,
             turn_rate: b.turn_rate,
             forward_speed: b.forward_speed,
@@ -128,6 +118,12 @@ impl ProgressRow {
             tilted: step.result.tilted,
             unstable: step.result.unstable,
         }
+    }
+
+    /// The header of `progress.csv`: `evaluation,coverage,precision,reliability,qd_score,
+    /// fitness,…`.
+    pub(crate) fn columns() -> Vec<&'static str> {
+        format::column_names(&ProgressRow::default())
     }
 }
 
@@ -247,8 +243,13 @@ impl ProgressLog {
         let partial = dir.join(PROGRESS_PARTIAL);
         let (file, registered) = crate::interrupt::guard_file(&partial, || File::create(&partial))
             .map_err(write_err(&partial))?;
-        // The header comes from ProgressRow's field names with the first row.
-        let writer = csv::Writer::from_writer(BufWriter::new(file));
+        // Rows are written by position under the header of their flattened field names.
+        let mut writer = csv::WriterBuilder::new()
+            .has_headers(false)
+            .from_writer(BufWriter::new(file));
+        writer
+            .write_record(ProgressRow::columns())
+            .map_err(csv_err(&partial))?;
         Ok(ProgressLog {
             writer,
             partial,
@@ -417,20 +418,19 @@ fn read_or_invalid(path: &Path, what: &'static str, e: csv::Error) -> LogError {
 pub(crate) struct MapMeasures {
     /// The evaluation of the row (0: before the first, an empty map).
     pub evaluations: u64,
-    pub coverage: f64,
-    pub precision: f64,
-    pub reliability: f64,
-    pub qd_score: f64,
+    pub measures: Measures,
 }
 
 impl MapMeasures {
     /// The map before the first evaluation.
     pub(crate) const EMPTY: MapMeasures = MapMeasures {
         evaluations: 0,
-        coverage: 0.0,
-        precision: 0.0,
-        reliability: 0.0,
-        qd_score: 0.0,
+        measures: Measures {
+            coverage: 0.0,
+            precision: 0.0,
+            reliability: 0.0,
+            qd_score: 0.0,
+        },
     };
 }
 
@@ -462,8 +462,12 @@ pub(crate) fn read_measures_at(dir: &Path, marks: &[u64]) -> Result<MeasuresAt, 
         .headers()
         .map_err(|e| invalid(e.to_string()))?
         .clone();
-    if let Some(missing) = missing_columns::<ProgressRow>(&headers) {
-        return Err(invalid(missing));
+    let columns = ProgressRow::columns();
+    if !headers.iter().eq(columns.iter().copied()) {
+        return Err(invalid(format!(
+            "its header is not gaitmap's `{}`",
+            columns.join(",")
+        )));
     }
     let mut at = Vec::with_capacity(marks.len());
     let mut last = MapMeasures::EMPTY;
@@ -475,22 +479,18 @@ pub(crate) fn read_measures_at(dir: &Path, marks: &[u64]) -> Result<MeasuresAt, 
     {
         rows += 1;
         let row: ProgressRow = record
-            .deserialize(Some(&headers))
+            .deserialize(None)
             .map_err(|e| invalid(row_error(&e, &headers, &record)))?;
         // Marks before this evaluation see the map as it was after the previous row.
         while at.len() < marks.len() && marks[at.len()] < row.evaluation {
             at.push(last);
         }
-        let measures = [row.coverage, row.precision, row.reliability, row.qd_score];
-        if measures.iter().any(|v| !v.is_finite()) {
+        if !row.measures.is_finite() {
             return Err(invalid(format!("row {rows}: a measure is not finite")));
         }
         last = MapMeasures {
             evaluations: row.evaluation,
-            coverage: row.coverage,
-            precision: row.precision,
-            reliability: row.reliability,
-            qd_score: row.qd_score,
+            measures: row.measures,
         };
     }
     if rows == 0 {
@@ -845,10 +845,6 @@ impl Columns for SummaryRow {
     ];
 }
 
-impl Columns for ProgressRow {
-    const OPTIONAL: &'static [&'static str] = &["cell"];
-}
-
 /// The required columns of `T` that `headers` lacks, as one message (e.g. "it has no
 /// columns `x`, `y`"), or None when none is missing.
 pub(crate) fn missing_columns<T: Columns>(headers: &csv::StringRecord) -> Option<String> {
@@ -994,21 +990,47 @@ mod tests {
             missing_columns::<SummaryRow>(&headers).as_deref(),
             Some("it has no columns `precision`, `reliability`")
         );
-        let progress = ProgressRow {
-            evaluation: 1,
-            coverage: 0.1,
-            precision: 2.0,
-            reliability: 0.5,
-            qd_score: 2.5,
-            fitness: 3.0,
-            turn_rate: 0.1,
-            forward_speed: 0.2,
-            cell: Some(4),
-            inserted: true,
-            tilted: false,
-            unstable: false,
+    }
+
+    #[test]
+    fn progress_rows_are_written_and_read_under_the_header_earlier_versions_wrote() {
+        // As gaitmap has always written progress.csv (the measures' fields flat).
+        assert_eq!(
+            ProgressRow::columns().join(","),
+            "evaluation,coverage,precision,reliability,qd_score,fitness,turn_rate,\
+             forward_speed,cell,inserted,tilted,unstable"
+        );
+        let dir = std::env::temp_dir().join(format!("gaitmap-progress-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let text = "evaluation,coverage,precision,reliability,qd_score,fitness,turn_rate,\
+                    forward_speed,cell,inserted,tilted,unstable\n\
+                    1,0.04,3,0.12,3,3,0.1,0.2,4,1,0,0\n\
+                    2,0.08,2.5,0.2,5,2,-0.5,0.1,,0,0,0\n";
+        std::fs::write(dir.join(PROGRESS_FILE), text).unwrap();
+        let read = read_measures_at(&dir, &[1]).unwrap();
+        let after = |evaluations, coverage, precision, reliability, qd_score| MapMeasures {
+            evaluations,
+            measures: Measures {
+                coverage,
+                precision,
+                reliability,
+                qd_score,
+            },
         };
-        assert_eq!(optional_by_serde(&progress), ProgressRow::OPTIONAL);
+        assert_eq!(read.at, [after(1, 0.04, 3.0, 0.12, 3.0)]);
+        assert_eq!(read.last, after(2, 0.08, 2.5, 0.2, 5.0));
+        // Another header is refused with the expected one.
+        std::fs::write(
+            dir.join(PROGRESS_FILE),
+            text.replacen("coverage,precision", "precision,coverage", 1),
+        )
+        .unwrap();
+        let e = read_measures_at(&dir, &[1]).unwrap_err().to_string();
+        assert!(
+            e.contains("its header is not gaitmap's `evaluation,coverage,"),
+            "{e}"
+        );
+        std::fs::remove_dir_all(&dir).unwrap();
     }
 
     fn a_marker() -> Done {

@@ -233,8 +233,8 @@ fn find_progress_files(runs: &Path) -> Result<Vec<PathBuf>, ReportError> {
 fn read_folder(folder: &Path, meta: Meta, grid: &SampleGrid) -> Result<RunFolder, LogError> {
     let read = logs::read_measures_at(folder, &grid.evaluations)?;
     let trace = Trace {
-        coverage: read.at.iter().map(|m| m.coverage).collect(),
-        precision: read.at.iter().map(|m| m.precision).collect(),
+        coverage: read.at.iter().map(|m| m.measures.coverage).collect(),
+        precision: read.at.iter().map(|m| m.measures.precision).collect(),
     };
     let last = read.last;
     Ok(RunFolder {
@@ -335,7 +335,7 @@ mod tests {
             assert!((got - want).abs() < 1e-12, "{:?}", run.trace.coverage);
         }
         assert_eq!(run.last.evaluations, 4);
-        assert!((run.last.qd_score - 1.0).abs() < 1e-12);
+        assert!((run.last.measures.qd_score - 1.0).abs() < 1e-12);
         assert_eq!(run.budget(), 10);
     }
 }

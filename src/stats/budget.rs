@@ -237,7 +237,7 @@ pub(crate) fn runs_at(
                 .map(|(run, at)| match mark {
                     Mark::Final => run.clone(),
                     Mark::After(n) => {
-                        let m = at[counts.iter().position(|c| c == n).expect("a count")];
+                        let m = at[counts.iter().position(|c| c == n).expect("a count")].measures;
                         RunSummary {
                             precision: m.precision,
                             coverage: m.coverage,

@@ -289,10 +289,10 @@ fn archive_figures(data: &SweepData, robots: &[String]) -> Result<Vec<Planned>, 
             subtitle: format!(
                 "{}; G = {:.3}, C = {:.3}, P = {:.3}, QD-score {:.2} after {} evaluations",
                 data::describe(best.spec()),
-                l.reliability,
-                l.coverage,
-                l.precision,
-                l.qd_score,
+                l.measures.reliability,
+                l.measures.coverage,
+                l.measures.precision,
+                l.measures.qd_score,
                 l.evaluations
             ),
             resolution: best.spec().resolution as usize,
@@ -477,10 +477,11 @@ pub(crate) fn best_run<'a>(folders: &'a [RunFolder], robot: &str) -> Option<&'a 
         .iter()
         .filter(|f| f.spec().robot == robot && f.path.join(crate::logs::ARCHIVE_FILE).is_file())
         .max_by(|a, b| {
-            a.last
+            let (a_last, b_last) = (&a.last.measures, &b.last.measures);
+            a_last
                 .reliability
-                .total_cmp(&b.last.reliability)
-                .then(a.last.qd_score.total_cmp(&b.last.qd_score))
+                .total_cmp(&b_last.reliability)
+                .then(a_last.qd_score.total_cmp(&b_last.qd_score))
                 // Ties: the first folder in path order.
                 .then(b.path.cmp(&a.path))
         })
