@@ -313,7 +313,10 @@ fn measure_of(run: &RunSummary, m: Measure) -> f64 {
         Measure::Coverage => run.coverage,
         Measure::Reliability => run.reliability,
         Measure::Precision => run.precision,
-        Measure::Pareto | Measure::NormalisedPrecision | Measure::GlobalReliability => {
+        Measure::Pareto
+        | Measure::NormalisedPrecision
+        | Measure::GlobalReliability
+        | Measure::Objective(_) => {
             unreachable!("the box plots show the paper's three measures")
         }
     }

@@ -296,9 +296,7 @@ mod tests {
         let r = paper();
         for p in TABLE_PARAMETERS {
             // Ours is exactly the paper's (selection pools hard and soft, as all vs some).
-            let ours: Vec<&str> = std::iter::once("robot")
-                .chain(p.grouped_by().iter().map(|g| g.name()))
-                .collect();
+            let ours: Vec<&str> = p.paper_grouping().iter().map(|g| g.name()).collect();
             for c in r.table3_cells(p) {
                 let mut theirs: Vec<&str> = c.grouping.iter().map(String::as_str).collect();
                 theirs.sort_unstable();
@@ -437,7 +435,10 @@ mod tests {
                 Measure::Precision => {
                     assert!(0.0 < b.whisker_low && b.whisker_high < 20.0, "{what}");
                 }
-                Measure::Pareto | Measure::NormalisedPrecision | Measure::GlobalReliability => {
+                Measure::Pareto
+                | Measure::NormalisedPrecision
+                | Measure::GlobalReliability
+                | Measure::Objective(_) => {
                     panic!("{what}: the figure has only the paper's three measures")
                 }
             }

@@ -635,7 +635,7 @@ fn effect_table(t: &EffectTable) -> Markup {
     let columns = &t.values[..t.values.len().saturating_sub(1)];
     html! {
         div {
-            h4 { (t.parameter.title()) " " span.note { "grouped by " (t.parameter.grouping()) } }
+            h4 { (t.parameter.title()) " " span.note { "grouped by " (t.grouping()) } }
             table {
                 tr { th { "a \\ b" } @for b in columns { th { (b) } } }
                 @for (row, a) in t.values.iter().enumerate().skip(1) {

@@ -73,11 +73,11 @@ impl GroupArms {
     }
 
     /// Adds a Pareto delta on objective vectors (all maximised).
-    pub(crate) fn add_pareto_delta<const K: usize>(&mut self, a: &[[f64; K]], b: &[[f64; K]]) {
+    pub(crate) fn add_pareto_delta<V: AsRef<[f64]>>(&mut self, a: &[V], b: &[V]) {
         assert_eq!((a.len(), b.len()), (self.n_a, self.n_b));
         let signs = a
             .iter()
-            .flat_map(|x| b.iter().map(move |y| pareto_sign(x, y)))
+            .flat_map(|x| b.iter().map(move |y| pareto_sign(x.as_ref(), y.as_ref())))
             .collect();
         self.kernels.push(Kernel::Dominance { signs });
     }

@@ -383,6 +383,7 @@ pub fn render_markdown(b: &BudgetAnalysis) -> String {
         options.resamples
     );
     let mut pairs: BTreeMap<(Parameter, usize), (String, String)> = BTreeMap::new();
+    let mut groupings: BTreeMap<Parameter, String> = BTreeMap::new();
     for t in b
         .analyses
         .last()
@@ -390,6 +391,7 @@ pub fn render_markdown(b: &BudgetAnalysis) -> String {
         .flat_map(|a| &a.tables)
         .filter(|t| t.measure == Measure::Pareto)
     {
+        groupings.insert(t.parameter, t.grouping());
         for (i, c) in t.comparisons.iter().enumerate() {
             pairs.insert((t.parameter, i), (c.a.clone(), c.b.clone()));
         }
@@ -402,7 +404,7 @@ pub fn render_markdown(b: &BudgetAnalysis) -> String {
                 s,
                 "\n## {} (grouped by {})\n\n| a vs b | {} |\n|---|{}",
                 parameter.title(),
-                parameter.grouping(),
+                groupings[parameter],
                 b.marks
                     .iter()
                     .map(|m| m.name())

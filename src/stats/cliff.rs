@@ -28,7 +28,8 @@ pub(crate) fn cliffs_delta(a: &[f64], b: &[f64]) -> f64 {
 /// Pareto dominance between two objective vectors, all objectives maximised:
 /// `Greater` when `x ≻ y` (≥ in all, > in at least one), `Less` when `y ≻ x`, `Equal` when
 /// the vectors are equal or incomparable (SPEC §7).
-pub(crate) fn pareto_compare<const K: usize>(x: &[f64; K], y: &[f64; K]) -> Ordering {
+pub(crate) fn pareto_compare(x: &[f64], y: &[f64]) -> Ordering {
+    debug_assert_eq!(x.len(), y.len(), "objective vectors of one length");
     let mut better = false;
     let mut worse = false;
     for (xi, yi) in x.iter().zip(y) {
@@ -43,7 +44,7 @@ pub(crate) fn pareto_compare<const K: usize>(x: &[f64; K], y: &[f64; K]) -> Orde
 }
 
 /// The sign of [`pareto_compare`] as −1, 0 or +1.
-pub(crate) fn pareto_sign<const K: usize>(x: &[f64; K], y: &[f64; K]) -> i32 {
+pub(crate) fn pareto_sign(x: &[f64], y: &[f64]) -> i32 {
     match pareto_compare(x, y) {
         Ordering::Greater => 1,
         Ordering::Less => -1,
@@ -54,13 +55,17 @@ pub(crate) fn pareto_sign<const K: usize>(x: &[f64; K], y: &[f64; K]) -> i32 {
 /// The Pareto delta d_ab = P(a ≻ b) − P(a ≺ b) over all pairs; equal or incomparable
 /// pairs count 0 (SPEC §7, paper §"Pareto Domination"). O(n·m): dominance does not rank a
 /// sample, so there is no sorting shortcut. Returns 0 when either sample is empty.
-pub(crate) fn pareto_delta<const K: usize>(a: &[[f64; K]], b: &[[f64; K]]) -> f64 {
+pub(crate) fn pareto_delta<V: AsRef<[f64]>>(a: &[V], b: &[V]) -> f64 {
     if a.is_empty() || b.is_empty() {
         return 0.0;
     }
     let wins: i64 = a
         .iter()
-        .map(|x| b.iter().map(|y| i64::from(pareto_sign(x, y))).sum::<i64>())
+        .map(|x| {
+            b.iter()
+                .map(|y| i64::from(pareto_sign(x.as_ref(), y.as_ref())))
+                .sum::<i64>()
+        })
         .sum();
     wins as f64 / (a.len() as f64 * b.len() as f64)
 }

@@ -4,7 +4,6 @@
 //! the file and a fresh analysis ([`load_analysis`]), for the report and the comparison
 //! with the paper.
 
-use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
 use super::order::{PartialOrder, Significance};
@@ -69,6 +68,9 @@ pub fn load_analysis(
     ))
 }
 
+/// What one table of `effects.csv` is of: its measure, factor and grouping.
+type TableKey = (Measure, Parameter, Vec<Parameter>);
+
 /// Parses `path`; `runs` is the number of runs in the summary it was made from.
 pub fn read_effects(path: &Path, runs: usize) -> Result<Analysis, StatsError> {
     let csv_error = |source| StatsError::Csv {
@@ -88,7 +90,8 @@ pub fn read_effects(path: &Path, runs: usize) -> Result<Analysis, StatsError> {
         }));
     }
     let mut options = AnalyzeOptions::default();
-    let mut tables: BTreeMap<(Measure, Parameter), Vec<Comparison>> = BTreeMap::new();
+    // In the file's order: measure by measure, factors in their table order.
+    let mut tables: Vec<(TableKey, Vec<Comparison>)> = Vec::new();
     for record in reader.records() {
         let record = record.map_err(csv_error)?;
         let row: EffectRow = record.deserialize(Some(&headers)).map_err(|e| {
@@ -101,16 +104,17 @@ pub fn read_effects(path: &Path, runs: usize) -> Result<Analysis, StatsError> {
         options.confidence = row.confidence;
         options.resamples = row.resamples;
         options.min_runs_per_arm = row.min_runs_per_arm;
-        tables
-            .entry((row.measure, row.parameter))
-            .or_default()
-            .push(row.comparison());
+        let key = (row.measure, row.parameter, row.grouping());
+        match tables.iter_mut().find(|(k, _)| *k == key) {
+            Some((_, comparisons)) => comparisons.push(row.comparison()),
+            None => tables.push((key, vec![row.comparison()])),
+        }
     }
 
     // Tables measure by measure, parameters in their table order, as stats writes them.
     let tables = tables
         .into_iter()
-        .map(|((measure, parameter), comparisons)| {
+        .map(|((measure, parameter, grouped_by), comparisons)| {
             let mut values: Vec<String> = comparisons
                 .iter()
                 .flat_map(|c| [c.a.clone(), c.b.clone()])
@@ -129,6 +133,7 @@ pub fn read_effects(path: &Path, runs: usize) -> Result<Analysis, StatsError> {
             }
             EffectTable {
                 parameter,
+                grouped_by,
                 measure,
                 values,
                 comparisons,

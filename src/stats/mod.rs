@@ -43,6 +43,7 @@ pub mod normalised;
 pub mod order;
 mod parameter;
 mod stratify;
+pub mod study;
 pub mod summary;
 pub mod table;
 mod value;
@@ -52,8 +53,9 @@ use std::path::{Path, PathBuf};
 use bootstrap::Interval;
 pub use effects_file::{AnalysisSource, load_analysis, read_effects};
 use order::PartialOrder;
+pub(crate) use parameter::grouping_text;
 pub use parameter::{Measure, Parameter};
-pub use stratify::analyze;
+pub use stratify::{analyze, analyze_study};
 pub use summary::{RunSummary, from_rows, read_summary};
 pub use table::{render_csv, render_latex, render_markdown};
 pub use value::Value;
@@ -163,6 +165,8 @@ pub struct Comparison {
 #[derive(Debug, Clone, PartialEq)]
 pub struct EffectTable {
     pub parameter: Parameter,
+    /// What its comparisons were grouped by.
+    pub grouped_by: Vec<Parameter>,
     pub measure: Measure,
     /// Values in table order: numeric ones ascending, names alphabetically.
     pub values: Vec<String>,
@@ -214,6 +218,11 @@ impl EffectTable {
                 "{n} of {total} comparisons have insufficient data and are left out"
             )),
         }
+    }
+
+    /// Its grouping for the tables, e.g. `robot, sigma`.
+    pub(crate) fn grouping(&self) -> String {
+        parameter::grouping_text(&self.grouped_by)
     }
 
     /// The order line beneath a table, in Unicode: the order and any note.
@@ -335,6 +344,7 @@ mod tests {
             .map(|s| run("r", 9, s, "all-hard", 1.0, 0.5))
             .chain([run("r", 5, "0.8", "some-soft", 1.0, 0.5)])
             .collect();
+        let runs = study::Study::of_sweep(&runs);
         assert_eq!(
             table_values(&runs, Parameter::Sigma),
             ["0.05", "0.10", "0.2", "0.4", "0.8"]

@@ -1,22 +1,61 @@
-//! What the statistics compare: the swept parameters (SPEC §6), how each comparison is
-//! stratified (the grouping table in [`crate::stats`]), and the measures (SPEC §5, §7).
-//! Vocabulary only; nothing is computed here.
+//! What the statistics compare: the parameters (factors) whose values are compared, how
+//! each comparison is stratified, and the measures (SPEC §5, §7). The paper's five
+//! parameters and its measures are variants with their titles and groupings; a study of
+//! another tool names its own ([`Parameter::Named`], [`Measure::Objective`]). Vocabulary
+//! only; nothing is computed here.
+
+use std::collections::BTreeSet;
+use std::sync::Mutex;
 
 use super::{RunSummary, Value};
 use crate::identity::RunSpec;
 
-/// A parameter of the sweep whose values are compared (SPEC §6, §7). Deserialized by its
-/// [`Parameter::name`], as `reference/paper.toml` names it.
-#[derive(
-    Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, serde::Serialize, serde::Deserialize,
-)]
-#[serde(rename_all = "lowercase")]
+/// A parameter whose values are compared (SPEC §6, §7), or a column runs are grouped by.
+/// Serialised and deserialised by its [`Parameter::name`], as `effects.csv` and
+/// `reference/paper.toml` name it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub enum Parameter {
     Resolution,
     Sigma,
     Selection,
     Bounds,
     Mutation,
+    /// The robot: what the paper's comparisons are grouped by first, never compared.
+    Robot,
+    /// Any other column of a table of runs, by its name.
+    Named(&'static str),
+}
+
+/// `name` as a `&'static str`, stored once per distinct name for the process (the names
+/// of a table's columns: a handful, so keeping them costs nothing and keeps the
+/// vocabulary `Copy`).
+fn intern(name: &str) -> &'static str {
+    static NAMES: Mutex<BTreeSet<&'static str>> = Mutex::new(BTreeSet::new());
+    let mut names = NAMES
+        .lock()
+        .unwrap_or_else(std::sync::PoisonError::into_inner);
+    if let Some(known) = names.get(name) {
+        return known;
+    }
+    let stored: &'static str = Box::leak(name.to_string().into_boxed_str());
+    names.insert(stored);
+    stored
+}
+
+impl serde::Serialize for Parameter {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        s.serialize_str(self.name())
+    }
+}
+
+impl<'de> serde::Deserialize<'de> for Parameter {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        let name = String::deserialize(d)?;
+        if name.trim().is_empty() {
+            return Err(serde::de::Error::custom("an empty parameter name"));
+        }
+        Ok(Parameter::named(&name))
+    }
 }
 
 impl Parameter {
@@ -29,6 +68,15 @@ impl Parameter {
         Parameter::Mutation,
     ];
 
+    /// The parameter called `name`: one of the paper's, or a named one.
+    pub fn named(name: &str) -> Parameter {
+        Parameter::ALL
+            .into_iter()
+            .chain([Parameter::Robot])
+            .find(|p| p.name() == name)
+            .unwrap_or_else(|| Parameter::Named(intern(name)))
+    }
+
     /// The name in effects.csv (and the column of summary.csv it comes from).
     pub fn name(self) -> &'static str {
         match self {
@@ -37,6 +85,8 @@ impl Parameter {
             Parameter::Selection => "selection",
             Parameter::Bounds => "bounds",
             Parameter::Mutation => "mutation",
+            Parameter::Robot => "robot",
+            Parameter::Named(name) => name,
         }
     }
 
@@ -48,28 +98,25 @@ impl Parameter {
             Parameter::Selection => "Mutation types: selection",
             Parameter::Bounds => "Mutation types: bounds",
             Parameter::Mutation => "Mutation operators",
+            Parameter::Robot => "Robots",
+            Parameter::Named(name) => name,
         }
     }
 
-    /// What the runs are grouped by besides the robot (see the module documentation).
-    pub(crate) fn grouped_by(self) -> &'static [Parameter] {
+    /// What the paper's comparisons of this parameter are grouped by (see the module
+    /// documentation of [`crate::stats`]): the robot, then the other parameters whose
+    /// values must be equal.
+    pub(crate) fn paper_grouping(self) -> &'static [Parameter] {
         match self {
-            Parameter::Resolution => &[Parameter::Sigma],
-            Parameter::Sigma => &[Parameter::Resolution],
+            Parameter::Resolution => &[Parameter::Robot, Parameter::Sigma],
+            Parameter::Sigma => &[Parameter::Robot, Parameter::Resolution],
             // As the paper's Table III groups mutation types (footnote mr): the other half
             // of the operator is pooled.
             Parameter::Selection | Parameter::Bounds | Parameter::Mutation => {
-                &[Parameter::Sigma, Parameter::Resolution]
+                &[Parameter::Robot, Parameter::Sigma, Parameter::Resolution]
             }
+            Parameter::Robot | Parameter::Named(_) => &[Parameter::Robot],
         }
-    }
-
-    /// The group description for the tables, e.g. `robot, sigma`.
-    pub(crate) fn grouping(self) -> String {
-        std::iter::once("robot")
-            .chain(self.grouped_by().iter().map(|p| p.name()))
-            .collect::<Vec<_>>()
-            .join(", ")
     }
 
     /// This parameter's value in `run`, spelled as in summary.csv.
@@ -80,6 +127,8 @@ impl Parameter {
             Parameter::Selection => Value::new(run.selection()),
             Parameter::Bounds => Value::new(run.bounds()),
             Parameter::Mutation => Value::new(run.mutation.name()),
+            Parameter::Robot => Value::new(run.robot.as_str()),
+            Parameter::Named(name) => unreachable!("a sweep's runs have no column {name:?}"),
         }
     }
 
@@ -91,17 +140,30 @@ impl Parameter {
             Parameter::Mutation => spec.mutation.name().to_string(),
             Parameter::Selection => spec.mutation.selection().name().to_string(),
             Parameter::Bounds => spec.mutation.bounds().name().to_string(),
+            Parameter::Robot => spec.robot.clone(),
+            Parameter::Named(name) => unreachable!("a run's identity has no {name:?}"),
         })
     }
 }
 
-/// What a comparison measures. Deserialized by its [`Measure::name`].
-#[derive(
-    Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, serde::Serialize, serde::Deserialize,
-)]
-#[serde(rename_all = "lowercase")]
+/// The description of a grouping for the tables, e.g. `robot, sigma` (`none` for a
+/// comparison that pools every run).
+pub(crate) fn grouping_text(grouped_by: &[Parameter]) -> String {
+    if grouped_by.is_empty() {
+        return "none".into();
+    }
+    grouped_by
+        .iter()
+        .map(|p| p.name())
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
+/// What a comparison measures: the Pareto delta over the objectives, or Cliff's delta on
+/// one of them. Serialised and deserialised by its [`Measure::name`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub enum Measure {
-    /// Pareto delta d_ab over (precision, coverage), the paper's Table III.
+    /// Pareto delta d_ab over the objectives (the paper's Table III: precision, coverage).
     Pareto,
     /// Cliff's delta δ_ab on one final measure (SPEC §5).
     Precision,
@@ -110,12 +172,28 @@ pub enum Measure {
     /// Mouret & Clune (2015): the mean over the run's filled cells of its elite's fitness
     /// divided by the best fitness any run of the robot and resolution found in that cell
     /// (not the paper's precision; [`super::normalised`]).
-    #[serde(rename = "normalised_precision")]
     NormalisedPrecision,
     /// Mouret & Clune (2015): the same ratios summed and divided by the number of cells any
     /// run of the robot and resolution filled (not the paper's reliability).
-    #[serde(rename = "global_reliability")]
     GlobalReliability,
+    /// Cliff's delta on another objective of a table of runs, by its column name.
+    Objective(&'static str),
+}
+
+impl serde::Serialize for Measure {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        s.serialize_str(self.name())
+    }
+}
+
+impl<'de> serde::Deserialize<'de> for Measure {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        let name = String::deserialize(d)?;
+        if name.trim().is_empty() {
+            return Err(serde::de::Error::custom("an empty measure name"));
+        }
+        Ok(Measure::named(&name))
+    }
 }
 
 impl Measure {
@@ -130,7 +208,7 @@ impl Measure {
     /// Mouret & Clune's normalised measures, analysed when every run has them.
     pub const NORMALISED: [Measure; 2] = [Measure::NormalisedPrecision, Measure::GlobalReliability];
 
-    /// Every measure a table may have, in the order of the tables.
+    /// Every measure of a gaitmap sweep's tables, in the order of the tables.
     pub(crate) const EVERY: [Measure; 6] = [
         Measure::Pareto,
         Measure::Precision,
@@ -140,6 +218,14 @@ impl Measure {
         Measure::GlobalReliability,
     ];
 
+    /// The measure called `name`: one of gaitmap's, or an objective of a table.
+    pub fn named(name: &str) -> Measure {
+        Measure::EVERY
+            .into_iter()
+            .find(|m| m.name() == name)
+            .unwrap_or_else(|| Measure::Objective(intern(name)))
+    }
+
     pub fn name(self) -> &'static str {
         match self {
             Measure::Pareto => "pareto",
@@ -148,9 +234,11 @@ impl Measure {
             Measure::Reliability => "reliability",
             Measure::NormalisedPrecision => "normalised_precision",
             Measure::GlobalReliability => "global_reliability",
+            Measure::Objective(name) => name,
         }
     }
 
+    /// This measure of a sweep's run (not the Pareto delta, which is over a vector).
     pub(super) fn scalar(self, run: &RunSummary) -> f64 {
         match self {
             Measure::Pareto => unreachable!("the Pareto delta is over a vector"),
@@ -167,6 +255,7 @@ impl Measure {
                     n.reliability
                 }
             }
+            Measure::Objective(name) => unreachable!("a sweep's runs have no objective {name:?}"),
         }
     }
 }

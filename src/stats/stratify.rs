@@ -9,57 +9,58 @@ use rayon::prelude::*;
 
 use super::bootstrap::{GroupArms, mix, percentile_interval, stratified_bootstrap};
 use super::order::{PartialOrder, Significance};
+use super::study::{Factor, Study, StudyRun};
 use super::{
     Analysis, AnalyzeOptions, Comparison, EffectTable, Measure, Parameter, RunSummary, StatsError,
     Value, cliff,
 };
 
-/// All comparisons of SPEC §7 on `runs`: every pair of values of every parameter (with at
-/// least two values), every measure, stratified and bootstrapped.
+/// All comparisons of SPEC §7 on a sweep's `runs`: the paper's study of them
+/// ([`Study::of_sweep`]).
 pub fn analyze(runs: &[RunSummary], options: &AnalyzeOptions) -> Result<Analysis, StatsError> {
+    analyze_study(&Study::of_sweep(runs), options)
+}
+
+/// All comparisons of `study`: every pair of values of every factor (with at least two
+/// values), on every measure, stratified and bootstrapped.
+pub fn analyze_study(study: &Study, options: &AnalyzeOptions) -> Result<Analysis, StatsError> {
     check_options(options)?;
-    let layouts = layouts(runs)?;
+    let layouts = layouts(study)?;
     // Every pair, row a = the later value, column b = the earlier one.
     let pairs: Vec<Pair> = layouts
         .iter()
-        .flat_map(|(parameter, values, cells)| {
-            (0..values.len()).flat_map(move |i| {
-                (i + 1..values.len()).map(move |j| (*parameter, j, i, values, cells))
-            })
+        .enumerate()
+        .flat_map(|(f, (values, cells))| {
+            (0..values.len())
+                .flat_map(move |i| (i + 1..values.len()).map(move |j| (f, j, i, values, cells)))
         })
         .collect();
-
-    // Mouret & Clune's measures join the paper's when every run has them.
-    let measures: Vec<Measure> = if !runs.is_empty() && runs.iter().all(|r| r.normalised.is_some())
-    {
-        Measure::EVERY.to_vec()
-    } else {
-        Measure::ALL.to_vec()
-    };
+    let measures = study.measures();
     let results: Vec<Option<Vec<Comparison>>> = pairs
         .par_iter()
-        .map(|&(parameter, a, b, values, cells)| {
+        .map(|&(f, a, b, values, cells)| {
             compare(
-                runs,
-                parameter,
+                study,
+                &study.factors[f],
                 (&values[a], a),
                 (&values[b], b),
                 cells,
-                &measures,
                 options,
             )
         })
         .collect();
 
-    let tables = effect_tables(&measures, &layouts, &pairs, &results);
-    let single_values = layouts
+    let tables = effect_tables(study, &measures, &layouts, &pairs, &results);
+    let single_values = study
+        .factors
         .iter()
-        .filter(|(_, values, _)| values.len() == 1)
-        .map(|(parameter, values, _)| format!("{} {}", parameter.name(), values[0]))
+        .zip(&layouts)
+        .filter(|(_, (values, _))| values.len() == 1)
+        .map(|(factor, (values, _))| format!("{} {}", factor.parameter.name(), values[0]))
         .collect();
     Ok(Analysis {
         options: options.clone(),
-        runs: runs.len(),
+        runs: study.runs.len(),
         tables,
         single_values,
     })
@@ -87,32 +88,30 @@ fn check_options(options: &AnalyzeOptions) -> Result<(), StatsError> {
     Ok(())
 }
 
-/// A parameter, its values in table order, and its group × value cells.
-type Layout = (Parameter, Vec<String>, Cells);
+/// A factor's values in table order, and its group × value cells (one per factor, in
+/// the study's order).
+type Layout = (Vec<String>, Cells);
 
-/// Every parameter's layout, refused when a parameter has more values than a table
-/// compares or the comparisons would pair more runs than one analysis makes.
-fn layouts(runs: &[RunSummary]) -> Result<Vec<Layout>, StatsError> {
-    // Per parameter: its values in table order and its group × value cells.
-    let layouts: Vec<Layout> = Parameter::ALL
-        .into_iter()
-        .map(|parameter| {
-            let values = table_values(runs, parameter);
+/// Every factor's layout, refused when a factor has more values than a table compares or
+/// the comparisons would pair more runs than one analysis makes.
+fn layouts(study: &Study) -> Result<Vec<Layout>, StatsError> {
+    let layouts: Vec<Layout> = study
+        .factors
+        .iter()
+        .map(|factor| {
+            let values = table_values(study, factor.parameter);
             if values.len() > MAX_VALUES {
                 return Err(StatsError::TooLarge(format!(
                     "{} values of {} in the runs, more than the {MAX_VALUES} a table compares",
                     values.len(),
-                    parameter.name()
+                    factor.parameter.name()
                 )));
             }
-            let cells = cells(runs, parameter, &values);
-            Ok((parameter, values, cells))
+            let cells = cells(study, factor, &values);
+            Ok((values, cells))
         })
         .collect::<Result<_, _>>()?;
-    let pairings: u128 = layouts
-        .iter()
-        .map(|(_, _, cells)| run_pairings(cells))
-        .sum();
+    let pairings: u128 = layouts.iter().map(|(_, cells)| run_pairings(cells)).sum();
     if pairings > MAX_RUN_PAIRINGS {
         return Err(StatsError::TooLarge(format!(
             "the comparisons would pair {pairings} runs' measures, more than the {MAX_RUN_PAIRINGS} \
@@ -123,30 +122,31 @@ fn layouts(runs: &[RunSummary]) -> Result<Vec<Layout>, StatsError> {
     Ok(layouts)
 }
 
-/// One comparison to make: the parameter, the indices of values a and b, and the
-/// parameter's values and cells.
-type Pair<'a> = (Parameter, usize, usize, &'a Vec<String>, &'a Cells);
+/// One comparison to make: the factor's index, the indices of values a and b, and the
+/// factor's values and cells.
+type Pair<'a> = (usize, usize, usize, &'a Vec<String>, &'a Cells);
 
 /// The tables, measure by measure and parameter by parameter, from the comparisons'
 /// `results` (in the order of `pairs`), each with the partial order they imply.
 fn effect_tables(
+    study: &Study,
     measures: &[Measure],
     layouts: &[Layout],
     pairs: &[Pair],
     results: &[Option<Vec<Comparison>>],
 ) -> Vec<EffectTable> {
     let mut tables = Vec::new();
-    for &measure in measures {
-        for (parameter, values, _) in layouts {
+    for (k, &measure) in measures.iter().enumerate() {
+        for (f, (factor, (values, _))) in study.factors.iter().zip(layouts).enumerate() {
             if values.len() < 2 {
                 continue;
             }
             let comparisons: Vec<Comparison> = pairs
                 .iter()
                 .zip(results)
-                .filter(|((p, ..), _)| p == parameter)
+                .filter(|((pf, ..), _)| *pf == f)
                 .filter_map(|(_, r)| r.as_ref())
-                .map(|r| r[measures.iter().position(|&m| m == measure).unwrap()].clone())
+                .map(|r| r[k].clone())
                 .collect();
             let mut significance = Significance::new(values.len());
             let index = |v: &str| values.iter().position(|x| x == v).expect("a table value");
@@ -159,7 +159,8 @@ fn effect_tables(
                 }
             }
             tables.push(EffectTable {
-                parameter: *parameter,
+                parameter: factor.parameter,
+                grouped_by: factor.grouped_by.clone(),
                 measure,
                 values: values.clone(),
                 comparisons,
@@ -193,19 +194,20 @@ fn run_pairings(cells: &Cells) -> u128 {
         .sum()
 }
 
-/// Runs of each (group, value index) cell: group key = robot and the `grouped_by` values.
+/// Runs of each (group, value index) cell: group key = the values of the factor's
+/// grouping columns.
 type Cells = BTreeMap<Vec<Value>, BTreeMap<usize, Vec<usize>>>;
 
-pub(super) fn cells(runs: &[RunSummary], parameter: Parameter, values: &[String]) -> Cells {
+pub(super) fn cells(study: &Study, factor: &Factor, values: &[String]) -> Cells {
+    let column = study.column(factor.parameter);
+    let grouping: Vec<usize> = factor.grouped_by.iter().map(|&g| study.column(g)).collect();
     let mut cells = Cells::new();
-    for (i, run) in runs.iter().enumerate() {
-        let key = std::iter::once(Value::new(run.robot.as_str()))
-            .chain(parameter.grouped_by().iter().map(|g| g.value(run)))
-            .collect();
-        let value = parameter.value(run);
+    for (i, run) in study.runs.iter().enumerate() {
+        let key = grouping.iter().map(|&g| run.values[g].clone()).collect();
+        let value = &run.values[column];
         let value = values
             .iter()
-            .position(|v| value == *v)
+            .position(|v| value == v)
             .expect("values come from the runs");
         cells
             .entry(key)
@@ -218,23 +220,25 @@ pub(super) fn cells(runs: &[RunSummary], parameter: Parameter, values: &[String]
 }
 
 /// Distinct values of `parameter` in table order ([`Value`]'s order), spelled.
-pub(super) fn table_values(runs: &[RunSummary], parameter: Parameter) -> Vec<String> {
-    super::in_order(runs.iter().map(|run| parameter.value(run)))
+pub(super) fn table_values(study: &Study, parameter: Parameter) -> Vec<String> {
+    let column = study.column(parameter);
+    super::in_order(study.runs.iter().map(|run| run.values[column].clone()))
         .into_iter()
         .map(|v| v.text().to_string())
         .collect()
 }
 
-/// Value `a` against value `b` on each of `measures`; `None` when no group holds both.
+/// Value `a` against value `b` of `factor` on each of the study's measures; `None` when
+/// no group holds both.
 pub(super) fn compare(
-    runs: &[RunSummary],
-    parameter: Parameter,
+    study: &Study,
+    factor: &Factor,
     (a, ia): (&str, usize),
     (b, ib): (&str, usize),
     cells: &Cells,
-    measures: &[Measure],
     options: &AnalyzeOptions,
 ) -> Option<Vec<Comparison>> {
+    let measures = study.measures();
     let mut groups = Vec::new();
     let mut point = vec![Vec::new(); measures.len()];
     let (mut n_a, mut n_b) = (0, 0);
@@ -243,29 +247,26 @@ pub(super) fn compare(
         let (Some(runs_a), Some(runs_b)) = (arms.get(&ia), arms.get(&ib)) else {
             continue;
         };
-        let (ra, rb): (Vec<&RunSummary>, Vec<&RunSummary>) = (
-            runs_a.iter().map(|&i| &runs[i]).collect(),
-            runs_b.iter().map(|&i| &runs[i]).collect(),
+        let (ra, rb): (Vec<&StudyRun>, Vec<&StudyRun>) = (
+            runs_a.iter().map(|&i| &study.runs[i]).collect(),
+            runs_b.iter().map(|&i| &study.runs[i]).collect(),
         );
         let mut group = GroupArms::new(ra.len(), rb.len());
-        for (k, &measure) in measures.iter().enumerate() {
-            let delta = if measure == Measure::Pareto {
-                let objectives = |rs: &[&RunSummary]| {
-                    rs.iter()
-                        .map(|r| [r.precision, r.coverage])
-                        .collect::<Vec<_>>()
-                };
-                let (va, vb) = (objectives(&ra), objectives(&rb));
-                group.add_pareto_delta(&va, &vb);
-                cliff::pareto_delta(&va, &vb)
-            } else {
-                let values =
-                    |rs: &[&RunSummary]| rs.iter().map(|r| measure.scalar(r)).collect::<Vec<_>>();
-                let (va, vb) = (values(&ra), values(&rb));
-                group.add_cliffs_delta(&va, &vb);
-                cliff::cliffs_delta(&va, &vb)
-            };
-            point[k].push(delta);
+        // Every objective oriented so that larger is better.
+        let score = |r: &StudyRun, k: usize| study.objectives[k].direction.oriented(r.scores[k]);
+        let vectors = |rs: &[&StudyRun]| -> Vec<Vec<f64>> {
+            rs.iter()
+                .map(|r| study.pareto.iter().map(|&k| score(r, k)).collect())
+                .collect()
+        };
+        let (va, vb) = (vectors(&ra), vectors(&rb));
+        group.add_pareto_delta(&va, &vb);
+        point[0].push(cliff::pareto_delta(&va, &vb));
+        for k in 0..study.objectives.len() {
+            let scores = |rs: &[&StudyRun]| rs.iter().map(|r| score(r, k)).collect::<Vec<_>>();
+            let (sa, sb) = (scores(&ra), scores(&rb));
+            group.add_cliffs_delta(&sa, &sb);
+            point[k + 1].push(cliff::cliffs_delta(&sa, &sb));
         }
         n_a += ra.len();
         n_b += rb.len();
@@ -275,7 +276,7 @@ pub(super) fn compare(
     if groups.is_empty() {
         return None;
     }
-    let seed = mix(options.seed, comparison_id(parameter, a, b));
+    let seed = mix(options.seed, comparison_id(factor.parameter, a, b));
     let distributions = stratified_bootstrap(&groups, options.resamples, seed);
     Some(
         (0..measures.len())
@@ -284,7 +285,7 @@ pub(super) fn compare(
                 let delta = cliff::stratified_mean(&point[k]);
                 let insufficient_data = insufficient_data(fewest, delta, &interval, options);
                 Comparison {
-                    parameter,
+                    parameter: factor.parameter,
                     a: a.to_string(),
                     b: b.to_string(),
                     measure: measures[k],

@@ -8,6 +8,7 @@ use std::fmt::Write;
 
 use super::bootstrap::Interval;
 use super::order::Notation;
+use super::parameter::grouping_text;
 use super::{Analysis, AnalyzeOptions, Comparison, EffectTable, Measure, Parameter};
 use crate::logs::format;
 
@@ -58,7 +59,7 @@ impl crate::logs::Columns for EffectRow {
 }
 
 impl EffectRow {
-    pub fn new(c: &Comparison, options: &AnalyzeOptions) -> EffectRow {
+    pub fn new(c: &Comparison, grouped_by: &[Parameter], options: &AnalyzeOptions) -> EffectRow {
         let i = &c.interval;
         EffectRow {
             parameter: c.parameter,
@@ -74,12 +75,23 @@ impl EffectRow {
             groups: c.groups,
             n_a: c.n_a,
             n_b: c.n_b,
-            grouped_by: c.parameter.grouping().replace(", ", "+"),
+            grouped_by: grouping_text(grouped_by).replace(", ", "+"),
             confidence: options.confidence,
             resamples: options.resamples,
             fewest_runs_per_arm: c.fewest_runs_per_arm,
             min_runs_per_arm: options.min_runs_per_arm,
             insufficient_data: c.insufficient_data.clone(),
+        }
+    }
+
+    /// What the comparison was grouped by (`none`: nothing).
+    pub fn grouping(&self) -> Vec<Parameter> {
+        match self.grouped_by.trim() {
+            "" | "none" => Vec::new(),
+            text => text
+                .split('+')
+                .map(|g| Parameter::named(g.trim()))
+                .collect(),
         }
     }
 
@@ -112,9 +124,11 @@ impl EffectRow {
 pub fn render_csv(analysis: &Analysis) -> String {
     let mut w = csv::Writer::from_writer(Vec::new());
     let memory = "writing CSV to memory cannot fail";
-    for c in analysis.comparisons() {
-        w.serialize(EffectRow::new(c, &analysis.options))
-            .expect(memory);
+    for t in &analysis.tables {
+        for c in &t.comparisons {
+            w.serialize(EffectRow::new(c, &t.grouped_by, &analysis.options))
+                .expect(memory);
+        }
     }
     String::from_utf8(w.into_inner().expect(memory)).expect("CSV of UTF-8 strings is UTF-8")
 }
@@ -176,7 +190,7 @@ fn markdown_table(md: &mut String, t: &EffectTable) {
         md,
         "\n### {} — grouped by {}\n",
         t.parameter.title(),
-        t.parameter.grouping()
+        t.grouping()
     );
     let columns = &t.values[..t.values.len() - 1];
     let _ = writeln!(md, "| a \\ b | {} |", columns.join(" | "));
@@ -318,7 +332,7 @@ fn latex_table(tex: &mut String, t: &EffectTable, last: bool) {
         tex,
         "{} --- grouped by {} \\\\",
         latex_text(t.parameter.title()),
-        latex_text(&t.parameter.grouping()).replace("sigma", "$\\sigma$")
+        latex_text(&t.grouping()).replace("sigma", "$\\sigma$")
     );
     let _ = writeln!(tex, "\\begin{{tabular}}{{{}}}", "c".repeat(t.values.len()));
     let _ = writeln!(tex, "\\hline");
@@ -396,7 +410,7 @@ mod tests {
         let c = &a.tables[0].comparisons[0];
         // insufficient_data None is written as an empty field, read back as None whether
         // the column is there or not.
-        let row = EffectRow::new(c, &a.options);
+        let row = EffectRow::new(c, &a.tables[0].grouped_by, &a.options);
         assert_eq!(
             crate::logs::optional_by_serde(&row),
             <EffectRow as crate::logs::Columns>::OPTIONAL
@@ -434,6 +448,7 @@ mod tests {
             runs: 2880,
             tables: vec![EffectTable {
                 parameter: Parameter::Resolution,
+                grouped_by: Parameter::Resolution.paper_grouping().to_vec(),
                 measure: Measure::Pareto,
                 values: vec!["5".into(), "7".into(), "9".into()],
                 comparisons: vec![

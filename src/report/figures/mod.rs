@@ -104,6 +104,7 @@ pub(crate) fn parameter_label(p: Parameter) -> &'static str {
         Parameter::Mutation => "mutation operator",
         Parameter::Selection => "mutation selection",
         Parameter::Bounds => "mutation bounds",
+        p => p.title(),
     }
 }
 
@@ -494,11 +495,7 @@ fn effect_intervals(analysis: &Analysis, measure: Measure) -> Option<EffectInter
         .iter()
         .filter(|t| t.measure == measure && t.values.len() > 1)
         .map(|t| IntervalSection {
-            title: format!(
-                "{} (grouped by {})",
-                t.parameter.title(),
-                t.parameter.grouping()
-            ),
+            title: format!("{} (grouped by {})", t.parameter.title(), t.grouping()),
             rows: t.values[..t.values.len() - 1]
                 .iter()
                 .filter_map(|b| {
@@ -608,7 +605,10 @@ fn budget_effects(rows: &[BudgetEffectRow]) -> Vec<(Parameter, BudgetEffects)> {
                 parameter,
                 BudgetEffects {
                     parameter: parameter.title().to_string(),
-                    grouping: format!("grouped by {}", parameter.grouping()),
+                    grouping: format!(
+                        "grouped by {}",
+                        crate::stats::grouping_text(parameter.paper_grouping())
+                    ),
                     marks: marks.clone(),
                     confidence,
                     lines,
