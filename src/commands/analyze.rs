@@ -1,22 +1,52 @@
-//! `gaitmap analyze DIR`: effect-size tables from a sweep's `summary.csv` (SPEC §7). A thin
-//! wrapper over [`gaitmap::stats::analyze_dir`](crate::stats::analyze_dir).
+//! `gaitmap analyze DIR`: effect-size tables from a sweep's `summary.csv` (SPEC §7), or
+//! `gaitmap analyze --table FILE.csv`: the same tables from any tool's table of runs. A
+//! thin wrapper over [`gaitmap::stats`](crate::stats).
 
 use std::path::PathBuf;
 
+use crate::stats::runs_table::{StudyFile, StudySpec};
 use crate::stats::{self, AnalyzeOptions};
 
 /// Reads DIR/summary.csv, writes DIR/effects.csv, DIR/effects.md and DIR/effects.tex, and
-/// prints the Markdown tables.
+/// prints the Markdown tables. With --table: a table of runs of any tool instead.
 #[derive(Debug, clap::Args)]
 #[command(after_help = "Examples:\n  \
     gaitmap analyze runs/paper\n  \
+    gaitmap analyze --table runs.csv --objectives qd:max,cost:min \\\n      \
+    --factor lr:task --factor algo:task+lr --out effects/   # any tool's runs\n  \
+    gaitmap analyze --study study.toml --out effects/        # the same from a file\n  \
     gaitmap analyze runs/paper --resamples 999 --seed 7      # quick look\n  \
     gaitmap analyze runs/paper --confidence 0.95\n  \
     gaitmap analyze runs/paper --at 350,1250,5000,final     # the tables after each budget\n  \
     gaitmap analyze runs/paper --normalised                 # + Mouret & Clune's measures")]
 pub struct Args {
     /// Sweep folder holding summary.csv, e.g. runs/paper; the tables are written there too
-    pub dir: PathBuf,
+    #[arg(required_unless_present_any = ["table", "study"], conflicts_with_all = ["table", "study"])]
+    pub dir: Option<PathBuf>,
+
+    /// A table of runs from any tool (CSV, one row per run) to analyse instead of a sweep,
+    /// with --objectives and --factor (or --study)
+    #[arg(long, value_name = "FILE.csv")]
+    pub table: Option<PathBuf>,
+
+    /// A TOML file saying what the table's columns are: `objectives = ["qd:max", ...]`,
+    /// `factors = ["lr:task", ...]` and optionally `table = "runs.csv"` (relative to it)
+    #[arg(long, value_name = "FILE.toml", conflicts_with_all = ["objectives", "factor"])]
+    pub study: Option<PathBuf>,
+
+    /// The table's objectives with their directions, at least two (the Pareto delta is over
+    /// all of them; Cliff's delta is computed on each), e.g. --objectives qd:max,cost:min
+    #[arg(long, value_name = "NAME:max|min,...", requires = "table")]
+    pub objectives: Vec<String>,
+
+    /// A factor to compare, NAME or NAME:G1+G2 (compared inside groups of runs with equal
+    /// G1 and G2; alone, every other column pooled); repeat for more, e.g. --factor lr:task
+    #[arg(long, value_name = "NAME[:G1+G2]", requires = "table")]
+    pub factor: Vec<String>,
+
+    /// Where a table's effect sizes are written (default: the table's folder)
+    #[arg(long, value_name = "DIR", conflicts_with = "dir")]
+    pub out: Option<PathBuf>,
 
     /// Bootstrap resamples B per comparison, e.g. --resamples 999 for a quick look
     #[arg(long, default_value_t = AnalyzeOptions::default().resamples)]
@@ -40,13 +70,13 @@ pub struct Args {
     /// evaluation counts (read from every run's progress.csv; `final` = after the last
     /// evaluation), written to DIR/effects-at.csv and DIR/effects-at.md with the verdicts
     /// that change, e.g. --at 350,1250,5000,final
-    #[arg(long, value_name = "LIST", conflicts_with = "normalised")]
+    #[arg(long, value_name = "LIST", conflicts_with_all = ["normalised", "table", "study"])]
     pub at: Option<String>,
 
     /// Also compare Mouret & Clune's (2015) normalised measures, normalised_precision and
     /// global_reliability: each cell scaled by the best fitness any run of the robot and
     /// resolution found there (read from every run's archive.csv)
-    #[arg(long)]
+    #[arg(long, conflicts_with_all = ["table", "study"])]
     pub normalised: bool,
 }
 
@@ -57,6 +87,9 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         seed: args.seed,
         min_runs_per_arm: args.min_runs,
     };
+    let Some(dir) = &args.dir else {
+        return analyze_table(args, &options);
+    };
     if let Some(list) = &args.at {
         let marks = stats::budget::parse_marks(list)?;
         eprintln!(
@@ -66,27 +99,74 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
                 .map(|m| m.name())
                 .collect::<Vec<_>>()
                 .join(", "),
-            args.dir.display()
+            dir.display()
         );
-        let budget = stats::budget::analyze_dir_at(&args.dir, &marks, &options)?;
+        let budget = stats::budget::analyze_dir_at(dir, &marks, &options)?;
         print!("{}", stats::budget::render_markdown(&budget));
         eprintln!(
             "wrote {}, {}",
-            args.dir.join(stats::budget::EFFECTS_AT_FILE).display(),
-            args.dir.join(stats::budget::EFFECTS_AT_MARKDOWN).display()
+            dir.join(stats::budget::EFFECTS_AT_FILE).display(),
+            dir.join(stats::budget::EFFECTS_AT_MARKDOWN).display()
         );
         return Ok(());
     }
     // StatsError messages already name the file and the problem.
-    let analysis = stats::analyze_dir_with(&args.dir, &options, args.normalised)?;
+    let analysis = stats::analyze_dir_with(dir, &options, args.normalised)?;
     print!("{}", stats::render_markdown(&analysis));
     if analysis.tables.is_empty() {
         eprintln!("note: {}", stats::table::no_tables_reason(&analysis));
     }
     let written: Vec<String> = stats::OUTPUT_FILES
         .iter()
-        .map(|f| args.dir.join(f).display().to_string())
+        .map(|f| dir.join(f).display().to_string())
         .collect();
     eprintln!("wrote {}", written.join(", "));
+    Ok(())
+}
+
+/// `--table` (or `--study`): the study of a table of runs, its tables written to `--out`.
+fn analyze_table(args: &Args, options: &AnalyzeOptions) -> anyhow::Result<()> {
+    let (spec, table) = match &args.study {
+        Some(file) => {
+            let (spec, table) = StudyFile::read(file)?;
+            let table = args.table.clone().or(table).ok_or_else(|| {
+                anyhow::anyhow!(
+                    "{}: no `table = \"FILE.csv\"` in it and no --table",
+                    file.display()
+                )
+            })?;
+            (spec, table)
+        }
+        None => {
+            let table = args
+                .table
+                .clone()
+                .expect("clap requires --table or --study");
+            (StudySpec::parse(&args.objectives, &args.factor)?, table)
+        }
+    };
+    let study = stats::runs_table::read_table(&table, &spec)?;
+    let out = match &args.out {
+        Some(out) => out.clone(),
+        None => table
+            .parent()
+            .map_or_else(|| PathBuf::from("."), PathBuf::from),
+    };
+    let analysis = stats::analyze_study(&study, options)?;
+    let mut written = stats::write_tables(&out, &analysis)?;
+    written.push(crate::report::write_table_report(
+        &out, &table, &study, &analysis,
+    )?);
+    print!("{}", stats::render_markdown(&analysis));
+    eprintln!(
+        "analyze: {} runs of {}; wrote {}",
+        study.runs.len(),
+        table.display(),
+        written
+            .iter()
+            .map(|p| p.display().to_string())
+            .collect::<Vec<_>>()
+            .join(", ")
+    );
     Ok(())
 }

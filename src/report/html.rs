@@ -12,6 +12,7 @@
 //! through [`PreEscaped`] where it is used.
 
 use std::collections::{BTreeMap, BTreeSet};
+use std::path::Path;
 
 use maud::{DOCTYPE, Markup, PreEscaped, html};
 
@@ -20,6 +21,7 @@ use super::data::SweepData;
 use super::figures::{FigureFile, FigureKind, MapGeometry, robots, values_in_order};
 use super::media::{CellVideo, MapVideos, Media};
 use crate::compare::{BOX_MEASURES, BOX_ROBOT, CellComparison, PaperComparison};
+use crate::stats::study::{Direction, Study};
 use crate::stats::{Analysis, EffectTable, Measure, Parameter, Value};
 
 /// What the page is made of.
@@ -143,6 +145,94 @@ pub(crate) fn render_page(page: &Page) -> String {
         }
     }
     .into_string()
+}
+
+/// What the page of a table of runs (`gaitmap analyze --table`) is made of.
+pub(crate) struct TablePage<'a> {
+    pub table: &'a Path,
+    pub study: &'a Study,
+    pub analysis: &'a Analysis,
+    pub figures: &'a [FigureFile],
+}
+
+/// The page of a table of runs: what was compared, the box plots, the effect sizes with
+/// their figures and orders, and the run counts.
+pub(crate) fn render_table_page(page: &TablePage) -> String {
+    let (study, a) = (page.study, page.analysis);
+    let table = page.table.display().to_string();
+    html! {
+        (DOCTYPE)
+        html lang="en" {
+            head {
+                meta charset="utf-8";
+                title { "gaitmap analysis: " (table) }
+                // Safe raw: CSS is this file's constant, no table value is in it.
+                style { (PreEscaped(CSS)) }
+            }
+            body {
+                h1 { "Effect sizes of a table of runs" }
+                p.note {
+                    "Table " code { (table) } (format!(": {} runs. ", study.runs.len()))
+                    "Multi-objective analysis after “Multi-objective Analysis of MAP-Elites \
+                     Performance”: the Pareto delta over the objectives and Cliff's delta on \
+                     each, stratified by the groupings below."
+                }
+                (study_list(study))
+                (figure_section(page.figures, FigureKind::BoxPlots, "boxplots",
+                    "Box plots of the objectives", html! {}))
+                (effects_note(a, html! { "From this analysis." }))
+                @for measure in a.measures() { (measure_tables(a, page.figures, measure)) }
+                (value_counts(study))
+                p.note { (format!("gaitmap {}.", env!("CARGO_PKG_VERSION"))) }
+            }
+        }
+    }
+    .into_string()
+}
+
+/// The objectives with their directions and the factors with their groupings.
+fn study_list(study: &Study) -> Markup {
+    html! {
+        ul {
+            li {
+                "Objectives: "
+                @for (i, o) in study.objectives.iter().enumerate() {
+                    @if i > 0 { ", " }
+                    code { (o.measure.name()) }
+                    @match o.direction {
+                        Direction::Maximise => " (larger is better)",
+                        Direction::Minimise => " (smaller is better)",
+                    }
+                }
+            }
+            @for f in &study.factors {
+                li {
+                    "Factor " code { (f.parameter.name()) } ", grouped by "
+                    (crate::stats::grouping_text(&f.grouped_by))
+                }
+            }
+        }
+    }
+}
+
+/// Runs per value of each factor.
+fn value_counts(study: &Study) -> Markup {
+    html! {
+        h2 #runs { "Runs" }
+        table {
+            tr { th.left { "factor" } th.left { "value" } th { "runs" } }
+            @for f in &study.factors {
+                @let column = study.column(f.parameter);
+                @for v in crate::stats::in_order(study.runs.iter().map(|r| r.values[column].clone())) {
+                    tr {
+                        td.left { (f.parameter.name()) }
+                        td.left { (v.text()) }
+                        td { (study.runs.iter().filter(|r| r.values[column] == v).count()) }
+                    }
+                }
+            }
+        }
+    }
 }
 
 fn nav() -> Markup {
@@ -374,13 +464,25 @@ fn bold_if(significant: bool, delta: String) -> Markup {
 
 fn effects_section(page: &Page) -> Markup {
     let a = page.analysis;
+    let source = html! {
+        @match page.source {
+            AnalysisSource::File(p) => { "From " code { (p.display().to_string()) } "." }
+            AnalysisSource::Computed { reason } => { (reason) }
+        }
+    };
+    html! {
+        (effects_note(a, source))
+        @for measure in a.measures() { (measure_tables(a, page.figures, measure)) }
+    }
+}
+
+/// The heading of the effect sizes and how to read them; `source` says where they come
+/// from.
+fn effects_note(a: &Analysis, source: Markup) -> Markup {
     html! {
         h2 #effects { "Effect sizes" }
         p.note {
-            @match page.source {
-                AnalysisSource::File(p) => { "From " code { (p.display().to_string()) } "." }
-                AnalysisSource::Computed { reason } => { (reason) }
-            }
+            (source)
             (format!(
                 " Row a against column b; a delta > 0 means a tends to be better. Beneath each \
                  delta its {} % stratified percentile bootstrap interval (B = {}); ",
@@ -400,14 +502,12 @@ fn effects_section(page: &Page) -> Markup {
         @if a.tables.is_empty() {
             p.note { (crate::stats::table::no_tables_reason(a)) }
         }
-        @for measure in Measure::EVERY { (measure_tables(page, measure)) }
     }
 }
 
 /// The tables of one measure, one per parameter, and its figure.
-fn measure_tables(page: &Page, measure: Measure) -> Markup {
-    let tables: Vec<&EffectTable> = page
-        .analysis
+fn measure_tables(analysis: &Analysis, figures: &[FigureFile], measure: Measure) -> Markup {
+    let tables: Vec<&EffectTable> = analysis
         .tables
         .iter()
         .filter(|t| t.measure == measure)
@@ -416,7 +516,9 @@ fn measure_tables(page: &Page, measure: Measure) -> Markup {
         return html! {};
     }
     let heading = match measure {
-        Measure::Pareto => html! { "Pareto delta d" sub { "ab" } " over (precision, coverage)" },
+        Measure::Pareto => html! {
+            "Pareto delta d" sub { "ab" } " over (" (analysis.pareto_names().join(", ")) ")"
+        },
         m @ (Measure::NormalisedPrecision | Measure::GlobalReliability) => html! {
             "Cliff's delta δ" sub { "ab" } " on " (m.name())
             " (Mouret & Clune 2015, not the paper's measure)"
@@ -424,8 +526,7 @@ fn measure_tables(page: &Page, measure: Measure) -> Markup {
         m => html! { "Cliff's delta δ" sub { "ab" } " on " (m.name()) },
     };
     let stem = format!("effects-{}", measure.name());
-    let figure_file = page
-        .figures
+    let figure_file = figures
         .iter()
         .find(|f| f.kind == FigureKind::EffectSizes && f.stem == stem);
     html! {
@@ -847,6 +948,8 @@ mod tests {
         let analysis = Analysis {
             options: Default::default(),
             runs: 0,
+            objectives: crate::stats::study::sweep_objectives().0,
+            pareto: crate::stats::study::sweep_objectives().1,
             tables: Vec::new(),
             single_values: vec![HOSTILE.to_string()],
         };

@@ -164,3 +164,34 @@ pub fn write_report_with(
         media,
     })
 }
+
+/// Writes `out/report/index.html` and its figures for a table of runs (`gaitmap analyze
+/// --table`): box plots of the objectives by factor value, the effect sizes with their
+/// figures and orders. No media: a table has no gaits to show. Returns the page's path.
+pub fn write_table_report(
+    out: &Path,
+    table: &Path,
+    study: &crate::stats::study::Study,
+    analysis: &crate::stats::Analysis,
+) -> Result<PathBuf, ReportError> {
+    let dir = out.join(REPORT_DIR);
+    std::fs::create_dir_all(&dir).map_err(|source| ReportError::Write {
+        path: dir.clone(),
+        source,
+    })?;
+    let figures = figures::write_table_figures(study, analysis, &dir)?;
+    let page = html::render_table_page(&html::TablePage {
+        table,
+        study,
+        analysis,
+        figures: &figures,
+    });
+    let index = dir.join(INDEX_FILE);
+    crate::fsutil::write_atomically(&index, page.as_bytes()).map_err(|source| {
+        ReportError::Write {
+            path: index.clone(),
+            source,
+        }
+    })?;
+    Ok(index)
+}

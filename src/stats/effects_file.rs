@@ -141,7 +141,10 @@ pub fn read_effects(path: &Path, runs: usize) -> Result<Analysis, StatsError> {
             }
         })
         .collect();
+    let (objectives, pareto) = super::study::sweep_objectives();
     Ok(Analysis {
+        objectives,
+        pareto,
         options,
         runs,
         tables,

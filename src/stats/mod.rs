@@ -42,6 +42,7 @@ mod effects_file;
 pub mod normalised;
 pub mod order;
 mod parameter;
+pub mod runs_table;
 mod stratify;
 pub mod study;
 pub mod summary;
@@ -104,6 +105,11 @@ pub enum StatsError {
     },
     #[error("invalid option: {0}")]
     BadOption(String),
+    /// What a table's columns are said to be does not hold together.
+    #[error("{0}")]
+    BadStudy(String),
+    #[error("{}: {message}", path.display())]
+    BadTable { path: PathBuf, message: String },
     #[error("{0}")]
     TooLarge(String),
 }
@@ -242,6 +248,10 @@ impl EffectTable {
 pub struct Analysis {
     pub options: AnalyzeOptions,
     pub runs: usize,
+    /// The objectives and which of them the Pareto delta is over (a sweep's: precision
+    /// and coverage, maximised).
+    pub objectives: Vec<study::Objective>,
+    pub pareto: Vec<usize>,
     pub tables: Vec<EffectTable>,
     /// Parameters with a single value among the runs, as `name value` (they have no
     /// table); empty when read back from `effects.csv`.
@@ -251,6 +261,25 @@ pub struct Analysis {
 impl Analysis {
     pub fn comparisons(&self) -> impl Iterator<Item = &Comparison> {
         self.tables.iter().flat_map(|t| &t.comparisons)
+    }
+
+    /// The measures of the tables, in table order.
+    pub fn measures(&self) -> Vec<Measure> {
+        let mut measures: Vec<Measure> = Vec::new();
+        for t in &self.tables {
+            if !measures.contains(&t.measure) {
+                measures.push(t.measure);
+            }
+        }
+        measures
+    }
+
+    /// The objectives of the Pareto delta, by name.
+    pub(crate) fn pareto_names(&self) -> Vec<&'static str> {
+        self.pareto
+            .iter()
+            .map(|&k| self.objectives[k].measure.name())
+            .collect()
     }
 
     pub fn table(&self, parameter: Parameter, measure: Measure) -> Option<&EffectTable> {
@@ -290,12 +319,30 @@ pub(crate) fn analyze_dir_with(
         normalised::attach(dir, &rows, &mut runs)?;
     }
     let analysis = analyze(&runs, options)?;
-    let csv = render_csv(&analysis);
-    let outputs = [csv, render_markdown(&analysis), render_latex(&analysis)];
-    for (name, text) in OUTPUT_FILES.iter().zip(&outputs) {
-        write_atomically(&dir.join(name), text.as_bytes())?;
-    }
+    write_tables(dir, &analysis)?;
     Ok(analysis)
+}
+
+/// Writes `analysis` as `dir/effects.csv`, `dir/effects.md` and `dir/effects.tex`, each
+/// atomically (temporary file, then rename; `dir` is made if missing), and returns their
+/// paths.
+pub fn write_tables(dir: &Path, analysis: &Analysis) -> Result<Vec<PathBuf>, StatsError> {
+    std::fs::create_dir_all(dir).map_err(|source| StatsError::Write {
+        path: dir.to_path_buf(),
+        source,
+    })?;
+    let outputs = [
+        render_csv(analysis),
+        render_markdown(analysis),
+        render_latex(analysis),
+    ];
+    let mut written = Vec::new();
+    for (name, text) in OUTPUT_FILES.iter().zip(&outputs) {
+        let path = dir.join(name);
+        write_atomically(&path, text.as_bytes())?;
+        written.push(path);
+    }
+    Ok(written)
 }
 
 fn write_atomically(path: &Path, bytes: &[u8]) -> Result<(), StatsError> {

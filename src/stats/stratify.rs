@@ -61,6 +61,8 @@ pub fn analyze_study(study: &Study, options: &AnalyzeOptions) -> Result<Analysis
     Ok(Analysis {
         options: options.clone(),
         runs: study.runs.len(),
+        objectives: study.objectives.clone(),
+        pareto: study.pareto.clone(),
         tables,
         single_values,
     })

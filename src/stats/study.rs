@@ -61,6 +61,20 @@ pub struct Study {
     pub runs: Vec<StudyRun>,
 }
 
+/// A sweep's objectives (precision, coverage, reliability, all maximised) and its
+/// Pareto objectives (precision and coverage), as an analysis read back from a sweep's
+/// `effects.csv` has them.
+pub(crate) fn sweep_objectives() -> (Vec<Objective>, Vec<usize>) {
+    let objectives = Measure::ALL[1..]
+        .iter()
+        .map(|&measure| Objective {
+            measure,
+            direction: Direction::Maximise,
+        })
+        .collect();
+    (objectives, vec![0, 1])
+}
+
 impl Study {
     /// A gaitmap sweep's runs with the paper's factors, groupings and objectives:
     /// resolution, σ and the operator's halves and whole, grouped as in the paper; the

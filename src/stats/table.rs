@@ -139,9 +139,35 @@ fn signed(x: f64) -> String {
     if s == "-0.000" { "+0.000".into() } else { s }
 }
 
-fn measure_heading(measure: Measure) -> String {
+fn measure_heading(measure: Measure, analysis: &Analysis) -> String {
+    let minimised = |m: Measure| {
+        analysis
+            .objectives
+            .iter()
+            .any(|o| o.measure == m && o.direction == super::study::Direction::Minimise)
+    };
+    let spelled = |m: Measure| {
+        if minimised(m) {
+            format!("{} (minimised)", m.name())
+        } else {
+            m.name().to_string()
+        }
+    };
     match measure {
-        Measure::Pareto => "Pareto delta d_ab over (precision, coverage)".into(),
+        Measure::Pareto => format!(
+            "Pareto delta d_ab over ({})",
+            analysis
+                .pareto
+                .iter()
+                .map(|&k| spelled(analysis.objectives[k].measure))
+                .collect::<Vec<_>>()
+                .join(", ")
+        ),
+        m if minimised(m) => format!(
+            "Cliff's delta δ_ab on {} (minimised: a lower {} counts as better)",
+            m.name(),
+            m.name()
+        ),
         m @ (Measure::NormalisedPrecision | Measure::GlobalReliability) => format!(
             "Cliff's delta δ_ab on {} (Mouret & Clune 2015, not the paper's measure)",
             m.name()
@@ -177,7 +203,7 @@ pub fn render_markdown(analysis: &Analysis) -> String {
     let mut last_measure = None;
     for table in &analysis.tables {
         if last_measure != Some(table.measure) {
-            let _ = writeln!(md, "\n## {}", measure_heading(table.measure));
+            let _ = writeln!(md, "\n## {}", measure_heading(table.measure, analysis));
             last_measure = Some(table.measure);
         }
         markdown_table(&mut md, table);
@@ -446,6 +472,8 @@ mod tests {
         Analysis {
             options: AnalyzeOptions::default(),
             runs: 2880,
+            objectives: crate::stats::study::sweep_objectives().0,
+            pareto: crate::stats::study::sweep_objectives().1,
             tables: vec![EffectTable {
                 parameter: Parameter::Resolution,
                 grouped_by: Parameter::Resolution.paper_grouping().to_vec(),

@@ -1,6 +1,6 @@
-//! Box plots of the final coverage, reliability and precision of one robot's runs, grouped
-//! by parameter value, the parameters side by side and separated by vertical lines (the
-//! paper's Fig. "Box plots").
+//! Box plots of final measures grouped by parameter value, one panel per measure, the
+//! parameters side by side and separated by vertical lines (the paper's Fig. "Box plots":
+//! one robot's coverage, reliability and precision; for a table of runs, its objectives).
 
 use std::ops::Range;
 
@@ -16,8 +16,8 @@ use crate::report::plot::{self, GREY, LABEL, Plot, PlotResult, TICK, TITLE, anch
 pub struct BoxGroup {
     pub label: String,
     pub colour_index: usize,
-    /// Final coverage, reliability and precision of each run, in that order.
-    pub measures: [Vec<f64>; 3],
+    /// Each run's final measures, one list per panel ([`BoxPlots::panels`]).
+    pub measures: Vec<Vec<f64>>,
 }
 
 /// The groups of one parameter, e.g. the five σ.
@@ -29,13 +29,15 @@ pub struct BoxSection {
 
 #[derive(Debug, Clone)]
 pub struct BoxPlots {
-    pub robot: String,
-    pub runs: usize,
+    /// The title above the panels.
+    pub title: String,
+    /// The panels' axis names, in the order of [`BoxGroup::measures`].
+    pub panels: Vec<String>,
     pub sections: Vec<BoxSection>,
 }
 
-/// Panel names, in the order of [`BoxGroup::measures`].
-const MEASURES: [&str; 3] = ["coverage C", "reliability G = P·C", "precision P"];
+/// A sweep's panels: the paper's three measures.
+pub(crate) const SWEEP_PANELS: [&str; 3] = ["coverage C", "reliability G = P·C", "precision P"];
 
 /// Tukey's box: quartiles (linear interpolation between order statistics), whiskers to
 /// the furthest runs within 1.5 IQR, the rest outliers.
@@ -137,7 +139,7 @@ impl BoxPlots {
             .x_labels(0)
             .y_labels(6)
             .y_label_formatter(&|v| plot::tick(*v))
-            .y_desc(MEASURES[m])
+            .y_desc(&self.panels[m])
             .label_style(text(TICK))
             .axis_desc_style(text(LABEL))
             .light_line_style(WHITE)
@@ -244,22 +246,15 @@ fn draw_box<DB: DrawingBackend>(
 
 impl Plot for BoxPlots {
     fn size(&self) -> (u32, u32) {
-        (WIDTH, HEADER + 3 * PANEL_HEIGHT)
+        (WIDTH, HEADER + self.panels.len() as u32 * PANEL_HEIGHT)
     }
 
     fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> PlotResult {
         let (header, body) = root.split_vertically(HEADER);
-        header.draw(&Text::new(
-            format!(
-                "{}: final measures of {} runs, grouped by parameter value",
-                self.robot, self.runs
-            ),
-            (20, 16),
-            text(TITLE),
-        ))?;
+        header.draw(&Text::new(self.title.clone(), (20, 16), text(TITLE)))?;
         let (slots, end) = self.slots();
         let x_range = -0.7..(end - 0.3).max(0.7);
-        for (m, panel) in body.split_evenly((3, 1)).iter().enumerate() {
+        for (m, panel) in body.split_evenly((self.panels.len(), 1)).iter().enumerate() {
             self.draw_panel(root, panel, m, &slots, x_range.clone())?;
         }
         Ok(())

@@ -157,6 +157,73 @@ pub(crate) fn write_figures(
         .collect())
 }
 
+/// The figures of a table of runs (`gaitmap analyze --table`) written into `out`: box
+/// plots of every objective by every factor's values, and the effect-size intervals.
+pub(crate) fn write_table_figures(
+    study: &crate::stats::study::Study,
+    analysis: &Analysis,
+    out: &Path,
+) -> Result<Vec<FigureFile>, ReportError> {
+    let sections = study
+        .factors
+        .iter()
+        .map(|factor| {
+            let column = study.column(factor.parameter);
+            let values =
+                crate::stats::in_order(study.runs.iter().map(|r| r.values[column].clone()));
+            BoxSection {
+                title: factor.parameter.title().to_string(),
+                groups: values
+                    .iter()
+                    .enumerate()
+                    .map(|(i, v)| {
+                        let runs: Vec<_> = study
+                            .runs
+                            .iter()
+                            .filter(|r| &r.values[column] == v)
+                            .collect();
+                        BoxGroup {
+                            label: v.to_string(),
+                            colour_index: i,
+                            measures: (0..study.objectives.len())
+                                .map(|k| runs.iter().map(|r| r.scores[k]).collect())
+                                .collect(),
+                        }
+                    })
+                    .collect(),
+            }
+        })
+        .collect();
+    let plots = BoxPlots {
+        title: format!(
+            "final objectives of {} runs, grouped by factor value",
+            study.runs.len()
+        ),
+        panels: study
+            .objectives
+            .iter()
+            .map(|o| o.measure.name().to_string())
+            .collect(),
+        sections,
+    };
+    let file = FigureFile::planned(
+        FigureKind::BoxPlots,
+        "boxplots".to_string(),
+        format!(
+            "Box plots of the {} runs' objectives, grouped by the values of each factor \
+             (boxes: quartiles and median; whiskers: 1.5 IQR; circles: outliers).",
+            study.runs.len()
+        ),
+    );
+    let mut figures = vec![(file, Figure::BoxPlots(plots))];
+    figures.extend(effect_size_figures(analysis));
+    draw_all(&figures, out)?;
+    Ok(figures
+        .into_iter()
+        .map(|(file, figure)| as_drawn(file, &figure))
+        .collect())
+}
+
 /// One box-plot figure per robot.
 fn box_plot_figures(
     data: &SweepData,
@@ -166,7 +233,7 @@ fn box_plot_figures(
     robots
         .iter()
         .map(|robot| {
-            let plots = box_plots(data, robot, values);
+            let (plots, runs) = box_plots(data, robot, values);
             let file = FigureFile::planned(
                 FigureKind::BoxPlots,
                 format!("boxplots-{}", file_safe(robot)),
@@ -174,7 +241,7 @@ fn box_plot_figures(
                     "Box plots of the final coverage, reliability and precision of {robot}'s \
                      {} runs, grouped by σ, map resolution and mutation operator (boxes: \
                      quartiles and median; whiskers: 1.5 IQR; circles: outliers).",
-                    plots.runs
+                    runs
                 ),
             );
             (file, Figure::BoxPlots(plots))
@@ -217,7 +284,8 @@ fn coverage_precision_figures(
 
 /// One effect-size interval figure per measure the analysis has tables for.
 fn effect_size_figures(analysis: &Analysis) -> Vec<Planned> {
-    Measure::EVERY
+    analysis
+        .measures()
         .into_iter()
         .filter_map(|measure| {
             let plot = effect_intervals(analysis, measure)?;
@@ -373,7 +441,12 @@ fn file_safe(s: &str) -> String {
         .collect()
 }
 
-fn box_plots(data: &SweepData, robot: &str, values: &BTreeMap<Parameter, Vec<Value>>) -> BoxPlots {
+/// One robot's box plots, and how many runs they show.
+fn box_plots(
+    data: &SweepData,
+    robot: &str,
+    values: &BTreeMap<Parameter, Vec<Value>>,
+) -> (BoxPlots, usize) {
     let runs: Vec<&RunSummary> = data.runs.iter().filter(|r| r.robot == robot).collect();
     let sections = BOX_PARAMETERS
         .into_iter()
@@ -388,7 +461,7 @@ fn box_plots(data: &SweepData, robot: &str, values: &BTreeMap<Parameter, Vec<Val
                     (!group.is_empty()).then(|| BoxGroup {
                         label: v.to_string(),
                         colour_index: i,
-                        measures: [
+                        measures: vec![
                             group.iter().map(|r| r.coverage).collect(),
                             group.iter().map(|r| r.reliability).collect(),
                             group.iter().map(|r| r.precision).collect(),
@@ -398,11 +471,15 @@ fn box_plots(data: &SweepData, robot: &str, values: &BTreeMap<Parameter, Vec<Val
                 .collect(),
         })
         .collect();
-    BoxPlots {
-        robot: robot.to_string(),
-        runs: runs.len(),
+    let plots = BoxPlots {
+        title: format!(
+            "{robot}: final measures of {} runs, grouped by parameter value",
+            runs.len()
+        ),
+        panels: boxplots::SWEEP_PANELS.map(String::from).to_vec(),
         sections,
-    }
+    };
+    (plots, runs.len())
 }
 
 fn coverage_precision(

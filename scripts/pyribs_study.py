@@ -1,0 +1,96 @@
+"""A small study made with pyribs (the PyPI package `ribs`), written as a table of runs for
+`gaitmap analyze --table`: MAP-Elites on pyribs' own sphere benchmark (its
+examples/sphere.py: the shifted sphere in 10 dimensions, measures the clipped sums of the
+two halves of the solution), with a GaussianEmitter. Two parameters, as the paper varies
+its own: the emitter's mutation size `sigma` and the archive's `resolution` (cells per
+measure), each run's final precision (mean objective of the elites, 0–100) and coverage,
+and its trace every 50 iterations.
+
+    python3 scripts/pyribs_study.py OUT_DIR [--seeds 5] [--iterations 300]
+
+Writes OUT_DIR/runs.csv (run, seed, sigma, resolution, evaluations, precision, coverage,
+qd_score) and OUT_DIR/traces.csv (run, evaluation, precision, coverage).
+"""
+
+import argparse
+import csv
+import os
+
+import numpy as np
+from ribs.archives import GridArchive
+from ribs.emitters import GaussianEmitter
+from ribs.schedulers import Scheduler
+
+DIM = 10
+SIGMAS = [0.05, 0.2, 0.8]
+RESOLUTIONS = [10, 25]
+BATCH = 36
+
+
+def sphere(solutions):
+    """pyribs' sphere benchmark: objectives normalised to [0, 100], 2 measures."""
+    shift = 5.12 * 0.4
+    worst = (-5.12 - shift) ** 2 * DIM
+    raw = np.sum(np.square(solutions - shift), axis=1)
+    objectives = (raw - worst) / (0.0 - worst) * 100
+    clipped = solutions.copy()
+    outside = (clipped < -5.12) | (clipped > 5.12)
+    clipped[outside] = 5.12 / clipped[outside]
+    half = DIM // 2
+    measures = np.stack(
+        [np.sum(clipped[:, :half], axis=1), np.sum(clipped[:, half:], axis=1)], axis=1
+    )
+    return objectives, measures
+
+
+def one_run(sigma, resolution, seed, iterations, run, traces):
+    bound = DIM / 2 * 5.12
+    archive = GridArchive(
+        solution_dim=DIM,
+        dims=[resolution, resolution],
+        ranges=[(-bound, bound), (-bound, bound)],
+        seed=seed,
+    )
+    emitter = GaussianEmitter(archive, sigma=sigma, x0=np.zeros(DIM), batch_size=BATCH, seed=seed)
+    scheduler = Scheduler(archive, [emitter])
+    for i in range(1, iterations + 1):
+        solutions = scheduler.ask()
+        objectives, measures = sphere(solutions)
+        scheduler.tell(objectives, measures)
+        if i % 50 == 0 or i == iterations:
+            s = archive.stats
+            traces.writerow([run, i * BATCH, f"{float(s.obj_mean):.6f}", f"{float(s.coverage):.6f}"])
+    s = archive.stats
+    return iterations * BATCH, float(s.obj_mean), float(s.coverage), float(s.qd_score)
+
+
+def main():
+    p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    p.add_argument("out")
+    p.add_argument("--seeds", type=int, default=5)
+    p.add_argument("--iterations", type=int, default=300)
+    args = p.parse_args()
+    os.makedirs(args.out, exist_ok=True)
+    with open(os.path.join(args.out, "runs.csv"), "w", newline="") as f, open(
+        os.path.join(args.out, "traces.csv"), "w", newline=""
+    ) as t:
+        runs = csv.writer(f)
+        traces = csv.writer(t)
+        runs.writerow(["run", "seed", "sigma", "resolution", "evaluations", "precision", "coverage", "qd_score"])
+        traces.writerow(["run", "evaluation", "precision", "coverage"])
+        run = 0
+        for sigma in SIGMAS:
+            for resolution in RESOLUTIONS:
+                for seed in range(args.seeds):
+                    evaluations, precision, coverage, qd = one_run(
+                        sigma, resolution, 1000 + seed, args.iterations, run, traces
+                    )
+                    runs.writerow(
+                        [run, seed, sigma, resolution, evaluations, f"{precision:.6f}", f"{coverage:.6f}", f"{qd:.4f}"]
+                    )
+                    run += 1
+    print(f"pyribs_study: {run} runs in {args.out}/runs.csv, traces in {args.out}/traces.csv")
+
+
+if __name__ == "__main__":
+    main()
