@@ -4,7 +4,7 @@ examples/sphere.py: the shifted sphere in 10 dimensions, measures the clipped su
 two halves of the solution), with a GaussianEmitter. Two parameters, as the paper varies
 its own: the emitter's mutation size `sigma` and the archive's `resolution` (cells per
 measure), each run's final precision (mean objective of the elites, 0–100) and coverage,
-and its trace every 50 iterations.
+and its trace every 10 iterations.
 
     python3 scripts/pyribs_study.py OUT_DIR [--seeds 5] [--iterations 300]
 
@@ -57,7 +57,7 @@ def one_run(sigma, resolution, seed, iterations, run, traces):
         solutions = scheduler.ask()
         objectives, measures = sphere(solutions)
         scheduler.tell(objectives, measures)
-        if i % 50 == 0 or i == iterations:
+        if i % 10 == 0 or i == iterations:
             s = archive.stats
             traces.writerow([run, i * BATCH, f"{float(s.obj_mean):.6f}", f"{float(s.coverage):.6f}"])
     s = archive.stats

@@ -4,8 +4,8 @@
 # (scripts/function-lengths), builds the release binary, runs every cargo test in release
 # mode, runs clippy with the [lints] of Cargo.toml (warnings are errors), checks that models/ matches the generator, checks the
 # models in MuJoCo >= 3, makes a small sweep, checks its report in headless Chromium and
-# recomputes its Pareto deltas by brute force (scripts/check-stratified-delta),
-# and runs the sweep as a Slurm job array on a one-node cluster (scripts/test-slurm).
+# recomputes its Pareto deltas by brute force (scripts/check-stratified-delta), runs a
+# small pyribs study and analyses its table of runs (scripts/pyribs-study), and runs the sweep as a Slurm job array on a one-node cluster (scripts/test-slurm).
 # Expects the system packages from scripts/setup.sh; installs the optional groups the
 # last two steps need (report: chromium; slurm: slurm-wlm, munge) itself.
 set -euo pipefail
@@ -50,6 +50,9 @@ bash scripts/check-report target/ci-sweep
 for parameter in resolution sigma selection bounds mutation; do
     python3 scripts/check-stratified-delta target/ci-sweep --parameter "$parameter" | tail -n 1
 done
+
+step "scripts/pyribs-study: a real pyribs study analysed with analyze --table"
+GAITMAP=target/release/gaitmap bash scripts/pyribs-study target/pyribs-study
 
 step "scripts/test-slurm"
 bash scripts/test-slurm

@@ -271,3 +271,166 @@ fn bad_tables_are_one_line_errors_that_write_nothing() {
         );
     }
 }
+
+/// TABLE's runs after 100 evaluations: in both tasks every run of lr 0.01 dominates every
+/// run of lr 0.1 (qd 10 against 0, cost 1 against 20); after 200, their final scores.
+fn traces_of_table() -> String {
+    let mut s = String::from("run,evaluation,qd,cost\n");
+    for line in TABLE.lines().skip(1) {
+        let f: Vec<&str> = line.split(',').collect();
+        let (qd, cost) = if f[2] == "0.1" { (0, 20) } else { (10, 1) };
+        s.push_str(&format!("{},100,{qd},{cost}\n", f[0]));
+        s.push_str(&format!("{},200,{},{}\n", f[0], f[3], f[4]));
+    }
+    s
+}
+
+/// effects-at.csv's Pareto delta of lr at each mark, in the file's order.
+fn pareto_at(dir: &Path) -> Vec<(String, f64)> {
+    let mut r = csv::Reader::from_path(dir.join("out/effects-at.csv")).unwrap();
+    let headers = r.headers().unwrap().clone();
+    let col = |name: &str| headers.iter().position(|h| h == name).unwrap();
+    r.records()
+        .map(Result::unwrap)
+        .filter(|row| &row[col("parameter")] == "lr" && &row[col("measure")] == "pareto")
+        .map(|row| {
+            (
+                row[col("at")].to_string(),
+                row[col("delta")].parse().unwrap(),
+            )
+        })
+        .collect()
+}
+
+#[test]
+fn traces_give_the_tables_after_each_mark_and_the_report_draws_them() {
+    let dir = tempfile::tempdir().unwrap();
+    let traces = dir.path().join("traces.csv");
+    std::fs::write(&traces, traces_of_table()).unwrap();
+    let out = analyze(
+        dir.path(),
+        TABLE,
+        &[
+            "--objectives",
+            "qd:max,cost:min",
+            "--factor",
+            "lr:task",
+            "--traces",
+            traces.to_str().unwrap(),
+            "--at",
+            "100,150,final",
+        ],
+    );
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    // After 100 (and 150: the row at 100 is in force) lr 0.1 is dominated in both tasks;
+    // at the end, +0.5 as in the final table.
+    let want = [("100", -1.0), ("150", -1.0), ("final", 0.5)];
+    let got = pareto_at(dir.path());
+    assert_eq!(got.len(), 3, "{got:?}");
+    for ((at, d), (want_at, want_d)) in got.iter().zip(want) {
+        assert_eq!((at.as_str(), *d), (want_at, want_d));
+    }
+    assert_eq!(delta(dir.path(), "lr", "pareto"), (0.5, 2));
+    let page = std::fs::read_to_string(dir.path().join("out/report/index.html")).unwrap();
+    assert!(
+        page.contains("Effects over the budget"),
+        "no budget section"
+    );
+    // Cost is minimised, so no trace figure (its shading assumes maxima); the budget
+    // figure of lr is there.
+    assert!(page.contains("budget-lr.svg"));
+    assert!(!dir.path().join("out/report/traces-lr.svg").exists());
+}
+
+#[test]
+fn bad_traces_are_one_line_errors_that_write_nothing() {
+    let good = traces_of_table();
+    let cases: Vec<(&str, String, &str, Vec<&str>)> = vec![
+        (
+            "a mark before a run's first row",
+            good.clone(),
+            "50,final",
+            vec!["--at 50", "run `1`", "its first is at 100"],
+        ),
+        (
+            "a run of the table without rows",
+            good.lines()
+                .filter(|l| !l.starts_with("12,"))
+                .collect::<Vec<_>>()
+                .join("\n"),
+            "final",
+            vec!["traces.csv", "run `12` of the table has no rows"],
+        ),
+        (
+            "a run not in the table",
+            format!("{good}13,100,1,1\n"),
+            "final",
+            vec!["line 26", "run `13` is not in the table"],
+        ),
+        (
+            "a fractional evaluation",
+            good.replacen(",100,", ",100.5,", 1),
+            "final",
+            vec!["line 2", "`100.5`", "whole number"],
+        ),
+        (
+            "no evaluation column",
+            good.replacen("evaluation", "evals", 1),
+            "final",
+            vec!["no column `evaluation`"],
+        ),
+        (
+            "the same evaluation twice",
+            format!("{good}1,100,3,3\n"),
+            "final",
+            vec!["run `1` has two rows at evaluation 100"],
+        ),
+    ];
+    for (what, traces, at, want) in cases {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("traces.csv");
+        std::fs::write(&path, traces).unwrap();
+        let out = analyze(
+            dir.path(),
+            TABLE,
+            &[
+                "--objectives",
+                "qd:max,cost:min",
+                "--factor",
+                "lr:task",
+                "--traces",
+                path.to_str().unwrap(),
+                "--at",
+                at,
+            ],
+        );
+        fails_with_one_line(&out, &want, what);
+        assert!(!dir.path().join("out").exists(), "{what}: wrote out/");
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let out = analyze(
+        dir.path(),
+        TABLE,
+        &[
+            "--objectives",
+            "qd:max,cost:min",
+            "--factor",
+            "lr",
+            "--at",
+            "final",
+        ],
+    );
+    fails_with_one_line(
+        &out,
+        &["--at on a table needs", "--traces"],
+        "--at without traces",
+    );
+    assert!(
+        !dir.path().join("out").exists(),
+        "--at without traces wrote out/"
+    );
+}

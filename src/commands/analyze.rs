@@ -5,16 +5,19 @@
 use std::path::PathBuf;
 
 use crate::stats::runs_table::{StudyFile, StudySpec};
+use crate::stats::runs_traces;
 use crate::stats::{self, AnalyzeOptions};
 
 /// Reads DIR/summary.csv, writes DIR/effects.csv, DIR/effects.md and DIR/effects.tex, and
 /// prints the Markdown tables. With --table: a table of runs of any tool instead.
 #[derive(Debug, clap::Args)]
+#[command(group = clap::ArgGroup::new("table_input").args(["table", "study"]).multiple(true))]
 #[command(after_help = "Examples:\n  \
     gaitmap analyze runs/paper\n  \
     gaitmap analyze --table runs.csv --objectives qd:max,cost:min \\\n      \
     --factor lr:task --factor algo:task+lr --out effects/   # any tool's runs\n  \
     gaitmap analyze --study study.toml --out effects/        # the same from a file\n  \
+    gaitmap analyze --study study.toml --traces traces.csv --at 1000,5000,final\n  \
     gaitmap analyze runs/paper --resamples 999 --seed 7      # quick look\n  \
     gaitmap analyze runs/paper --confidence 0.95\n  \
     gaitmap analyze runs/paper --at 350,1250,5000,final     # the tables after each budget\n  \
@@ -44,6 +47,16 @@ pub struct Args {
     #[arg(long, value_name = "NAME[:G1+G2]", requires = "table")]
     pub factor: Vec<String>,
 
+    /// A long table of the runs' traces beside --table (CSV: the run id, `evaluation` and
+    /// the objectives, one row per run and evaluation count): the report then draws the
+    /// traces, and --at works on the table
+    #[arg(long, value_name = "FILE.csv", requires = "table_input")]
+    pub traces: Option<PathBuf>,
+
+    /// The column of --table and --traces holding the run ids
+    #[arg(long, value_name = "NAME", default_value = "run", requires = "traces")]
+    pub run_column: String,
+
     /// Where a table's effect sizes are written (default: the table's folder)
     #[arg(long, value_name = "DIR", conflicts_with = "dir")]
     pub out: Option<PathBuf>,
@@ -69,8 +82,9 @@ pub struct Args {
     /// Instead of the final tables: the same tables from the maps after each of these
     /// evaluation counts (read from every run's progress.csv; `final` = after the last
     /// evaluation), written to DIR/effects-at.csv and DIR/effects-at.md with the verdicts
-    /// that change, e.g. --at 350,1250,5000,final
-    #[arg(long, value_name = "LIST", conflicts_with_all = ["normalised", "table", "study"])]
+    /// that change, e.g. --at 350,1250,5000,final. With --table: from --traces, beside
+    /// the final tables
+    #[arg(long, value_name = "LIST", conflicts_with = "normalised")]
     pub at: Option<String>,
 
     /// Also compare Mouret & Clune's (2015) normalised measures, normalised_precision and
@@ -124,9 +138,9 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     Ok(())
 }
 
-/// `--table` (or `--study`): the study of a table of runs, its tables written to `--out`.
-fn analyze_table(args: &Args, options: &AnalyzeOptions) -> anyhow::Result<()> {
-    let (spec, table) = match &args.study {
+/// What the table's columns are and where the table is: from --study or the flags.
+fn table_spec(args: &Args) -> anyhow::Result<(StudySpec, PathBuf)> {
+    Ok(match &args.study {
         Some(file) => {
             let (spec, table) = StudyFile::read(file)?;
             let table = args.table.clone().or(table).ok_or_else(|| {
@@ -144,7 +158,26 @@ fn analyze_table(args: &Args, options: &AnalyzeOptions) -> anyhow::Result<()> {
                 .expect("clap requires --table or --study");
             (StudySpec::parse(&args.objectives, &args.factor)?, table)
         }
+    })
+}
+
+/// --traces read for the table's runs: their ids (from --run-column) and traces.
+fn table_traces(
+    args: &Args,
+    table: &std::path::Path,
+    spec: &StudySpec,
+) -> anyhow::Result<Option<(Vec<String>, runs_traces::Traces)>> {
+    let Some(path) = &args.traces else {
+        return Ok(None);
     };
+    let ids = runs_traces::read_ids(table, &args.run_column)?;
+    let traces = runs_traces::read_traces(path, &args.run_column, &ids, spec)?;
+    Ok(Some((ids, traces)))
+}
+
+/// `--table` (or `--study`): the study of a table of runs, its tables written to `--out`.
+fn analyze_table(args: &Args, options: &AnalyzeOptions) -> anyhow::Result<()> {
+    let (spec, table) = table_spec(args)?;
     let study = stats::runs_table::read_table(&table, &spec)?;
     let out = match &args.out {
         Some(out) => out.clone(),
@@ -152,11 +185,44 @@ fn analyze_table(args: &Args, options: &AnalyzeOptions) -> anyhow::Result<()> {
             .parent()
             .map_or_else(|| PathBuf::from("."), PathBuf::from),
     };
+    let traces = table_traces(args, &table, &spec)?;
+    // Every check before anything is written.
+    let at = match (&args.at, &traces) {
+        (None, _) => None,
+        (Some(_), None) => anyhow::bail!(
+            "--at on a table needs the runs' traces: add --traces FILE.csv (run, evaluation \
+             and the objectives, one row per run and evaluation count)"
+        ),
+        (Some(list), Some((ids, traces))) => {
+            let marks = stats::budget::parse_marks(list)?;
+            let studies = traces.studies_at(&study, ids, &marks)?;
+            Some((marks, studies, traces.last_evaluation()))
+        }
+    };
     let analysis = stats::analyze_study(&study, options)?;
     let mut written = stats::write_tables(&out, &analysis)?;
-    written.push(crate::report::write_table_report(
-        &out, &table, &study, &analysis,
-    )?);
+    let budget = match at {
+        None => Vec::new(),
+        Some((marks, studies, last)) => {
+            let budget = stats::budget::analyze_studies_at(&out, &marks, &studies, last, options)?;
+            print!("{}", stats::budget::render_markdown(&budget));
+            written.extend(
+                [
+                    stats::budget::EFFECTS_AT_FILE,
+                    stats::budget::EFFECTS_AT_MARKDOWN,
+                ]
+                .map(|f| out.join(f)),
+            );
+            stats::budget::effect_rows(&budget)
+        }
+    };
+    let content = crate::report::figures::TableFigures {
+        study: &study,
+        analysis: &analysis,
+        traces: traces.as_ref().map(|(_, t)| t),
+        budget: &budget,
+    };
+    written.push(crate::report::write_table_report(&out, &table, &content)?);
     print!("{}", stats::render_markdown(&analysis));
     eprintln!(
         "analyze: {} runs of {}; wrote {}",

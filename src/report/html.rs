@@ -134,7 +134,8 @@ pub(crate) fn render_page(page: &Page) -> String {
                 (figure_section(page.figures, FigureKind::CoveragePrecision, "coverage-precision",
                     "Coverage and precision", coverage_note))
                 (effects_section(page))
-                (budget_section(page))
+                (budget_section(page.budget, page.figures, "gaitmap analyze DIR --at …",
+                    "A run that ended before a mark counts with its final map."))
                 (paper_section(page.paper))
                 (maps_section(page))
                 (runs_section(data))
@@ -152,6 +153,8 @@ pub(crate) struct TablePage<'a> {
     pub table: &'a Path,
     pub study: &'a Study,
     pub analysis: &'a Analysis,
+    /// The rows of `effects-at.csv` when `--at` made them, else empty.
+    pub budget: &'a [crate::stats::budget::BudgetEffectRow],
     pub figures: &'a [FigureFile],
 }
 
@@ -180,8 +183,14 @@ pub(crate) fn render_table_page(page: &TablePage) -> String {
                 (study_list(study))
                 (figure_section(page.figures, FigureKind::BoxPlots, "boxplots",
                     "Box plots of the objectives", html! {}))
+                @if page.figures.iter().any(|f| f.kind == FigureKind::CoveragePrecision) {
+                    (figure_section(page.figures, FigureKind::CoveragePrecision, "traces",
+                        "Traces of the first two objectives", html! {}))
+                }
                 (effects_note(a, html! { "From this analysis." }))
                 @for measure in a.measures() { (measure_tables(a, page.figures, measure)) }
+                (budget_section(page.budget, page.figures, "gaitmap analyze --table … --traces … --at …",
+                    "A run counts with its last trace row at or before each mark."))
                 (value_counts(study))
                 p.note { (format!("gaitmap {}.", env!("CARGO_PKG_VERSION"))) }
             }
@@ -537,11 +546,16 @@ fn measure_tables(analysis: &Analysis, figures: &[FigureFile], measure: Measure)
 }
 
 /// Effects over the budget: the figures of `effects-at.csv` and the verdicts that change.
-fn budget_section(page: &Page) -> Markup {
-    if page.budget.is_empty() {
+fn budget_section(
+    budget: &[crate::stats::budget::BudgetEffectRow],
+    figures: &[FigureFile],
+    command: &str,
+    which_map: &str,
+) -> Markup {
+    if budget.is_empty() {
         return html! {};
     }
-    let changes: Vec<_> = crate::stats::budget::verdict_changes_in(page.budget)
+    let changes: Vec<_> = crate::stats::budget::verdict_changes_in(budget)
         .into_iter()
         .filter(|c| c.measure == Measure::Pareto)
         .collect();
@@ -552,9 +566,8 @@ fn budget_section(page: &Page) -> Markup {
              each number of evaluations ("
             code { "effects-at.csv" }
             ", made by "
-            code { "gaitmap analyze DIR --at …" }
-            "; every measure is in the file). A run that ended before a mark counts with its \
-             final map."
+            code { (command) }
+            "; every measure is in the file). " (which_map)
         }
         @if changes.is_empty() {
             p { "Every Pareto verdict holds from the first mark to the last." }
@@ -562,7 +575,7 @@ fn budget_section(page: &Page) -> Markup {
             p { "Where a Pareto verdict changes:" }
             ul { @for c in &changes { li { (c.sentence()) } } }
         }
-        @for f in page.figures.iter().filter(|f| f.kind == FigureKind::Budget) { (figure(f)) }
+        @for f in figures.iter().filter(|f| f.kind == FigureKind::Budget) { (figure(f)) }
     }
 }
 

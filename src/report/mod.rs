@@ -166,24 +166,25 @@ pub fn write_report_with(
 }
 
 /// Writes `out/report/index.html` and its figures for a table of runs (`gaitmap analyze
-/// --table`): box plots of the objectives by factor value, the effect sizes with their
-/// figures and orders. No media: a table has no gaits to show. Returns the page's path.
-pub fn write_table_report(
+/// --table`): box plots of the objectives by factor value, the traces when there are any,
+/// the effect sizes with their figures and orders, the effects over the budget when `--at`
+/// made them. No media: a table has no gaits to show. Returns the page's path.
+pub(crate) fn write_table_report(
     out: &Path,
     table: &Path,
-    study: &crate::stats::study::Study,
-    analysis: &crate::stats::Analysis,
+    content: &figures::TableFigures,
 ) -> Result<PathBuf, ReportError> {
     let dir = out.join(REPORT_DIR);
     std::fs::create_dir_all(&dir).map_err(|source| ReportError::Write {
         path: dir.clone(),
         source,
     })?;
-    let figures = figures::write_table_figures(study, analysis, &dir)?;
+    let figures = figures::write_table_figures(content, &dir)?;
     let page = html::render_table_page(&html::TablePage {
         table,
-        study,
-        analysis,
+        study: content.study,
+        analysis: content.analysis,
+        budget: content.budget,
         figures: &figures,
     });
     let index = dir.join(INDEX_FILE);

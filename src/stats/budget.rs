@@ -264,10 +264,39 @@ pub(crate) fn analyze_dir_at(
         .iter()
         .map(|runs| super::analyze(runs, options))
         .collect::<Result<Vec<_>, _>>()?;
+    let budget = rows.iter().filter_map(|r| r.evaluations).max().unwrap_or(0);
+    conclude(dir, marks, analyses, budget)
+}
+
+/// [`super::analyze_study`] on the study after each mark (one study per mark, in their
+/// order; `budget` the largest evaluation count); writes `effects-at.csv` and
+/// `effects-at.md` into `dir` (atomically).
+pub(crate) fn analyze_studies_at(
+    dir: &Path,
+    marks: &[Mark],
+    studies: &[super::study::Study],
+    budget: u64,
+    options: &AnalyzeOptions,
+) -> Result<BudgetAnalysis, StatsError> {
+    let analyses = studies
+        .iter()
+        .map(|study| super::analyze_study(study, options))
+        .collect::<Result<Vec<_>, _>>()?;
+    conclude(dir, marks, analyses, budget)
+}
+
+/// The budget analysis of the tables after each mark, with the verdicts that change,
+/// written into `dir`.
+fn conclude(
+    dir: &Path,
+    marks: &[Mark],
+    analyses: Vec<Analysis>,
+    budget: u64,
+) -> Result<BudgetAnalysis, StatsError> {
     let mut budget = BudgetAnalysis {
         marks: marks.to_vec(),
         analyses,
-        budget: rows.iter().filter_map(|r| r.evaluations).max().unwrap_or(0),
+        budget,
         changes: Vec::new(),
     };
     let effect_rows = effect_rows(&budget);

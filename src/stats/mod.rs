@@ -43,6 +43,7 @@ pub mod normalised;
 pub mod order;
 mod parameter;
 pub mod runs_table;
+pub mod runs_traces;
 mod stratify;
 pub mod study;
 pub mod summary;

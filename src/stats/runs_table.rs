@@ -11,7 +11,7 @@ use super::study::{Direction, Factor, Objective, Study, StudyRun};
 use super::{Measure, Parameter, StatsError, Value};
 
 /// The largest table read (a 100 000-run table of a few columns is a few MB).
-const MAX_TABLE_BYTES: u64 = 1 << 30;
+pub(crate) const MAX_TABLE_BYTES: u64 = 1 << 30;
 
 /// An objective as the command line gives it: `name:max` or `name:min`.
 #[derive(Debug, Clone, PartialEq, Eq)]

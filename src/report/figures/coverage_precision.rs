@@ -38,11 +38,47 @@ pub struct CpPanel {
 pub struct CoveragePrecision {
     /// e.g. "mutation magnitude σ".
     pub parameter: String,
+    /// What the axes show: the paper's coverage and precision, or a table's two Pareto
+    /// objectives.
+    pub axes: CpAxes,
     /// Legend labels, by colour index.
     pub values: Vec<String>,
     /// The evaluations the marks stand for.
     pub marks: [u64; 3],
     pub panels: Vec<CpPanel>,
+}
+
+/// The axes' descriptions (x, then y) and whether reliability isocurves P·C are drawn
+/// (they mean something only for the paper's coverage and precision).
+#[derive(Debug, Clone)]
+pub struct CpAxes {
+    pub x: String,
+    pub y: String,
+    pub isocurves: bool,
+}
+
+impl CpAxes {
+    /// The paper's axes: coverage C and precision P, with reliability isocurves.
+    pub fn paper() -> CpAxes {
+        CpAxes {
+            x: "coverage C (filled cells / r²)".into(),
+            y: "precision P (mean fitness of the elites)".into(),
+            isocurves: true,
+        }
+    }
+
+    /// The title's words for the two axes, e.g. "Coverage and precision".
+    fn title(&self) -> String {
+        if self.isocurves {
+            "Coverage and precision".into()
+        } else {
+            let mut words = format!("{} and {}", self.x, self.y);
+            if let Some(first) = words.get(..1) {
+                words.replace_range(..1, &first.to_uppercase());
+            }
+            words
+        }
+    }
 }
 
 const WIDTH: u32 = 1200;
@@ -92,7 +128,7 @@ impl Plot for CoveragePrecision {
     fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> PlotResult {
         let (header, body) = root.split_vertically(HEADER);
         header.draw(&Text::new(
-            format!("Coverage and precision by {}", self.parameter),
+            format!("{} by {}", self.axes.title(), self.parameter),
             (20, 12),
             text(TITLE),
         ))?;
@@ -127,9 +163,14 @@ impl Plot for CoveragePrecision {
             ))?;
             x += 10 + label.chars().count() as i32 * 8 + 22;
         }
-        header.draw(&Text::new(
+        let note = if self.axes.isocurves {
             "lines: mean of the runs; shaded: dominated by at least half of the runs at the \
-             end; grey: reliability G = P·C",
+             end; grey: reliability G = P·C"
+        } else {
+            "lines: mean of the runs; shaded: dominated by at least half of the runs at the end"
+        };
+        header.draw(&Text::new(
+            note,
             (20, 82),
             anchored(text(SMALL).color(&GREY), HPos::Left, VPos::Center),
         ))?;
@@ -137,16 +178,22 @@ impl Plot for CoveragePrecision {
         let columns = self.columns();
         let rows = self.panels.len().div_ceil(columns).max(1);
         for (panel, area) in self.panels.iter().zip(body.split_evenly((rows, columns))) {
-            draw_panel(panel, &area)?;
+            draw_panel(panel, &self.axes, &area)?;
         }
         Ok(())
     }
 }
 
 /// One robot's panel: axes, isocurves, dominated areas, then mean traces, then marks.
-fn draw_panel<DB: DrawingBackend>(panel: &CpPanel, area: &DrawingArea<DB, Shift>) -> PlotResult {
-    let (mut chart, (c_max, p_max)) = panel_axes(panel, area)?;
-    draw_isocurves(&mut chart, c_max, p_max)?;
+fn draw_panel<DB: DrawingBackend>(
+    panel: &CpPanel,
+    axes: &CpAxes,
+    area: &DrawingArea<DB, Shift>,
+) -> PlotResult {
+    let (mut chart, (c_max, p_max)) = panel_axes(panel, axes, area)?;
+    if axes.isocurves {
+        draw_isocurves(&mut chart, c_max, p_max)?;
+    }
     for g in &panel.groups {
         draw_dominated_area(&mut chart, g)?;
     }
@@ -179,6 +226,7 @@ fn draw_panel<DB: DrawingBackend>(panel: &CpPanel, area: &DrawingArea<DB, Shift>
 /// The panel's chart from 0 to a little beyond every point, and those ends (coverage, precision).
 fn panel_axes<'a, DB: DrawingBackend>(
     panel: &CpPanel,
+    axes: &CpAxes,
     area: &'a DrawingArea<DB, Shift>,
 ) -> Result<(Chart<'a, DB>, (f64, f64)), PlotError> {
     let points = panel
@@ -186,7 +234,13 @@ fn panel_axes<'a, DB: DrawingBackend>(
         .iter()
         .flat_map(|g| g.trace.iter().chain(&g.surface));
     let (cx, px) = points.fold((0.0f64, 0.0f64), |(cx, px), &(c, p)| (cx.max(c), px.max(p)));
-    let c_max = if cx > 0.0 { (cx * 1.08).min(1.0) } else { 1.0 };
+    // Coverage ends at 1; another objective wherever its points end.
+    let c_end = if axes.isocurves { 1.0 } else { f64::INFINITY };
+    let c_max = if cx > 0.0 {
+        (cx * 1.08).min(c_end)
+    } else {
+        1.0
+    };
     let p_max = if px > 0.0 { px * 1.08 } else { 1.0 };
     let mut chart = ChartBuilder::on(area)
         .caption(&panel.robot, text(LABEL + 2.0))
@@ -201,8 +255,8 @@ fn panel_axes<'a, DB: DrawingBackend>(
         .y_labels(8)
         .x_label_formatter(&|v| plot::tick(*v))
         .y_label_formatter(&|v| plot::tick(*v))
-        .x_desc("coverage C (filled cells / r²)")
-        .y_desc("precision P (mean fitness of the elites)")
+        .x_desc(axes.x.as_str())
+        .y_desc(axes.y.as_str())
         .label_style(text(TICK))
         .axis_desc_style(text(LABEL))
         .light_line_style(WHITE)

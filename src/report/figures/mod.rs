@@ -1,6 +1,7 @@
 //! The report's figures (SPEC §8): which ones there are, and how the sweep's data becomes
-//! each figure's plain data. Each submodule draws one kind of figure from that data and
-//! knows nothing about files or runs.
+//! each figure's plain data. Each drawing submodule draws one kind of figure from that data
+//! and knows nothing about files or runs; `of_table` makes the figures of a table of runs
+//! from another tool (`gaitmap analyze --table`).
 //!
 //! Colours follow a parameter's values in table order (numbers ascending, names
 //! alphabetically), the same in every figure.
@@ -10,6 +11,9 @@ pub mod budget;
 pub mod coverage_precision;
 pub mod effects;
 pub mod heatmap;
+mod of_table;
+
+pub(crate) use of_table::{TableFigures, write_table_figures};
 
 use std::collections::{BTreeMap, BTreeSet};
 use std::path::Path;
@@ -26,7 +30,7 @@ use crate::stats::budget::BudgetEffectRow;
 use crate::stats::{Analysis, Measure, Parameter, RunSummary, Value};
 use boxplots::{BoxGroup, BoxPlots, BoxSection};
 use budget::{BudgetEffects, BudgetLine, BudgetPoint};
-use coverage_precision::{CoveragePrecision, CpGroup, CpPanel};
+use coverage_precision::{CoveragePrecision, CpAxes, CpGroup, CpPanel};
 use effects::{EffectIntervals, IntervalLine, IntervalRow, IntervalSection};
 use heatmap::ArchiveHeatMap;
 
@@ -150,73 +154,6 @@ pub(crate) fn write_figures(
     figures.extend(effect_size_figures(analysis));
     figures.extend(budget_figures(budget));
     figures.extend(archive_figures(data, &robots)?);
-    draw_all(&figures, out)?;
-    Ok(figures
-        .into_iter()
-        .map(|(file, figure)| as_drawn(file, &figure))
-        .collect())
-}
-
-/// The figures of a table of runs (`gaitmap analyze --table`) written into `out`: box
-/// plots of every objective by every factor's values, and the effect-size intervals.
-pub(crate) fn write_table_figures(
-    study: &crate::stats::study::Study,
-    analysis: &Analysis,
-    out: &Path,
-) -> Result<Vec<FigureFile>, ReportError> {
-    let sections = study
-        .factors
-        .iter()
-        .map(|factor| {
-            let column = study.column(factor.parameter);
-            let values =
-                crate::stats::in_order(study.runs.iter().map(|r| r.values[column].clone()));
-            BoxSection {
-                title: factor.parameter.title().to_string(),
-                groups: values
-                    .iter()
-                    .enumerate()
-                    .map(|(i, v)| {
-                        let runs: Vec<_> = study
-                            .runs
-                            .iter()
-                            .filter(|r| &r.values[column] == v)
-                            .collect();
-                        BoxGroup {
-                            label: v.to_string(),
-                            colour_index: i,
-                            measures: (0..study.objectives.len())
-                                .map(|k| runs.iter().map(|r| r.scores[k]).collect())
-                                .collect(),
-                        }
-                    })
-                    .collect(),
-            }
-        })
-        .collect();
-    let plots = BoxPlots {
-        title: format!(
-            "final objectives of {} runs, grouped by factor value",
-            study.runs.len()
-        ),
-        panels: study
-            .objectives
-            .iter()
-            .map(|o| o.measure.name().to_string())
-            .collect(),
-        sections,
-    };
-    let file = FigureFile::planned(
-        FigureKind::BoxPlots,
-        "boxplots".to_string(),
-        format!(
-            "Box plots of the {} runs' objectives, grouped by the values of each factor \
-             (boxes: quartiles and median; whiskers: 1.5 IQR; circles: outliers).",
-            study.runs.len()
-        ),
-    );
-    let mut figures = vec![(file, Figure::BoxPlots(plots))];
-    figures.extend(effect_size_figures(analysis));
     draw_all(&figures, out)?;
     Ok(figures
         .into_iter()
@@ -526,6 +463,7 @@ fn coverage_precision(
         .collect();
     CoveragePrecision {
         parameter: parameter_label(parameter).to_string(),
+        axes: CpAxes::paper(),
         values: values.iter().map(ToString::to_string).collect(),
         marks: data.grid.marks.map(|(e, _)| e),
         panels,
@@ -642,7 +580,14 @@ fn budget_effects(rows: &[BudgetEffectRow]) -> Vec<(Parameter, BudgetEffects)> {
             marks.push(r.at.clone());
         }
     }
-    Parameter::ALL
+    // The factors in the file's order (a sweep's is the paper's).
+    let mut parameters: Vec<Parameter> = Vec::new();
+    for r in &pareto {
+        if !parameters.contains(&r.parameter) {
+            parameters.push(r.parameter);
+        }
+    }
+    parameters
         .into_iter()
         .filter_map(|parameter| {
             let mut pairs: Vec<(String, String)> = Vec::new();
