@@ -168,6 +168,7 @@ fn paired_run(
     dir: &Path,
 ) -> Result<Paired, BenchError> {
     let spec = RunSpec {
+        factors: Default::default(),
         robot: robot.name.clone(),
         robot_hash: robot.source.hash.clone(),
         resolution: 9,
@@ -406,6 +407,7 @@ fn memory_trace(name: &str, evaluations: u64, dir: &Path) -> Result<MemoryTrace,
         source,
     })?;
     let spec = RunSpec {
+        factors: Default::default(),
         robot: robot.name.clone(),
         robot_hash: robot.source.hash.clone(),
         resolution: 9,

@@ -619,6 +619,7 @@ mod tests {
                                 max_fitness: None,
                                 unstable_evaluations: None,
                                 wall_s: None,
+                                factors: Default::default(),
                             });
                         }
                     }

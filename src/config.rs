@@ -6,6 +6,8 @@
 //! configuration one MAP-Elites run depends on (recorded in each run's `meta.json`);
 //! [`SweepConfig`] says which runs a sweep makes; the presets live in [`crate::sweep`].
 
+pub mod factors;
+
 use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
@@ -326,6 +328,10 @@ pub struct SweepConfig {
     /// A comparison with fewer runs of a value in one of its groups is insufficient
     /// data, never significant (see [`crate::stats`], "Enough data").
     pub min_runs_per_arm: usize,
+    /// Any run setting as a factor, `"section.field" = [values]` ([`factors`]): every
+    /// run of the other factors is made at each value (none: the paper's four factors).
+    #[serde(skip_serializing_if = "std::collections::BTreeMap::is_empty")]
+    pub factors: factors::SettingFactors,
 }
 
 impl Default for SweepConfig {
@@ -345,6 +351,7 @@ impl Default for SweepConfig {
             confidence: 0.99,
             analysis_seed: 1,
             min_runs_per_arm: 3,
+            factors: factors::SettingFactors::new(),
         }
     }
 }
@@ -460,7 +467,23 @@ impl Config {
 
     pub(crate) fn validate(&self) -> Result<(), ConfigError> {
         self.run_settings().validate()?;
-        self.sweep.validate()
+        self.sweep.validate()?;
+        factors::check(&self.run_settings(), &self.sweep.factors)
+    }
+
+    /// [`RunSettings::check_budget`] for the settings of every combination of the setting
+    /// factors' values (the settings alone when there are none).
+    pub(crate) fn check_budgets(&self, allow_short_budget: bool) -> Result<(), ConfigError> {
+        for values in factors::combinations(&self.sweep.factors) {
+            self.settings_of(&values).check_budget(allow_short_budget)?;
+        }
+        Ok(())
+    }
+
+    /// The settings of a run with the setting-factor values `values` (of
+    /// [`factors::combinations`]): [`Config::run_settings`] with the values put in.
+    pub fn settings_of(&self, values: &factors::FactorValues) -> RunSettings {
+        factors::settings_of(&self.run_settings(), &self.sweep.factors, values)
     }
 
     pub fn to_toml(&self) -> String {

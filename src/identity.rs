@@ -6,6 +6,7 @@
 use serde::{Deserialize, Serialize};
 
 use crate::archive::{Archive, Measures};
+use crate::config::factors::FactorValues;
 use crate::config::{ConfigError, check_resolution, check_sigma};
 use crate::evaluation::Evaluation;
 use crate::mutation::MutationOperator;
@@ -24,16 +25,27 @@ pub struct RunSpec {
     pub resolution: u32,
     pub sigma: f64,
     pub mutation: MutationOperator,
+    /// The run's values of the sweep's setting factors (`[sweep.factors]`), key → value
+    /// as [`crate::config::factors::spell`] writes it; empty when only the paper's four
+    /// factors vary (and then absent from the files, as before there were any).
+    #[serde(default, skip_serializing_if = "FactorValues::is_empty")]
+    pub factors: FactorValues,
     /// Index among the runs of one combination, from 0.
     pub run: u32,
     pub seed: u64,
 }
 
 impl RunSpec {
-    /// The folder name, e.g. `robot2-r5-all-hard-s0.05-00`.
+    /// The folder name, e.g. `robot2-r5-all-hard-s0.05-00`; with setting factors, their
+    /// values before the run index: `robot2-r5-all-hard-s0.05-map_elites.initial_population=20-00`.
     pub fn name(&self) -> String {
+        let factors: String = self
+            .factors
+            .iter()
+            .map(|(k, v)| format!("{k}={v}-"))
+            .collect();
         format!(
-            "{}-r{}-{}-s{}-{:02}",
+            "{}-r{}-{}-s{}-{factors}{:02}",
             self.robot, self.resolution, self.mutation, self.sigma, self.run
         )
     }
@@ -48,6 +60,7 @@ impl RunSpec {
             self.sigma,
             self.resolution,
             self.mutation,
+            &self.factors,
             self.run,
         )
     }
@@ -60,15 +73,19 @@ impl RunSpec {
 }
 
 /// See [`RunSpec::identity`]. f64's `Display` is the shortest text that reads back as the
-/// same number, so the identity of σ = 0.05 is "0.05" on every platform.
+/// same number, so the identity of σ = 0.05 is "0.05" on every platform. Setting factors
+/// come before the run index, in key order: `…/mutation=all-hard/map_elites.initial_population=20/run=0`
+/// (without any, the identity is what it always was).
 pub fn identity(
     robot: &str,
     sigma: f64,
     resolution: u32,
     mutation: MutationOperator,
+    factors: &FactorValues,
     run: u32,
 ) -> String {
-    format!("{robot}/sigma={sigma}/resolution={resolution}/mutation={mutation}/run={run}")
+    let factors: String = factors.iter().map(|(k, v)| format!("{k}={v}/")).collect();
+    format!("{robot}/sigma={sigma}/resolution={resolution}/mutation={mutation}/{factors}run={run}")
 }
 
 /// Why a run ended.
@@ -153,6 +170,7 @@ mod tests {
             resolution: 5,
             sigma: 0.05,
             mutation: MutationOperator::SomeSoft,
+            factors: FactorValues::new(),
             run: 0,
             seed: 11,
         };
@@ -170,6 +188,26 @@ mod tests {
             other.identity(),
             "robot2@0123456789abcdef/sigma=0.05/resolution=5/mutation=some-soft/run=0"
         );
+        // A setting factor's value goes before the run index in both.
+        let swept = RunSpec {
+            factors: [(
+                "map_elites.initial_population".to_string(),
+                "20".to_string(),
+            )]
+            .into(),
+            ..other.clone()
+        };
+        assert_eq!(
+            swept.name(),
+            "robot2-r5-some-soft-s0.05-map_elites.initial_population=20-00"
+        );
+        assert_eq!(
+            swept.identity(),
+            "robot2@0123456789abcdef/sigma=0.05/resolution=5/mutation=some-soft/\
+             map_elites.initial_population=20/run=0"
+        );
+        // Without factors, nothing about the run's files changes: no `factors` key.
+        assert!(!serde_json::to_string(&other).unwrap().contains("factors"));
     }
 
     #[test]

@@ -420,6 +420,7 @@ impl ProbeRuns<'_> {
     fn one(&self, i: u32) -> Result<RunResult, RunError> {
         let (robot, options, fine) = (self.robot, self.options, &self.fine);
         let spec = RunSpec {
+            factors: Default::default(),
             robot: robot.name.clone(),
             robot_hash: robot.source.hash.clone(),
             resolution: options.resolution,

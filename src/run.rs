@@ -209,6 +209,7 @@ mod tests {
             resolution: 5,
             sigma: 0.2,
             mutation,
+            factors: Default::default(),
             run: 0,
             seed: 11,
         }

@@ -26,17 +26,7 @@ fn damaged_summaries_and_archives_are_refused_before_they_count() {
     let config = dir.path().join("tiny.toml");
     std::fs::write(&config, common::TINY).unwrap();
     let sweep = dir.path().join("sweep");
-    let out = gaitmap(&[
-        "sweep",
-        "--quiet",
-        "--no-media",
-        "--threads",
-        "2",
-        "--config",
-        config.to_str().unwrap(),
-        "--out",
-        sweep.to_str().unwrap(),
-    ]);
+    let out = common::quiet_sweep(&config, &sweep);
     assert!(
         out.status.success(),
         "{}",

@@ -43,6 +43,7 @@ fn the_report_summarises_the_elites_of_its_runs() {
             resolution: 20,
             sigma: 0.4,
             mutation: MutationOperator::AllHard,
+            factors: Default::default(),
             run,
             seed: derive_seed(2024, &format!("probe/robot3/run={run}")),
         };

@@ -61,8 +61,16 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     settings.check_budget(args.allow_short_budget)?;
     let mutation = args.mutation;
     let (robot, model) = compile_robot(&args.robot)?;
-    let identity = identity(&robot.seed_key(), args.sigma, args.resolution, mutation, 0);
+    let identity = identity(
+        &robot.seed_key(),
+        args.sigma,
+        args.resolution,
+        mutation,
+        &Default::default(),
+        0,
+    );
     let spec = RunSpec {
+        factors: Default::default(),
         robot: robot.name.clone(),
         robot_hash: robot.source.hash.clone(),
         resolution: args.resolution,

@@ -65,9 +65,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     let (config, label) = configuration(args)?;
     let threads = super::threads_flag(args.threads)?;
     config.validate()?;
-    config
-        .run_settings()
-        .check_budget(args.allow_short_budget)?;
+    config.check_budgets(args.allow_short_budget)?;
     let out = args
         .out
         .clone()

@@ -189,6 +189,11 @@ pub struct SummaryRow {
     pub unstable_evaluations: Option<u64>,
     #[serde(default, serialize_with = "format::option_millis")]
     pub wall_s: Option<f64>,
+    /// The run's values of the sweep's setting factors: one column each, named by its key
+    /// (`map_elites.initial_population`), after `sigma` ([`write_summary`]); a column of
+    /// summary.csv is a factor's when its name has a dot.
+    #[serde(skip)]
+    pub factors: crate::config::factors::FactorValues,
 }
 
 impl SummaryRow {
@@ -203,6 +208,7 @@ impl SummaryRow {
                 resolution: self.resolution,
                 sigma: self.sigma,
                 mutation: self.mutation,
+                factors: self.factors.clone(),
                 run: self.run?,
                 seed: self.seed.unwrap_or(0),
             }
@@ -797,26 +803,61 @@ impl Done {
             max_fitness: Some(self.max_fitness),
             unstable_evaluations: Some(self.unstable_evaluations),
             wall_s: Some(self.wall_s),
+            factors: r.factors.clone(),
         }
     }
 }
 
-/// Writes `summary.csv` with one row per finished run, in the order given.
+/// Writes `summary.csv` with one row per finished run, in the order given. The setting
+/// factors' columns (their keys in order) follow `sigma`; without any, the file is as it
+/// always was.
 pub(crate) fn write_summary(root: &Path, runs: &[&Done]) -> Result<(), LogError> {
     let path = root.join(SUMMARY_FILE);
+    let keys: std::collections::BTreeSet<&String> =
+        runs.iter().flat_map(|d| d.run.factors.keys()).collect();
+    let columns = summary_columns();
+    let after = columns.iter().position(|c| c == "sigma").expect("a column") + 1;
     let mut w = csv::WriterBuilder::new()
         .has_headers(false)
         .from_writer(Vec::new());
     // The header is written even when there are no rows.
-    w.write_record(summary_columns()).map_err(csv_err(&path))?;
+    let mut header: Vec<String> = columns.clone();
+    header.splice(after..after, keys.iter().map(|k| (*k).clone()));
+    w.write_record(&header).map_err(csv_err(&path))?;
     for d in runs {
-        w.serialize(d.summary_row()).map_err(csv_err(&path))?;
+        let row = d.summary_row();
+        if keys.is_empty() {
+            w.serialize(row).map_err(csv_err(&path))?;
+            continue;
+        }
+        let mut fields = row_fields(&row).map_err(csv_err(&path))?;
+        let values = keys
+            .iter()
+            .map(|k| row.factors.get(*k).cloned().unwrap_or_default());
+        fields.splice(after..after, values);
+        w.write_record(&fields).map_err(csv_err(&path))?;
     }
     let bytes = w.into_inner().map_err(|e| LogError::Write {
         path: path.clone(),
         source: std::io::Error::other(e.to_string()),
     })?;
     atomically(&path, &bytes)
+}
+
+/// A summary row's fields as serde writes them (without the factors' columns).
+fn row_fields(row: &SummaryRow) -> Result<Vec<String>, csv::Error> {
+    let mut w = csv::WriterBuilder::new()
+        .has_headers(false)
+        .from_writer(Vec::new());
+    w.serialize(row)?;
+    let bytes = w
+        .into_inner()
+        .map_err(|e| csv::Error::from(e.into_error()))?;
+    let mut r = csv::ReaderBuilder::new()
+        .has_headers(false)
+        .from_reader(bytes.as_slice());
+    let record = r.records().next().expect("one row was written")?;
+    Ok(record.iter().map(str::to_string).collect())
 }
 
 /// The columns of `summary.csv`: [`SummaryRow`]'s field names, in order.
@@ -954,12 +995,20 @@ pub fn parse_summary<R: std::io::Read>(
     if let Some(missing) = missing_columns::<SummaryRow>(&headers) {
         return Err(invalid(missing));
     }
+    // The setting factors' columns: the names with a dot.
+    let factors: Vec<usize> = (0..headers.len())
+        .filter(|&i| headers[i].contains('.'))
+        .collect();
     let mut rows = Vec::new();
     for record in reader.records() {
         let record = record.map_err(|e| read_or_invalid(path, "summary.csv", e))?;
-        let row: SummaryRow = record
+        let mut row: SummaryRow = record
             .deserialize(Some(&headers))
             .map_err(|e| invalid(row_error(&e, &headers, &record)))?;
+        row.factors = factors
+            .iter()
+            .map(|&i| (headers[i].to_string(), record[i].to_string()))
+            .collect();
         rows.push(row);
     }
     Ok(rows)

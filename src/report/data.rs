@@ -316,6 +316,7 @@ mod tests {
                 resolution: 5,
                 sigma: 0.05,
                 mutation: crate::mutation::MutationOperator::AllHard,
+                factors: Default::default(),
                 run: 0,
                 seed: 1,
             },

@@ -173,6 +173,7 @@ mod tests {
                 coverage: 0.3 + (x * 1.3).cos() * 0.1,
                 reliability: 0.0,
                 normalised: None,
+                factors: Default::default(),
             });
         }
         let options = AnalyzeOptions {

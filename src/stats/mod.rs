@@ -375,6 +375,7 @@ mod tests {
             coverage: c,
             reliability: p * c,
             normalised: None,
+            factors: Default::default(),
         }
     }
 

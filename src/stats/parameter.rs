@@ -128,7 +128,12 @@ impl Parameter {
             Parameter::Bounds => Value::new(run.bounds()),
             Parameter::Mutation => Value::new(run.mutation.name()),
             Parameter::Robot => Value::new(run.robot.as_str()),
-            Parameter::Named(name) => unreachable!("a sweep's runs have no column {name:?}"),
+            // A setting factor of the sweep (`[sweep.factors]`).
+            Parameter::Named(name) => run
+                .factors
+                .get(name)
+                .cloned()
+                .unwrap_or_else(|| Value::new("")),
         }
     }
 
@@ -141,7 +146,7 @@ impl Parameter {
             Parameter::Selection => spec.mutation.selection().name().to_string(),
             Parameter::Bounds => spec.mutation.bounds().name().to_string(),
             Parameter::Robot => spec.robot.clone(),
-            Parameter::Named(name) => unreachable!("a run's identity has no {name:?}"),
+            Parameter::Named(name) => spec.factors.get(name).cloned().unwrap_or_default(),
         })
     }
 }
@@ -272,6 +277,7 @@ mod tests {
             resolution: 7,
             sigma: 0.1,
             mutation: crate::mutation::MutationOperator::SomeSoft,
+            factors: Default::default(),
             run: 2,
             seed: 99,
         };

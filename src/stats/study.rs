@@ -80,18 +80,50 @@ impl Study {
     /// resolution, σ and the operator's halves and whole, grouped as in the paper; the
     /// Pareto delta over (precision, coverage); Cliff's delta on precision, coverage and
     /// reliability, and on Mouret & Clune's two when every run has them.
+    ///
+    /// A setting factor of the sweep (`[sweep.factors]`) follows the paper's, compared
+    /// inside groups of equal robot, σ, resolution, operator and other setting factors;
+    /// every paper factor's groups then hold its value equal too, so no comparison pools
+    /// runs of different settings.
     pub fn of_sweep(runs: &[RunSummary]) -> Study {
+        let settings: Vec<Parameter> = runs
+            .iter()
+            .flat_map(|r| r.factors.keys())
+            .collect::<std::collections::BTreeSet<_>>()
+            .into_iter()
+            .map(|k| Parameter::named(k))
+            .collect();
         let columns: Vec<Parameter> = [Parameter::Robot]
             .into_iter()
             .chain(Parameter::ALL)
+            .chain(settings.iter().copied())
             .collect();
-        let factors = Parameter::ALL
+        let mut factors: Vec<Factor> = Parameter::ALL
             .into_iter()
             .map(|p| Factor {
                 parameter: p,
-                grouped_by: p.paper_grouping().to_vec(),
+                grouped_by: p
+                    .paper_grouping()
+                    .iter()
+                    .chain(&settings)
+                    .copied()
+                    .collect(),
             })
             .collect();
+        for &s in &settings {
+            factors.push(Factor {
+                parameter: s,
+                grouped_by: [
+                    Parameter::Robot,
+                    Parameter::Sigma,
+                    Parameter::Resolution,
+                    Parameter::Mutation,
+                ]
+                .into_iter()
+                .chain(settings.iter().copied().filter(|&o| o != s))
+                .collect(),
+            });
+        }
         let normalised = !runs.is_empty() && runs.iter().all(|r| r.normalised.is_some());
         let measures: &[Measure] = if normalised {
             &Measure::EVERY[1..]

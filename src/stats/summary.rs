@@ -25,6 +25,9 @@ pub struct RunSummary {
     /// Mouret & Clune's normalised measures, when they were computed
     /// ([`super::normalised`]).
     pub normalised: Option<super::normalised::Normalised>,
+    /// The run's values of the sweep's setting factors, by key (none: the paper's four
+    /// factors alone).
+    pub factors: std::collections::BTreeMap<String, Value>,
 }
 
 impl RunSummary {
@@ -96,6 +99,11 @@ impl RunSummary {
             coverage: row.coverage,
             reliability: row.reliability,
             normalised: None,
+            factors: row
+                .factors
+                .iter()
+                .map(|(k, v)| (k.clone(), Value::new(v.as_str())))
+                .collect(),
         })
     }
 }
@@ -172,6 +180,7 @@ fn refuse_duplicates(rows: &[SummaryRow], path: &Path) -> Result<(), StatsError>
             row.resolution,
             row.mutation,
             row.sigma.to_bits(),
+            &row.factors,
             id,
         );
         if let Some(first) = seen.insert(key, i + 2) {
@@ -180,11 +189,15 @@ fn refuse_duplicates(rows: &[SummaryRow], path: &Path) -> Result<(), StatsError>
                 line: i + 2,
                 first,
                 run: format!(
-                    "{} r{} {} σ {} {} {}",
+                    "{} r{} {} σ {}{} {} {}",
                     row.robot,
                     row.resolution,
                     row.mutation,
                     row.sigma,
+                    row.factors
+                        .iter()
+                        .map(|(k, v)| format!(" {k} {v}"))
+                        .collect::<String>(),
                     if id.0 == 0 { "run" } else { "seed" },
                     id.1
                 ),

@@ -182,6 +182,8 @@ pub struct SweepReport {
 /// runs still to do, with the compiled robots.
 struct Prepared {
     runs: Vec<RunSpec>,
+    /// Each run's settings ([`Config::settings_of`] its setting-factor values).
+    settings: Vec<crate::config::RunSettings>,
     pending: Vec<usize>,
     robots: BTreeMap<String, (Robot, std::sync::Arc<Model>)>,
 }
@@ -193,9 +195,7 @@ fn prepare(
 ) -> Result<Prepared, SweepError> {
     let (out, shard) = (options.out.as_path(), options.shard);
     config.validate()?;
-    config
-        .run_settings()
-        .check_budget(options.allow_short_budget)?;
+    config.check_budgets(options.allow_short_budget)?;
     check_writable(out)?;
     own_folder(config, out)?;
     // What a killed process of this host left behind at the top (the report step's
@@ -240,6 +240,7 @@ fn prepare(
         robots.entry(robot.name.clone()).or_insert((robot, model));
     }
     Ok(Prepared {
+        settings: run_settings(config, &runs),
         runs,
         pending,
         robots,
@@ -263,15 +264,17 @@ pub(crate) fn execute(
     let scope: Vec<usize> = (0..prepared.runs.len())
         .filter(|&i| options.shard.is_none_or(|s| s.contains(i)))
         .collect();
-    let settings = config.run_settings();
     on_event(SweepEvent::Started {
         runs: prepared.pending.len(),
-        evaluations: settings.map_elites.evaluations * prepared.pending.len() as u64,
+        evaluations: prepared
+            .pending
+            .iter()
+            .map(|&i| prepared.settings[i].map_elites.evaluations)
+            .sum(),
     });
     let claims = Claims::start().map_err(SweepError::Heartbeat)?;
     let work = Work {
         prepared: &prepared,
-        settings: &settings,
         out: &options.out,
         claims: &claims,
         on_event,
@@ -331,7 +334,6 @@ fn thread_pool(threads: Option<usize>) -> Result<rayon::ThreadPool, SweepError> 
 /// What making the pending runs needs, for each attempt at one.
 struct Work<'a> {
     prepared: &'a Prepared,
-    settings: &'a crate::config::RunSettings,
     out: &'a Path,
     claims: &'a Claims,
     on_event: &'a (dyn Fn(SweepEvent) + Sync),
@@ -349,7 +351,7 @@ impl Work<'_> {
                 .map(|&i| {
                     let result = self.attempt(i);
                     if !(held_later && matches!(result, Worked::Held(_))) {
-                        self.report(&self.prepared.runs[i], &result);
+                        self.report(i, &result);
                     }
                     result
                 })
@@ -374,7 +376,7 @@ impl Work<'_> {
                 std::thread::sleep(HELD_POLL);
                 results[k] = self.pool.install(|| self.attempt(i));
             }
-            self.report(spec, &results[k]);
+            self.report(i, &results[k]);
         }
     }
 
@@ -383,7 +385,7 @@ impl Work<'_> {
         let (robot, model) = &self.prepared.robots[&spec.robot];
         make_one(
             spec,
-            self.settings,
+            &self.prepared.settings[i],
             (robot, model),
             self.out,
             self.claims,
@@ -393,8 +395,9 @@ impl Work<'_> {
         )
     }
 
-    fn report(&self, spec: &RunSpec, result: &Worked) {
-        let budget = self.settings.map_elites.evaluations;
+    fn report(&self, i: usize, result: &Worked) {
+        let spec = &self.prepared.runs[i];
+        let budget = self.prepared.settings[i].map_elites.evaluations;
         (self.on_event)(match result {
             Worked::Made(d) => SweepEvent::RunEnded {
                 run: spec,
@@ -606,10 +609,24 @@ fn completions(
     runs: &[RunSpec],
     indices: &[usize],
 ) -> Vec<Completion> {
-    let settings = config.run_settings();
+    let settings = run_settings(config, runs);
     indices
         .par_iter()
-        .map(|&i| Done::read_valid(&run_dir(out, &runs[i]), &runs[i], &settings))
+        .map(|&i| Done::read_valid(&run_dir(out, &runs[i]), &runs[i], &settings[i]))
+        .collect()
+}
+
+/// Each run's settings: the configuration's with the run's setting-factor values put in
+/// (one per combination of values, shared).
+pub(crate) fn run_settings(config: &Config, runs: &[RunSpec]) -> Vec<crate::config::RunSettings> {
+    let mut made: BTreeMap<&crate::config::factors::FactorValues, crate::config::RunSettings> =
+        BTreeMap::new();
+    runs.iter()
+        .map(|r| {
+            made.entry(&r.factors)
+                .or_insert_with(|| config.settings_of(&r.factors))
+                .clone()
+        })
         .collect()
 }
 
@@ -729,8 +746,8 @@ pub fn merge(
     })
 }
 
-/// The statistics of SPEC §7 over the finished runs, when a compared parameter has at
-/// least two values among them.
+/// The statistics of SPEC §7 over the finished runs, when a compared parameter (one of
+/// the paper's or a setting factor) has at least two values among them.
 fn analyze(
     config: &Config,
     out: &Path,
@@ -740,12 +757,18 @@ fn analyze(
         let values = finished.iter().map(|d| parameter.of_spec(&d.run));
         stats::in_order(values).len() >= 2
     };
+    let setting_factors = config
+        .sweep
+        .factors
+        .keys()
+        .map(|k| stats::Parameter::named(k));
     let varied = [
         stats::Parameter::Resolution,
         stats::Parameter::Sigma,
         stats::Parameter::Mutation,
     ]
     .into_iter()
+    .chain(setting_factors)
     .any(varies);
     if !varied {
         return Ok(None);

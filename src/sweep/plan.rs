@@ -54,13 +54,15 @@ pub const QUICK_EVALUATIONS: u64 = 800;
 /// Evaluations per run of the reproduce preset (one of the paper's trace marks).
 pub(crate) const REPRODUCE_EVALUATIONS: u64 = 5_000;
 
-/// Every run of the sweep in its fixed order: robot, σ, resolution, operator, run index
-/// (each in the order the configuration lists them). A robot is named by its
+/// Every run of the sweep in its fixed order: robot, σ, resolution, operator, the setting
+/// factors' values (keys in order, the first slowest), run index (each in the order the
+/// configuration lists them). A robot is named by its
 /// description's name and content hash; one that does not load (the configuration is
 /// validated first, [`Config::validate`]) keeps the text it was given and an empty hash,
 /// and fails where its runs are made.
 pub fn plan(config: &Config) -> Vec<RunSpec> {
     let s = &config.sweep;
+    let combinations = crate::config::factors::combinations(&s.factors);
     let mut runs = Vec::new();
     for reference in &s.robots {
         let (robot, robot_hash) = crate::morphology::load(reference).map_or_else(
@@ -71,17 +73,20 @@ pub fn plan(config: &Config) -> Vec<RunSpec> {
         for &sigma in &s.sigmas {
             for &resolution in &s.resolutions {
                 for &mutation in &s.mutations {
-                    for run in 0..s.runs {
-                        let id = identity(&key, sigma, resolution, mutation, run);
-                        runs.push(RunSpec {
-                            robot: robot.clone(),
-                            robot_hash: robot_hash.clone(),
-                            resolution,
-                            sigma,
-                            mutation,
-                            run,
-                            seed: derive_seed(s.master_seed, &id),
-                        });
+                    for values in &combinations {
+                        for run in 0..s.runs {
+                            let id = identity(&key, sigma, resolution, mutation, values, run);
+                            runs.push(RunSpec {
+                                robot: robot.clone(),
+                                robot_hash: robot_hash.clone(),
+                                resolution,
+                                sigma,
+                                mutation,
+                                factors: values.clone(),
+                                run,
+                                seed: derive_seed(s.master_seed, &id),
+                            });
+                        }
                     }
                 }
             }

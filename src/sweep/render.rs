@@ -10,9 +10,6 @@ use crate::config::Config;
 use crate::logs::{self, Completion, Done};
 use crate::stats::{Parameter, Value};
 
-/// How a summary line reads one parameter of a run.
-type Key = fn(&Done) -> Value;
-
 /// The summary printed at the end of a sweep: mean final measures per parameter value and
 /// the partial orders the analysis found.
 pub fn render_summary(report: &SweepReport, out: &Path) -> String {
@@ -27,22 +24,30 @@ pub fn render_summary(report: &SweepReport, out: &Path) -> String {
         report.wall_s,
         out.join(logs::SUMMARY_FILE).display()
     );
-    let parameters: [(&str, Key); 4] = [
-        ("robot", |d| Value::new(d.run.robot.as_str())),
-        ("resolution", |d| Parameter::Resolution.of_spec(&d.run)),
-        ("sigma", |d| Parameter::Sigma.of_spec(&d.run)),
-        ("mutation", |d| Parameter::Mutation.of_spec(&d.run)),
+    let mut parameters: Vec<Parameter> = vec![
+        Parameter::Robot,
+        Parameter::Resolution,
+        Parameter::Sigma,
+        Parameter::Mutation,
     ];
+    // The setting factors, by key.
+    let keys: std::collections::BTreeSet<&String> = report
+        .finished
+        .iter()
+        .flat_map(|d| d.run.factors.keys())
+        .collect();
+    parameters.extend(keys.into_iter().map(|k| Parameter::named(k)));
     let _ = writeln!(
         s,
         "\n{:<11} {:<10} {:>5} {:>10} {:>10} {:>12} {:>12}",
         "parameter", "value", "runs", "precision", "coverage", "reliability", "max_fitness"
     );
-    for (name, key) in parameters {
+    for parameter in parameters {
         let mut groups: BTreeMap<Value, Vec<&Done>> = BTreeMap::new();
         for d in &report.finished {
-            groups.entry(key(d)).or_default().push(d);
+            groups.entry(parameter.of_spec(&d.run)).or_default().push(d);
         }
+        let name = parameter.name();
         for (value, runs) in groups {
             let mean =
                 |f: fn(&Done) -> f64| runs.iter().map(|d| f(d)).sum::<f64>() / runs.len() as f64;
@@ -83,13 +88,13 @@ pub fn render_dry_run(config: &Config, out: &Path) -> Result<String, SweepError>
     use std::fmt::Write;
     config.validate()?;
     let runs = plan(config);
-    let settings = config.run_settings();
+    let settings = super::run_settings(config, &runs);
     let p = projection(config, &runs)?;
     let mut s = String::new();
     let _ = writeln!(s, "{:<40} {:>20}  status", "run", "seed");
     let mut finished = 0;
-    for spec in &runs {
-        let status = match Done::read_valid(&run_dir(out, spec), spec, &settings) {
+    for (spec, settings) in runs.iter().zip(&settings) {
+        let status = match Done::read_valid(&run_dir(out, spec), spec, settings) {
             Completion::Finished(_) => {
                 finished += 1;
                 "finished".to_string()

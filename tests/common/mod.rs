@@ -12,6 +12,25 @@ pub fn gaitmap(args: &[&str]) -> Output {
         .expect("the binary runs")
 }
 
+/// `gaitmap sweep --quiet --no-media --threads 2 --config CONFIG --out OUT`: the small
+/// sweeps of the tests, without pictures or videos.
+pub fn quiet_sweep(config: &std::path::Path, out: &std::path::Path) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_gaitmap"))
+        .args([
+            "sweep",
+            "--quiet",
+            "--no-media",
+            "--threads",
+            "2",
+            "--config",
+        ])
+        .arg(config)
+        .arg("--out")
+        .arg(out)
+        .output()
+        .expect("the binary runs")
+}
+
 /// Asserts a failure (not an abort, exit 134) with one line on stderr that contains every
 /// one of `want`.
 pub fn fails_with_one_line(out: &Output, want: &[&str], what: &str) {

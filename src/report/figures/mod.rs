@@ -100,6 +100,17 @@ const BOX_PARAMETERS: [Parameter; 3] =
 const CP_PARAMETERS: [Parameter; 3] =
     [Parameter::Resolution, Parameter::Sigma, Parameter::Mutation];
 
+/// The sweep's setting factors (`[sweep.factors]`), by key: they follow the paper's
+/// parameters in the box plots and have coverage–precision plots of their own.
+fn setting_factors(runs: &[RunSummary]) -> Vec<Parameter> {
+    runs.iter()
+        .flat_map(|r| r.factors.keys())
+        .collect::<BTreeSet<_>>()
+        .into_iter()
+        .map(|k| Parameter::named(k))
+        .collect()
+}
+
 /// The parameter as the figures name it.
 pub(crate) fn parameter_label(p: Parameter) -> &'static str {
     match p {
@@ -147,6 +158,7 @@ pub(crate) fn write_figures(
     let values: BTreeMap<Parameter, Vec<Value>> = BOX_PARAMETERS
         .into_iter()
         .chain(CP_PARAMETERS)
+        .chain(setting_factors(&data.runs))
         .map(|p| (p, values_in_order(&data.runs, p)))
         .collect();
     let mut figures = box_plot_figures(data, &robots, &values);
@@ -186,7 +198,7 @@ fn box_plot_figures(
         .collect()
 }
 
-/// One coverage–precision figure per parameter of [`CP_PARAMETERS`].
+/// One coverage–precision figure per parameter of [`CP_PARAMETERS`] and per setting factor.
 fn coverage_precision_figures(
     data: &SweepData,
     robots: &[String],
@@ -195,11 +207,12 @@ fn coverage_precision_figures(
     let marks = data.grid.marks.map(|(e, _)| e);
     CP_PARAMETERS
         .into_iter()
+        .chain(setting_factors(&data.runs))
         .map(|parameter| {
             let plot = coverage_precision(data, parameter, robots, &values[&parameter]);
             let file = FigureFile::planned(
                 FigureKind::CoveragePrecision,
-                format!("coverage-precision-{}", parameter.name()),
+                format!("coverage-precision-{}", file_safe(parameter.name())),
                 format!(
                     "Coverage and precision grouped by {}, one panel per robot. Lines trace \
                      the mean of each group as the evaluations go on, with marks at \
@@ -387,6 +400,7 @@ fn box_plots(
     let runs: Vec<&RunSummary> = data.runs.iter().filter(|r| r.robot == robot).collect();
     let sections = BOX_PARAMETERS
         .into_iter()
+        .chain(setting_factors(&data.runs))
         .map(|p| BoxSection {
             title: parameter_label(p).to_string(),
             groups: values[&p]
