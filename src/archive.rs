@@ -144,6 +144,11 @@ impl Archive {
     }
 
     /// The `index`-th filled cell in index order (for picking an elite uniformly).
+    pub(crate) fn nth_cell(&self, index: usize) -> Option<usize> {
+        self.elites().nth(index).map(|(cell, _)| cell)
+    }
+
+    /// The elite of the `index`-th filled cell in index order.
     pub(crate) fn nth_elite(&self, index: usize) -> Option<&Elite> {
         self.elites().nth(index).map(|(_, e)| e)
     }
@@ -318,5 +323,6 @@ mod tests {
         let cells: Vec<usize> = a.elites().map(|(c, _)| c).collect();
         assert_eq!(cells, vec![0, 12, 24]);
         assert_eq!(a.nth_elite(2).unwrap().fitness, 4.5);
+        assert_eq!(a.nth_cell(1), Some(12));
     }
 }

@@ -138,6 +138,48 @@ pub struct MapElitesSettings {
     pub evaluations: u64,
     /// A run stops early after this many consecutive tilted evaluations (0: never).
     pub tilted_stop: u64,
+    /// The variation operator, a name of [`crate::variation::OPERATORS`].
+    #[serde(skip_serializing_if = "is_default_variation")]
+    pub variation: String,
+    /// The parent selection, a name of [`crate::selection::RULES`].
+    #[serde(skip_serializing_if = "is_default_selection")]
+    pub selection: String,
+    /// σ₂ of Iso+LineDD's line step (Vassiliades & Mouret 2018's value by default).
+    #[serde(skip_serializing_if = "is_default_line_sigma")]
+    pub line_sigma: f64,
+}
+
+/// The default variation operator, the paper's: the first registered.
+fn default_variation() -> String {
+    crate::variation::OPERATORS[0].name.to_string()
+}
+
+/// The default parent selection, the paper's: the first registered.
+fn default_selection() -> String {
+    crate::selection::RULES[0].name.to_string()
+}
+
+const DEFAULT_LINE_SIGMA: f64 = 0.2;
+
+fn is_default_variation(name: &str) -> bool {
+    name == default_variation()
+}
+
+fn is_default_selection(name: &str) -> bool {
+    name == default_selection()
+}
+
+fn is_default_line_sigma(sigma: &f64) -> bool {
+    *sigma == DEFAULT_LINE_SIGMA
+}
+
+impl MapElitesSettings {
+    /// Settings left out of the serialised settings (`meta.json`, `done.json`,
+    /// `sweep.toml`) while they hold their defaults, so that the runs of earlier versions,
+    /// which did not have them, keep their identity and seals. A sweep factor may still
+    /// set them ([`factors`]).
+    pub(crate) const OMITTED_WHEN_DEFAULT: [&'static str; 3] =
+        ["variation", "selection", "line_sigma"];
 }
 
 impl Default for MapElitesSettings {
@@ -150,6 +192,9 @@ impl Default for MapElitesSettings {
             initial_mutation: MutationOperator::AllHard,
             evaluations: 20_000,
             tilted_stop: 20,
+            variation: default_variation(),
+            selection: default_selection(),
+            line_sigma: DEFAULT_LINE_SIGMA,
         }
     }
 }
@@ -196,6 +241,23 @@ impl RunSettings {
                 "map_elites.initial_population must be at least 1 (MAP-Elites starts from it)"
                     .into(),
             ));
+        }
+        for (key, name, known) in [
+            ("variation", &m.variation, crate::variation::names()),
+            ("selection", &m.selection, crate::selection::names()),
+        ] {
+            if !known.contains(&name.as_str()) {
+                return Err(ConfigError::Invalid(format!(
+                    "map_elites.{key} {name:?} is unknown (known: {})",
+                    known.join(", ")
+                )));
+            }
+        }
+        if !(m.line_sigma.is_finite() && (0.0..=SIGMA_RANGE.1).contains(&m.line_sigma)) {
+            return Err(ConfigError::Invalid(format!(
+                "map_elites.line_sigma must be in [0, {}], not {}",
+                SIGMA_RANGE.1, m.line_sigma
+            )));
         }
         Ok(())
     }

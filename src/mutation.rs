@@ -28,6 +28,38 @@ impl Selection {
             Selection::Some => "some",
         }
     }
+
+    /// Calls `touch(i, rng)` for each of `k` genes that gets noise, in gene order: every
+    /// gene (all), or each with probability 1/k and one uniformly chosen gene when none
+    /// was (some). The choice draws from `rng` between the touches.
+    pub(crate) fn each_gene<R: Rng + ?Sized>(
+        self,
+        k: usize,
+        rng: &mut R,
+        mut touch: impl FnMut(usize, &mut R),
+    ) {
+        match self {
+            Selection::All => {
+                for i in 0..k {
+                    touch(i, rng);
+                }
+            }
+            Selection::Some => {
+                let p = 1.0 / k as f64;
+                let mut any = false;
+                for i in 0..k {
+                    if rng.random_bool(p) {
+                        touch(i, rng);
+                        any = true;
+                    }
+                }
+                if !any && k > 0 {
+                    let i = rng.random_range(0..k);
+                    touch(i, rng);
+                }
+            }
+        }
+    }
 }
 
 /// What happens to a bounded gene (v0, v1) pushed out of [−1, 1].
@@ -45,6 +77,14 @@ impl Bounds {
         match self {
             Bounds::Hard => "hard",
             Bounds::Soft => "soft",
+        }
+    }
+
+    /// `x` put back into [−1, 1]: clamped (hard) or reflected (soft).
+    pub(crate) fn apply(self, x: f64) -> f64 {
+        match self {
+            Bounds::Hard => clamp_unit(x),
+            Bounds::Soft => reflect_unit(x),
         }
     }
 }
@@ -115,6 +155,10 @@ pub enum MutationError {
     BadSigma(f64),
     #[error("a genome of length {got} does not fit this mutator (length {expected})")]
     WrongLength { expected: usize, got: usize },
+    #[error("unknown variation operator {name:?} (known: {known})")]
+    UnknownVariation { name: String, known: String },
+    #[error("unknown parent selection {name:?} (known: {known})")]
+    UnknownSelection { name: String, known: String },
 }
 
 impl FromStr for MutationOperator {
@@ -208,37 +252,16 @@ impl Mutator {
         }
         child.clear();
         child.extend_from_slice(parent);
-        match self.operator.selection() {
-            Selection::All => {
-                for i in 0..k {
-                    self.perturb(child, i, rng);
-                }
-            }
-            Selection::Some => {
-                let p = 1.0 / k as f64;
-                let mut any = false;
-                for i in 0..k {
-                    if rng.random_bool(p) {
-                        self.perturb(child, i, rng);
-                        any = true;
-                    }
-                }
-                if !any && k > 0 {
-                    let i = rng.random_range(0..k);
-                    self.perturb(child, i, rng);
-                }
-            }
-        }
+        self.operator
+            .selection()
+            .each_gene(k, rng, |i, rng| self.perturb(child, i, rng));
         Ok(())
     }
 
     fn perturb<R: Rng + ?Sized>(&self, genome: &mut [f64], i: usize, rng: &mut R) {
         let x = genome[i] + self.normal.sample(rng);
         genome[i] = if self.bounded[i] {
-            match self.operator.bounds() {
-                Bounds::Hard => clamp_unit(x),
-                Bounds::Soft => reflect_unit(x),
-            }
+            self.operator.bounds().apply(x)
         } else {
             x
         };

@@ -10,10 +10,10 @@ use std::path::Path;
 use std::sync::Arc;
 use std::time::Instant;
 
-use rand::{RngExt, SeedableRng};
+use rand::SeedableRng;
 use rand_pcg::Pcg64;
 
-use crate::archive::{Archive, Grid};
+use crate::archive::{Archive, Grid, Insertion};
 use crate::config::{ConfigError, RunSettings};
 use crate::controller::{genome_layout, neutral_genome};
 use crate::evaluation::{EvalError, Evaluator};
@@ -22,7 +22,9 @@ use crate::logs::{self, LogError};
 use crate::model::{ModelError, compile};
 use crate::morphology::{Robot, RobotError, load};
 use crate::mutation::{MutationError, Mutator};
+use crate::selection::{self, ParentSelection};
 use crate::sim::{Model, SimError};
+use crate::variation::{self, Variation};
 
 #[derive(Debug, thiserror::Error)]
 pub enum RunError {
@@ -68,8 +70,10 @@ pub fn grid(spec: &RunSpec, settings: &RunSettings) -> Grid {
 /// The MAP-Elites loop of SPEC §5 on one evaluator (one live simulation for the whole
 /// run). `on_step` sees every evaluation in order; an error from it ends the run.
 ///
-/// The random stream is one Pcg64 seeded with `spec.seed`, drawn in a fixed order
-/// (parent index, then the mutation's draws), so the run depends on nothing else.
+/// Parents come from the run's parent selection (`map_elites.selection`, [`selection`]),
+/// children from its variation operator (`map_elites.variation`, [`variation`]). The
+/// random stream is one Pcg64 seeded with `spec.seed`, drawn in a fixed order (the
+/// parents, then the variation's draws), so the run depends on nothing else.
 /// Unstable evaluations are logged but not inserted. While the map is empty (e.g. every
 /// initial genome was unstable) new genomes keep coming from the initial population's
 /// operator.
@@ -82,24 +86,13 @@ pub fn map_elites(
 ) -> Result<RunOutcome, RunError> {
     spec.validate()?;
     settings.validate()?;
-    if spec.robot != robot.name || spec.robot_hash != robot.source.hash {
-        return Err(RunError::OtherRobot(format!(
-            "{} is of robot {} ({}), not {} ({})",
-            spec.name(),
-            spec.robot,
-            spec.robot_hash,
-            robot.name,
-            robot.source.hash
-        )));
-    }
+    check_robot(spec, robot)?;
     let me = &settings.map_elites;
-    let layout = genome_layout(robot);
-    let neutral = neutral_genome(robot);
-    let initial = Mutator::new(me.initial_mutation, me.initial_sigma, &layout)?;
-    let mutator = Mutator::new(spec.mutation, spec.sigma, &layout)?;
+    let mut breeder = Breeder::new(spec, settings, robot)?;
     let mut rng = Pcg64::seed_from_u64(spec.seed);
     let mut archive = Archive::new(grid(spec, settings));
-    let mut child = Vec::with_capacity(layout.len());
+    let mut selection = selection::build(&me.selection, archive.grid().cells())?;
+    let mut child = Vec::with_capacity(breeder.neutral.len());
     let mut tilted_in_a_row = 0u64;
     let mut unstable = 0u64;
     let mut stop_reason = StopReason::Budget;
@@ -107,22 +100,26 @@ pub fn map_elites(
     let steps_before = evaluator.steps();
 
     for evaluation in 1..=me.evaluations {
-        if evaluation <= me.initial_population || archive.is_empty() {
-            initial.mutate(&neutral, &mut child, &mut rng)?;
+        let from_map = evaluation > me.initial_population && !archive.is_empty();
+        let parent = if from_map {
+            Some(breeder.vary(&archive, selection.as_mut(), &mut child, &mut rng)?)
         } else {
-            let pick = rng.random_range(0..archive.filled());
-            let parent = archive.nth_elite(pick).expect("pick < filled cells");
-            mutator.mutate(&parent.genome, &mut child, &mut rng)?;
-        }
+            breeder.initial(&mut child, &mut rng)?;
+            None
+        };
         let result = evaluator.evaluate(&child)?;
         let b = &result.behaviour;
-        let (cell, inserted) = if result.unstable {
+        let insertion = if result.unstable {
             unstable += 1;
-            (archive.grid().cell(b.turn_rate, b.forward_speed), false)
+            Insertion {
+                cell: archive.grid().cell(b.turn_rate, b.forward_speed),
+                inserted: false,
+            }
         } else {
-            let ins = archive.insert(&child, b.turn_rate, b.forward_speed, b.fitness);
-            (ins.cell, ins.inserted)
+            archive.insert(&child, b.turn_rate, b.forward_speed, b.fitness)
         };
+        selection.observe(parent, insertion);
+        let Insertion { cell, inserted } = insertion;
         evaluations = evaluation;
         on_step(&Step {
             evaluation,
@@ -151,6 +148,79 @@ pub fn map_elites(
         physics_steps: evaluator.steps() - steps_before,
         archive,
     })
+}
+
+/// The run's robot is the one `spec` names, in the version it names.
+fn check_robot(spec: &RunSpec, robot: &Robot) -> Result<(), RunError> {
+    if spec.robot == robot.name && spec.robot_hash == robot.source.hash {
+        return Ok(());
+    }
+    Err(RunError::OtherRobot(format!(
+        "{} is of robot {} ({}), not {} ({})",
+        spec.name(),
+        spec.robot,
+        spec.robot_hash,
+        robot.name,
+        robot.source.hash
+    )))
+}
+
+/// Where a run's candidates come from: the initial population's mutation of the neutral
+/// genome, or the run's variation operator applied to parents from the map.
+struct Breeder {
+    neutral: Vec<f64>,
+    initial: Mutator,
+    variation: Box<dyn Variation>,
+    parents: Vec<usize>,
+}
+
+impl Breeder {
+    fn new(spec: &RunSpec, settings: &RunSettings, robot: &Robot) -> Result<Breeder, RunError> {
+        let me = &settings.map_elites;
+        let layout = genome_layout(robot);
+        let variation = variation::build(
+            &me.variation,
+            &variation::Setup {
+                operator: spec.mutation,
+                sigma: spec.sigma,
+                layout: &layout,
+                line_sigma: me.line_sigma,
+            },
+        )?;
+        Ok(Breeder {
+            neutral: neutral_genome(robot),
+            initial: Mutator::new(me.initial_mutation, me.initial_sigma, &layout)?,
+            parents: Vec::with_capacity(variation.parents()),
+            variation,
+        })
+    }
+
+    /// A genome of the initial population into `child`.
+    fn initial(&self, child: &mut Vec<f64>, rng: &mut Pcg64) -> Result<(), RunError> {
+        Ok(self.initial.mutate(&self.neutral, child, rng)?)
+    }
+
+    /// A child of parents drawn from `archive` (not empty) into `child`; returns the cell
+    /// of the first parent, the one credited with the child.
+    fn vary(
+        &mut self,
+        archive: &Archive,
+        selection: &mut dyn ParentSelection,
+        child: &mut Vec<f64>,
+        rng: &mut Pcg64,
+    ) -> Result<usize, RunError> {
+        self.parents.clear();
+        for _ in 0..self.variation.parents() {
+            self.parents.push(selection.select(archive, rng));
+        }
+        let genomes: Vec<&[f64]> = self
+            .parents
+            .iter()
+            .map(|&cell| archive.get(cell).expect("a filled cell").genome.as_slice())
+            .collect();
+        self.variation.vary(&genomes, child, rng)?;
+        Ok(self.parents[0])
+    }
 }
 
 /// Runs `spec` into `dir` (which must exist and hold no finished run): streams
@@ -264,5 +334,54 @@ mod tests {
         }
         assert_eq!(a.physics_steps, a.evaluations * 640);
         assert!(a.archive.filled() >= 1);
+    }
+
+    /// The initial population is the same whatever the variant; from the map on, each
+    /// variation and selection makes other children than the paper's loop.
+    #[test]
+    fn variants_share_the_initial_population_and_differ_after_it() {
+        let (robot, model) = compile_robot("robot2").unwrap();
+        let genomes = |variation: &str, selection: &str| {
+            let settings = RunSettings {
+                map_elites: crate::config::MapElitesSettings {
+                    evaluations: 30,
+                    initial_population: 10,
+                    variation: variation.into(),
+                    selection: selection.into(),
+                    ..Default::default()
+                },
+                ..Default::default()
+            };
+            let mut ev = Evaluator::new(
+                &robot,
+                model.clone(),
+                EvaluationConfig::default(),
+                BehaviourConfig::default(),
+            )
+            .unwrap();
+            let mut genomes = Vec::new();
+            // A fine map, so that the selection has several elites to choose from.
+            let fine = RunSpec {
+                resolution: 40,
+                ..spec(MutationOperator::AllHard)
+            };
+            map_elites(&fine, &settings, &robot, &mut ev, |s| {
+                genomes.push(s.genome.to_vec());
+                Ok(())
+            })
+            .unwrap();
+            genomes
+        };
+        let paper = genomes("gaussian", "uniform");
+        assert_eq!(paper.len(), 30);
+        for (variation, selection) in [
+            ("iso-line-dd", "uniform"),
+            ("cauchy", "uniform"),
+            ("gaussian", "curiosity"),
+        ] {
+            let other = genomes(variation, selection);
+            assert_eq!(other[..10], paper[..10], "{variation}/{selection}");
+            assert_ne!(other[10..], paper[10..], "{variation}/{selection}");
+        }
     }
 }

@@ -143,6 +143,22 @@ fn keys_and_values_that_cannot_be_factors_are_one_line_errors_before_anything_ru
             &["initial_population", "5"][..],
         ),
         (
+            "\"map_elites.variation\" = [\"gaussian\", \"levy\"]",
+            &[
+                "map_elites.variation",
+                "levy",
+                "known: gaussian, iso-line-dd, cauchy",
+            ][..],
+        ),
+        (
+            "\"map_elites.selection\" = [\"tournament\"]",
+            &[
+                "map_elites.selection",
+                "tournament",
+                "known: uniform, curiosity",
+            ][..],
+        ),
+        (
             "\"behaviour.turn_rate_reading\" = [\"a b\"]",
             &["sweep.factors", "cannot name a run folder"][..],
         ),
@@ -155,4 +171,58 @@ fn keys_and_values_that_cannot_be_factors_are_one_line_errors_before_anything_ru
             "{factors}: the sweep wrote its folder before refusing"
         );
     }
+}
+
+/// The plug-in operators are factors like any setting: both columns in `summary.csv`, both
+/// values in each run's settings, an effect table for each.
+#[test]
+fn variation_and_selection_are_sweep_factors() {
+    let tmp = tempfile::tempdir().unwrap();
+    let o = sweep(
+        tmp.path(),
+        "\"map_elites.variation\" = [\"gaussian\", \"iso-line-dd\"]\n\
+         \"map_elites.selection\" = [\"uniform\", \"curiosity\"]",
+    );
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let out = tmp.path().join("out");
+    let (header, rows) = csv(&out.join("summary.csv"));
+    let sigma = header.iter().position(|h| h == "sigma").unwrap();
+    assert_eq!(
+        header[sigma + 1..sigma + 3],
+        ["map_elites.selection", "map_elites.variation"]
+    );
+    assert_eq!(rows.len(), 12);
+    let mut variants = BTreeSet::new();
+    for r in &rows {
+        let name = format!(
+            "robot2-r5-all-hard-s0.2-map_elites.selection={}-map_elites.variation={}-{:02}",
+            r[sigma + 1],
+            r[sigma + 2],
+            r[header.iter().position(|h| h == "run").unwrap()]
+                .parse::<u32>()
+                .unwrap()
+        );
+        let meta = std::fs::read_to_string(out.join("runs").join(&name).join("meta.json"))
+            .unwrap_or_else(|e| panic!("{name}: {e}"));
+        let meta: serde_json::Value = serde_json::from_str(&meta).unwrap();
+        let me = &meta["settings"]["map_elites"];
+        // The defaults are left out of the settings, as runs of earlier versions wrote them.
+        let variation = me["variation"].as_str().unwrap_or("gaussian");
+        let selection = me["selection"].as_str().unwrap_or("uniform");
+        assert_eq!(
+            (selection, variation),
+            (r[sigma + 1].as_str(), r[sigma + 2].as_str())
+        );
+        variants.insert((selection.to_string(), variation.to_string()));
+    }
+    assert_eq!(variants.len(), 4);
+    let analysed = std::fs::read_to_string(out.join("effects.md")).unwrap();
+    assert!(
+        analysed.contains("map_elites.variation — grouped by"),
+        "{analysed}"
+    );
+    assert!(
+        analysed.contains("map_elites.selection — grouped by"),
+        "{analysed}"
+    );
 }

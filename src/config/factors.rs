@@ -66,6 +66,9 @@ pub(crate) fn apply(
             sections.join(", ")
         )));
     };
+    if section == "map_elites" && super::MapElitesSettings::OMITTED_WHEN_DEFAULT.contains(&field) {
+        fields.entry(field).or_insert_with(|| value.clone());
+    }
     let Some(slot) = fields.get_mut(field) else {
         let names: Vec<&String> = fields.keys().collect();
         return Err(bad(format!(
@@ -204,6 +207,59 @@ mod tests {
         )
         .unwrap();
         assert_ne!(s.behaviour, base.behaviour);
+    }
+
+    /// The variation, the selection and σ₂ are left out of the serialised settings at
+    /// their defaults (earlier runs keep their seals) yet are settings a factor can set.
+    #[test]
+    fn settings_omitted_at_their_defaults_can_still_be_factors() {
+        let base = RunSettings::default();
+        let text = toml::to_string(&base).unwrap();
+        for field in crate::config::MapElitesSettings::OMITTED_WHEN_DEFAULT {
+            assert!(!text.contains(field), "{field} serialised at its default");
+        }
+        let s = apply(
+            &base,
+            "map_elites.variation",
+            &toml::Value::String("iso-line-dd".into()),
+        )
+        .unwrap();
+        assert_eq!(s.map_elites.variation, "iso-line-dd");
+        assert!(
+            toml::to_string(&s)
+                .unwrap()
+                .contains("variation = \"iso-line-dd\"")
+        );
+        let s = apply(
+            &base,
+            "map_elites.selection",
+            &toml::Value::String("curiosity".into()),
+        )
+        .unwrap();
+        assert_eq!(s.map_elites.selection, "curiosity");
+        let s = apply(&base, "map_elites.line_sigma", &toml::Value::Float(0.5)).unwrap();
+        assert_eq!(s.map_elites.line_sigma, 0.5);
+        assert!(toml::to_string(&s).unwrap().contains("line_sigma = 0.5"));
+        // Read back, the omitted fields are their defaults again.
+        let back: RunSettings = toml::from_str(&text).unwrap();
+        assert_eq!(back, base);
+        for (key, value, want) in [
+            (
+                "map_elites.variation",
+                "levy",
+                "known: gaussian, iso-line-dd, cauchy",
+            ),
+            (
+                "map_elites.selection",
+                "novelty",
+                "known: uniform, curiosity",
+            ),
+        ] {
+            let e = apply(&base, key, &toml::Value::String(value.into()))
+                .unwrap_err()
+                .to_string();
+            assert!(e.contains(want) && e.contains(value), "{e}");
+        }
     }
 
     #[test]

@@ -1,0 +1,68 @@
+//! Parent selection: which elite of the map MAP-Elites varies next. Each rule is a type
+//! implementing [`ParentSelection`] in a file of its own, registered by name in [`RULES`];
+//! a run's `map_elites.selection` names one (a sweep factor like any setting). The
+//! paper's rule, uniform over the filled cells, is [`uniform`] and the default;
+//! [`curiosity`] is Cully & Demiris's (2018) curiosity score.
+
+use rand_pcg::Pcg64;
+
+use crate::archive::{Archive, Insertion};
+use crate::mutation::MutationError;
+
+pub mod curiosity;
+pub mod uniform;
+
+/// A parent-selection rule. It sees every insertion the run makes, so it can keep a
+/// score per cell.
+pub trait ParentSelection: Send {
+    /// A filled cell of `archive` (which is not empty) whose elite becomes a parent.
+    fn select(&mut self, archive: &Archive, rng: &mut Pcg64) -> usize;
+
+    /// What became of a candidate: its `parent` cell (`None` for the initial population)
+    /// and its insertion into the map (an unstable candidate is never inserted).
+    fn observe(&mut self, _parent: Option<usize>, _candidate: Insertion) {}
+}
+
+/// One rule as `map_elites.selection` names it.
+pub struct Registration {
+    /// The name in configurations, `summary.csv` and run folders.
+    pub name: &'static str,
+    /// One line for the help and the documentation.
+    pub about: &'static str,
+    /// Builds the rule for a run whose map has `cells` cells.
+    pub build: fn(cells: usize) -> Box<dyn ParentSelection>,
+}
+
+impl Registration {
+    const fn new(
+        name: &'static str,
+        about: &'static str,
+        build: fn(cells: usize) -> Box<dyn ParentSelection>,
+    ) -> Registration {
+        Registration { name, about, build }
+    }
+}
+
+/// Every parent-selection rule by name, one line each; the first is the default.
+#[rustfmt::skip]
+pub const RULES: &[Registration] = &[
+    Registration::new("uniform", "the paper's: every filled cell equally likely", uniform::build),
+    Registration::new("curiosity", "in proportion to the curiosity score", curiosity::build),
+];
+
+/// The registered names, for error messages.
+pub fn names() -> Vec<&'static str> {
+    RULES.iter().map(|r| r.name).collect()
+}
+
+/// The rule named `name`, built for a map of `cells` cells.
+pub fn build(name: &str, cells: usize) -> Result<Box<dyn ParentSelection>, MutationError> {
+    RULES
+        .iter()
+        .find(|r| r.name == name)
+        .map(|r| (r.build)(cells))
+        .ok_or_else(|| MutationError::UnknownSelection {
+            name: name.to_string(),
+            known: names().join(", "),
+        })
+}
