@@ -14,29 +14,12 @@ use gaitmap::sweep::{plan, run_dir};
 const BIN: &str = env!("CARGO_BIN_EXE_gaitmap");
 
 mod common;
-use common::{TINY, gaitmap};
+use common::{TINY, gaitmap, quiet_sweep as sweep};
 
 fn write_config(dir: &Path, name: &str, text: &str) -> PathBuf {
     let path = dir.join(name);
     std::fs::write(&path, text).unwrap();
     path
-}
-
-fn sweep(config: &Path, out: &Path) -> Output {
-    Command::new(BIN)
-        .args([
-            "sweep",
-            "--quiet",
-            "--no-media",
-            "--threads",
-            "2",
-            "--config",
-        ])
-        .arg(config)
-        .arg("--out")
-        .arg(out)
-        .output()
-        .unwrap()
 }
 
 fn ok(o: Output) -> Output {

@@ -37,9 +37,16 @@ pub fn render_summary(report: &SweepReport, out: &Path) -> String {
         .flat_map(|d| d.run.factors.keys())
         .collect();
     parameters.extend(keys.into_iter().map(|k| Parameter::named(k)));
+    // The first column as wide as the longest name (a setting factor's key can be long).
+    let width = parameters
+        .iter()
+        .map(|p| p.name().chars().count())
+        .max()
+        .unwrap_or(0)
+        .max(11);
     let _ = writeln!(
         s,
-        "\n{:<11} {:<10} {:>5} {:>10} {:>10} {:>12} {:>12}",
+        "\n{:<width$} {:<10} {:>5} {:>10} {:>10} {:>12} {:>12}",
         "parameter", "value", "runs", "precision", "coverage", "reliability", "max_fitness"
     );
     for parameter in parameters {
@@ -53,7 +60,7 @@ pub fn render_summary(report: &SweepReport, out: &Path) -> String {
                 |f: fn(&Done) -> f64| runs.iter().map(|d| f(d)).sum::<f64>() / runs.len() as f64;
             let _ = writeln!(
                 s,
-                "{name:<11} {value:<10} {:>5} {:>10.4} {:>10.4} {:>12.4} {:>12.4}",
+                "{name:<width$} {value:<10} {:>5} {:>10.4} {:>10.4} {:>12.4} {:>12.4}",
                 runs.len(),
                 mean(|d| d.precision),
                 mean(|d| d.coverage),
