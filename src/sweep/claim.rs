@@ -699,10 +699,27 @@ mod tests {
         // Replaced whole, as a taker in another process does: under a temporary name of
         // its own (write_holder's is this process's, which the heartbeat thread uses at the
         // same moment), then renamed over the claim.
-        let taker_tmp = dir.join(".claim.json.taker");
-        std::fs::write(&taker_tmp, holder_json(&theirs)).unwrap();
-        std::fs::rename(&taker_tmp, dir.join(CLAIM_FILE)).unwrap();
-        let err = trouble_of(&claim);
+        // A renewal that read the claim just before the rename writes ours back over
+        // theirs (renew_one checks, then writes): in this process's 1 ms beat that
+        // happens now and then, and a real taker's own heartbeat would then find itself
+        // replaced. So the takeover is repeated until it stays in place.
+        let ours = read_holder(&dir).unwrap().token;
+        let deadline = std::time::Instant::now() + Duration::from_secs(60);
+        let err = 'taken: loop {
+            let taker_tmp = dir.join(".claim.json.taker");
+            std::fs::write(&taker_tmp, holder_json(&theirs)).unwrap();
+            std::fs::rename(&taker_tmp, dir.join(CLAIM_FILE)).unwrap();
+            loop {
+                if let Err(e) = claim.trouble() {
+                    break 'taken e;
+                }
+                if read_holder(&dir).is_some_and(|h| h.token == ours) {
+                    break; // the race above: take it over again
+                }
+                assert!(std::time::Instant::now() < deadline, "no trouble reported");
+                std::thread::yield_now();
+            }
+        };
         assert!(matches!(err, ClaimError::Lost { .. }), "{err}");
         assert!(err.to_string().contains("another-node pid"), "{err}");
         // Not renewed (it is theirs now), and left to them.
