@@ -53,7 +53,8 @@ pub struct Args {
     #[arg(long, value_name = "FILE.csv", requires = "table_input")]
     pub traces: Option<PathBuf>,
 
-    /// The column of --table and --traces holding the run ids
+    /// With --traces: the column of --table and --traces that holds the run ids (each id
+    /// once in --table)
     #[arg(long, value_name = "NAME", default_value = "run", requires = "traces")]
     pub run_column: String,
 
