@@ -30,10 +30,10 @@ pub struct Projection {
     pub core_hours: f64,
 }
 /// Projected cost of `runs` at the full budget (early stops only make it cheaper), each
-/// robot at its own time step.
+/// robot at its own time step, each run with its own settings (a setting factor such as
+/// `map_elites.evaluations` or `evaluation.evaluation_periods` changes its cost).
 pub fn projection(config: &Config, runs: &[RunSpec]) -> Result<Projection, ConfigError> {
-    let budget = config.map_elites.evaluations;
-    let mut per_evaluation = std::collections::BTreeMap::new();
+    let mut timestep = std::collections::BTreeMap::new();
     for reference in &config.sweep.robots {
         let Ok(robot) = crate::morphology::load(reference) else {
             continue;
@@ -44,26 +44,28 @@ pub fn projection(config: &Config, runs: &[RunSpec]) -> Result<Projection, Confi
         let dt = crate::model::compile(&robot)
             .map_err(|e| ConfigError::Invalid(e.to_string()))?
             .timestep_s();
-        let steps = config
+        timestep.insert(robot.name, dt);
+    }
+    // Runs of one combination of setting factors share their settings.
+    let mut settings = std::collections::BTreeMap::new();
+    let (mut evaluations, mut steps, mut seconds) = (0u64, 0u64, 0.0);
+    for r in runs {
+        let run_settings = settings
+            .entry(&r.factors)
+            .or_insert_with(|| config.settings_of(&r.factors));
+        let dt = timestep.get(&r.robot).copied().unwrap_or(1.0 / 128.0);
+        let per_evaluation = run_settings
             .evaluation
             .steps_per_evaluation(dt)
-            .map_err(|e| ConfigError::Invalid(format!("{}: {e}", robot.name)))?;
-        per_evaluation.insert(robot.name, steps);
-    }
-    let default = config
-        .evaluation
-        .steps_per_evaluation(1.0 / 128.0)
-        .map_err(|e| ConfigError::Invalid(e.to_string()))?;
-    let mut steps = 0u64;
-    let mut seconds = 0.0;
-    for r in runs {
-        let s = budget * per_evaluation.get(&r.robot).copied().unwrap_or(default);
-        steps += s;
-        seconds += s as f64 / steps_per_s(&r.robot);
+            .map_err(|e| ConfigError::Invalid(format!("{}: {e}", r.robot)))?;
+        let budget = run_settings.map_elites.evaluations;
+        evaluations += budget;
+        steps += budget * per_evaluation;
+        seconds += (budget * per_evaluation) as f64 / steps_per_s(&r.robot);
     }
     Ok(Projection {
         runs: runs.len(),
-        evaluations: budget * runs.len() as u64,
+        evaluations,
         physics_steps: steps,
         core_hours: seconds / 3600.0,
     })
@@ -92,5 +94,37 @@ mod tests {
         assert_eq!(p.runs, 2880);
         assert_eq!(p.evaluations, 2880 * 20_000);
         assert_eq!(p.physics_steps, 2880 * 20_000 * 640);
+    }
+
+    /// A factor over the budget or the evaluation's length costs each run its own.
+    #[test]
+    fn setting_factors_cost_each_run_its_own_settings() {
+        let text = r#"
+[sweep]
+robots = ["robot2"]
+sigmas = [0.2]
+resolutions = [5]
+mutations = ["all-hard"]
+runs = 3
+
+[sweep.factors]
+"map_elites.evaluations" = [100, 300]
+"evaluation.evaluation_periods" = [3, 6]
+"#;
+        let c = Config::from_toml(text, std::path::Path::new("t.toml")).unwrap();
+        let runs = plan(&c);
+        assert_eq!(runs.len(), 12);
+        let p = projection(&c, &runs).unwrap();
+        assert_eq!(p.evaluations, 6 * 100 + 6 * 300);
+        let steps = |periods: u64| {
+            let mut e = c.evaluation;
+            e.evaluation_periods = periods as _;
+            e.steps_per_evaluation(1.0 / 128.0).unwrap()
+        };
+        assert_eq!(
+            p.physics_steps,
+            3 * (100 + 300) * (steps(3) + steps(6)),
+            "every combination at its own budget and length"
+        );
     }
 }

@@ -119,16 +119,23 @@ pub fn render_dry_run(config: &Config, out: &Path) -> Result<String, SweepError>
         .map(|r| format!("{r} {:.0}", steps_per_s(r)))
         .collect();
     let cores = crate::provenance::cores();
+    // A setting factor over the budget gives the runs budgets of their own.
+    let base = config.map_elites.evaluations;
+    let per_run = if p.evaluations == base * p.runs as u64 {
+        format!(" × {base} evaluations")
+    } else {
+        " (budgets differ by setting factor)".to_string()
+    };
     let _ = writeln!(
         s,
-        "\n{} runs ({} finished) × {} evaluations = {} evaluations, {} physics steps;\n\
+        "\n{} runs ({} finished){} = {} evaluations, {} physics steps;\n\
          projected {:.2} core-hours ({} wall on {cores} free cores, {} on 8, {} on 64) at the \
          measured single-core rates in steps/s ({}; release build on the 2-core \
          development machine, see sweep::MEASURED_STEPS_PER_S).\n\
          Output: {}",
         p.runs,
         finished,
-        config.map_elites.evaluations,
+        per_run,
         p.evaluations,
         p.physics_steps,
         p.core_hours,
