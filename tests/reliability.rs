@@ -107,18 +107,7 @@ fn assert_all_runs_of(out: &Path, text: &str) {
 }
 
 fn spawn_sweep(config: &Path, out: &Path) -> std::process::Child {
-    Command::new(BIN)
-        .args([
-            "sweep",
-            "--quiet",
-            "--no-media",
-            "--threads",
-            "2",
-            "--config",
-        ])
-        .arg(config)
-        .arg("--out")
-        .arg(out)
+    common::quiet_sweep_command(config, out)
         .stdout(Stdio::null())
         .stderr(Stdio::piped())
         .spawn()

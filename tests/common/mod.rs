@@ -15,7 +15,15 @@ pub fn gaitmap(args: &[&str]) -> Output {
 /// `gaitmap sweep --quiet --no-media --threads 2 --config CONFIG --out OUT`: the small
 /// sweeps of the tests, without pictures or videos.
 pub fn quiet_sweep(config: &std::path::Path, out: &std::path::Path) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_gaitmap"))
+    quiet_sweep_command(config, out)
+        .output()
+        .expect("the binary runs")
+}
+
+/// The command line of [`quiet_sweep`], for a test that starts the sweep and waits later.
+pub fn quiet_sweep_command(config: &std::path::Path, out: &std::path::Path) -> Command {
+    let mut command = Command::new(env!("CARGO_BIN_EXE_gaitmap"));
+    command
         .args([
             "sweep",
             "--quiet",
@@ -26,9 +34,8 @@ pub fn quiet_sweep(config: &std::path::Path, out: &std::path::Path) -> Output {
         ])
         .arg(config)
         .arg("--out")
-        .arg(out)
-        .output()
-        .expect("the binary runs")
+        .arg(out);
+    command
 }
 
 /// Asserts a failure (not an abort, exit 134) with one line on stderr that contains every
