@@ -272,6 +272,16 @@ mod tests {
     use crate::evaluation::EvaluationConfig;
     use crate::mutation::MutationOperator;
 
+    fn default_evaluator(robot: &Robot, model: &Arc<Model>) -> Evaluator {
+        Evaluator::new(
+            robot,
+            model.clone(),
+            EvaluationConfig::default(),
+            BehaviourConfig::default(),
+        )
+        .unwrap()
+    }
+
     fn spec(mutation: MutationOperator) -> RunSpec {
         RunSpec {
             robot: "robot2".into(),
@@ -297,13 +307,7 @@ mod tests {
         };
         let (robot, model) = compile_robot("robot2").unwrap();
         let go = || {
-            let mut ev = Evaluator::new(
-                &robot,
-                model.clone(),
-                EvaluationConfig::default(),
-                BehaviourConfig::default(),
-            )
-            .unwrap();
+            let mut ev = default_evaluator(&robot, &model);
             let mut steps = Vec::new();
             let out = map_elites(
                 &spec(MutationOperator::SomeHard),
@@ -352,13 +356,7 @@ mod tests {
                 },
                 ..Default::default()
             };
-            let mut ev = Evaluator::new(
-                &robot,
-                model.clone(),
-                EvaluationConfig::default(),
-                BehaviourConfig::default(),
-            )
-            .unwrap();
+            let mut ev = default_evaluator(&robot, &model);
             let mut genomes = Vec::new();
             // A fine map, so that the selection has several elites to choose from.
             let fine = RunSpec {
