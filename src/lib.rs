@@ -25,6 +25,7 @@ pub mod mutation;
 pub mod probe;
 pub mod provenance;
 pub mod reference;
+pub mod registry;
 pub mod render;
 pub mod report;
 pub mod run;

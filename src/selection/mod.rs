@@ -8,6 +8,7 @@ use rand_pcg::Pcg64;
 
 use crate::archive::{Archive, Insertion};
 use crate::mutation::MutationError;
+use crate::registry;
 
 pub mod curiosity;
 pub mod uniform;
@@ -23,25 +24,9 @@ pub trait ParentSelection: Send {
     fn observe(&mut self, _parent: Option<usize>, _candidate: Insertion) {}
 }
 
-/// One rule as `map_elites.selection` names it.
-pub struct Registration {
-    /// The name in configurations, `summary.csv` and run folders.
-    pub name: &'static str,
-    /// One line for the help and the documentation.
-    pub about: &'static str,
-    /// Builds the rule for a run whose map has `cells` cells.
-    pub build: fn(cells: usize) -> Box<dyn ParentSelection>,
-}
-
-impl Registration {
-    const fn new(
-        name: &'static str,
-        about: &'static str,
-        build: fn(cells: usize) -> Box<dyn ParentSelection>,
-    ) -> Registration {
-        Registration { name, about, build }
-    }
-}
+/// One rule as `map_elites.selection` names it; `build` makes it for a map of `cells`
+/// cells.
+pub type Registration = registry::Registration<fn(cells: usize) -> Box<dyn ParentSelection>>;
 
 /// Every parent-selection rule by name, one line each; the first is the default.
 #[rustfmt::skip]
@@ -52,17 +37,14 @@ pub const RULES: &[Registration] = &[
 
 /// The registered names, for error messages.
 pub fn names() -> Vec<&'static str> {
-    RULES.iter().map(|r| r.name).collect()
+    registry::names(RULES)
 }
 
 /// The rule named `name`, built for a map of `cells` cells.
 pub fn build(name: &str, cells: usize) -> Result<Box<dyn ParentSelection>, MutationError> {
-    RULES
-        .iter()
-        .find(|r| r.name == name)
-        .map(|r| (r.build)(cells))
-        .ok_or_else(|| MutationError::UnknownSelection {
-            name: name.to_string(),
-            known: names().join(", "),
-        })
+    let build = registry::find(RULES, name).map_err(|known| MutationError::UnknownSelection {
+        name: name.to_string(),
+        known,
+    })?;
+    Ok(build(cells))
 }

@@ -12,6 +12,7 @@ use rand_pcg::Pcg64;
 
 use crate::controller::Gene;
 use crate::mutation::{MutationError, MutationOperator};
+use crate::registry;
 
 pub mod cauchy;
 pub mod gaussian;
@@ -48,25 +49,9 @@ pub struct Setup<'a> {
     pub line_sigma: f64,
 }
 
-/// One operator as `map_elites.variation` names it.
-pub struct Registration {
-    /// The name in configurations, `summary.csv` and run folders.
-    pub name: &'static str,
-    /// One line for the help and the documentation.
-    pub about: &'static str,
-    /// Builds the operator for one run.
-    pub build: fn(&Setup) -> Result<Box<dyn Variation>, MutationError>,
-}
-
-impl Registration {
-    const fn new(
-        name: &'static str,
-        about: &'static str,
-        build: fn(&Setup) -> Result<Box<dyn Variation>, MutationError>,
-    ) -> Registration {
-        Registration { name, about, build }
-    }
-}
+/// One operator as `map_elites.variation` names it; `build` makes it for one run.
+pub type Registration =
+    registry::Registration<fn(&Setup) -> Result<Box<dyn Variation>, MutationError>>;
 
 /// Every variation operator by name, one line each; the first is the default.
 #[rustfmt::skip]
@@ -78,18 +63,17 @@ pub const OPERATORS: &[Registration] = &[
 
 /// The registered names, for error messages.
 pub fn names() -> Vec<&'static str> {
-    OPERATORS.iter().map(|r| r.name).collect()
+    registry::names(OPERATORS)
 }
 
 /// The operator named `name`, built for one run.
 pub fn build(name: &str, setup: &Setup) -> Result<Box<dyn Variation>, MutationError> {
-    let registration = OPERATORS.iter().find(|r| r.name == name).ok_or_else(|| {
-        MutationError::UnknownVariation {
+    let build =
+        registry::find(OPERATORS, name).map_err(|known| MutationError::UnknownVariation {
             name: name.to_string(),
-            known: names().join(", "),
-        }
-    })?;
-    (registration.build)(setup)
+            known,
+        })?;
+    build(setup)
 }
 
 /// The parents' genomes fit the layout.
@@ -107,15 +91,24 @@ pub(crate) fn check_lengths(expected: usize, parents: &[&[f64]]) -> Result<(), M
 mod tests {
     use super::*;
 
+    fn robot3_layout() -> Vec<Gene> {
+        crate::controller::genome_layout(&crate::morphology::robot("robot3").unwrap())
+    }
+
+    /// The set-up of an all-hard run at `sigma` with the default line σ.
+    fn all_hard(sigma: f64, layout: &[Gene]) -> Setup<'_> {
+        Setup {
+            operator: MutationOperator::AllHard,
+            sigma,
+            layout,
+            line_sigma: 0.2,
+        }
+    }
+
     #[test]
     fn unknown_names_are_refused_with_the_known_ones() {
-        let layout = crate::controller::genome_layout(&crate::morphology::robot("robot3").unwrap());
-        let setup = Setup {
-            operator: MutationOperator::AllHard,
-            sigma: 0.2,
-            layout: &layout,
-            line_sigma: 0.2,
-        };
+        let layout = robot3_layout();
+        let setup = all_hard(0.2, &layout);
         let e = build("lévy", &setup).err().unwrap().to_string();
         assert!(
             e.contains("lévy") && e.contains("gaussian, iso-line-dd, cauchy"),
@@ -132,14 +125,8 @@ mod tests {
     fn cauchy_adds_a_cauchy_step_of_scale_sigma_to_every_gene() {
         use rand::SeedableRng;
         use rand_distr::{Cauchy, Distribution};
-        let layout = crate::controller::genome_layout(&crate::morphology::robot("robot3").unwrap());
-        let setup = Setup {
-            operator: MutationOperator::AllHard,
-            sigma: 0.1,
-            layout: &layout,
-            line_sigma: 0.2,
-        };
-        let v = build("cauchy", &setup).unwrap();
+        let layout = robot3_layout();
+        let v = build("cauchy", &all_hard(0.1, &layout)).unwrap();
         assert_eq!(v.parents(), 1);
         let x = vec![0.25; layout.len()];
         let mut child = Vec::new();
