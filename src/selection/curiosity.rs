@@ -11,6 +11,7 @@ use rand::RngExt;
 use rand_pcg::Pcg64;
 
 use super::ParentSelection;
+use super::uniform::Uniform;
 use crate::archive::{Archive, Insertion};
 
 /// Added to a parent's score when its child enters the map.
@@ -52,8 +53,7 @@ impl ParentSelection for Curiosity {
             .map(|(cell, _)| self.scores[cell] - lowest)
             .sum();
         if total <= 0.0 {
-            let pick = rng.random_range(0..archive.filled());
-            return archive.nth_cell(pick).expect("pick < filled cells");
+            return Uniform.select(archive, rng);
         }
         let mut r = rng.random_range(0.0..total);
         let mut last = None;
