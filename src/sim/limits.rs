@@ -73,8 +73,12 @@ fn size_excess(e: &BytesStart) -> Option<String> {
         let Some(&(_, limit)) = SIZE_LIMITS.iter().find(|(k, _)| *k == key) else {
             continue;
         };
-        // Raw: a count written with entities is left to MuJoCo.
-        let value = &a.value;
+        // Unescaped, as MuJoCo's parser reads it: `&#49;00000000` is 100000000 (MuJoCo 2.2
+        // then threw std::bad_alloc, which the shim catches; MuJoCo 4.2 spends minutes
+        // making the keyframes one by one).
+        let Ok(value) = a.normalized_value(quick_xml::XmlVersion::default()) else {
+            continue;
+        };
         let Ok(n) = value.trim().parse::<f64>() else {
             continue;
         };
@@ -110,5 +114,8 @@ mod tests {
         assert_eq!(excess(&wide), None);
         // Not XML: left to MuJoCo.
         assert_eq!(excess("<mujoco><size nkey="), None);
+        // A count behind a character reference is the same count.
+        let m = excess("<mujoco><size nkey=\"&#49;00000000\"/></mujoco>").unwrap();
+        assert!(m.contains("nkey") && m.contains("100000000"), "{m}");
     }
 }
