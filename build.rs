@@ -1,9 +1,15 @@
-//! Finds the MuJoCo 2.2 headers and library, generates the FFI bindings with bindgen and
+//! Finds the MuJoCo headers and library, generates the FFI bindings with bindgen and
 //! compiles the small C shim that turns MuJoCo's fatal errors into return codes (and its
 //! one C++ file, which stops the loader's exceptions).
 //!
-//! `MUJOCO_INCLUDE_DIR` (the folder that holds `mujoco/mujoco.h`) and `MUJOCO_LIB_DIR`
-//! override the Debian locations.
+//! The engine is chosen at build time by where MuJoCo is: Debian's 2.2 under `/usr` by
+//! default, or `MUJOCO_INCLUDE_DIR` (the folder that holds `mujoco/mujoco.h`) and
+//! `MUJOCO_LIB_DIR` (the folder that holds `libmujoco.so` or, as in the PyPI wheel, only
+//! `libmujoco.so.<version>`). The header's `mjVERSION_HEADER` is probed: a MuJoCo >= 3
+//! sets the cfg `mujoco3`, which `src/sim/engine.rs` and `src/sim/shim.c` read; anything
+//! older than 2.2 is refused. A library outside the system's folders is found at run time
+//! through an rpath, so the binary needs no LD_LIBRARY_PATH. `scripts/mujoco3` sets the
+//! variables for the wheel that `scripts/setup.sh --with mujoco3` installs.
 
 use std::env;
 use std::path::{Path, PathBuf};
@@ -16,6 +22,7 @@ fn main() {
     println!("cargo:rerun-if-env-changed=MUJOCO_LIB_DIR");
     println!("cargo:rerun-if-changed=src/sim/shim.c");
     println!("cargo:rerun-if-changed=src/sim/shim.h");
+    println!("cargo:rerun-if-changed=src/sim/compat.h");
     println!("cargo:rerun-if-changed=src/sim/compile.cc");
 
     let include_dir = env::var_os("MUJOCO_INCLUDE_DIR")
@@ -34,14 +41,20 @@ fn main() {
         std::process::exit(1);
     }
     println!("cargo:rerun-if-changed={}", header.display());
-
-    if let Some(lib_dir) = env::var_os("MUJOCO_LIB_DIR") {
-        println!(
-            "cargo:rustc-link-search=native={}",
-            Path::new(&lib_dir).display()
-        );
+    let version = header_version(&header);
+    println!(
+        "cargo:rustc-env=GAITMAP_MUJOCO_VERSION={}.{}.{}",
+        version.0, version.1, version.2
+    );
+    println!("cargo::rustc-check-cfg=cfg(mujoco3)");
+    if version.0 >= 3 {
+        println!("cargo:rustc-cfg=mujoco3");
     }
-    println!("cargo:rustc-link-lib=dylib=mujoco");
+
+    match env::var_os("MUJOCO_LIB_DIR") {
+        Some(lib_dir) => link_from(Path::new(&lib_dir)),
+        None => println!("cargo:rustc-link-lib=dylib=mujoco"),
+    }
 
     cc::Build::new()
         .file("src/sim/shim.c")
@@ -65,6 +78,9 @@ fn main() {
         .allowlist_function("mj_.*|mju_.*|mjv_.*|mjr_.*|gm_.*")
         .allowlist_type("mj.*")
         .allowlist_var("mj.*")
+        // Enum constants by their C names (mjGEOM_SPHERE): 2.2 and >= 3 declare the enums
+        // differently (`enum mjtGeom_` vs `mjtGeom`), so prefixed names would differ.
+        .prepend_enum_name(false)
         .derive_default(false)
         .layout_tests(false)
         .generate();
@@ -74,6 +90,65 @@ fn main() {
             .expect("writing bindings into OUT_DIR"),
         Err(e) => {
             println!("cargo:warning=bindgen failed on the MuJoCo headers ({e}): {SETUP_HINT}");
+            std::process::exit(1);
+        }
+    }
+}
+
+/// MuJoCo's version from `mjVERSION_HEADER` as (major, minor, patch): 2.x and 3.x spell
+/// it `222` / `321`, 4.x `4002000`.
+fn header_version(header: &Path) -> (u32, u32, u32) {
+    let text = std::fs::read_to_string(header).unwrap_or_default();
+    let number = text
+        .lines()
+        .find_map(|l| l.trim().strip_prefix("#define mjVERSION_HEADER"))
+        .and_then(|v| v.trim().parse::<u32>().ok());
+    let version = match number {
+        Some(n) if n >= 1_000_000 => (n / 1_000_000, n / 1000 % 1000, n % 1000),
+        Some(n) => (n / 100, n / 10 % 10, n % 10),
+        None => {
+            println!(
+                "cargo:warning=no mjVERSION_HEADER in {}: {SETUP_HINT}",
+                header.display()
+            );
+            std::process::exit(1);
+        }
+    };
+    if version < (2, 2, 0) {
+        println!(
+            "cargo:warning=MuJoCo {}.{}.{} at {} is older than 2.2, which gaitmap needs",
+            version.0,
+            version.1,
+            version.2,
+            header.display()
+        );
+        std::process::exit(1);
+    }
+    version
+}
+
+/// Links the MuJoCo of `lib_dir`: `libmujoco.so` by name, else the one versioned
+/// `libmujoco.so.*` there (the PyPI wheel ships no unversioned link), with an rpath.
+fn link_from(lib_dir: &Path) {
+    println!("cargo:rustc-link-search=native={}", lib_dir.display());
+    println!("cargo:rustc-link-arg=-Wl,-rpath,{}", lib_dir.display());
+    if lib_dir.join("libmujoco.so").exists() {
+        println!("cargo:rustc-link-lib=dylib=mujoco");
+        return;
+    }
+    let versioned: Vec<String> = std::fs::read_dir(lib_dir)
+        .into_iter()
+        .flatten()
+        .filter_map(|e| e.ok()?.file_name().into_string().ok())
+        .filter(|n| n.starts_with("libmujoco.so."))
+        .collect();
+    match versioned.as_slice() {
+        [one] => println!("cargo:rustc-link-lib=dylib:+verbatim={one}"),
+        _ => {
+            println!(
+                "cargo:warning=MUJOCO_LIB_DIR {} holds no libmujoco.so and not exactly one libmujoco.so.* ({versioned:?})",
+                lib_dir.display()
+            );
             std::process::exit(1);
         }
     }

@@ -4,6 +4,7 @@
 #
 #   bash scripts/setup.sh                  # the default groups (see DEFAULT_GROUPS)
 #   bash scripts/setup.sh --with GROUP     # also a named optional group (repeatable)
+#   bash scripts/setup.sh --with mujoco3   # also MuJoCo >= 3 from PyPI, the second engine
 #   bash scripts/setup.sh --list           # print the groups and their packages
 #
 # Runs as root, or through sudo when not root and sudo exists. The Rust toolchain is not
@@ -22,6 +23,10 @@ declare -A GROUP_PACKAGES=(
     [viewer]="libmujoco-samples"
     # venv for scripts/check-mujoco3 (installs MuJoCo >= 3 from PyPI).
     [python]="python3 python3-venv"
+    # The second engine: the PyPI wheel of MuJoCo >= 3 (library and headers) in the venv
+    # target/mujoco3-venv, which scripts/mujoco3 builds against (installed after the
+    # system packages, by scripts/check-mujoco3).
+    [mujoco3]="python3 python3-venv"
     # A one-node Slurm cluster for scripts/test-slurm.
     [slurm]="slurm-wlm munge"
     # Headless Chromium for scripts/check-report.
@@ -34,7 +39,7 @@ declare -A GROUP_PACKAGES=(
 DEFAULT_GROUPS=(build mujoco viewer python render)
 
 usage() {
-    sed -n '2,10s/^# \{0,1\}//p' "${BASH_SOURCE[0]}"
+    sed -n '2,11s/^# \{0,1\}//p' "${BASH_SOURCE[0]}"
 }
 
 groups=("${DEFAULT_GROUPS[@]}")
@@ -107,3 +112,10 @@ fi
 if ! command -v cargo >/dev/null 2>&1; then
     echo "setup.sh: warning: cargo not found on PATH; gaitmap needs a Rust toolchain with edition 2024 (Rust >= 1.85), e.g. from rustup" >&2
 fi
+
+for g in "${groups[@]}"; do
+    if [[ "$g" == mujoco3 ]]; then
+        echo "setup.sh: the second engine (MuJoCo >= 3 from PyPI) into target/mujoco3-venv"
+        bash "$(dirname "${BASH_SOURCE[0]}")/check-mujoco3"
+    fi
+done

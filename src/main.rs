@@ -6,7 +6,7 @@ use gaitmap::commands;
 #[derive(Parser)]
 #[command(
     name = "gaitmap",
-    version,
+    version = concat!(env!("CARGO_PKG_VERSION"), " (MuJoCo ", env!("GAITMAP_MUJOCO_VERSION"), ")"),
     about = "MAP-Elites gait repertoires in MuJoCo and their multi-objective analysis"
 )]
 struct Cli {

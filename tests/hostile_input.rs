@@ -42,6 +42,18 @@ fn own_robot(dir: &Path, name: &str, edit: impl Fn(&str) -> String) -> PathBuf {
     toml
 }
 
+/// A `<size>` that leaves room for too few contacts while four feet stand on the floor:
+/// `legacy` on MuJoCo 2.2, which sizes the contact list by `nconmax`; from 3.0 on contacts live in the arena
+/// of `memory`, and `nconmax`/`njmax` are legacy sizes it ignores (4 KiB was measured to
+/// drop the lizard's contacts on MuJoCo 4.2.0: CONTACTFULL and CNSTRFULL, no error).
+fn starved_contacts(legacy: &'static str) -> &'static str {
+    if gaitmap::sim::engine::MODERN {
+        "memory=\"4K\""
+    } else {
+        legacy
+    }
+}
+
 fn with_size(size: &str) -> impl Fn(&str) -> String {
     move |xml: &str| {
         xml.replace(
@@ -75,15 +87,16 @@ fn models_that_made_mujoco_abort_give_one_line_naming_the_file() {
         &["nkey.xml", "nkey", "10000"],
         "nkey",
     );
-    // The same count behind an entity, which the pre-scan does not read: the compiler's
-    // std::bad_alloc is caught in the shim instead of aborting the process.
+    // The same count behind a character reference is read as MuJoCo reads it (MuJoCo 2.2
+    // threw std::bad_alloc, which the shim caught; 4.2 makes the keyframes one by one for
+    // minutes): refused before compiling on both engines.
     let hidden = own_robot(dir.path(), "hidden", with_size("nkey=\"&#49;00000000\""));
     fails_with_one_line(
         &gaitmap_limited(
             4_000_000,
             &["models", "--list", "--robot", hidden.to_str().unwrap()],
         ),
-        &["hidden.xml", "memory"],
+        &["hidden.xml", "nkey", "10000"],
         "nkey behind an entity",
     );
     // MuJoCo's parser errors come over several lines: one line now, naming the file.
@@ -139,7 +152,7 @@ fn own_models_that_break_spec_section_1_are_refused_naming_the_check() {
         ),
         (
             "fullcontacts",
-            Box::new(with_size("nconmax=\"1\" njmax=\"3\"")),
+            Box::new(with_size(starved_contacts("nconmax=\"1\" njmax=\"3\""))),
             "standing",
         ),
         (
@@ -183,7 +196,7 @@ fn full_contact_buffers_make_an_evaluation_unstable() {
     // contacts, four feet on the floor. MuJoCo drops contacts (CONTACTFULL) and the torso
     // sinks; the evaluation must say its numbers mean nothing.
     let robot = gaitmap::morphology::load("robots/examples/lizard-mjcf.toml").unwrap();
-    let xml = with_size("nconmax=\"2\"")(LIZARD_XML);
+    let xml = with_size(starved_contacts("nconmax=\"2\""))(LIZARD_XML);
     let model = Arc::new(gaitmap::sim::Model::from_xml("lizard", &xml).unwrap());
     let mut ev =
         gaitmap::evaluation::Evaluator::new(&robot, model, Default::default(), Default::default())

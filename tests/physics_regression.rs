@@ -1,6 +1,8 @@
 //! Physics regressions: the torso trajectories of fixed gaits over three consecutive
-//! evaluations (no reset in between), compared with the stored files under
-//! `tests/data/trajectories/` at a tolerance of 1e-6 (metres, radians, quaternion units).
+//! evaluations (no reset in between), compared with the stored files of this build's
+//! engine at a tolerance of 1e-6 (metres, radians, quaternion units): under
+//! `tests/data/trajectories/` for the default engine (MuJoCo 2.2.2), under
+//! `tests/data/trajectories/mujoco-X.Y.Z/` for another (`scripts/mujoco3`).
 //!
 //! The stored files come from `scripts/regenerate-trajectories` (i.e. `gaitmap eval --robot R
 //! --genome tests/data/genomes/R-G.json --evaluations 3 --trace ...`). A difference means the
@@ -29,8 +31,16 @@ fn genome(robot: &str, gait: &str) -> Vec<f64> {
     serde_json::from_str(&text).unwrap()
 }
 
+/// The stored trajectories of this build's engine.
+fn trajectories() -> String {
+    match gaitmap::sim::engine::tag() {
+        None => "trajectories".to_string(),
+        Some(tag) => format!("trajectories/{}", tag.replace(' ', "-")),
+    }
+}
+
 fn stored(robot: &str, gait: &str) -> Vec<TraceRow> {
-    let path = data(&format!("trajectories/{robot}-{gait}.csv"));
+    let path = data(&format!("{}/{robot}-{gait}.csv", trajectories()));
     let mut r = csv::Reader::from_path(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
     // Trace rows are read by position under their header.
     let header = r.headers().unwrap().clone();

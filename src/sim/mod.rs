@@ -1,4 +1,5 @@
-//! Our thin safe layer over MuJoCo 2.2 (bound with bindgen in `build.rs`).
+//! Our thin safe layer over MuJoCo (Debian's 2.2 by default, or >= 3: [`engine`]), bound
+//! with bindgen in `build.rs`.
 //!
 //! [`Model`] owns one compiled `mjModel` (shared read-only between threads), and
 //! [`Simulation`] owns one `mjData` stepped through `&mut self` on one thread at a time.
@@ -9,6 +10,7 @@
 //! with MuJoCo's own renderer in an OpenGL context from [`gl`]. This module knows nothing
 //! about robots or gaits.
 
+pub mod engine;
 mod ffi;
 pub mod gl;
 mod limits;
@@ -39,7 +41,7 @@ pub enum SimError {
 
 const ERR_LEN: usize = 1024;
 
-/// MuJoCo's version as the headers state it, e.g. 222.
+/// MuJoCo's version as the headers state it, e.g. 222 (4002000 for 4.2.0).
 pub(crate) const HEADER_VERSION: i32 = ffi::mjVERSION_HEADER as i32;
 
 static INIT: Once = Once::new();
@@ -261,13 +263,13 @@ impl Model {
     }
 
     pub fn body_id(&self, name: &str) -> Result<usize, SimError> {
-        self.id("body", ffi::mjtObj__mjOBJ_BODY, name)
+        self.id("body", ffi::mjOBJ_BODY, name)
     }
     pub fn joint_id(&self, name: &str) -> Result<usize, SimError> {
-        self.id("joint", ffi::mjtObj__mjOBJ_JOINT, name)
+        self.id("joint", ffi::mjOBJ_JOINT, name)
     }
     pub(crate) fn actuator_id(&self, name: &str) -> Result<usize, SimError> {
-        self.id("actuator", ffi::mjtObj__mjOBJ_ACTUATOR, name)
+        self.id("actuator", ffi::mjOBJ_ACTUATOR, name)
     }
 
     pub fn joint_name(&self, id: usize) -> String {
@@ -336,10 +338,10 @@ impl Model {
         let nbias = ffi::mjNBIAS as usize;
         let b = &self.slice(r.actuator_biasprm, nbias * nu)[nbias * id..nbias * (id + 1)];
         let kp = self.actuator_gain(id);
-        let position = trn == ffi::mjtTrn__mjTRN_JOINT as i32
-            && dyn_ == ffi::mjtDyn__mjDYN_NONE as i32
-            && gain == ffi::mjtGain__mjGAIN_FIXED as i32
-            && bias == ffi::mjtBias__mjBIAS_AFFINE as i32
+        let position = trn == ffi::mjTRN_JOINT as i32
+            && dyn_ == ffi::mjDYN_NONE as i32
+            && gain == ffi::mjGAIN_FIXED as i32
+            && bias == ffi::mjBIAS_AFFINE as i32
             && b[0] == 0.0
             && kp > 0.0
             && b[1] == -kp;
@@ -347,11 +349,11 @@ impl Model {
     }
     /// Whether the actuator's control is clamped to its `ctrlrange`.
     pub(crate) fn actuator_ctrl_limited(&self, id: usize) -> bool {
-        self.slice(self.raw().actuator_ctrllimited, self.nu())[id] != 0
+        engine::is_set(self.slice(self.raw().actuator_ctrllimited, self.nu())[id])
     }
     /// Whether the joint's motion is limited to its `range`.
     pub(crate) fn joint_limited(&self, id: usize) -> bool {
-        self.slice(self.raw().jnt_limited, self.njnt())[id] != 0
+        engine::is_set(self.slice(self.raw().jnt_limited, self.njnt())[id])
     }
     /// The body a joint moves.
     pub(crate) fn joint_body(&self, id: usize) -> usize {
@@ -445,7 +447,7 @@ impl Model {
 
     /// Whether geom `id` is a plane (MuJoCo's `mjGEOM_PLANE`).
     pub(crate) fn geom_is_plane(&self, id: usize) -> bool {
-        self.slice(self.raw().geom_type, self.ngeom())[id] == ffi::mjtGeom__mjGEOM_PLANE as i32
+        self.slice(self.raw().geom_type, self.ngeom())[id] == ffi::mjGEOM_PLANE as i32
     }
     /// The body a geom belongs to (0: the world).
     pub(crate) fn geom_body(&self, id: usize) -> usize {
@@ -492,11 +494,11 @@ pub enum Warning {
 impl Warning {
     fn index(self) -> usize {
         (match self {
-            Warning::BadQacc => ffi::mjtWarning__mjWARN_BADQACC,
-            Warning::BadQpos => ffi::mjtWarning__mjWARN_BADQPOS,
-            Warning::BadQvel => ffi::mjtWarning__mjWARN_BADQVEL,
-            Warning::ContactFull => ffi::mjtWarning__mjWARN_CONTACTFULL,
-            Warning::ConstraintFull => ffi::mjtWarning__mjWARN_CNSTRFULL,
+            Warning::BadQacc => ffi::mjWARN_BADQACC,
+            Warning::BadQpos => ffi::mjWARN_BADQPOS,
+            Warning::BadQvel => ffi::mjWARN_BADQVEL,
+            Warning::ContactFull => ffi::mjWARN_CONTACTFULL,
+            Warning::ConstraintFull => ffi::mjWARN_CNSTRFULL,
         }) as usize
     }
 }

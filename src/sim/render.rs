@@ -201,8 +201,8 @@ impl<'p> Renderer<'p> {
             }
             return Err(RenderError::Mujoco(m));
         }
-        scene.flags[ffi::mjtRndFlag__mjRND_SHADOW as usize] = u8::from(settings.shadows);
-        scene.flags[ffi::mjtRndFlag__mjRND_REFLECTION as usize] = u8::from(settings.reflections);
+        scene.flags[ffi::mjRND_SHADOW as usize] = u8::from(settings.shadows);
+        scene.flags[ffi::mjRND_REFLECTION as usize] = u8::from(settings.reflections);
         Ok(Renderer {
             context,
             scene,
@@ -231,15 +231,20 @@ impl<'p> Renderer<'p> {
         decor: &[Decor],
         overlay: &str,
     ) -> Result<Frame, RenderError> {
-        let mut cam = ffi::mjvCamera {
-            type_: ffi::mjtCamera__mjCAMERA_FREE as c_int,
-            fixedcamid: -1,
-            trackbodyid: -1,
-            lookat: camera.lookat_m,
-            distance: camera.distance_m,
-            azimuth: camera.azimuth_deg,
-            elevation: camera.elevation_deg,
-        };
+        // From MuJoCo's defaults, so fields a later version adds (3.x: `orthographic`) get
+        // theirs.
+        let mut cam = std::mem::MaybeUninit::<ffi::mjvCamera>::uninit();
+        // SAFETY: mjv_defaultCamera writes every field of the camera.
+        unsafe { ffi::mjv_defaultCamera(cam.as_mut_ptr()) };
+        // SAFETY: initialised just above.
+        let mut cam = unsafe { cam.assume_init() };
+        cam.type_ = ffi::mjCAMERA_FREE as c_int;
+        cam.fixedcamid = -1;
+        cam.trackbodyid = -1;
+        cam.lookat = camera.lookat_m;
+        cam.distance = camera.distance_m;
+        cam.azimuth = camera.azimuth_deg;
+        cam.elevation = camera.elevation_deg;
         let model = sim.model().ptr.as_ptr();
         // SAFETY: model and data belong together; mjv_updateScene only reads the data
         // (its pointer is not const for historical reasons), and &Simulation keeps it
@@ -305,7 +310,7 @@ impl<'p> Renderer<'p> {
                 rgba,
             } => init(
                 geom,
-                ffi::mjtGeom__mjGEOM_CYLINDER,
+                ffi::mjGEOM_CYLINDER,
                 [radius_m, radius_m, height_m / 2.0],
                 centre_m,
                 rgba,
@@ -314,13 +319,7 @@ impl<'p> Renderer<'p> {
                 centre_m,
                 radius_m,
                 rgba,
-            } => init(
-                geom,
-                ffi::mjtGeom__mjGEOM_SPHERE,
-                [radius_m; 3],
-                centre_m,
-                rgba,
-            ),
+            } => init(geom, ffi::mjGEOM_SPHERE, [radius_m; 3], centre_m, rgba),
             Decor::Segment {
                 from_m,
                 to_m,
@@ -334,28 +333,15 @@ impl<'p> Renderer<'p> {
                 rgba,
             } => {
                 let kind = if matches!(decor, Decor::Arrow { .. }) {
-                    ffi::mjtGeom__mjGEOM_ARROW
+                    ffi::mjGEOM_ARROW
                 } else {
-                    ffi::mjtGeom__mjGEOM_CAPSULE
+                    ffi::mjGEOM_CAPSULE
                 };
                 init(geom, kind, [radius_m; 3], from_m, rgba);
-                // SAFETY: the geom was initialised above; the points are 3 numbers each.
-                unsafe {
-                    ffi::mjv_makeConnector(
-                        geom,
-                        kind as c_int,
-                        radius_m,
-                        from_m[0],
-                        from_m[1],
-                        from_m[2],
-                        to_m[0],
-                        to_m[1],
-                        to_m[2],
-                    );
-                };
+                super::engine::connector(geom, kind, radius_m, from_m, to_m);
             }
         }
-        geom.category = ffi::mjtCatBit__mjCAT_DECOR as c_int;
+        geom.category = ffi::mjCAT_DECOR as c_int;
         scene.ngeom += 1;
     }
 }

@@ -6,6 +6,7 @@
  * refuses blocks beyond GM_MAX_ALLOC_BYTES, so a model that asks for tens of GB gets
  * MuJoCo's "Could not allocate memory" error instead of the machine's memory. */
 #include "shim.h"
+#include "compat.h"
 
 #include <setjmp.h>
 #include <stdio.h>
@@ -103,7 +104,7 @@ int gm_load_xml(const char* name, const char* xml, int xml_len, mjModel** out,
       return 1;
     }
     gm_jump = &gm_buf;
-    int made = mj_makeEmptyFileVFS(vfs, name, xml_len);
+    int made = gm_vfs_add_buffer(vfs, name, xml, xml_len);
     gm_jump = gm_prev;
     if (made != 0) {
       mj_deleteVFS(vfs);
@@ -111,8 +112,6 @@ int gm_load_xml(const char* name, const char* xml, int xml_len, mjModel** out,
       gm_copy(err, err_sz, "could not create the model's entry in MuJoCo's virtual file system");
       return 1;
     }
-    int idx = mj_findFileVFS(vfs, name);
-    memcpy(vfs->filedata[idx], xml, (size_t)xml_len);
   }
   int rc = gm_compile_xml(name, vfs, out, err, err_sz);
   if (vfs != NULL) {
