@@ -176,6 +176,7 @@ fn paired_run(
         mutation: MutationOperator::AllSoft,
         run: 0,
         seed,
+        engine: crate::sim::engine::tag(),
     };
     std::fs::create_dir_all(dir).map_err(|source| crate::logs::LogError::Write {
         path: dir.to_path_buf(),
@@ -415,6 +416,7 @@ fn memory_trace(name: &str, evaluations: u64, dir: &Path) -> Result<MemoryTrace,
         mutation: MutationOperator::AllSoft,
         run: 0,
         seed: 7,
+        engine: crate::sim::engine::tag(),
     };
     run_in_dir(&spec, &settings, &robot, model, dir, &|step| {
         if step.evaluation % every == 0

@@ -50,6 +50,10 @@ pub enum ConfigError {
     Parse { path: PathBuf, message: String },
     #[error(transparent)]
     Robot(#[from] crate::morphology::RobotError),
+    #[error(
+        "the configuration's runs are made with {stated}, but this gaitmap is built with {build}: use a build of that engine (README, \"A second engine\") or another --out"
+    )]
+    OtherEngine { stated: String, build: String },
     #[error("sigma must be in [{lo}, {hi}], not {0:?}", lo = SIGMA_RANGE.0, hi = SIGMA_RANGE.1)]
     BadSigma(f64),
     #[error("resolution must be between 1 and {MAX_RESOLUTION}, not {0}")]
@@ -390,6 +394,12 @@ pub struct SweepConfig {
     /// A comparison with fewer runs of a value in one of its groups is insufficient
     /// data, never significant (see [`crate::stats`], "Enough data").
     pub min_runs_per_arm: usize,
+    /// The physics engine of the sweep's runs ([`crate::sim::engine::tag`]): left out for
+    /// the default engine, MuJoCo 2.2.2. A sweep fills it in from its build
+    /// ([`Config::resolve_engine`]), so a folder's `sweep.toml` names its engine and a
+    /// build of another engine is refused there.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub engine: Option<String>,
     /// Any run setting as a factor, `"section.field" = [values]` ([`factors`]): every
     /// run of the other factors is made at each value (none: the paper's four factors).
     #[serde(skip_serializing_if = "std::collections::BTreeMap::is_empty")]
@@ -413,6 +423,7 @@ impl Default for SweepConfig {
             confidence: 0.99,
             analysis_seed: 1,
             min_runs_per_arm: 3,
+            engine: None,
             factors: factors::SettingFactors::new(),
         }
     }
@@ -527,6 +538,26 @@ impl Config {
         }
     }
 
+    /// Fills in the engine of this build when the configuration names none; refuses one
+    /// that names another engine (`mujoco 2.2.2` is the default's `None`).
+    pub fn resolve_engine(&mut self) -> Result<(), ConfigError> {
+        use crate::sim::engine;
+        let build = engine::tag();
+        let Some(stated) = self.sweep.engine.take() else {
+            self.sweep.engine = build;
+            return Ok(());
+        };
+        let stated_tag = (stated != engine::describe(None)).then_some(stated);
+        if stated_tag != build {
+            return Err(ConfigError::OtherEngine {
+                stated: engine::describe(stated_tag.as_deref()),
+                build: engine::describe(build.as_deref()),
+            });
+        }
+        self.sweep.engine = build;
+        Ok(())
+    }
+
     pub(crate) fn validate(&self) -> Result<(), ConfigError> {
         self.run_settings().validate()?;
         self.sweep.validate()?;
@@ -595,6 +626,29 @@ pub(crate) fn check_resolution(r: u32) -> Result<(), ConfigError> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_engine_is_the_builds_unless_the_configuration_names_another() {
+        use crate::sim::engine::{describe, tag};
+        let mut c = Config::default();
+        c.resolve_engine().unwrap();
+        assert_eq!(c.sweep.engine, tag());
+        // The default engine named is the default engine left out.
+        c.sweep.engine = Some(describe(None));
+        assert_eq!(c.resolve_engine().is_ok(), tag().is_none());
+        c.sweep.engine = Some("mujoco 9.9.9".into());
+        let e = c.resolve_engine().unwrap_err().to_string();
+        assert!(
+            e.contains("mujoco 9.9.9") && e.contains(&describe(tag().as_deref())),
+            "{e}"
+        );
+        assert!(!e.contains('\n'));
+        // Written only when it is not the default.
+        let mut c = Config::default();
+        assert!(!c.to_toml().contains("engine"));
+        c.sweep.engine = Some("mujoco 4.2.0".into());
+        assert!(c.to_toml().contains("engine = \"mujoco 4.2.0\""));
+    }
 
     #[test]
     fn defaults_are_the_papers() {

@@ -33,6 +33,12 @@ pub struct RunSpec {
     /// Index among the runs of one combination, from 0.
     pub run: u32,
     pub seed: u64,
+    /// The physics engine the run is made with ([`crate::sim::engine::tag`]): `None` for
+    /// the default, MuJoCo 2.2.2, and then absent from the files, as before there was a
+    /// second engine. Part of the run's identity (a run of another engine is another run)
+    /// but not of its seed, so both engines' runs of one sweep draw the same numbers.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub engine: Option<String>,
 }
 
 impl RunSpec {
@@ -173,6 +179,7 @@ mod tests {
             factors: FactorValues::new(),
             run: 0,
             seed: 11,
+            engine: None,
         };
         assert_eq!(s.name(), "robot2-r5-some-soft-s0.05-00");
         assert_eq!(

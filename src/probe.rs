@@ -431,6 +431,7 @@ impl ProbeRuns<'_> {
                 options.master_seed,
                 &format!("probe/{}/run={i}", robot.seed_key()),
             ),
+            engine: crate::sim::engine::tag(),
         };
         let mut evaluator = Evaluator::new(
             robot,

@@ -45,6 +45,9 @@ pub enum RunError {
     /// The run's identity names another robot, or another version of it.
     #[error("run {0}")]
     OtherRobot(String),
+    /// The run's identity names another engine than this build's.
+    #[error("run {0}")]
+    OtherEngine(String),
     /// The caller's `on_step` ended the run early, for this reason.
     #[error("run stopped: {0}")]
     Stopped(String),
@@ -150,8 +153,18 @@ pub fn map_elites(
     })
 }
 
-/// The run's robot is the one `spec` names, in the version it names.
+/// The run's robot is the one `spec` names, in the version it names, and this build's
+/// engine is the one it names.
 fn check_robot(spec: &RunSpec, robot: &Robot) -> Result<(), RunError> {
+    let build = crate::sim::engine::tag();
+    if spec.engine != build {
+        return Err(RunError::OtherEngine(format!(
+            "{} is to be made with {}, but this gaitmap is built with {}",
+            spec.name(),
+            crate::sim::engine::describe(spec.engine.as_deref()),
+            crate::sim::engine::describe(build.as_deref())
+        )));
+    }
     if spec.robot == robot.name && spec.robot_hash == robot.source.hash {
         return Ok(());
     }
@@ -292,6 +305,7 @@ mod tests {
             factors: Default::default(),
             run: 0,
             seed: 11,
+            engine: crate::sim::engine::tag(),
         }
     }
 

@@ -46,6 +46,7 @@ fn the_report_summarises_the_elites_of_its_runs() {
             factors: Default::default(),
             run,
             seed: derive_seed(2024, &format!("probe/robot3/run={run}")),
+            engine: gaitmap::sim::engine::tag(),
         };
         let mut ev = Evaluator::new(
             &robot,

@@ -44,8 +44,11 @@ fn assert_one_line_error(o: &Output, needle: &str) {
     assert!(!err.contains("panicked"), "{err}");
 }
 
+/// The configuration of `text` as a sweep resolves it (the engine filled in from the build).
 fn config(text: &str) -> Config {
-    Config::from_toml(text, Path::new("x.toml")).unwrap()
+    let mut c = Config::from_toml(text, Path::new("x.toml")).unwrap();
+    c.resolve_engine().unwrap();
+    c
 }
 
 /// Every file of a run folder, by name.
@@ -179,6 +182,29 @@ fn another_configuration_is_refused_while_the_first_sweep_runs() {
     assert_all_runs_of(&out, &slow);
     let m = ok(gaitmap(&["merge", out.to_str().unwrap(), "--no-media"]));
     assert!(String::from_utf8_lossy(&m.stdout).contains("8 of 8 runs finished"));
+}
+
+/// Issue 26: runs of two engines never mix. A folder whose sweep was started by a build of
+/// another engine (its `sweep.toml` names it) is refused before anything is written, and
+/// a configuration that names another engine than the build's is refused on one line.
+#[test]
+fn a_sweep_of_another_engine_is_refused() {
+    let tmp = tempfile::tempdir().unwrap();
+    let other_engine = format!("{TINY}engine = \"mujoco 9.9.9\"\n");
+    let out = tmp.path().join("out");
+    std::fs::create_dir(&out).unwrap();
+    std::fs::write(out.join("sweep.toml"), &other_engine).unwrap();
+    let before = tree(&out);
+    let a = write_config(tmp.path(), "a.toml", TINY);
+    assert_one_line_error(&sweep(&a, &out), OTHER_SWEEP);
+    assert!(stderr(&sweep(&a, &out)).contains("mujoco 9.9.9"));
+    assert_eq!(tree(&out), before, "the refused sweep wrote something");
+    // The folder's own configuration, resumed with this build: refused too.
+    let fresh = tmp.path().join("fresh");
+    let o = sweep(&out.join("sweep.toml"), &fresh);
+    assert_one_line_error(&o, "this gaitmap is built with");
+    assert!(stderr(&o).contains("mujoco 9.9.9"));
+    assert!(!fresh.exists(), "the refused sweep made its folder");
 }
 
 /// After the first sweep has finished: another configuration is refused without a
@@ -455,7 +481,7 @@ fn merge_with_the_wrong_config_refuses_and_touches_nothing() {
         (
             "seed.toml",
             format!("{TINY}master_seed = 9\n"),
-            "made with other settings or seed",
+            "made with other settings, seed or engine",
         ),
         (
             "robots.toml",

@@ -100,9 +100,12 @@ fn write_sweep(dir: &Path, grid: &Grid) {
                             write_run(&folder, grid.budget, r, (c_final, p_final), &mut noise);
                             // meta.json as gaitmap writes it (logs::Meta), with the
                             // settings' defaults but for the budget.
+                            // The run of this build's engine, as a sweep of it writes.
+                            let engine = gaitmap::sim::engine::tag();
                             let meta = serde_json::json!({
                                 "run": {"robot": robot, "resolution": r, "sigma": s,
-                                        "mutation": mutation, "run": run, "seed": seed},
+                                        "mutation": mutation, "run": run, "seed": seed,
+                                        "engine": engine},
                                 "settings": {"map_elites": {
                                     "turn_rate_extent": [-3.0, 3.0],
                                     "forward_speed_extent": [-0.75, 0.75],

@@ -91,7 +91,10 @@ fn run_files(out: &Path) -> BTreeMap<String, (String, String)> {
 }
 
 fn tiny_config() -> Config {
-    Config::from_toml(TINY, Path::new("tiny.toml")).unwrap()
+    // As a sweep resolves it: the engine filled in from the build.
+    let mut c = Config::from_toml(TINY, Path::new("tiny.toml")).unwrap();
+    c.resolve_engine().unwrap();
+    c
 }
 
 #[test]

@@ -39,7 +39,12 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
             args.dir.display()
         );
     }
-    let config = Config::from_file(&config_path)?;
+    let mut config = Config::from_file(&config_path)?;
+    // The folder's own sweep.toml names its engine (nothing: the default). A configuration
+    // given by hand that names none means this build's, as it does for a sweep.
+    if args.config.is_some() && config.sweep.engine.is_none() {
+        config.sweep.engine = crate::sim::engine::tag();
+    }
     let report = crate::report::ReportOptions::with_media(!args.no_media);
     // The library's messages name the folder and the reason on one line.
     let merge = sweep::merge(&config, &args.dir, &report)?;

@@ -140,6 +140,7 @@ fn configuration(args: &Args) -> anyhow::Result<(Config, String)> {
     if let Some(e) = args.evaluations {
         config.map_elites.evaluations = e;
     }
+    config.resolve_engine()?;
     Ok((config, label))
 }
 

@@ -211,6 +211,7 @@ impl SummaryRow {
                 factors: self.factors.clone(),
                 run: self.run?,
                 seed: self.seed.unwrap_or(0),
+                engine: None,
             }
             .name(),
         )

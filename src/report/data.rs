@@ -319,6 +319,7 @@ mod tests {
                 factors: Default::default(),
                 run: 0,
                 seed: 1,
+                engine: crate::sim::engine::tag(),
             },
             settings,
             robot: None,

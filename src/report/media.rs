@@ -137,6 +137,19 @@ fn file_safe(s: &str) -> String {
         .collect()
 }
 
+/// Why the gaits of `best` cannot be filmed here: they were made on another engine than
+/// this build's, and a video re-simulates them.
+fn other_engine(best: &[(String, &RunFolder)]) -> Option<String> {
+    use crate::sim::engine;
+    let build = engine::tag();
+    let (_, folder) = best.iter().find(|(_, f)| f.spec().engine != build)?;
+    Some(format!(
+        "the runs were made with {}, and this gaitmap is built with {}: their gaits would be filmed on another engine",
+        engine::describe(folder.spec().engine.as_deref()),
+        engine::describe(build.as_deref())
+    ))
+}
+
 /// Renders the media of a report into `out/media/` for `robots` and their best runs.
 /// Never fails: what could not be made is left out and said why.
 pub(crate) fn write_media(
@@ -151,6 +164,10 @@ pub(crate) fn write_media(
         ..Media::default()
     };
     let dir = out.join(MEDIA_DIR);
+    if let Some(why) = other_engine(best) {
+        media.unavailable = Some(why);
+        return media;
+    }
     let platform = match GlPlatform::open() {
         Ok(p) => p,
         Err(e) => {

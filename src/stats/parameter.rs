@@ -280,6 +280,7 @@ mod tests {
             factors: Default::default(),
             run: 2,
             seed: 99,
+            engine: None,
         };
         assert_eq!(Parameter::Sigma.of_spec(&spec), 0.1f64.to_string());
         assert_eq!(Parameter::Selection.of_spec(&spec), "some");

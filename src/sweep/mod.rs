@@ -77,7 +77,7 @@ pub enum SweepError {
         source: std::io::Error,
     },
     #[error(
-        "{} holds a finished run made with other settings, seed or robot description; resume with the same configuration and robots or choose another --out",
+        "{} holds a finished run made with other settings, seed, robot description or engine; resume with the same configuration and robots or choose another --out",
         path.display()
     )]
     OtherSettings { path: PathBuf },
@@ -196,6 +196,7 @@ fn prepare(
     let (out, shard) = (options.out.as_path(), options.shard);
     config.validate()?;
     config.check_budgets(options.allow_short_budget)?;
+    check_engine(config)?;
     check_writable(out)?;
     own_folder(config, out)?;
     // What a killed process of this host left behind at the top (the report step's
@@ -541,6 +542,19 @@ pub(crate) fn stop_unless_owned(claim: &claim::Claim) -> Result<(), RunError> {
         .map_err(|e| RunError::Stopped(e.to_string()))
 }
 
+/// The configuration's runs are to be made with this build's engine
+/// ([`Config::resolve_engine`] fills it in).
+fn check_engine(config: &Config) -> Result<(), ConfigError> {
+    let build = crate::sim::engine::tag();
+    if config.sweep.engine == build {
+        return Ok(());
+    }
+    Err(ConfigError::OtherEngine {
+        stated: crate::sim::engine::describe(config.sweep.engine.as_deref()),
+        build: crate::sim::engine::describe(build.as_deref()),
+    })
+}
+
 /// The file that says which configuration a sweep folder belongs to: its resolved
 /// configuration, written when the first sweep starts there.
 pub(crate) const SWEEP_FILE: &str = "sweep.toml";
@@ -699,7 +713,7 @@ pub fn merge(
                 return Err(SweepError::NotThisSweep {
                     path: out.to_path_buf(),
                     reason: format!(
-                        "{} was made with other settings or seed",
+                        "{} was made with other settings, seed or engine",
                         run_dir(out, &runs[i]).display()
                     ),
                 });
@@ -805,13 +819,14 @@ mod tests {
 
     /// 1 robot2 run of 300 evaluations: long enough for many heartbeats of 1 ms.
     fn one_run() -> (Config, RunSpec) {
-        let config = Config::from_toml(
+        let mut config = Config::from_toml(
             "[map_elites]\nevaluations = 300\ninitial_population = 10\n\n[sweep]\n\
              robots = [\"robot2\"]\nsigmas = [0.2]\nresolutions = [5]\n\
              mutations = [\"all-hard\"]\nruns = 1\n",
             Path::new("one.toml"),
         )
         .unwrap();
+        config.resolve_engine().unwrap();
         let spec = plan(&config).remove(0);
         (config, spec)
     }

@@ -85,6 +85,7 @@ pub fn plan(config: &Config) -> Vec<RunSpec> {
                                 factors: values.clone(),
                                 run,
                                 seed: derive_seed(s.master_seed, &id),
+                                engine: s.engine.clone(),
                             });
                         }
                     }
