@@ -14,11 +14,22 @@ pub const MEASURED_STEPS_PER_S: [(&str, f64); 4] = [
     ("robot5", 53_400.0),
 ];
 
+/// How much faster the second engine (MuJoCo 4.2.0) runs the pipeline per core than the
+/// default: 1.74 on robot3 and 1.75 on robot5, measured side by side by
+/// `scripts/bench-engines` (README, "A second engine").
+pub const SECOND_ENGINE_SPEEDUP: f64 = 1.74;
+
+/// One core's projected rate for `robot` on this build's engine.
 pub(crate) fn steps_per_s(robot: &str) -> f64 {
-    MEASURED_STEPS_PER_S
+    let default_engine = MEASURED_STEPS_PER_S
         .iter()
         .find(|(r, _)| *r == robot)
-        .map_or(45_000.0, |(_, s)| *s)
+        .map_or(45_000.0, |(_, s)| *s);
+    if crate::sim::engine::MODERN {
+        default_engine * SECOND_ENGINE_SPEEDUP
+    } else {
+        default_engine
+    }
 }
 
 /// What `--dry-run` prints: the runs and the projected cost.

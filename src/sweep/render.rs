@@ -131,7 +131,7 @@ pub fn render_dry_run(config: &Config, out: &Path) -> Result<String, SweepError>
         "\n{} runs ({} finished){} = {} evaluations, {} physics steps;\n\
          projected {:.2} core-hours ({} wall on {cores} free cores, {} on 8, {} on 64) at the \
          measured single-core rates in steps/s ({}; release build on the 2-core \
-         development machine, see sweep::MEASURED_STEPS_PER_S).\n\
+         development machine, see sweep::MEASURED_STEPS_PER_S{}).\n\
          Output: {}",
         p.runs,
         finished,
@@ -143,6 +143,11 @@ pub fn render_dry_run(config: &Config, out: &Path) -> Result<String, SweepError>
         duration(p.core_hours * 3600.0 / 8.0),
         duration(p.core_hours * 3600.0 / 64.0),
         rate.join(", "),
+        if crate::sim::engine::MODERN {
+            " × SECOND_ENGINE_SPEEDUP for MuJoCo >= 3"
+        } else {
+            ""
+        },
         out.display()
     );
     Ok(s)
