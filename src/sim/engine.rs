@@ -14,7 +14,11 @@
 //! - flags such as `jnt_limited`: an `mjtByte` (unsigned char) in 2.x and 3.x, a C `bool`
 //!   in 4.x ([`is_set`]);
 //! - a connector geom (a segment or arrow of the renderer's decor): `mjv_makeConnector`
-//!   with six numbers in 2.x, `mjv_connector` with two points from 3.0 ([`connector`]).
+//!   with six numbers in 2.x, `mjv_connector` with two points from 3.0 ([`connector`]);
+//! - `mjvCamera` gained fields (3.x: `orthographic`): the renderer starts from
+//!   `mjv_defaultCamera` and sets its own (`render.rs`);
+//! - enum constants: bindgen names them by their C names (`mjGEOM_SPHERE`) on both, as the
+//!   enums are declared differently (`build.rs`).
 
 /// The default engine's version: Debian 12's `libmujoco-dev`. Runs made on it leave the
 /// engine out of their files, as every run did before there was a second engine.
