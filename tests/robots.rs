@@ -162,14 +162,22 @@ fn semantically_wrong_mjcf_is_a_typed_error_with_mujocos_message() {
 /// The same on MuJoCo >= 3, where `nstack` is a legacy size and the stack is part of the
 /// arena (`memory`). MuJoCo 4.2.0 no longer fails inside a step when the arena runs short
 /// (it drops contacts and warns, measured with one to four falling boxes and 1-4 KiB),
-/// so the fatal error is provoked where it still happens, making the data: it must come
-/// back as an error, not end the process.
+/// so the fatal error is provoked where it still happens, compiling the model or making
+/// its data: it must come back as an error, not end the process.
 fn a_fatal_mujoco_error_in_the_arena_comes_back_as_an_error() {
     let xml = r#"<mujoco><size memory="1K"/><worldbody><geom type="plane" size="1 1 0.1"/>
         <body pos="0 0 0.5"><joint type="free"/><geom type="box" size="0.1 0.1 0.1"/></body>
         <body pos="0.25 0 0.5"><joint type="free"/><geom type="box" size="0.1 0.1 0.1"/></body>
         </worldbody></mujoco>"#;
-    let m = Arc::new(Model::from_xml("tiny-arena", xml).unwrap());
+    // MuJoCo 4.2.0 already runs out of stack compiling (setInertia0); a later version may
+    // get further and fail making the data.
+    let m = match Model::from_xml("tiny-arena", xml) {
+        Err(SimError::Load { message, .. }) => {
+            assert!(message.to_lowercase().contains("stack"), "{message}");
+            return;
+        }
+        other => Arc::new(other.unwrap()),
+    };
     match Simulation::new(m) {
         Err(SimError::Runtime(message)) => {
             assert!(message.to_lowercase().contains("stack"), "{message}");
