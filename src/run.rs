@@ -89,7 +89,7 @@ pub fn map_elites(
 ) -> Result<RunOutcome, RunError> {
     spec.validate()?;
     settings.validate()?;
-    check_robot(spec, robot)?;
+    check_robot_and_engine(spec, robot)?;
     let me = &settings.map_elites;
     let mut breeder = Breeder::new(spec, settings, robot)?;
     let mut rng = Pcg64::seed_from_u64(spec.seed);
@@ -155,7 +155,7 @@ pub fn map_elites(
 
 /// The run's robot is the one `spec` names, in the version it names, and this build's
 /// engine is the one it names.
-fn check_robot(spec: &RunSpec, robot: &Robot) -> Result<(), RunError> {
+fn check_robot_and_engine(spec: &RunSpec, robot: &Robot) -> Result<(), RunError> {
     let build = crate::sim::engine::tag();
     if spec.engine != build {
         return Err(RunError::OtherEngine(format!(
