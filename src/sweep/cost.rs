@@ -1,7 +1,7 @@
 //! What a sweep costs before it runs: physics steps and core-hours at measured
 //! single-core rates. Used by `--dry-run`; `gaitmap bench` measures the rates.
 
-use crate::config::{Config, ConfigError};
+use crate::config::{Config, ConfigError, RunSettings};
 use crate::identity::RunSpec;
 
 /// Physics steps per second of one core, per robot: the single-thread pipeline rates of
@@ -41,9 +41,14 @@ pub struct Projection {
     pub core_hours: f64,
 }
 /// Projected cost of `runs` at the full budget (early stops only make it cheaper), each
-/// robot at its own time step, each run with its own settings (a setting factor such as
-/// `map_elites.evaluations` or `evaluation.evaluation_periods` changes its cost).
-pub fn projection(config: &Config, runs: &[RunSpec]) -> Result<Projection, ConfigError> {
+/// robot at its own time step, each run with its own `settings` (`sweep::run_settings`,
+/// one per run: a setting factor such as `map_elites.evaluations` or
+/// `evaluation.evaluation_periods` changes its cost).
+pub fn projection(
+    config: &Config,
+    runs: &[RunSpec],
+    settings: &[RunSettings],
+) -> Result<Projection, ConfigError> {
     let mut timestep = std::collections::BTreeMap::new();
     for reference in &config.sweep.robots {
         let Ok(robot) = crate::morphology::load(reference) else {
@@ -57,13 +62,8 @@ pub fn projection(config: &Config, runs: &[RunSpec]) -> Result<Projection, Confi
             .timestep_s();
         timestep.insert(robot.name, dt);
     }
-    // Runs of one combination of setting factors share their settings.
-    let mut settings = std::collections::BTreeMap::new();
     let (mut evaluations, mut steps, mut seconds) = (0u64, 0u64, 0.0);
-    for r in runs {
-        let run_settings = settings
-            .entry(&r.factors)
-            .or_insert_with(|| config.settings_of(&r.factors));
+    for (r, run_settings) in runs.iter().zip(settings) {
         let dt = timestep.get(&r.robot).copied().unwrap_or(1.0 / 128.0);
         let per_evaluation = run_settings
             .evaluation
@@ -96,12 +96,13 @@ pub fn duration(seconds: f64) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::sweep::{Preset, plan};
+    use crate::sweep::{Preset, plan, run_settings};
 
     #[test]
     fn paper_projection_counts_steps() {
         let c = Preset::Paper.config();
-        let p = projection(&c, &plan(&c)).unwrap();
+        let runs = plan(&c);
+        let p = projection(&c, &runs, &run_settings(&c, &runs)).unwrap();
         assert_eq!(p.runs, 2880);
         assert_eq!(p.evaluations, 2880 * 20_000);
         assert_eq!(p.physics_steps, 2880 * 20_000 * 640);
@@ -125,7 +126,7 @@ runs = 3
         let c = Config::from_toml(text, std::path::Path::new("t.toml")).unwrap();
         let runs = plan(&c);
         assert_eq!(runs.len(), 12);
-        let p = projection(&c, &runs).unwrap();
+        let p = projection(&c, &runs, &run_settings(&c, &runs)).unwrap();
         assert_eq!(p.evaluations, 6 * 100 + 6 * 300);
         let steps = |periods: u64| {
             let mut e = c.evaluation;

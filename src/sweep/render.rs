@@ -96,7 +96,7 @@ pub fn render_dry_run(config: &Config, out: &Path) -> Result<String, SweepError>
     config.validate()?;
     let runs = plan(config);
     let settings = super::run_settings(config, &runs);
-    let p = projection(config, &runs)?;
+    let p = projection(config, &runs, &settings)?;
     let mut s = String::new();
     let _ = writeln!(s, "{:<40} {:>20}  status", "run", "seed");
     let mut finished = 0;
