@@ -542,20 +542,25 @@ impl Config {
     /// that names another engine (`mujoco 2.2.2` is the default's `None`).
     pub fn resolve_engine(&mut self) -> Result<(), ConfigError> {
         use crate::sim::engine;
-        let build = engine::tag();
-        let Some(stated) = self.sweep.engine.take() else {
-            self.sweep.engine = build;
-            return Ok(());
-        };
-        let stated_tag = (stated != engine::describe(None)).then_some(stated);
-        if stated_tag != build {
-            return Err(ConfigError::OtherEngine {
-                stated: engine::describe(stated_tag.as_deref()),
-                build: engine::describe(build.as_deref()),
-            });
+        match &self.sweep.engine {
+            None => self.sweep.engine = engine::tag(),
+            Some(stated) if *stated == engine::describe(None) => self.sweep.engine = None,
+            Some(_) => {}
         }
-        self.sweep.engine = build;
-        Ok(())
+        self.check_engine()
+    }
+
+    /// The configuration's runs are to be made with this build's engine.
+    pub(crate) fn check_engine(&self) -> Result<(), ConfigError> {
+        use crate::sim::engine;
+        let build = engine::tag();
+        if self.sweep.engine == build {
+            return Ok(());
+        }
+        Err(ConfigError::OtherEngine {
+            stated: engine::describe(self.sweep.engine.as_deref()),
+            build: engine::describe(build.as_deref()),
+        })
     }
 
     pub(crate) fn validate(&self) -> Result<(), ConfigError> {

@@ -196,7 +196,8 @@ fn prepare(
     let (out, shard) = (options.out.as_path(), options.shard);
     config.validate()?;
     config.check_budgets(options.allow_short_budget)?;
-    check_engine(config)?;
+    // Filled in from the build by Config::resolve_engine.
+    config.check_engine()?;
     check_writable(out)?;
     own_folder(config, out)?;
     // What a killed process of this host left behind at the top (the report step's
@@ -540,19 +541,6 @@ pub(crate) fn stop_unless_owned(claim: &claim::Claim) -> Result<(), RunError> {
     claim
         .trouble()
         .map_err(|e| RunError::Stopped(e.to_string()))
-}
-
-/// The configuration's runs are to be made with this build's engine
-/// ([`Config::resolve_engine`] fills it in).
-fn check_engine(config: &Config) -> Result<(), ConfigError> {
-    let build = crate::sim::engine::tag();
-    if config.sweep.engine == build {
-        return Ok(());
-    }
-    Err(ConfigError::OtherEngine {
-        stated: crate::sim::engine::describe(config.sweep.engine.as_deref()),
-        build: crate::sim::engine::describe(build.as_deref()),
-    })
 }
 
 /// The file that says which configuration a sweep folder belongs to: its resolved
