@@ -89,6 +89,19 @@ impl Bounds {
     }
 }
 
+/// N(0, σ²), the noise of a mutation of size `sigma` (finite and > 0, or refused).
+pub(crate) fn gaussian(sigma: f64) -> Result<Normal<f64>, MutationError> {
+    if !(sigma.is_finite() && sigma > 0.0) {
+        return Err(MutationError::BadSigma(sigma));
+    }
+    Normal::new(0.0, sigma).map_err(|_| MutationError::BadSigma(sigma))
+}
+
+/// For each gene of `layout`, whether it is bounded to [−1, 1] (v0, v1).
+pub(crate) fn bounded_genes(layout: &[Gene]) -> Vec<bool> {
+    layout.iter().map(|g| g.kind.is_bounded()).collect()
+}
+
 /// A mutation operator, named `selection-bounds` as in the paper.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub enum MutationOperator {
@@ -215,15 +228,11 @@ impl Mutator {
         sigma: f64,
         layout: &[Gene],
     ) -> Result<Mutator, MutationError> {
-        if !(sigma.is_finite() && sigma > 0.0) {
-            return Err(MutationError::BadSigma(sigma));
-        }
-        let normal = Normal::new(0.0, sigma).map_err(|_| MutationError::BadSigma(sigma))?;
         Ok(Mutator {
             operator,
             sigma,
-            normal,
-            bounded: layout.iter().map(|g| g.kind.is_bounded()).collect(),
+            normal: gaussian(sigma)?,
+            bounded: bounded_genes(layout),
         })
     }
 

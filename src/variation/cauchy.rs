@@ -5,7 +5,7 @@ use rand_distr::{Cauchy, Distribution};
 use rand_pcg::Pcg64;
 
 use super::{Setup, Variation, check_lengths};
-use crate::mutation::{Bounds, MutationError};
+use crate::mutation::{Bounds, MutationError, bounded_genes};
 
 pub struct CauchyMutation {
     cauchy: Cauchy<f64>,
@@ -18,7 +18,7 @@ pub(super) fn build(setup: &Setup) -> Result<Box<dyn Variation>, MutationError> 
     Ok(Box::new(CauchyMutation {
         cauchy: Cauchy::new(0.0, setup.sigma).map_err(bad)?,
         bounds: setup.operator.bounds(),
-        bounded: setup.layout.iter().map(|g| g.kind.is_bounded()).collect(),
+        bounded: bounded_genes(setup.layout),
     }))
 }
 

@@ -20,7 +20,7 @@ use rand_distr::{Distribution, Normal, StandardNormal};
 use rand_pcg::Pcg64;
 
 use super::{Setup, Variation, check_lengths};
-use crate::mutation::{MutationError, MutationOperator};
+use crate::mutation::{MutationError, MutationOperator, bounded_genes, gaussian};
 
 /// Iso+LineDD for one run.
 #[derive(Debug, Clone)]
@@ -37,18 +37,15 @@ pub(super) fn build(setup: &Setup) -> Result<Box<dyn Variation>, MutationError> 
 
 impl IsoLineDd {
     pub fn new(setup: &Setup) -> Result<IsoLineDd, MutationError> {
-        let sigma = setup.sigma;
-        if !(sigma.is_finite() && sigma > 0.0) {
-            return Err(MutationError::BadSigma(sigma));
-        }
+        let iso = gaussian(setup.sigma)?;
         if !(setup.line_sigma.is_finite() && setup.line_sigma >= 0.0) {
             return Err(MutationError::BadSigma(setup.line_sigma));
         }
         Ok(IsoLineDd {
             operator: setup.operator,
-            iso: Normal::new(0.0, sigma).map_err(|_| MutationError::BadSigma(sigma))?,
+            iso,
             line_sigma: setup.line_sigma,
-            bounded: setup.layout.iter().map(|g| g.kind.is_bounded()).collect(),
+            bounded: bounded_genes(setup.layout),
         })
     }
 }
