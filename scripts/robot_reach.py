@@ -3,7 +3,7 @@ per robot and sigma the median coverage and precision after AT evaluations (defa
 final ones, from summary.csv; with --at N, read off every run's progress file, so a short
 or unfinished sweep can be looked at too), the runs that ended by the tilt rule, and per
 robot the envelope of its elites. Prints a table and whether each target holds; exits 1
-when one does not.
+when one does not, 2 when some robot and sigma have no runs yet (their targets unchecked).
 
 Targets (the issue "robots calibrated to the paper's robot3"): robot4 and robot5 with
 median coverage <= 0.25 at sigma 0.05 and within [0.25, 0.50] at sigma 0.4, and median
@@ -98,10 +98,23 @@ for robot in sorted({k[0] for k in by}):
     if el_t:
         print(f"{robot:<8} {min(el_t):>+12.2f} … {max(el_t):>+5.2f}   {min(el_f):>+10.3f} … {max(el_f):>+6.3f}")
 
+# A target without its runs is not met by default: say what could not be checked.
+unchecked = [
+    f"{robot} sigma {sigma}"
+    for robot in ("robot2", "robot3", "robot4", "robot5")
+    for sigma in (0.05, 0.4, 0.8)
+    if (robot, sigma) not in medians
+]
+
 print()
+if unchecked:
+    print("not checked, no runs (yet): " + ", ".join(unchecked))
 if failures:
     print("targets not met:")
     for f in failures:
         print("  " + f)
     sys.exit(1)
+if unchecked:
+    print("the targets of the runs there are met; the others are not checked")
+    sys.exit(2)
 print("all targets met")
