@@ -98,7 +98,7 @@ for robot in sorted({k[0] for k in by}):
     if el_t:
         print(f"{robot:<8} {min(el_t):>+12.2f} … {max(el_t):>+5.2f}   {min(el_f):>+10.3f} … {max(el_f):>+6.3f}")
 
-# A target without its runs is not met by default: say what could not be checked.
+# A robot and sigma without runs is neither met nor missed: name it as not checked.
 unchecked = [
     f"{robot} sigma {sigma}"
     for robot in ("robot2", "robot3", "robot4", "robot5")
