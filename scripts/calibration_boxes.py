@@ -3,15 +3,22 @@
 but read off every run's progress file, so it works on a calibration loop that is still
 running (unfinished runs count once they have reached N) and at any budget.
 
-    python3 scripts/calibration_boxes.py DIR [--at N] [--robot NAME]
+    python3 scripts/calibration_boxes.py DIR [--at N] [--robot NAME] [--resample B]
 
-Without --at, N is the largest evaluation count every run has reached. Python standard
-library only (tomllib: Python >= 3.11); an independent reading of the files, not gaitmap's.
+Without --at, N is the largest evaluation count every run has reached. With --resample,
+also how far k would move by chance: B times, the runs that share σ, resolution and
+selection (all/some; their hard and soft runs, and repeated runs) are drawn again with
+replacement, and the 5–95 % range of the B counts is printed. A change of the robots that
+moves k by less than that range has not been shown to help. Strata holding one run only
+(the all-hard loop of configs/calibrate.toml with 1 run each) cannot vary, so the range
+is then too narrow; it is a lower bound on the noise of k. Python standard library only
+(tomllib: Python >= 3.11); an independent reading of the files, not gaitmap's.
 """
 
 import argparse
 import glob
 import os
+import random
 import statistics
 import sys
 import tomllib
@@ -22,6 +29,7 @@ parser = argparse.ArgumentParser()
 parser.add_argument("out")
 parser.add_argument("--at", type=int)
 parser.add_argument("--robot", default="robot3")
+parser.add_argument("--resample", type=int, default=0, metavar="B")
 args = parser.parse_args()
 here = os.path.dirname(os.path.abspath(__file__))
 paper = tomllib.load(open(os.path.join(here, "..", "reference", "paper.toml"), "rb"))
@@ -64,25 +72,52 @@ def same_value(parameter, ours, papers):
     return ours == papers
 
 
-inside = compared = 0
-lines = []
-for box in paper["robot3_boxplot"]:
-    values = [
+def box_values(box, runs):
+    return [
         r["measures"][box["measure"]]
-        for r in reached
+        for r in runs
         if same_value(box["parameter"], r[box["parameter"]], box["value"])
     ]
+
+
+def count_inside(runs):
+    """How many of the paper's boxes hold the median of `runs`, and of how many with runs."""
+    inside = compared = 0
+    for box in paper["robot3_boxplot"]:
+        values = box_values(box, runs)
+        if values:
+            compared += 1
+            inside += box["q1"] <= statistics.median(values) <= box["q3"]
+    return inside, compared
+
+
+lines = []
+for box in paper["robot3_boxplot"]:
+    values = box_values(box, reached)
     if not values:
         lines.append(f"{box['measure']:<11} {box['parameter']:<10} {box['value']:>5}  paper {box['median']:.3f} [{box['q1']:.3f}, {box['q3']:.3f}]  ours –")
         continue
     m = statistics.median(values)
     ok = box["q1"] <= m <= box["q3"]
-    compared += 1
-    inside += ok
     lines.append(
         f"{box['measure']:<11} {box['parameter']:<10} {box['value']:>5}  paper {box['median']:.3f} "
         f"[{box['q1']:.3f}, {box['q3']:.3f}]  ours {m:.3f} ({len(values)}) {'inside' if ok else 'outside'}"
     )
 print("\n".join(lines))
+inside, compared = count_inside(reached)
 print(f"{inside}/{len(paper['robot3_boxplot'])} {args.robot} boxes: our median inside the paper's q1–q3"
       f" ({len(paper['robot3_boxplot']) - compared} without runs) after {at} evaluations")
+
+if args.resample > 0:
+    strata = {}
+    for r in reached:
+        strata.setdefault((float(r["sigma"]), r["resolution"], r["selection"]), []).append(r)
+    rng = random.Random(1)
+    counts = sorted(
+        count_inside([rng.choice(s) for s in strata.values() for _ in s])[0]
+        for _ in range(args.resample)
+    )
+    low, high = counts[int(0.05 * len(counts))], counts[int(0.95 * len(counts)) - 1]
+    singles = sum(len(s) == 1 for s in strata.values())
+    print(f"resampled {args.resample} times within {len(strata)} strata of σ × resolution × selection"
+          f" ({singles} of one run): k/30 5–95 % {low}–{high}, median {statistics.median(counts):g}")
