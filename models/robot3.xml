@@ -20,7 +20,7 @@
         <joint name="front_left_hip" type="hinge" axis="0 0 1" limited="true" range="-0.6 0.6" damping="0.5" armature="0.01"/>
         <geom name="front_left_hip_link0" type="capsule" fromto="0 0 0 0.109727298 0.300599268 0" size="0.012" mass="0.1" rgba="0.2 0.2 0.25 1"/>
         <body name="front_left_hip_end" pos="0.109727298 0.300599268 0">
-          <joint name="front_left_knee" type="hinge" axis="0.939372713 -0.342897807 0" limited="true" range="-0.6 0.6" damping="0.5" armature="0.01"/>
+          <joint name="front_left_knee" type="hinge" axis="0.939372713 -0.342897807 0" limited="true" range="-0.3 0.3" damping="0.5" armature="0.01"/>
           <geom name="front_left_knee_link0" type="capsule" fromto="0 0 0 0.013715912 0.037574909 -0.06" size="0.012" mass="0.05" rgba="0.2 0.2 0.25 1"/>
         </body>
       </body>
@@ -28,7 +28,7 @@
         <joint name="front_right_hip" type="hinge" axis="0 0 -1" limited="true" range="-0.6 0.6" damping="0.5" armature="0.01"/>
         <geom name="front_right_hip_link0" type="capsule" fromto="0 0 0 0.109727298 -0.300599268 0" size="0.012" mass="0.1" rgba="0.2 0.2 0.25 1"/>
         <body name="front_right_hip_end" pos="0.109727298 -0.300599268 0">
-          <joint name="front_right_knee" type="hinge" axis="-0.939372713 -0.342897807 0" limited="true" range="-0.6 0.6" damping="0.5" armature="0.01"/>
+          <joint name="front_right_knee" type="hinge" axis="-0.939372713 -0.342897807 0" limited="true" range="-0.3 0.3" damping="0.5" armature="0.01"/>
           <geom name="front_right_knee_link0" type="capsule" fromto="0 0 0 0.013715912 -0.037574909 -0.06" size="0.012" mass="0.05" rgba="0.2 0.2 0.25 1"/>
         </body>
       </body>
@@ -39,7 +39,7 @@
           <joint name="rear_left_hip" type="hinge" axis="0 0 1" limited="true" range="-0.6 0.6" damping="0.5" armature="0.01"/>
           <geom name="rear_left_hip_link0" type="capsule" fromto="0 0 0 -0.109727298 0.300599268 0" size="0.012" mass="0.1" rgba="0.2 0.2 0.25 1"/>
           <body name="rear_left_hip_end" pos="-0.109727298 0.300599268 0">
-            <joint name="rear_left_knee" type="hinge" axis="0.939372713 0.342897807 0" limited="true" range="-0.6 0.6" damping="0.5" armature="0.01"/>
+            <joint name="rear_left_knee" type="hinge" axis="0.939372713 0.342897807 0" limited="true" range="-0.3 0.3" damping="0.5" armature="0.01"/>
             <geom name="rear_left_knee_link0" type="capsule" fromto="0 0 0 -0.013715912 0.037574909 -0.06" size="0.012" mass="0.05" rgba="0.2 0.2 0.25 1"/>
           </body>
         </body>
@@ -47,7 +47,7 @@
           <joint name="rear_right_hip" type="hinge" axis="0 0 -1" limited="true" range="-0.6 0.6" damping="0.5" armature="0.01"/>
           <geom name="rear_right_hip_link0" type="capsule" fromto="0 0 0 -0.109727298 -0.300599268 0" size="0.012" mass="0.1" rgba="0.2 0.2 0.25 1"/>
           <body name="rear_right_hip_end" pos="-0.109727298 -0.300599268 0">
-            <joint name="rear_right_knee" type="hinge" axis="-0.939372713 0.342897807 0" limited="true" range="-0.6 0.6" damping="0.5" armature="0.01"/>
+            <joint name="rear_right_knee" type="hinge" axis="-0.939372713 0.342897807 0" limited="true" range="-0.3 0.3" damping="0.5" armature="0.01"/>
             <geom name="rear_right_knee_link0" type="capsule" fromto="0 0 0 -0.013715912 -0.037574909 -0.06" size="0.012" mass="0.05" rgba="0.2 0.2 0.25 1"/>
           </body>
         </body>
@@ -57,12 +57,12 @@
   <actuator>
     <position name="front_left_hip" joint="front_left_hip" kp="40" ctrllimited="true" ctrlrange="-0.6 0.6" forcelimited="true" forcerange="-3 3"/>
     <position name="front_right_hip" joint="front_right_hip" kp="40" ctrllimited="true" ctrlrange="-0.6 0.6" forcelimited="true" forcerange="-3 3"/>
-    <position name="front_left_knee" joint="front_left_knee" kp="40" ctrllimited="true" ctrlrange="-0.6 0.6" forcelimited="true" forcerange="-3 3"/>
-    <position name="front_right_knee" joint="front_right_knee" kp="40" ctrllimited="true" ctrlrange="-0.6 0.6" forcelimited="true" forcerange="-3 3"/>
+    <position name="front_left_knee" joint="front_left_knee" kp="40" ctrllimited="true" ctrlrange="-0.3 0.3" forcelimited="true" forcerange="-3 3"/>
+    <position name="front_right_knee" joint="front_right_knee" kp="40" ctrllimited="true" ctrlrange="-0.3 0.3" forcelimited="true" forcerange="-3 3"/>
     <position name="rear_left_hip" joint="rear_left_hip" kp="40" ctrllimited="true" ctrlrange="-0.6 0.6" forcelimited="true" forcerange="-3 3"/>
     <position name="rear_right_hip" joint="rear_right_hip" kp="40" ctrllimited="true" ctrlrange="-0.6 0.6" forcelimited="true" forcerange="-3 3"/>
-    <position name="rear_left_knee" joint="rear_left_knee" kp="40" ctrllimited="true" ctrlrange="-0.6 0.6" forcelimited="true" forcerange="-3 3"/>
-    <position name="rear_right_knee" joint="rear_right_knee" kp="40" ctrllimited="true" ctrlrange="-0.6 0.6" forcelimited="true" forcerange="-3 3"/>
+    <position name="rear_left_knee" joint="rear_left_knee" kp="40" ctrllimited="true" ctrlrange="-0.3 0.3" forcelimited="true" forcerange="-3 3"/>
+    <position name="rear_right_knee" joint="rear_right_knee" kp="40" ctrllimited="true" ctrlrange="-0.3 0.3" forcelimited="true" forcerange="-3 3"/>
     <position name="spine0" joint="spine0" kp="40" ctrllimited="true" ctrlrange="-0.5 0.5" forcelimited="true" forcerange="-3 3"/>
   </actuator>
 </mujoco>
