@@ -19,10 +19,10 @@
 //!   as σ 0.8; at ±0.6 rad the step is 0.12 of a cell (0.23 with the short tibia below)
 //!   and σ 0.05 stays near the initial population's cells, as the paper's robot3 did
 //!   (`gaitmap probe`'s noise and step lines; README "Calibrating a robot on the paper's
-//!   boxes"). robot3's knees turn ±0.3 rad, the others' ±0.6: with less lift the phase
-//!   between hip and knee, which an all-genes mutation moves on every leg at once, matters
-//!   less; robot3's coverage then rises with σ at every step of the paper's sweep and 23
-//!   of its 30 boxes hold our medians (20 with ±0.6 rad knees).
+//!   boxes"). robot3's knees turn ±0.3 rad, the others' ±0.6: with them robot3's coverage
+//!   rises with σ at every step of the paper's sweep and 23 of its 30 boxes hold our
+//!   medians (20 with ±0.6 rad knees). By operator, all-soft covers less at σ 0.05–0.2
+//!   and some-hard more at σ 0.1–0.2; all-hard covers as before.
 //! - **No tipping over.** The front legs point 0.35 rad forward of sideways and the rear
 //!   legs as far back, so that even at the ends of their swing no foot comes near the
 //!   midline and the front feet stay ahead of the rear ones: the support never collapses
