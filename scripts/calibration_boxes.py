@@ -120,4 +120,4 @@ if args.resample > 0:
     low, high = counts[int(0.05 * len(counts))], counts[int(0.95 * len(counts)) - 1]
     singles = sum(len(s) == 1 for s in strata.values())
     print(f"resampled {args.resample} times within {len(strata)} strata of σ × resolution × selection"
-          f" ({singles} of one run): k/30 5–95 % {low}–{high}, median {statistics.median(counts):g}")
+          f" ({singles} of one run): k/{len(paper['robot3_boxplot'])} 5–95 % {low}–{high}, median {statistics.median(counts):g}")
