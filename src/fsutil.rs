@@ -196,7 +196,10 @@ pub(crate) fn create_new_atomically(path: &Path, bytes: &[u8]) -> std::io::Resul
             ),
             Err(e) => (Err(e), None),
         };
-    let linked = written.and_then(|()| std::fs::hard_link(&tmp, path));
+    // `path` appears under the interruption registry's lock: a claim's undo, registered
+    // before this call, then either runs before the file exists (and the process ends
+    // before it is made) or finds it.
+    let linked = written.and_then(|()| crate::interrupt::unseen(|| std::fs::hard_link(&tmp, path)));
     let _ = std::fs::remove_file(&tmp);
     drop(interrupt);
     match linked {
@@ -204,12 +207,14 @@ pub(crate) fn create_new_atomically(path: &Path, bytes: &[u8]) -> std::io::Resul
             if e.kind() != std::io::ErrorKind::AlreadyExists
                 && e.kind() != std::io::ErrorKind::NotFound =>
         {
-            let mut file = std::fs::OpenOptions::new()
-                .write(true)
-                .create_new(true)
-                .open(path)?;
-            file.write_all(bytes)?;
-            file.sync_all()
+            crate::interrupt::unseen(|| {
+                let mut file = std::fs::OpenOptions::new()
+                    .write(true)
+                    .create_new(true)
+                    .open(path)?;
+                file.write_all(bytes)?;
+                file.sync_all()
+            })
         }
         other => other,
     }

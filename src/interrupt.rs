@@ -61,6 +61,14 @@ pub(crate) fn register(undo: impl FnOnce() + Send + 'static) -> Registered {
     Registered(id)
 }
 
+/// Runs `make` under the registry's lock without registering anything: for a thing whose
+/// undo was registered beforehand ([`register`]), so that an interruption comes either
+/// before `make` (nothing made) or after it (undone), never between its undo and the exit.
+pub(crate) fn unseen<T>(make: impl FnOnce() -> T) -> T {
+    let _list = undo_list();
+    make()
+}
+
 /// [`guard`] for a file that `make` creates at `path`: removed on an interruption.
 pub(crate) fn guard_file<T, E>(
     path: &std::path::Path,
@@ -147,4 +155,30 @@ fn watch(read_end: libc::c_int) {
     // SAFETY: _exit(2) ends the process without running destructors that other threads
     // may be in the middle of; stderr is unbuffered.
     unsafe { libc::_exit(128 + i32::from(byte)) }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::sync::atomic::{AtomicBool, Ordering};
+
+    #[test]
+    fn unseen_waits_while_the_watcher_would_hold_the_registry() {
+        // The watcher holds the registry's lock from the undo to the exit; what `unseen`
+        // makes must not appear in that window.
+        let made = std::sync::Arc::new(AtomicBool::new(false));
+        let list = undo_list();
+        let maker = {
+            let made = made.clone();
+            std::thread::spawn(move || unseen(|| made.store(true, Ordering::SeqCst)))
+        };
+        std::thread::sleep(std::time::Duration::from_millis(100));
+        assert!(
+            !made.load(Ordering::SeqCst),
+            "made while the registry was held"
+        );
+        drop(list);
+        maker.join().unwrap();
+        assert!(made.load(Ordering::SeqCst));
+    }
 }
