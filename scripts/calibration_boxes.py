@@ -72,39 +72,41 @@ def same_value(parameter, ours, papers):
     return ours == papers
 
 
-def box_values(box, runs):
-    return [
+def box_median(box, runs):
+    """Our median of the box's measure over the `runs` of its parameter value, or None."""
+    values = [
         r["measures"][box["measure"]]
         for r in runs
         if same_value(box["parameter"], r[box["parameter"]], box["value"])
     ]
+    return (statistics.median(values), len(values)) if values else None
+
+
+def holds(box, median):
+    return box["q1"] <= median <= box["q3"]
 
 
 def count_inside(runs):
-    """How many of the paper's boxes hold the median of `runs`, and of how many with runs."""
-    inside = compared = 0
-    for box in paper["robot3_boxplot"]:
-        values = box_values(box, runs)
-        if values:
-            compared += 1
-            inside += box["q1"] <= statistics.median(values) <= box["q3"]
-    return inside, compared
+    """How many of the paper's boxes hold the median of `runs`."""
+    return sum(holds(box, m[0]) for box in paper["robot3_boxplot"] if (m := box_median(box, runs)))
 
 
+inside = compared = 0
 lines = []
 for box in paper["robot3_boxplot"]:
-    values = box_values(box, reached)
-    if not values:
+    ours = box_median(box, reached)
+    if ours is None:
         lines.append(f"{box['measure']:<11} {box['parameter']:<10} {box['value']:>5}  paper {box['median']:.3f} [{box['q1']:.3f}, {box['q3']:.3f}]  ours –")
         continue
-    m = statistics.median(values)
-    ok = box["q1"] <= m <= box["q3"]
+    m, n = ours
+    ok = holds(box, m)
+    compared += 1
+    inside += ok
     lines.append(
         f"{box['measure']:<11} {box['parameter']:<10} {box['value']:>5}  paper {box['median']:.3f} "
-        f"[{box['q1']:.3f}, {box['q3']:.3f}]  ours {m:.3f} ({len(values)}) {'inside' if ok else 'outside'}"
+        f"[{box['q1']:.3f}, {box['q3']:.3f}]  ours {m:.3f} ({n}) {'inside' if ok else 'outside'}"
     )
 print("\n".join(lines))
-inside, compared = count_inside(reached)
 print(f"{inside}/{len(paper['robot3_boxplot'])} {args.robot} boxes: our median inside the paper's q1–q3"
       f" ({len(paper['robot3_boxplot']) - compared} without runs) after {at} evaluations")
 
@@ -114,7 +116,7 @@ if args.resample > 0:
         strata.setdefault((float(r["sigma"]), r["resolution"], r["selection"]), []).append(r)
     rng = random.Random(1)
     counts = sorted(
-        count_inside([rng.choice(s) for s in strata.values() for _ in s])[0]
+        count_inside([rng.choice(s) for s in strata.values() for _ in s])
         for _ in range(args.resample)
     )
     low, high = counts[int(0.05 * len(counts))], counts[int(0.95 * len(counts)) - 1]
