@@ -17,39 +17,39 @@
       <joint name="root" type="free" limited="false" damping="0" armature="0"/>
       <geom name="segment0" type="box" pos="0 0 0" size="0.3 0.08 0.025" mass="1.2" rgba="0.85 0.45 0.1 1"/>
       <body name="front_left" pos="0.08 0.08 0">
-        <joint name="front_left_hip" type="hinge" axis="0 0 1" limited="true" range="-0.6 0.6" damping="0.5" armature="0.01"/>
+        <joint name="front_left_hip" type="hinge" axis="0 0 1" limited="true" range="-0.45 0.45" damping="0.5" armature="0.01"/>
         <geom name="front_left_hip_link0" type="capsule" fromto="0 0 0 0.109727298 0.300599268 0" size="0.012" mass="0.1" rgba="0.2 0.2 0.25 1"/>
         <body name="front_left_hip_end" pos="0.109727298 0.300599268 0">
-          <joint name="front_left_knee" type="hinge" axis="0.939372713 -0.342897807 0" limited="true" range="-0.6 0.6" damping="0.5" armature="0.01"/>
+          <joint name="front_left_knee" type="hinge" axis="0.939372713 -0.342897807 0" limited="true" range="-0.3 0.3" damping="0.5" armature="0.01"/>
           <geom name="front_left_knee_link0" type="capsule" fromto="0 0 0 0.013715912 0.037574909 -0.06" size="0.012" mass="0.05" rgba="0.2 0.2 0.25 1"/>
         </body>
       </body>
       <body name="front_right" pos="0.08 -0.08 0">
-        <joint name="front_right_hip" type="hinge" axis="0 0 -1" limited="true" range="-0.6 0.6" damping="0.5" armature="0.01"/>
+        <joint name="front_right_hip" type="hinge" axis="0 0 -1" limited="true" range="-0.45 0.45" damping="0.5" armature="0.01"/>
         <geom name="front_right_hip_link0" type="capsule" fromto="0 0 0 0.109727298 -0.300599268 0" size="0.012" mass="0.1" rgba="0.2 0.2 0.25 1"/>
         <body name="front_right_hip_end" pos="0.109727298 -0.300599268 0">
-          <joint name="front_right_knee" type="hinge" axis="-0.939372713 -0.342897807 0" limited="true" range="-0.6 0.6" damping="0.5" armature="0.01"/>
+          <joint name="front_right_knee" type="hinge" axis="-0.939372713 -0.342897807 0" limited="true" range="-0.3 0.3" damping="0.5" armature="0.01"/>
           <geom name="front_right_knee_link0" type="capsule" fromto="0 0 0 0.013715912 -0.037574909 -0.06" size="0.012" mass="0.05" rgba="0.2 0.2 0.25 1"/>
         </body>
       </body>
       <body name="rear_left" pos="-0.08 0.08 0">
-        <joint name="rear_left_hip" type="hinge" axis="0 0 1" limited="true" range="-0.6 0.6" damping="0.5" armature="0.01"/>
+        <joint name="rear_left_hip" type="hinge" axis="0 0 1" limited="true" range="-0.45 0.45" damping="0.5" armature="0.01"/>
         <geom name="rear_left_hip_link0" type="capsule" fromto="0 0 0 -0.109727298 0.300599268 0" size="0.012" mass="0.1" rgba="0.2 0.2 0.25 1"/>
         <geom name="rear_left_hip_link1" type="capsule" fromto="-0.109727298 0.300599268 0 -0.123443211 0.338174177 -0.06" size="0.012" mass="0.05" rgba="0.2 0.2 0.25 1"/>
       </body>
       <body name="rear_right" pos="-0.08 -0.08 0">
-        <joint name="rear_right_hip" type="hinge" axis="0 0 -1" limited="true" range="-0.6 0.6" damping="0.5" armature="0.01"/>
+        <joint name="rear_right_hip" type="hinge" axis="0 0 -1" limited="true" range="-0.45 0.45" damping="0.5" armature="0.01"/>
         <geom name="rear_right_hip_link0" type="capsule" fromto="0 0 0 -0.109727298 -0.300599268 0" size="0.012" mass="0.1" rgba="0.2 0.2 0.25 1"/>
         <geom name="rear_right_hip_link1" type="capsule" fromto="-0.109727298 -0.300599268 0 -0.123443211 -0.338174177 -0.06" size="0.012" mass="0.05" rgba="0.2 0.2 0.25 1"/>
       </body>
     </body>
   </worldbody>
   <actuator>
-    <position name="front_left_hip" joint="front_left_hip" kp="40" ctrllimited="true" ctrlrange="-0.6 0.6" forcelimited="true" forcerange="-3 3"/>
-    <position name="front_right_hip" joint="front_right_hip" kp="40" ctrllimited="true" ctrlrange="-0.6 0.6" forcelimited="true" forcerange="-3 3"/>
-    <position name="front_left_knee" joint="front_left_knee" kp="40" ctrllimited="true" ctrlrange="-0.6 0.6" forcelimited="true" forcerange="-3 3"/>
-    <position name="front_right_knee" joint="front_right_knee" kp="40" ctrllimited="true" ctrlrange="-0.6 0.6" forcelimited="true" forcerange="-3 3"/>
-    <position name="rear_left_hip" joint="rear_left_hip" kp="40" ctrllimited="true" ctrlrange="-0.6 0.6" forcelimited="true" forcerange="-3 3"/>
-    <position name="rear_right_hip" joint="rear_right_hip" kp="40" ctrllimited="true" ctrlrange="-0.6 0.6" forcelimited="true" forcerange="-3 3"/>
+    <position name="front_left_hip" joint="front_left_hip" kp="40" ctrllimited="true" ctrlrange="-0.45 0.45" forcelimited="true" forcerange="-3 3"/>
+    <position name="front_right_hip" joint="front_right_hip" kp="40" ctrllimited="true" ctrlrange="-0.45 0.45" forcelimited="true" forcerange="-3 3"/>
+    <position name="front_left_knee" joint="front_left_knee" kp="40" ctrllimited="true" ctrlrange="-0.3 0.3" forcelimited="true" forcerange="-3 3"/>
+    <position name="front_right_knee" joint="front_right_knee" kp="40" ctrllimited="true" ctrlrange="-0.3 0.3" forcelimited="true" forcerange="-3 3"/>
+    <position name="rear_left_hip" joint="rear_left_hip" kp="40" ctrllimited="true" ctrlrange="-0.45 0.45" forcelimited="true" forcerange="-3 3"/>
+    <position name="rear_right_hip" joint="rear_right_hip" kp="40" ctrllimited="true" ctrlrange="-0.45 0.45" forcelimited="true" forcerange="-3 3"/>
   </actuator>
 </mujoco>

@@ -17,7 +17,7 @@
       <joint name="root" type="free" limited="false" damping="0" armature="0"/>
       <geom name="segment0" type="box" pos="0.105 0 0" size="0.09 0.08 0.025" mass="0.4" rgba="0.85 0.45 0.1 1"/>
       <body name="front_left" pos="0.025 0.08 0">
-        <joint name="front_left_hip" type="hinge" axis="0 0 1" limited="true" range="-0.6 0.6" damping="0.5" armature="0.01"/>
+        <joint name="front_left_hip" type="hinge" axis="0 0 1" limited="true" range="-0.5 0.5" damping="0.5" armature="0.01"/>
         <geom name="front_left_hip_link0" type="capsule" fromto="0 0 0 0.109727298 0.300599268 0" size="0.012" mass="0.1" rgba="0.2 0.2 0.25 1"/>
         <body name="front_left_hip_end" pos="0.109727298 0.300599268 0">
           <joint name="front_left_knee" type="hinge" axis="0.939372713 -0.342897807 0" limited="true" range="-0.6 0.6" damping="0.5" armature="0.01"/>
@@ -25,7 +25,7 @@
         </body>
       </body>
       <body name="front_right" pos="0.025 -0.08 0">
-        <joint name="front_right_hip" type="hinge" axis="0 0 -1" limited="true" range="-0.6 0.6" damping="0.5" armature="0.01"/>
+        <joint name="front_right_hip" type="hinge" axis="0 0 -1" limited="true" range="-0.5 0.5" damping="0.5" armature="0.01"/>
         <geom name="front_right_hip_link0" type="capsule" fromto="0 0 0 0.109727298 -0.300599268 0" size="0.012" mass="0.1" rgba="0.2 0.2 0.25 1"/>
         <body name="front_right_hip_end" pos="0.109727298 -0.300599268 0">
           <joint name="front_right_knee" type="hinge" axis="-0.939372713 -0.342897807 0" limited="true" range="-0.6 0.6" damping="0.5" armature="0.01"/>
@@ -33,10 +33,10 @@
         </body>
       </body>
       <body name="segment1_body" pos="0 0 0">
-        <joint name="spine0" type="hinge" axis="0 0 1" limited="true" range="-0.5 0.5" damping="0.5" armature="0.01"/>
+        <joint name="spine0" type="hinge" axis="0 0 1" limited="true" range="-0.25 0.25" damping="0.5" armature="0.01"/>
         <geom name="segment1" type="box" pos="-0.105 0 0" size="0.09 0.08 0.025" mass="0.4" rgba="0.85 0.45 0.1 1"/>
         <body name="middle_left" pos="-0.105 0.08 0">
-          <joint name="middle_left_hip" type="hinge" axis="0 0 1" limited="true" range="-0.6 0.6" damping="0.5" armature="0.01"/>
+          <joint name="middle_left_hip" type="hinge" axis="0 0 1" limited="true" range="-0.5 0.5" damping="0.5" armature="0.01"/>
           <geom name="middle_left_hip_link0" type="capsule" fromto="0 0 0 0 0.32 0" size="0.012" mass="0.1" rgba="0.2 0.2 0.25 1"/>
           <body name="middle_left_hip_end" pos="0 0.32 0">
             <joint name="middle_left_knee" type="hinge" axis="1 0 0" limited="true" range="-0.6 0.6" damping="0.5" armature="0.01"/>
@@ -44,7 +44,7 @@
           </body>
         </body>
         <body name="middle_right" pos="-0.105 -0.08 0">
-          <joint name="middle_right_hip" type="hinge" axis="0 0 -1" limited="true" range="-0.6 0.6" damping="0.5" armature="0.01"/>
+          <joint name="middle_right_hip" type="hinge" axis="0 0 -1" limited="true" range="-0.5 0.5" damping="0.5" armature="0.01"/>
           <geom name="middle_right_hip_link0" type="capsule" fromto="0 0 0 0 -0.32 0" size="0.012" mass="0.1" rgba="0.2 0.2 0.25 1"/>
           <body name="middle_right_hip_end" pos="0 -0.32 0">
             <joint name="middle_right_knee" type="hinge" axis="-1 0 0" limited="true" range="-0.6 0.6" damping="0.5" armature="0.01"/>
@@ -52,10 +52,10 @@
           </body>
         </body>
         <body name="segment2_body" pos="-0.21 0 0">
-          <joint name="spine1" type="hinge" axis="0 0 1" limited="true" range="-0.5 0.5" damping="0.5" armature="0.01"/>
+          <joint name="spine1" type="hinge" axis="0 0 1" limited="true" range="-0.25 0.25" damping="0.5" armature="0.01"/>
           <geom name="segment2" type="box" pos="-0.105 0 0" size="0.09 0.08 0.025" mass="0.4" rgba="0.85 0.45 0.1 1"/>
           <body name="rear_left" pos="-0.025 0.08 0">
-            <joint name="rear_left_hip" type="hinge" axis="0 0 1" limited="true" range="-0.6 0.6" damping="0.5" armature="0.01"/>
+            <joint name="rear_left_hip" type="hinge" axis="0 0 1" limited="true" range="-0.5 0.5" damping="0.5" armature="0.01"/>
             <geom name="rear_left_hip_link0" type="capsule" fromto="0 0 0 -0.109727298 0.300599268 0" size="0.012" mass="0.1" rgba="0.2 0.2 0.25 1"/>
             <body name="rear_left_hip_end" pos="-0.109727298 0.300599268 0">
               <joint name="rear_left_knee" type="hinge" axis="0.939372713 0.342897807 0" limited="true" range="-0.6 0.6" damping="0.5" armature="0.01"/>
@@ -63,7 +63,7 @@
             </body>
           </body>
           <body name="rear_right" pos="-0.025 -0.08 0">
-            <joint name="rear_right_hip" type="hinge" axis="0 0 -1" limited="true" range="-0.6 0.6" damping="0.5" armature="0.01"/>
+            <joint name="rear_right_hip" type="hinge" axis="0 0 -1" limited="true" range="-0.5 0.5" damping="0.5" armature="0.01"/>
             <geom name="rear_right_hip_link0" type="capsule" fromto="0 0 0 -0.109727298 -0.300599268 0" size="0.012" mass="0.1" rgba="0.2 0.2 0.25 1"/>
             <body name="rear_right_hip_end" pos="-0.109727298 -0.300599268 0">
               <joint name="rear_right_knee" type="hinge" axis="-0.939372713 0.342897807 0" limited="true" range="-0.6 0.6" damping="0.5" armature="0.01"/>
@@ -75,19 +75,19 @@
     </body>
   </worldbody>
   <actuator>
-    <position name="front_left_hip" joint="front_left_hip" kp="40" ctrllimited="true" ctrlrange="-0.6 0.6" forcelimited="true" forcerange="-3 3"/>
-    <position name="front_right_hip" joint="front_right_hip" kp="40" ctrllimited="true" ctrlrange="-0.6 0.6" forcelimited="true" forcerange="-3 3"/>
+    <position name="front_left_hip" joint="front_left_hip" kp="40" ctrllimited="true" ctrlrange="-0.5 0.5" forcelimited="true" forcerange="-3 3"/>
+    <position name="front_right_hip" joint="front_right_hip" kp="40" ctrllimited="true" ctrlrange="-0.5 0.5" forcelimited="true" forcerange="-3 3"/>
     <position name="front_left_knee" joint="front_left_knee" kp="40" ctrllimited="true" ctrlrange="-0.6 0.6" forcelimited="true" forcerange="-3 3"/>
     <position name="front_right_knee" joint="front_right_knee" kp="40" ctrllimited="true" ctrlrange="-0.6 0.6" forcelimited="true" forcerange="-3 3"/>
-    <position name="middle_left_hip" joint="middle_left_hip" kp="40" ctrllimited="true" ctrlrange="-0.6 0.6" forcelimited="true" forcerange="-3 3"/>
-    <position name="middle_right_hip" joint="middle_right_hip" kp="40" ctrllimited="true" ctrlrange="-0.6 0.6" forcelimited="true" forcerange="-3 3"/>
+    <position name="middle_left_hip" joint="middle_left_hip" kp="40" ctrllimited="true" ctrlrange="-0.5 0.5" forcelimited="true" forcerange="-3 3"/>
+    <position name="middle_right_hip" joint="middle_right_hip" kp="40" ctrllimited="true" ctrlrange="-0.5 0.5" forcelimited="true" forcerange="-3 3"/>
     <position name="middle_left_knee" joint="middle_left_knee" kp="40" ctrllimited="true" ctrlrange="-0.6 0.6" forcelimited="true" forcerange="-3 3"/>
     <position name="middle_right_knee" joint="middle_right_knee" kp="40" ctrllimited="true" ctrlrange="-0.6 0.6" forcelimited="true" forcerange="-3 3"/>
-    <position name="rear_left_hip" joint="rear_left_hip" kp="40" ctrllimited="true" ctrlrange="-0.6 0.6" forcelimited="true" forcerange="-3 3"/>
-    <position name="rear_right_hip" joint="rear_right_hip" kp="40" ctrllimited="true" ctrlrange="-0.6 0.6" forcelimited="true" forcerange="-3 3"/>
+    <position name="rear_left_hip" joint="rear_left_hip" kp="40" ctrllimited="true" ctrlrange="-0.5 0.5" forcelimited="true" forcerange="-3 3"/>
+    <position name="rear_right_hip" joint="rear_right_hip" kp="40" ctrllimited="true" ctrlrange="-0.5 0.5" forcelimited="true" forcerange="-3 3"/>
     <position name="rear_left_knee" joint="rear_left_knee" kp="40" ctrllimited="true" ctrlrange="-0.6 0.6" forcelimited="true" forcerange="-3 3"/>
     <position name="rear_right_knee" joint="rear_right_knee" kp="40" ctrllimited="true" ctrlrange="-0.6 0.6" forcelimited="true" forcerange="-3 3"/>
-    <position name="spine0" joint="spine0" kp="40" ctrllimited="true" ctrlrange="-0.5 0.5" forcelimited="true" forcerange="-3 3"/>
-    <position name="spine1" joint="spine1" kp="40" ctrllimited="true" ctrlrange="-0.5 0.5" forcelimited="true" forcerange="-3 3"/>
+    <position name="spine0" joint="spine0" kp="40" ctrllimited="true" ctrlrange="-0.25 0.25" forcelimited="true" forcerange="-3 3"/>
+    <position name="spine1" joint="spine1" kp="40" ctrllimited="true" ctrlrange="-0.25 0.25" forcelimited="true" forcerange="-3 3"/>
   </actuator>
 </mujoco>
