@@ -3,7 +3,7 @@
 but read off every run's progress file, so it works on a calibration loop that is still
 running (unfinished runs count once they have reached N) and at any budget.
 
-    python3 scripts/calibration_boxes.py DIR [--at N] [--robot NAME] [--resample B]
+    python3 scripts/calibration_boxes.py DIR [--at N] [--robot NAME] [--resample B] [--by-operator]
 
 Without --at, N is the largest evaluation count every run has reached. With --resample,
 also how far k would move by chance: B times, the runs that share σ, resolution and
@@ -11,7 +11,9 @@ selection (all/some; their hard and soft runs, and repeated runs) are drawn agai
 replacement, and the 5–95 % range of the B counts is printed. A change of the robots that
 moves k by less than that range has not been shown to help. Strata holding one run only
 (the all-hard loop of configs/calibrate.toml with 1 run each) cannot vary, so the range
-is then too narrow; it is a lower bound on the noise of k. Python standard library only
+is then too narrow; it is a lower bound on the noise of k. With --by-operator, also the
+median coverage / precision of each σ × operator (the README's operator tables), which the
+boxes mix: a σ box holds all four operators' runs. Python standard library only
 (tomllib: Python >= 3.11); an independent reading of the files, not gaitmap's.
 """
 
@@ -30,6 +32,7 @@ parser.add_argument("out")
 parser.add_argument("--at", type=int)
 parser.add_argument("--robot", default="robot3")
 parser.add_argument("--resample", type=int, default=0, metavar="B")
+parser.add_argument("--by-operator", action="store_true")
 args = parser.parse_args()
 here = os.path.dirname(os.path.abspath(__file__))
 paper = tomllib.load(open(os.path.join(here, "..", "reference", "paper.toml"), "rb"))
@@ -49,6 +52,7 @@ for run in sorted(glob.glob(os.path.join(args.out, "runs", f"{args.robot}-r*")))
         {
             "resolution": parts[1][1:],
             "selection": parts[2],
+            "operator": f"{parts[2]}-{parts[3]}",
             "sigma": parts[4][1:],
             "rows": rows,
         }
@@ -123,3 +127,19 @@ if args.resample > 0:
     singles = sum(len(s) == 1 for s in strata.values())
     print(f"resampled {args.resample} times within {len(strata)} strata of σ × resolution × selection"
           f" ({singles} of one run): k/{len(paper['robot3_boxplot'])} 5–95 % {low}–{high}, median {statistics.median(counts):g}")
+
+if args.by_operator:
+    operators = ["all-hard", "all-soft", "some-hard", "some-soft"]
+    print(f"\nmedian coverage / precision (runs) by σ × operator after {at} evaluations")
+    print("σ     " + "".join(f"{o:>20}" for o in operators))
+    for sigma in sorted({float(r["sigma"]) for r in reached}):
+        cells = []
+        for operator in operators:
+            group = [r["measures"] for r in reached if float(r["sigma"]) == sigma and r["operator"] == operator]
+            if not group:
+                cells.append(f"{'–':>20}")
+                continue
+            coverage = statistics.median(m["coverage"] for m in group)
+            precision = statistics.median(m["precision"] for m in group)
+            cells.append(f"{coverage:.2f} / {precision:.2f} ({len(group)})".rjust(20))
+        print(f"{sigma:<6g}" + "".join(cells))
