@@ -45,8 +45,11 @@ pub struct ProbeOptions {
     pub noise_elites: usize,
     /// Re-evaluations of each of them, each from another starting state.
     pub noise_repeats: usize,
-    /// The σ whose one-mutation steps are measured (with the probe's operator).
+    /// The σ whose one-mutation steps are measured, with each of `step_mutations`.
     pub step_sigmas: Vec<f64>,
+    /// The operators whose steps are measured (e.g. all-hard and some-hard, to see how
+    /// far one mutation of every gene moves a gait against one of about one gene).
+    pub step_mutations: Vec<MutationOperator>,
 }
 
 impl Default for ProbeOptions {
@@ -63,6 +66,7 @@ impl Default for ProbeOptions {
             noise_elites: 8,
             noise_repeats: 4,
             step_sigmas: vec![0.05, 0.2, 0.8],
+            step_mutations: vec![MutationOperator::AllHard],
         }
     }
 }
@@ -97,13 +101,25 @@ pub struct Reach {
     pub median_run: f64,
 }
 
-/// How far one mutation at `sigma` moves a gait: the median over re-evaluated elites and
-/// mutants of |Δb_T| (rad/s) and |Δb_F| (m/s) from the elite's mean descriptors.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+/// How far one mutation with `mutation` at `sigma` moves a gait: the median over
+/// re-evaluated elites and mutants of |Δb_T| (rad/s) and |Δb_F| (m/s) from the elite's
+/// mean descriptors, and the share of mutants that land in another cell of the configured
+/// map than that mean (at each of the report's resolutions). The median tells how far a
+/// step goes; the share, how often one leaves its cell, which is what fills a map.
+#[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct MutationStep {
+    pub mutation: MutationOperator,
     pub sigma: f64,
     pub turn_rate: f64,
     pub forward_speed: f64,
+    pub leaves_cell: Vec<CellShare>,
+}
+
+/// A share of mutants at one map resolution.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct CellShare {
+    pub resolution: u32,
+    pub share: f64,
 }
 
 /// How noisy and how sensitive the descriptors are (issue: calibrating on the paper's
@@ -238,12 +254,35 @@ struct RunResult {
     samples: Vec<ElitePerturbation>,
 }
 
-/// One re-evaluated elite: its descriptors' spread and its mutants' distances.
+/// One re-evaluated elite: its descriptors' spread and mean, and its mutants' descriptors.
 struct ElitePerturbation {
     noise_turn_rate: f64,
     noise_forward_speed: f64,
-    /// Per step σ (in `step_sigmas` order): |Δb_T|, |Δb_F| of each mutant.
+    /// The mean (b_T, b_F) of its re-evaluations.
+    mean: (f64, f64),
+    /// Per (operator, σ) of [`step_plan`]: (b_T, b_F) of each mutant.
     steps: Vec<Vec<(f64, f64)>>,
+}
+
+/// The (operator, σ) pairs whose steps are measured, operators outermost.
+fn step_plan(options: &ProbeOptions) -> Vec<(MutationOperator, f64)> {
+    options
+        .step_mutations
+        .iter()
+        .flat_map(|&m| options.step_sigmas.iter().map(move |&s| (m, s)))
+        .collect()
+}
+
+/// Whether `point` lies in another cell of the configured r × r map than `centre`.
+fn leaves_cell(centre: (f64, f64), point: (f64, f64), settings: &RunSettings, r: u32) -> bool {
+    let me = &settings.map_elites;
+    let cell = |(t, f): (f64, f64)| {
+        (
+            cell_index(t, me.turn_rate_extent, r as usize),
+            cell_index(f, me.forward_speed_extent, r as usize),
+        )
+    };
+    cell(centre) != cell(point)
 }
 
 fn sample_sd(values: &[f64]) -> f64 {
@@ -254,8 +293,8 @@ fn sample_sd(values: &[f64]) -> f64 {
 
 /// Re-evaluates up to `noise_elites` elites of `archive` (evenly spaced over its cells)
 /// `noise_repeats` times each, every time right after another elite chosen at random (so
-/// from another starting state), then evaluates `noise_repeats` mutants of it per step σ.
-/// Unstable evaluations are left out.
+/// from another starting state), then evaluates `noise_repeats` mutants of it per step
+/// operator and σ. Unstable evaluations are left out.
 fn measure_sensitivity(
     robot: &Robot,
     evaluator: &mut Evaluator,
@@ -269,10 +308,9 @@ fn measure_sensitivity(
         return Ok(Vec::new());
     }
     let layout = genome_layout(robot);
-    let mutators = options
-        .step_sigmas
-        .iter()
-        .map(|&s| Mutator::new(options.mutation, s, &layout))
+    let mutators = step_plan(options)
+        .into_iter()
+        .map(|(m, s)| Mutator::new(m, s, &layout))
         .collect::<Result<Vec<_>, _>>()?;
     let mut child = Vec::with_capacity(layout.len());
     let mut out = Vec::with_capacity(count);
@@ -304,10 +342,7 @@ fn measure_sensitivity(
                 mutator.mutate(&elite.genome, &mut child, rng)?;
                 let e = evaluator.evaluate(&child)?;
                 if !e.unstable {
-                    moved.push((
-                        (e.behaviour.turn_rate - t0).abs(),
-                        (e.behaviour.forward_speed - f0).abs(),
-                    ));
+                    moved.push((e.behaviour.turn_rate, e.behaviour.forward_speed));
                 }
             }
             steps.push(moved);
@@ -315,6 +350,7 @@ fn measure_sensitivity(
         out.push(ElitePerturbation {
             noise_turn_rate: sample_sd(&turn),
             noise_forward_speed: sample_sd(&forward),
+            mean: (t0, f0),
             steps,
         });
     }
@@ -324,24 +360,39 @@ fn measure_sensitivity(
 /// Medians over all runs' re-evaluated elites (None when there are none).
 fn summarise_sensitivity(
     options: &ProbeOptions,
+    settings: &RunSettings,
     samples: Vec<&ElitePerturbation>,
 ) -> Option<Sensitivity> {
     if samples.is_empty() {
         return None;
     }
-    let steps = options
-        .step_sigmas
-        .iter()
+    let steps = step_plan(options)
+        .into_iter()
         .enumerate()
-        .map(|(i, &sigma)| {
-            let moved: Vec<(f64, f64)> = samples
+        .map(|(i, (mutation, sigma))| {
+            // (elite's mean, mutant) of every mutant of this operator and σ.
+            let moved: Vec<((f64, f64), (f64, f64))> = samples
                 .iter()
-                .flat_map(|s| s.steps[i].iter().copied())
+                .flat_map(|s| s.steps[i].iter().map(|&m| (s.mean, m)))
+                .collect();
+            let leaves_cell = options
+                .map_resolutions
+                .iter()
+                .map(|&r| CellShare {
+                    resolution: r,
+                    share: moved
+                        .iter()
+                        .filter(|&&(c, m)| leaves_cell(c, m, settings, r))
+                        .count() as f64
+                        / moved.len().max(1) as f64,
+                })
                 .collect();
             MutationStep {
+                mutation,
                 sigma,
-                turn_rate: median(moved.iter().map(|m| m.0).collect()),
-                forward_speed: median(moved.iter().map(|m| m.1).collect()),
+                turn_rate: median(moved.iter().map(|(c, m)| (m.0 - c.0).abs()).collect()),
+                forward_speed: median(moved.iter().map(|(c, m)| (m.1 - c.1).abs()).collect()),
+                leaves_cell,
             }
         })
         .collect();
@@ -364,6 +415,9 @@ pub fn probe(
     progress: &(dyn Fn(ProbeProgress) + Sync),
 ) -> Result<ProbeReport, RunError> {
     check_sigma(options.sigma)?;
+    for &s in &options.step_sigmas {
+        check_sigma(s)?;
+    }
     if options.runs == 0 || options.resolution == 0 || options.threads == 0 {
         return Err(ConfigError::Invalid(
             "a probe needs at least one run, thread and cell (runs, threads, resolution ≥ 1)"
@@ -536,6 +590,7 @@ fn report(
         .collect();
     let sensitivity = summarise_sensitivity(
         options,
+        settings,
         results.iter().flat_map(|r| r.samples.iter()).collect(),
     );
     let runs: Vec<ProbeRun> = results.into_iter().map(|r| r.run).collect();
@@ -605,5 +660,20 @@ mod tests {
         let elites = [(0.0, 0.0), (0.1, 0.05), (9.0, -2.0)];
         assert_eq!(reached_cells(elites.iter().copied(), &settings, 5), 2);
         assert_eq!(reached_cells(elites.iter().copied(), &settings, 1), 1);
+    }
+
+    #[test]
+    fn a_mutant_leaves_its_cell_when_either_descriptor_crosses_an_edge() {
+        // 5 × 5 over ±3 rad/s × ±0.75 m/s: cells 1.2 rad/s by 0.3 m/s, the middle one
+        // [-0.6, 0.6) × [-0.15, 0.15).
+        let settings = RunSettings::default();
+        let centre = (0.0, 0.0);
+        assert!(!leaves_cell(centre, (0.59, 0.149), &settings, 5));
+        assert!(leaves_cell(centre, (0.61, 0.0), &settings, 5));
+        assert!(leaves_cell(centre, (0.0, -0.151), &settings, 5));
+        // At 9 × 9 the middle cell is [-1/3, 1/3) rad/s: 0.59 rad/s is in the next.
+        assert!(leaves_cell(centre, (0.59, 0.0), &settings, 9));
+        // Beyond the extents is the edge cell, as in the archive.
+        assert!(!leaves_cell((2.9, 0.0), (40.0, 0.0), &settings, 5));
     }
 }

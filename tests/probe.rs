@@ -121,6 +121,7 @@ fn the_report_summarises_the_elites_of_its_runs() {
 
 #[test]
 fn sensitivity_separates_noise_from_mutation_steps() {
+    use MutationOperator::{AllHard, SomeHard};
     let (robot, model) = compile_robot("robot3").unwrap();
     let options = ProbeOptions {
         runs: 1,
@@ -129,6 +130,7 @@ fn sensitivity_separates_noise_from_mutation_steps() {
         noise_elites: 3,
         noise_repeats: 3,
         step_sigmas: vec![0.005, 0.8],
+        step_mutations: vec![AllHard, SomeHard],
         ..Default::default()
     };
     let report = probe(&robot, model, &RunSettings::default(), &options, &|_| {}).unwrap();
@@ -136,14 +138,44 @@ fn sensitivity_separates_noise_from_mutation_steps() {
     assert_eq!((s.elites, s.repeats), (3, 3));
     assert!(s.noise_turn_rate.is_finite() && s.noise_turn_rate >= 0.0);
     assert!(s.noise_forward_speed.is_finite() && s.noise_forward_speed >= 0.0);
-    let (tiny, big) = (s.steps[0], s.steps[1]);
-    assert_eq!((tiny.sigma, big.sigma), (0.005, 0.8));
+    // Operators outermost: all-hard at 0.005 and 0.8, then some-hard at both.
+    let plan: Vec<_> = s.steps.iter().map(|m| (m.mutation, m.sigma)).collect();
+    assert_eq!(
+        plan,
+        [
+            (AllHard, 0.005),
+            (AllHard, 0.8),
+            (SomeHard, 0.005),
+            (SomeHard, 0.8)
+        ]
+    );
+    let (tiny, big) = (&s.steps[0], &s.steps[1]);
     // A σ of 0.8 scrambles a gait; σ 0.005 barely moves it (a few noise widths at most).
     assert!(
         big.forward_speed > 5.0 * tiny.forward_speed,
         "{big:?} vs {tiny:?}"
     );
     assert!(big.turn_rate > tiny.turn_rate, "{big:?} vs {tiny:?}");
+    // Mutating every gene by 0.8 moves a gait further than mutating about one.
+    let some_big = &s.steps[3];
+    assert!(
+        big.forward_speed > some_big.forward_speed,
+        "{big:?} vs {some_big:?}"
+    );
+    // The shares of mutants leaving their cell: one per map resolution, and the scrambled
+    // gaits leave their 9 × 9 cell more often than the barely moved ones (which, a few
+    // noise widths from the mean, stay in it almost always).
+    for step in &s.steps {
+        let at: Vec<u32> = step.leaves_cell.iter().map(|c| c.resolution).collect();
+        assert_eq!(at, [5, 7, 9]);
+        assert!(
+            step.leaves_cell
+                .iter()
+                .all(|c| (0.0..=1.0).contains(&c.share))
+        );
+    }
+    assert!(big.leaves_cell[2].share > 0.5, "{big:?}");
+    assert!(tiny.leaves_cell[2].share < 0.5, "{tiny:?}");
     // No elites to re-evaluate: no figures rather than made-up ones.
     let (robot, model) = compile_robot("robot2").unwrap();
     let none = ProbeOptions {
@@ -195,6 +227,8 @@ fn the_command_prints_json_and_text() {
         "1",
         "--noise-repeats",
         "2",
+        "--step-mutations",
+        "all-hard,some-soft",
     ]);
     let text = String::from_utf8_lossy(&out.stdout);
     assert!(out.status.success());
@@ -207,6 +241,8 @@ fn the_command_prints_json_and_text() {
         "map cells the 100 initial genomes reach at 9×9",
         "descriptor noise (sd over 2 re-evaluations",
         "one all-hard mutation at σ 0.2: median |Δb_T|",
+        "to another cell: ",
+        "one some-soft mutation at σ 0.8: median |Δb_T|",
     ] {
         assert!(text.contains(needle), "{needle} missing from:\n{text}");
     }
@@ -221,6 +257,20 @@ fn bad_input_gets_one_line() {
         (
             vec!["probe", "--robot", "robot2", "--mutation", "all-firm"],
             "all-firm",
+        ),
+        (
+            vec![
+                "probe",
+                "--robot",
+                "robot2",
+                "--step-mutations",
+                "all-hard,some-firm",
+            ],
+            "some-firm",
+        ),
+        (
+            vec!["probe", "--robot", "robot2", "--step-sigmas", "0.2,-0.1"],
+            "sigma",
         ),
     ] {
         let out = gaitmap(&args);

@@ -15,7 +15,8 @@ use crate::run::compile_robot;
 #[command(after_help = "Examples:\n  \
     gaitmap probe --robot robot3                     # 2 runs × 5000 evaluations, σ 0.4\n  \
     gaitmap probe --robot robot5 --runs 4 --evaluations 20000 --threads 2\n  \
-    gaitmap probe --robot robot2 --json > robot2-probe.json\n\n\
+    gaitmap probe --robot robot2 --json > robot2-probe.json\n  \
+    gaitmap probe --robot robot3 --sigma 0.05 --evaluations 1200 --step-mutations all-hard,some-hard\n\n\
     The fine grid spans twice the configured map's extents (the [map_elites] extents of\n\
     --config, or the paper's ±3 rad/s × ±0.75 m/s), so the envelope can lie beyond them.")]
 pub struct Args {
@@ -50,6 +51,10 @@ pub struct Args {
     /// The σ values whose one-mutation steps are measured, comma-separated
     #[arg(long, value_delimiter = ',', default_value = "0.05,0.2,0.8")]
     pub step_sigmas: Vec<f64>,
+    /// The operators whose one-mutation steps are measured, comma-separated
+    /// [default: --mutation]
+    #[arg(long, value_delimiter = ',')]
+    pub step_mutations: Vec<String>,
     /// TOML configuration (its [evaluation], [behaviour] and [map_elites] tables and
     /// sweep.master_seed are used), e.g. configs/example.toml
     #[arg(long)]
@@ -71,6 +76,14 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         crate::config::check_sigma(s)?;
     }
     let mutation: MutationOperator = args.mutation.parse()?;
+    let step_mutations = if args.step_mutations.is_empty() {
+        vec![mutation]
+    } else {
+        args.step_mutations
+            .iter()
+            .map(|m| m.parse())
+            .collect::<Result<Vec<MutationOperator>, _>>()?
+    };
     let (robot, model) = compile_robot(&args.robot)?;
     let threads = super::threads_flag(args.threads)?
         .unwrap_or_else(|| crate::provenance::cores().min(args.runs as usize));
@@ -86,6 +99,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         noise_elites: args.noise_elites as usize,
         noise_repeats: args.noise_repeats as usize,
         step_sigmas: args.step_sigmas.clone(),
+        step_mutations,
     };
     let bar = if std::io::stderr().is_terminal() {
         let bar = indicatif::ProgressBar::new(args.evaluations * u64::from(args.runs));
@@ -214,15 +228,22 @@ fn sensitivity_lines(s: &mut String, r: &ProbeReport, sens: &crate::probe::Sensi
         widths(sens.noise_forward_speed, r.forward_speed_extent),
     );
     for step in &sens.steps {
+        let leaves: Vec<String> = step
+            .leaves_cell
+            .iter()
+            .map(|c| format!("{:.2}", c.share))
+            .collect();
         let _ = writeln!(
             s,
-            "  one {} mutation at σ {}: median |Δb_T| {:.3} rad/s = {} cells, |Δb_F| {:.3} m/s = {} cells at {at}",
-            r.mutation,
+            "  one {} mutation at σ {}: median |Δb_T| {:.3} rad/s = {} cells, |Δb_F| {:.3} m/s = {} cells at {at}; \
+             to another cell: {} of the mutants",
+            step.mutation,
             step.sigma,
             step.turn_rate,
             widths(step.turn_rate, r.turn_rate_extent),
             step.forward_speed,
             widths(step.forward_speed, r.forward_speed_extent),
+            leaves.join("/"),
         );
     }
 }
