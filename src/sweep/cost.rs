@@ -6,14 +6,14 @@ use crate::identity::RunSpec;
 
 /// Physics steps per second of one core, per robot: robot3's single-thread pipeline rate
 /// of `gaitmap bench` (release build) on the 2-core development machine in a quiet hour,
-/// and the other robots at their raw rates relative to robot3's as measured with the
-/// calibrated robots (issue 21: 1.248 / 1 / 0.842 / 0.817). Used by `--dry-run` to
-/// project core-hours; `gaitmap bench` measures them on your machine.
+/// and the other robots at their raw rates relative to robot3's, the mean of two
+/// measurements with the calibrated robots (issue 21: 1.224 / 1 / 0.859 / 0.785). Used
+/// by `--dry-run` to project core-hours; `gaitmap bench` measures them on your machine.
 pub const MEASURED_STEPS_PER_S: [(&str, f64); 4] = [
-    ("robot2", 95_600.0),
+    ("robot2", 93_800.0),
     ("robot3", 76_600.0),
-    ("robot4", 64_500.0),
-    ("robot5", 62_600.0),
+    ("robot4", 65_800.0),
+    ("robot5", 60_100.0),
 ];
 
 /// How much faster the second engine (MuJoCo 4.2.0) runs the pipeline per core than the
