@@ -17,14 +17,14 @@ use serde::Serialize;
 use rand::{RngExt, SeedableRng};
 use rand_pcg::Pcg64;
 
-use crate::archive::{Archive, cell_index};
+use crate::archive::{Archive, Grid};
 use crate::config::{ConfigError, RunSettings, check_sigma};
 use crate::controller::genome_layout;
 use crate::evaluation::Evaluator;
 use crate::identity::{RunSpec, StopReason, derive_seed};
 use crate::morphology::Robot;
 use crate::mutation::{MutationOperator, Mutator};
-use crate::run::{RunError, map_elites};
+use crate::run::{RunError, grid_at, map_elites};
 use crate::sim::Model;
 
 /// What to probe with.
@@ -232,15 +232,10 @@ fn reached_cells<'a>(
     settings: &RunSettings,
     r: u32,
 ) -> usize {
-    let me = &settings.map_elites;
-    let mut seen = vec![false; (r * r) as usize];
-    for (t, f) in elites {
-        if let (Some(i), Some(j)) = (
-            cell_index(t, me.turn_rate_extent, r as usize),
-            cell_index(f, me.forward_speed_extent, r as usize),
-        ) {
-            seen[i * r as usize + j] = true;
-        }
+    let grid = grid_at(settings, r as usize);
+    let mut seen = vec![false; grid.cells()];
+    for cell in elites.filter_map(|(t, f)| grid.cell(t, f)) {
+        seen[cell] = true;
     }
     seen.iter().filter(|&&s| s).count()
 }
@@ -273,16 +268,9 @@ fn step_plan(options: &ProbeOptions) -> Vec<(MutationOperator, f64)> {
         .collect()
 }
 
-/// Whether `point` lies in another cell of the configured r × r map than `centre`.
-fn leaves_cell(centre: (f64, f64), point: (f64, f64), settings: &RunSettings, r: u32) -> bool {
-    let me = &settings.map_elites;
-    let cell = |(t, f): (f64, f64)| {
-        (
-            cell_index(t, me.turn_rate_extent, r as usize),
-            cell_index(f, me.forward_speed_extent, r as usize),
-        )
-    };
-    cell(centre) != cell(point)
+/// Whether `point` lies in another cell of `grid` than `centre`.
+fn leaves_cell(centre: (f64, f64), point: (f64, f64), grid: &Grid) -> bool {
+    grid.cell(centre.0, centre.1) != grid.cell(point.0, point.1)
 }
 
 fn sample_sd(values: &[f64]) -> f64 {
@@ -378,13 +366,13 @@ fn summarise_sensitivity(
             let leaves_cell = options
                 .map_resolutions
                 .iter()
-                .map(|&r| CellShare {
-                    resolution: r,
-                    share: moved
-                        .iter()
-                        .filter(|&&(c, m)| leaves_cell(c, m, settings, r))
-                        .count() as f64
-                        / moved.len().max(1) as f64,
+                .map(|&r| {
+                    let grid = grid_at(settings, r as usize);
+                    let left = moved.iter().filter(|&&(c, m)| leaves_cell(c, m, &grid));
+                    CellShare {
+                        resolution: r,
+                        share: left.count() as f64 / moved.len().max(1) as f64,
+                    }
                 })
                 .collect();
             MutationStep {
@@ -667,13 +655,14 @@ mod tests {
         // 5 × 5 over ±3 rad/s × ±0.75 m/s: cells 1.2 rad/s by 0.3 m/s, the middle one
         // [-0.6, 0.6) × [-0.15, 0.15).
         let settings = RunSettings::default();
+        let (five, nine) = (grid_at(&settings, 5), grid_at(&settings, 9));
         let centre = (0.0, 0.0);
-        assert!(!leaves_cell(centre, (0.59, 0.149), &settings, 5));
-        assert!(leaves_cell(centre, (0.61, 0.0), &settings, 5));
-        assert!(leaves_cell(centre, (0.0, -0.151), &settings, 5));
+        assert!(!leaves_cell(centre, (0.59, 0.149), &five));
+        assert!(leaves_cell(centre, (0.61, 0.0), &five));
+        assert!(leaves_cell(centre, (0.0, -0.151), &five));
         // At 9 × 9 the middle cell is [-1/3, 1/3) rad/s: 0.59 rad/s is in the next.
-        assert!(leaves_cell(centre, (0.59, 0.0), &settings, 9));
+        assert!(leaves_cell(centre, (0.59, 0.0), &nine));
         // Beyond the extents is the edge cell, as in the archive.
-        assert!(!leaves_cell((2.9, 0.0), (40.0, 0.0), &settings, 5));
+        assert!(!leaves_cell((2.9, 0.0), (40.0, 0.0), &five));
     }
 }

@@ -63,8 +63,13 @@ pub fn compile_robot(reference: &str) -> Result<(Robot, Arc<Model>), RunError> {
 
 /// The grid of a run.
 pub fn grid(spec: &RunSpec, settings: &RunSettings) -> Grid {
+    grid_at(settings, spec.resolution as usize)
+}
+
+/// The configured map's extents at `resolution` × `resolution` cells.
+pub fn grid_at(settings: &RunSettings, resolution: usize) -> Grid {
     Grid {
-        resolution: spec.resolution as usize,
+        resolution,
         turn_rate_extent: settings.map_elites.turn_rate_extent,
         forward_speed_extent: settings.map_elites.forward_speed_extent,
     }
