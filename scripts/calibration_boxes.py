@@ -4,6 +4,7 @@ but read off every run's progress file, so it works on a calibration loop that i
 running (unfinished runs count once they have reached N) and at any budget.
 
     python3 scripts/calibration_boxes.py DIR [--at N] [--robot NAME] [--resample B] [--by-operator]
+                                         [--reevaluate] [--floor-shift DH] [--eval-robot R] [--gaitmap BIN]
 
 Without --at, N is the largest evaluation count every run has reached. With --resample,
 also how far k would move by chance: B times, the runs that share σ, resolution and
@@ -13,16 +14,34 @@ moves k by less than that range has not been shown to help. Strata holding one r
 (the all-hard loop of configs/calibrate.toml with 1 run each) cannot vary, so the range
 is then too narrow; it is a lower bound on the noise of k. With --by-operator, also the
 median coverage / precision of each σ × operator (the README's operator tables), which the
-boxes mix: a σ box holds all four operators' runs. Python standard library only
-(tomllib: Python >= 3.11); an independent reading of the files, not gaitmap's.
+boxes mix: a σ box holds all four operators' runs.
+
+With --reevaluate (finished runs only), every elite of every final archive is evaluated
+once more (`gaitmap eval`, from standing; robot --eval-robot, default --robot), and the
+stored precision minus the precision of those new evaluations is printed by σ: how much
+of a map's precision is luck, since a cell keeps its best evaluation of noisy tries.
+With --floor-shift DH (implies --reevaluate), an estimate of the same sweep with the
+reference point DH metres lower: the height penalty 10^(−h̄/0.05) is a floor under every
+gait's penalty, so lowering the point raises the floor and compresses precision. Each
+elite's penalty 10^(−f/5) gets the floor's change at its re-evaluated mean height h̄, and
+the runs' precision and reliability are recomputed, then counted in the boxes; coverage
+and the elites are kept (the floor changes by about the same for every gait, so a
+cell's best gait stays its best).
+Python standard library only (tomllib: Python >= 3.11); an independent reading of the
+files, not gaitmap's.
 """
 
 import argparse
+import csv
 import glob
+import json
+import math
 import os
 import random
 import statistics
+import subprocess
 import sys
+import tempfile
 import tomllib
 
 from progress_files import progress_file, whole_rows
@@ -33,6 +52,10 @@ parser.add_argument("--at", type=int)
 parser.add_argument("--robot", default="robot3")
 parser.add_argument("--resample", type=int, default=0, metavar="B")
 parser.add_argument("--by-operator", action="store_true")
+parser.add_argument("--floor-shift", type=float, metavar="DH")
+parser.add_argument("--reevaluate", action="store_true")
+parser.add_argument("--eval-robot", metavar="R")
+parser.add_argument("--gaitmap", default=None, metavar="BIN")
 args = parser.parse_args()
 here = os.path.dirname(os.path.abspath(__file__))
 paper = tomllib.load(open(os.path.join(here, "..", "reference", "paper.toml"), "rb"))
@@ -55,6 +78,7 @@ for run in sorted(glob.glob(os.path.join(args.out, "runs", f"{args.robot}-r*")))
             "operator": f"{parts[2]}-{parts[3]}",
             "sigma": parts[4][1:],
             "rows": rows,
+            "folder": run,
         }
     )
 if not runs:
@@ -68,6 +92,66 @@ for r in runs:
     r["measures"] = {m: float(row[m]) for m in ("coverage", "reliability", "precision")}
 reached = [r for r in runs if r["measures"] is not None]
 print(f"{len(reached)} of {len(runs)} {args.robot} runs at {at} evaluations")
+
+
+def evaluate_once(gaitmap, robot, genome):
+    """(fitness, h̄) of one evaluation of `genome` on `robot` from standing, by `gaitmap eval`."""
+    with tempfile.NamedTemporaryFile("w", suffix=".json") as f:
+        json.dump(genome, f)
+        f.flush()
+        out = subprocess.run([gaitmap, "eval", "--robot", robot, "--genome", f.name],
+                             capture_output=True, text=True)
+    if out.returncode != 0:
+        sys.exit(f"gaitmap eval failed: {out.stderr.strip()}")
+    e = json.loads(out.stdout.strip().splitlines()[-1])
+    return e["fitness"], e["mean_height"]
+
+
+def reevaluated(run, gaitmap, robot):
+    """Every elite of `run`'s final archive: (stored fitness, fitness and h̄ evaluated again)."""
+    if not os.path.exists(os.path.join(run["folder"], "done.json")):
+        sys.exit(f"re-evaluation needs finished runs: {run['folder']} has no done.json")
+    elites = []
+    for row in csv.DictReader(open(os.path.join(run["folder"], "archive.csv"))):
+        genome = [float(v) for k, v in row.items() if "." in k]
+        elites.append((float(row["fitness"]), *evaluate_once(gaitmap, robot, genome)))
+    return elites
+
+
+def floor_shifted(run, dh):
+    """Precision and reliability of `run`'s final archive with the reference point `dh` m lower."""
+    behaviour = json.load(open(os.path.join(run["folder"], "done.json")))["settings"]["behaviour"]
+    scale, hs = behaviour["fitness_scale"], behaviour["height_scale_m"]
+    shifted = []
+    for f, _, h in run["elites"]:
+        if f <= 0:
+            shifted.append(0.0)
+            continue
+        penalty = 10 ** (-f / scale) - 10 ** (-h / hs) + 10 ** (-(h - dh) / hs)
+        shifted.append(max(0.0, -scale * math.log10(penalty)))
+    cells = int(run["resolution"]) ** 2
+    precision = statistics.mean(shifted) if shifted else 0.0
+    return {"coverage": len(shifted) / cells, "precision": precision, "reliability": sum(shifted) / cells}
+
+
+if args.floor_shift is not None or args.reevaluate:
+    gaitmap = args.gaitmap or os.path.join(here, "..", "target", "release", "gaitmap")
+    unfinished = [r["folder"] for r in reached if r["measures"] != {
+        m: float(r["rows"][-1][m]) for m in ("coverage", "reliability", "precision")}]
+    if unfinished or len(reached) < len(runs):
+        sys.exit("re-evaluation reads the final archives: leave --at out and let every run finish")
+    for r in reached:
+        r["elites"] = reevaluated(r, gaitmap, args.eval_robot or args.robot)
+    print("stored precision minus the precision of the same elites evaluated once more from standing"
+          " (median over runs):")
+    for sigma in sorted({float(r["sigma"]) for r in reached}):
+        luck = [statistics.mean(f - g for f, g, _ in r["elites"]) for r in reached
+                if float(r["sigma"]) == sigma and r["elites"]]
+        print(f"  σ {sigma:g}: {statistics.median(luck):+.2f} ({len(luck)} runs)")
+if args.floor_shift is not None:
+    for r in reached:
+        r["measures"] = floor_shifted(r, args.floor_shift)
+    print(f"estimated with the reference point {args.floor_shift} m lower:")
 
 
 def same_value(parameter, ours, papers):
@@ -113,6 +197,12 @@ for box in paper["robot3_boxplot"]:
 print("\n".join(lines))
 print(f"{inside}/{len(paper['robot3_boxplot'])} {args.robot} boxes: our median inside the paper's q1–q3"
       f" ({len(paper['robot3_boxplot']) - compared} without runs) after {at} evaluations")
+by_sigma = {float(r["sigma"]): [] for r in reached}
+for r in reached:
+    by_sigma[float(r["sigma"])].append(r["measures"]["precision"])
+if 0.05 in by_sigma and 0.2 in by_sigma:
+    low, mid = statistics.median(by_sigma[0.05]), statistics.median(by_sigma[0.2])
+    print(f"precision gap, median at σ 0.05 minus median at σ 0.2: {low - mid:.2f} ({low:.2f} − {mid:.2f})")
 
 if args.resample > 0:
     strata = {}

@@ -127,12 +127,21 @@ pub struct CellShare {
 /// each from the state another elite left (the continuing simulation of SPEC §3), median
 /// over the elites. Steps: [`MutationStep`] for each measured σ. Noise alone fills
 /// neighbouring cells at any σ; steps much wider than a cell skip over cells.
+///
+/// Fitness is noisy the same way, and a cell keeps its best evaluation, so an elite's
+/// stored fitness is partly luck: `fitness_excess` is the stored fitness minus the mean of
+/// its re-evaluations (median over the elites). A map's precision carries that excess,
+/// larger the more often a cell is tried (small σ re-rolls near-copies of its elites).
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Sensitivity {
     pub elites: usize,
     pub repeats: usize,
     pub noise_turn_rate: f64,
     pub noise_forward_speed: f64,
+    /// Standard deviation of fitness over re-evaluations of one elite (median).
+    pub noise_fitness: f64,
+    /// Stored fitness minus the mean re-evaluated fitness (median over the elites).
+    pub fitness_excess: f64,
     pub steps: Vec<MutationStep>,
 }
 
@@ -253,6 +262,9 @@ struct RunResult {
 struct ElitePerturbation {
     noise_turn_rate: f64,
     noise_forward_speed: f64,
+    noise_fitness: f64,
+    /// Stored fitness minus the mean of its re-evaluations.
+    fitness_excess: f64,
     /// The mean (b_T, b_F) of its re-evaluations.
     mean: (f64, f64),
     /// Per (operator, σ) of [`step_plan`]: (b_T, b_F) of each mutant.
@@ -306,7 +318,7 @@ fn measure_sensitivity(
         let elite = archive
             .nth_elite(k * filled / count)
             .expect("index < filled");
-        let (mut turn, mut forward) = (Vec::new(), Vec::new());
+        let (mut turn, mut forward, mut fitness) = (Vec::new(), Vec::new(), Vec::new());
         for _ in 0..repeats {
             let other = archive
                 .nth_elite(rng.random_range(0..filled))
@@ -316,6 +328,7 @@ fn measure_sensitivity(
             if !e.unstable {
                 turn.push(e.behaviour.turn_rate);
                 forward.push(e.behaviour.forward_speed);
+                fitness.push(e.behaviour.fitness);
             }
         }
         if turn.len() < 2 {
@@ -338,6 +351,8 @@ fn measure_sensitivity(
         out.push(ElitePerturbation {
             noise_turn_rate: sample_sd(&turn),
             noise_forward_speed: sample_sd(&forward),
+            noise_fitness: sample_sd(&fitness),
+            fitness_excess: elite.fitness - mean(&fitness),
             mean: (t0, f0),
             steps,
         });
@@ -389,6 +404,8 @@ fn summarise_sensitivity(
         repeats: options.noise_repeats,
         noise_turn_rate: median(samples.iter().map(|s| s.noise_turn_rate).collect()),
         noise_forward_speed: median(samples.iter().map(|s| s.noise_forward_speed).collect()),
+        noise_fitness: median(samples.iter().map(|s| s.noise_fitness).collect()),
+        fitness_excess: median(samples.iter().map(|s| s.fitness_excess).collect()),
         steps,
     })
 }

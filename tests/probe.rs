@@ -138,6 +138,13 @@ fn sensitivity_separates_noise_from_mutation_steps() {
     assert_eq!((s.elites, s.repeats), (3, 3));
     assert!(s.noise_turn_rate.is_finite() && s.noise_turn_rate >= 0.0);
     assert!(s.noise_forward_speed.is_finite() && s.noise_forward_speed >= 0.0);
+    // Each re-evaluation starts from the state another elite left, so the same gait's
+    // fitness differs between them (were they all from one state, the sd would be 0).
+    assert!(
+        s.noise_fitness > 0.0 && s.noise_fitness.is_finite(),
+        "{s:?}"
+    );
+    assert!(s.fitness_excess.is_finite(), "{s:?}");
     // Operators outermost: all-hard at 0.005 and 0.8, then some-hard at both.
     let plan: Vec<_> = s.steps.iter().map(|m| (m.mutation, m.sigma)).collect();
     assert_eq!(
@@ -240,6 +247,7 @@ fn the_command_prints_json_and_text() {
         "extents that would fit",
         "map cells the 100 initial genomes reach at 9×9",
         "descriptor noise (sd over 2 re-evaluations",
+        "fitness noise: sd ",
         "one all-hard mutation at σ 0.2: median |Δb_T|",
         "to another cell: ",
         "one some-soft mutation at σ 0.8: median |Δb_T|",

@@ -203,8 +203,8 @@ pub fn render(r: &ProbeReport) -> String {
     s
 }
 
-/// The descriptor-noise line and one line per mutation step, in cell widths at each of
-/// the report's map resolutions.
+/// The descriptor-noise line (in cell widths at each of the report's map resolutions), the
+/// fitness-noise line, and one line per mutation step.
 fn sensitivity_lines(s: &mut String, r: &ProbeReport, sens: &crate::probe::Sensitivity) {
     use std::fmt::Write;
     let widths = |x: f64, [lo, hi]: [f64; 2]| -> String {
@@ -226,6 +226,12 @@ fn sensitivity_lines(s: &mut String, r: &ProbeReport, sens: &crate::probe::Sensi
         widths(sens.noise_turn_rate, r.turn_rate_extent),
         sens.noise_forward_speed,
         widths(sens.noise_forward_speed, r.forward_speed_extent),
+    );
+    let _ = writeln!(
+        s,
+        "  fitness noise: sd {:.2} over the same re-evaluations; an elite's stored fitness minus \
+         their mean: {:+.2} (a cell keeps its luckiest try)",
+        sens.noise_fitness, sens.fitness_excess,
     );
     for step in &sens.steps {
         let leaves: Vec<String> = step
