@@ -130,8 +130,7 @@ pub struct CellShare {
 ///
 /// Fitness is noisy the same way, and a cell keeps its best evaluation, so an elite's
 /// stored fitness is partly luck: `fitness_excess` is the stored fitness minus the mean of
-/// its re-evaluations (median over the elites). A map's precision carries that excess,
-/// larger the more often a cell is tried (small σ re-rolls near-copies of its elites).
+/// its re-evaluations (median over the elites). A map's precision carries that excess.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Sensitivity {
     pub elites: usize,
