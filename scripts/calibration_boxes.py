@@ -44,7 +44,7 @@ import sys
 import tempfile
 import tomllib
 
-from progress_files import progress_file, whole_rows
+from progress_files import progress_file, run_identity, whole_rows
 
 parser = argparse.ArgumentParser()
 parser.add_argument("out")
@@ -61,22 +61,21 @@ here = os.path.dirname(os.path.abspath(__file__))
 paper = tomllib.load(open(os.path.join(here, "..", "reference", "paper.toml"), "rb"))
 
 
-# Folder names: ROBOT-rRES-SELECTION-BOUNDS-sSIGMA-RUN (identity.rs).
 runs = []
 for run in sorted(glob.glob(os.path.join(args.out, "runs", f"{args.robot}-r*"))):
     path = progress_file(run)
     if path is None:
         continue
-    parts = os.path.basename(run).split("-")
     rows = whole_rows(path)
     if not rows:
         continue
+    identity = run_identity(run)
     runs.append(
         {
-            "resolution": parts[1][1:],
-            "selection": parts[2],
-            "operator": f"{parts[2]}-{parts[3]}",
-            "sigma": parts[4][1:],
+            "resolution": identity["resolution"],
+            "selection": identity["selection"],
+            "operator": f"{identity['selection']}-{identity['bounds']}",
+            "sigma": identity["sigma"],
             "rows": rows,
             "folder": run,
         }
@@ -136,9 +135,7 @@ def floor_shifted(run, dh):
 
 if args.floor_shift is not None or args.reevaluate:
     gaitmap = args.gaitmap or os.path.join(here, "..", "target", "release", "gaitmap")
-    unfinished = [r["folder"] for r in reached if r["measures"] != {
-        m: float(r["rows"][-1][m]) for m in ("coverage", "reliability", "precision")}]
-    if unfinished or len(reached) < len(runs):
+    if len(reached) < len(runs) or any(int(r["rows"][-1]["evaluation"]) != at for r in reached):
         sys.exit("re-evaluation reads the final archives: leave --at out and let every run finish")
     for r in reached:
         r["elites"] = reevaluated(r, gaitmap, args.eval_robot or args.robot)

@@ -21,20 +21,21 @@ import os
 import statistics
 import sys
 
+from progress_files import run_identity
+
 parser = argparse.ArgumentParser()
 parser.add_argument("out")
 parser.add_argument("--robot", default="robot3")
 parser.add_argument("--sigma", type=float, default=0.2)
 args = parser.parse_args()
 
-# Folder names: ROBOT-rRES-SELECTION-BOUNDS-sSIGMA-RUN (identity.rs).
 archives = {}
 for run in sorted(glob.glob(os.path.join(args.out, "runs", f"{args.robot}-r*"))):
     path = os.path.join(run, "archive.csv")
     if not os.path.exists(os.path.join(run, "done.json")) or not os.path.exists(path):
         continue
-    _, res, selection, bounds, sigma, _ = os.path.basename(run).split("-")
-    key = (int(res[1:]), selection, bounds, float(sigma[1:]))
+    identity = run_identity(run)
+    key = (int(identity["resolution"]), identity["selection"], identity["bounds"], float(identity["sigma"]))
     rows = list(csv.DictReader(open(path)))
     archives.setdefault(key, []).append({int(r["cell"]): r for r in rows})
 if not archives:

@@ -20,7 +20,7 @@ import os
 import statistics
 import sys
 
-from progress_files import progress_file, whole_rows
+from progress_files import progress_file, run_identity, whole_rows
 
 parser = argparse.ArgumentParser()
 parser.add_argument("out", nargs="?", default="results/robot-reach")
@@ -43,11 +43,8 @@ def runs():
         if row is None:
             print(f"{os.path.basename(run)}: not yet at {args.at} evaluations", file=sys.stderr)
             continue
-        # Folder names: ROBOT-rRES-OPERATOR-sSIGMA-RUN.
-        parts = os.path.basename(run).split("-")
-        robot = parts[0]
-        sigma = float(next(p[1:] for p in parts if p.startswith("s") and p[1:2].isdigit()))
-        yield robot, sigma, float(row["coverage"]), float(row["precision"]), "budget"
+        identity = run_identity(run)
+        yield identity["robot"], float(identity["sigma"]), float(row["coverage"]), float(row["precision"]), "budget"
 
 
 by = {}
