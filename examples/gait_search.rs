@@ -13,7 +13,14 @@ fn main() {
     for name in ROBOT_NAMES {
         let r = robot(name).unwrap();
         let m = Arc::new(Model::from_xml(name, &to_mjcf(&r)).unwrap());
-        let mut e = Evaluator::new(&r, m, EvaluationConfig::default(), Default::default()).unwrap();
+        let mut e = Evaluator::new(
+            &r,
+            m,
+            EvaluationConfig::default(),
+            Default::default(),
+            Default::default(),
+        )
+        .unwrap();
         let mut rng = rand_pcg::Pcg64::seed_from_u64(11);
         let layout = gaitmap::controller::genome_layout(&r);
         let normal = Normal::new(0.0, 1.0).unwrap();

@@ -113,7 +113,12 @@ impl Replay {
     fn new(robot: &Robot, model: &Arc<Model>, settings: &RunSettings) -> Result<Replay, RunError> {
         Ok(Replay {
             sim: Simulation::new(model.clone())?,
-            controller: Controller::new(robot, model, settings.evaluation.period_s)?,
+            controller: Controller::new(
+                robot,
+                model,
+                settings.evaluation.period_s,
+                settings.controller.phase_unit,
+            )?,
             steps_per_evaluation: settings
                 .evaluation
                 .steps_per_evaluation(model.timestep_s())? as u32,

@@ -13,9 +13,10 @@ use std::path::{Path, PathBuf};
 use serde::{Deserialize, Serialize};
 
 use crate::behaviour::{BehaviourConfig, TurnRateReading};
+use crate::controller::ControllerSettings;
 use crate::evaluation::EvaluationConfig;
 use crate::morphology::ROBOT_NAMES;
-use crate::mutation::MutationOperator;
+use crate::mutation::{MutationOperator, SomeK};
 
 /// The largest evaluation budget of a run: 500 × the paper's 20 000, about a core-day of
 /// robot2 (10⁷ × 640 steps at ~74 000 steps/s). Anything larger cannot be meant.
@@ -151,6 +152,9 @@ pub struct MapElitesSettings {
     /// σ₂ of Iso+LineDD's line step (Vassiliades & Mouret 2018's value by default).
     #[serde(skip_serializing_if = "is_default_line_sigma")]
     pub line_sigma: f64,
+    /// The k of the `some` operators: `"genes"` (the genome length) or a whole number.
+    #[serde(skip_serializing_if = "is_default_some_k")]
+    pub some_k: SomeK,
 }
 
 /// The default variation operator, the paper's: the first registered.
@@ -177,13 +181,17 @@ fn is_default_line_sigma(sigma: &f64) -> bool {
     *sigma == DEFAULT_LINE_SIGMA
 }
 
+fn is_default_some_k(k: &SomeK) -> bool {
+    *k == SomeK::default()
+}
+
 impl MapElitesSettings {
     /// Settings left out of the serialised settings (`meta.json`, `done.json`,
     /// `sweep.toml`) while they hold their defaults, so that the runs of earlier versions,
     /// which did not have them, keep their identity and seals. A sweep factor may still
     /// set them ([`factors`]).
-    pub(crate) const OMITTED_WHEN_DEFAULT: [&'static str; 3] =
-        ["variation", "selection", "line_sigma"];
+    pub(crate) const OMITTED_WHEN_DEFAULT: [&'static str; 4] =
+        ["variation", "selection", "line_sigma", "some_k"];
 }
 
 impl Default for MapElitesSettings {
@@ -199,6 +207,7 @@ impl Default for MapElitesSettings {
             variation: default_variation(),
             selection: default_selection(),
             line_sigma: DEFAULT_LINE_SIGMA,
+            some_k: SomeK::default(),
         }
     }
 }
@@ -210,6 +219,9 @@ pub struct RunSettings {
     pub evaluation: EvaluationConfig,
     pub behaviour: BehaviourSettings,
     pub map_elites: MapElitesSettings,
+    /// Left out while it holds its defaults (earlier runs keep their seals).
+    #[serde(skip_serializing_if = "ControllerSettings::is_default")]
+    pub controller: ControllerSettings,
 }
 
 impl RunSettings {
@@ -508,6 +520,8 @@ pub struct Config {
     pub evaluation: EvaluationConfig,
     pub behaviour: BehaviourSettings,
     pub map_elites: MapElitesSettings,
+    #[serde(skip_serializing_if = "ControllerSettings::is_default")]
+    pub controller: ControllerSettings,
     pub sweep: SweepConfig,
 }
 
@@ -535,6 +549,7 @@ impl Config {
             evaluation: self.evaluation,
             behaviour: self.behaviour,
             map_elites: self.map_elites.clone(),
+            controller: self.controller,
         }
     }
 

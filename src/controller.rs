@@ -5,11 +5,95 @@
 //! v1`; a midline joint `phase, duty, v0, v1`. This module knows the layout and the
 //! waveform; it does not step the simulation or judge gaits.
 
+use serde::{Deserialize, Serialize};
+
 use crate::morphology::{ControlUnit, Robot};
 use crate::sim::{Model, SimError};
 
 /// Smallest duty cycle; D is kept in [ε, 1 − ε] so the waveform never divides by zero.
 pub(crate) const DUTY_EPSILON: f64 = 1e-3;
+
+/// What a phase gene (φ, Δφ) is measured in, an open point of the paper
+/// (docs/experiment.md, "The unit of a phase gene"): only the phase modulo one period
+/// matters, so the unit decides how far a mutation of size σ moves it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum PhaseUnit {
+    /// A gene of 1 is one period (the reading of earlier versions).
+    #[default]
+    Period,
+    /// A gene of 2π is one period: the same σ moves a phase 2π × less.
+    Radian,
+}
+
+impl PhaseUnit {
+    pub const NAMES: [&'static str; 2] = ["period", "radian"];
+
+    pub fn name(self) -> &'static str {
+        match self {
+            PhaseUnit::Period => "period",
+            PhaseUnit::Radian => "radian",
+        }
+    }
+
+    /// The gene value of one period.
+    pub fn period(self) -> f64 {
+        match self {
+            PhaseUnit::Period => 1.0,
+            PhaseUnit::Radian => std::f64::consts::TAU,
+        }
+    }
+
+    /// `genome` (laid out as `layout`) with its phase genes rewritten from this unit into
+    /// `to`: the same gait, another spelling of it. Other genes are untouched.
+    pub fn convert(self, to: PhaseUnit, layout: &[Gene], genome: &mut [f64]) {
+        if self == to {
+            return;
+        }
+        let scale = to.period() / self.period();
+        for (x, gene) in genome.iter_mut().zip(layout) {
+            if gene.kind.is_phase() {
+                *x *= scale;
+            }
+        }
+    }
+}
+
+impl std::str::FromStr for PhaseUnit {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        match s {
+            "period" => Ok(PhaseUnit::Period),
+            "radian" => Ok(PhaseUnit::Radian),
+            _ => Err(format!(
+                "unknown phase unit {s:?} (known: {})",
+                PhaseUnit::NAMES.join(", ")
+            )),
+        }
+    }
+}
+
+impl std::fmt::Display for PhaseUnit {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+/// The controller's settings (the `[controller]` section of a configuration), left out of
+/// the serialised run settings while they hold their defaults so that earlier runs keep
+/// their identity and seals.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct ControllerSettings {
+    /// What φ and Δφ are measured in.
+    pub phase_unit: PhaseUnit,
+}
+
+impl ControllerSettings {
+    pub fn is_default(&self) -> bool {
+        *self == ControllerSettings::default()
+    }
+}
 
 /// What a gene means, which decides how mutation treats it (SPEC §5: v0/v1 are bounded,
 /// phases and d are not).
@@ -26,6 +110,10 @@ impl GeneKind {
     /// Whether the gene lives in [−1, 1] (the extreme values); the others are unbounded.
     pub fn is_bounded(self) -> bool {
         matches!(self, GeneKind::V0 | GeneKind::V1)
+    }
+    /// Whether the gene is a phase (φ or Δφ), measured in a [`PhaseUnit`].
+    pub fn is_phase(self) -> bool {
+        matches!(self, GeneKind::Phase | GeneKind::PhaseDiff)
     }
     fn suffix(self) -> &'static str {
         match self {
@@ -127,6 +215,8 @@ pub(crate) struct Controller {
     gene_names: Vec<String>,
     nu: usize,
     period_s: f64,
+    /// The gene value of one period ([`PhaseUnit::period`]).
+    phase_period: f64,
 }
 
 /// Errors in the genome handed to the controller.
@@ -143,7 +233,12 @@ pub enum GenomeError {
 }
 
 impl Controller {
-    pub fn new(robot: &Robot, model: &Model, period_s: f64) -> Result<Controller, SimError> {
+    pub fn new(
+        robot: &Robot,
+        model: &Model,
+        period_s: f64,
+        phase_unit: PhaseUnit,
+    ) -> Result<Controller, SimError> {
         let half_range = |joint: &str| -> Result<(usize, f64), SimError> {
             let a = model.actuator_id(joint)?;
             let [lo, hi] = model.actuator_ctrl_range(a);
@@ -163,6 +258,7 @@ impl Controller {
             gene_names: genome_layout(robot).into_iter().map(|g| g.name).collect(),
             nu: model.nu(),
             period_s,
+            phase_period: phase_unit.period(),
         })
     }
 
@@ -195,6 +291,9 @@ impl Controller {
             };
             let duty = wrap_duty(shape[0]).clamp(DUTY_EPSILON, 1.0 - DUTY_EPSILON);
             for (&(actuator, half), phase) in unit.iter().zip(phases) {
+                // In periods: a radian gene of 2π is one period. (The period unit divides
+                // by 1, which leaves every bit of the value as it was.)
+                let phase = phase / self.phase_period;
                 waves.push(JointWave {
                     actuator,
                     phase: phase - phase.floor(),
@@ -270,7 +369,7 @@ mod tests {
     fn controller(name: &str) -> (Robot, Controller) {
         let r = robot(name).unwrap();
         let m = Model::from_xml(name, &to_mjcf(&r)).unwrap();
-        let c = Controller::new(&r, &m, 1.0).unwrap();
+        let c = Controller::new(&r, &m, 1.0, PhaseUnit::Period).unwrap();
         (r, c)
     }
 
@@ -317,6 +416,57 @@ mod tests {
         gait.set_points(0.6, &mut ctrl);
         assert_abs_diff_eq!(ctrl[left], half, epsilon = 1e-12);
         assert_abs_diff_eq!(ctrl[right], -half, epsilon = 1e-12);
+    }
+
+    /// A radian phase gene of 2π·x is the period gene x: the same set points at every
+    /// time, for φ and Δφ alike; a genome converted between the units is the same gait.
+    #[test]
+    fn a_radian_phase_is_a_period_phase_times_two_pi() {
+        let r = robot("robot2").unwrap();
+        let m = Model::from_xml("robot2", &to_mjcf(&r)).unwrap();
+        let layout = genome_layout(&r);
+        let in_periods = Controller::new(&r, &m, 1.0, PhaseUnit::Period).unwrap();
+        let in_radians = Controller::new(&r, &m, 1.0, PhaseUnit::Radian).unwrap();
+        let mut g = neutral_genome(&r);
+        // front_hip: phase 0.1, phase_diff 0.35, duty 0.3, v0 -0.8, v1 0.6; the next unit
+        // a phase of 1.7 periods (only its fraction matters).
+        g[..6].copy_from_slice(&[0.1, 0.35, 0.3, -0.8, 0.6, 1.7]);
+        let mut r_genome = g.clone();
+        PhaseUnit::Period.convert(PhaseUnit::Radian, &layout, &mut r_genome);
+        let tau = std::f64::consts::TAU;
+        assert_abs_diff_eq!(r_genome[0], 0.1 * tau, epsilon = 1e-15);
+        assert_abs_diff_eq!(r_genome[1], 0.35 * tau, epsilon = 1e-15);
+        assert_eq!(r_genome[2..5], g[2..5], "duty and extremes are no phases");
+        let (a, b) = (
+            in_periods.gait("robot2", &g).unwrap(),
+            in_radians.gait("robot2", &r_genome).unwrap(),
+        );
+        let (mut ca, mut cb) = (vec![0.0; m.nu()], vec![0.0; m.nu()]);
+        for i in 0..40 {
+            let t = f64::from(i) * 0.0625;
+            a.set_points(t, &mut ca);
+            b.set_points(t, &mut cb);
+            for (x, y) in ca.iter().zip(&cb) {
+                assert_abs_diff_eq!(x, y, epsilon = 1e-9);
+            }
+        }
+        // The same numbers read in the other unit are another gait.
+        let c = in_radians.gait("robot2", &g).unwrap();
+        c.set_points(0.3, &mut cb);
+        a.set_points(0.3, &mut ca);
+        assert!(ca.iter().zip(&cb).any(|(x, y)| (x - y).abs() > 1e-3));
+        let mut back = r_genome.clone();
+        PhaseUnit::Radian.convert(PhaseUnit::Period, &layout, &mut back);
+        for (x, y) in back.iter().zip(&g) {
+            assert_abs_diff_eq!(x, y, epsilon = 1e-15);
+        }
+        assert_eq!("radian".parse::<PhaseUnit>().unwrap(), PhaseUnit::Radian);
+        assert!(
+            "degree"
+                .parse::<PhaseUnit>()
+                .unwrap_err()
+                .contains("period, radian")
+        );
     }
 
     #[test]

@@ -10,7 +10,7 @@ use nalgebra::{Quaternion, UnitQuaternion, Vector3};
 use serde::{Deserialize, Serialize};
 
 use crate::behaviour::{Behaviour, BehaviourConfig, Sample, describe, unwrap_angle};
-use crate::controller::{Controller, GenomeError};
+use crate::controller::{Controller, GenomeError, PhaseUnit};
 use crate::morphology::Robot;
 use crate::sim::{Model, SimError, Simulation};
 
@@ -174,13 +174,14 @@ impl Evaluator {
         model: Arc<Model>,
         cfg: EvaluationConfig,
         behaviour: BehaviourConfig,
+        phase_unit: PhaseUnit,
     ) -> Result<Evaluator, EvalError> {
         let dt_s = model.timestep_s();
         let (steps_per_period, steps_per_sample) = cfg.step_counts(dt_s)?;
         let torso = model
             .body_id(robot.torso())
             .map_err(|_| EvalError::NoTorso(robot.torso().to_string()))?;
-        let controller = Controller::new(robot, &model, cfg.period_s)?;
+        let controller = Controller::new(robot, &model, cfg.period_s, phase_unit)?;
         let sim = Simulation::new(model)?;
         let n = (cfg.evaluation_periods * cfg.samples_per_period + 1) as usize;
         Ok(Evaluator {
@@ -374,6 +375,7 @@ mod tests {
             model,
             EvaluationConfig::default(),
             BehaviourConfig::default(),
+            PhaseUnit::Period,
         )
         .unwrap()
     }

@@ -29,36 +29,149 @@ impl Selection {
         }
     }
 
-    /// Calls `touch(i, rng)` for each of `k` genes that gets noise, in gene order: every
-    /// gene (all), or each with probability 1/k and one uniformly chosen gene when none
-    /// was (some). The choice draws from `rng` between the touches.
+    /// Calls `touch(i, rng)` for each of `n` genes that gets noise, in gene order: every
+    /// gene (all), or each with probability 1/k (`some_k` of `n`) and one uniformly
+    /// chosen gene when none was (some). The choice draws from `rng` between the touches.
     pub(crate) fn each_gene<R: Rng + ?Sized>(
         self,
-        k: usize,
+        n: usize,
+        some_k: SomeK,
         rng: &mut R,
         mut touch: impl FnMut(usize, &mut R),
     ) {
+        // k = 1 picks every gene: `all`, with its draws (no coin per gene).
+        let every_gene = self == Selection::All || some_k.of(n) <= 1;
         match self {
-            Selection::All => {
-                for i in 0..k {
+            _ if every_gene => {
+                for i in 0..n {
                     touch(i, rng);
                 }
             }
-            Selection::Some => {
-                let p = 1.0 / k as f64;
+            Selection::All | Selection::Some => {
+                let p = 1.0 / some_k.of(n) as f64;
                 let mut any = false;
-                for i in 0..k {
+                for i in 0..n {
                     if rng.random_bool(p) {
                         touch(i, rng);
                         any = true;
                     }
                 }
-                if !any && k > 0 {
-                    let i = rng.random_range(0..k);
+                if !any && n > 0 {
+                    let i = rng.random_range(0..n);
                     touch(i, rng);
                 }
             }
         }
+    }
+}
+
+/// The k of `some` (each gene mutated with probability 1/k), an open point of the paper
+/// (docs/experiment.md, "The k of some"): the genome length, or one number for every
+/// robot. Written `"genes"` or a whole number in a configuration (`map_elites.some_k`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
+pub enum SomeK {
+    /// k is the genome length: about one gene per mutation (the reading of earlier
+    /// versions).
+    #[default]
+    Genes,
+    /// k is this number (1 makes `some` mutate every gene, as `all` does).
+    Fixed(u32),
+}
+
+impl SomeK {
+    /// The largest fixed k: far beyond any genome, where `some` is "one gene".
+    pub const MAX: u32 = 10_000;
+
+    /// k for a genome of `n` genes.
+    pub fn of(self, n: usize) -> usize {
+        match self {
+            SomeK::Genes => n,
+            SomeK::Fixed(k) => k as usize,
+        }
+    }
+
+    /// A fixed k, checked.
+    pub fn fixed(k: i64) -> Result<SomeK, String> {
+        match u32::try_from(k) {
+            Ok(k @ 1..=SomeK::MAX) => Ok(SomeK::Fixed(k)),
+            _ => Err(format!(
+                "map_elites.some_k must be \"genes\" or a whole number from 1 to {}, not {k}",
+                SomeK::MAX
+            )),
+        }
+    }
+}
+
+impl fmt::Display for SomeK {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            SomeK::Genes => f.write_str("genes"),
+            SomeK::Fixed(k) => write!(f, "{k}"),
+        }
+    }
+}
+
+impl FromStr for SomeK {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        if s == "genes" {
+            return Ok(SomeK::Genes);
+        }
+        match s.parse::<i64>() {
+            Ok(k) => SomeK::fixed(k),
+            Err(_) => Err(format!(
+                "map_elites.some_k must be \"genes\" or a whole number from 1 to {}, not {s:?}",
+                SomeK::MAX
+            )),
+        }
+    }
+}
+
+impl Serialize for SomeK {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        match self {
+            SomeK::Genes => s.serialize_str("genes"),
+            SomeK::Fixed(k) => s.serialize_u32(*k),
+        }
+    }
+}
+
+impl<'de> Deserialize<'de> for SomeK {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        struct Visitor;
+        impl serde::de::Visitor<'_> for Visitor {
+            type Value = SomeK;
+            fn expecting(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+                write!(
+                    f,
+                    "map_elites.some_k: \"genes\" or a whole number from 1 to {}",
+                    SomeK::MAX
+                )
+            }
+            fn visit_str<E: serde::de::Error>(self, v: &str) -> Result<SomeK, E> {
+                if v == "genes" {
+                    Ok(SomeK::Genes)
+                } else {
+                    Err(E::custom(format!(
+                        "map_elites.some_k must be \"genes\" or a whole number from 1 to {}, not {v:?}",
+                        SomeK::MAX
+                    )))
+                }
+            }
+            fn visit_i64<E: serde::de::Error>(self, v: i64) -> Result<SomeK, E> {
+                SomeK::fixed(v).map_err(E::custom)
+            }
+            fn visit_u64<E: serde::de::Error>(self, v: u64) -> Result<SomeK, E> {
+                SomeK::fixed(i64::try_from(v).unwrap_or(i64::MAX)).map_err(E::custom)
+            }
+            fn visit_f64<E: serde::de::Error>(self, v: f64) -> Result<SomeK, E> {
+                Err(E::custom(format!(
+                    "map_elites.some_k must be \"genes\" or a whole number from 1 to {}, not {v} (write whole numbers without a point)",
+                    SomeK::MAX
+                )))
+            }
+        }
+        d.deserialize_any(Visitor)
     }
 }
 
@@ -218,19 +331,23 @@ pub(crate) fn reflect_unit(x: f64) -> f64 {
 pub struct Mutator {
     operator: MutationOperator,
     sigma: f64,
+    some_k: SomeK,
     normal: Normal<f64>,
     bounded: Vec<bool>,
 }
 
 impl Mutator {
+    /// `some_k` is the k of `some` (unused by `all`).
     pub fn new(
         operator: MutationOperator,
         sigma: f64,
+        some_k: SomeK,
         layout: &[Gene],
     ) -> Result<Mutator, MutationError> {
         Ok(Mutator {
             operator,
             sigma,
+            some_k,
             normal: gaussian(sigma)?,
             bounded: bounded_genes(layout),
         })
@@ -263,7 +380,7 @@ impl Mutator {
         child.extend_from_slice(parent);
         self.operator
             .selection()
-            .each_gene(k, rng, |i, rng| self.perturb(child, i, rng));
+            .each_gene(k, self.some_k, rng, |i, rng| self.perturb(child, i, rng));
         Ok(())
     }
 
@@ -325,14 +442,14 @@ mod tests {
     #[test]
     fn zero_sigma_is_rejected() {
         for s in [0.0, -0.1, f64::NAN] {
-            assert!(Mutator::new(MutationOperator::AllHard, s, &layout()).is_err());
+            assert!(Mutator::new(MutationOperator::AllHard, s, SomeK::Genes, &layout()).is_err());
         }
     }
 
     /// Big σ pushes bounded genes out of range often; look at what each bound does.
     fn mutate_many(op: MutationOperator, sigma: f64, n: usize) -> Vec<(Vec<f64>, Vec<f64>)> {
         let layout = layout();
-        let m = Mutator::new(op, sigma, &layout).unwrap();
+        let m = Mutator::new(op, sigma, SomeK::Genes, &layout).unwrap();
         let mut rng = Pcg64::seed_from_u64(7);
         let mut parent = neutral_genome(&robot("robot3").unwrap());
         parent[0] = 0.25; // a phase
@@ -390,8 +507,8 @@ mod tests {
         let layout = layout();
         let parent = vec![0.9; layout.len()];
         let (mut a, mut b) = (Vec::new(), Vec::new());
-        let soft = Mutator::new(MutationOperator::AllSoft, 0.5, &layout).unwrap();
-        let hard = Mutator::new(MutationOperator::AllHard, 0.5, &layout).unwrap();
+        let soft = Mutator::new(MutationOperator::AllSoft, 0.5, SomeK::Genes, &layout).unwrap();
+        let hard = Mutator::new(MutationOperator::AllHard, 0.5, SomeK::Genes, &layout).unwrap();
         soft.mutate(&parent, &mut a, &mut Pcg64::seed_from_u64(3))
             .unwrap();
         hard.mutate(&parent, &mut b, &mut Pcg64::seed_from_u64(3))
@@ -438,12 +555,94 @@ mod tests {
         assert!(exactly_one as f64 / n as f64 > 0.6);
     }
 
+    /// A fixed k picks each gene with probability 1/k whatever the genome's length:
+    /// E[changed] = n/k + (1 − 1/k)^n (one gene when none was picked); k = 1 is every gene.
+    #[test]
+    fn a_fixed_k_mutates_n_over_k_genes() {
+        let layout = layout();
+        let n = layout.len();
+        let parent = vec![0.1; n];
+        for k in [1u32, 2, 4, 8] {
+            let m =
+                Mutator::new(MutationOperator::SomeSoft, 0.1, SomeK::Fixed(k), &layout).unwrap();
+            let mut rng = Pcg64::seed_from_u64(u64::from(k));
+            let mut child = Vec::new();
+            let trials = 4000;
+            let mut total = 0usize;
+            for _ in 0..trials {
+                m.mutate(&parent, &mut child, &mut rng).unwrap();
+                let changed = parent.iter().zip(&child).filter(|(p, c)| p != c).count();
+                assert!(changed >= 1);
+                total += changed;
+            }
+            let p = 1.0 / f64::from(k);
+            let expected = n as f64 * p + (1.0 - p).powi(n as i32);
+            let mean = total as f64 / f64::from(trials);
+            assert!(
+                (mean - expected).abs() < 0.03 * expected,
+                "k {k}: mean {mean}, want {expected}"
+            );
+        }
+        // "genes" is k = n: the same draws as a fixed k of the genome length.
+        let (mut a, mut b) = (Vec::new(), Vec::new());
+        let genes = Mutator::new(MutationOperator::SomeHard, 0.3, SomeK::Genes, &layout).unwrap();
+        let fixed = Mutator::new(
+            MutationOperator::SomeHard,
+            0.3,
+            SomeK::Fixed(n as u32),
+            &layout,
+        )
+        .unwrap();
+        genes
+            .mutate(&parent, &mut a, &mut Pcg64::seed_from_u64(5))
+            .unwrap();
+        fixed
+            .mutate(&parent, &mut b, &mut Pcg64::seed_from_u64(5))
+            .unwrap();
+        assert_eq!(a, b);
+        // k = 1 is `all`, draw for draw.
+        let some = Mutator::new(MutationOperator::SomeSoft, 0.3, SomeK::Fixed(1), &layout).unwrap();
+        let all = Mutator::new(MutationOperator::AllSoft, 0.3, SomeK::Genes, &layout).unwrap();
+        for seed in 0..20 {
+            some.mutate(&parent, &mut a, &mut Pcg64::seed_from_u64(seed))
+                .unwrap();
+            all.mutate(&parent, &mut b, &mut Pcg64::seed_from_u64(seed))
+                .unwrap();
+            assert_eq!(a, b, "seed {seed}");
+        }
+    }
+
+    #[test]
+    fn some_k_reads_genes_or_a_whole_number_and_names_its_key() {
+        #[derive(Debug, Deserialize)]
+        struct T {
+            #[allow(dead_code)]
+            some_k: SomeK,
+        }
+        let read = |v: &str| toml::from_str::<T>(&format!("some_k = {v}")).map(|t| t.some_k);
+        assert_eq!(read("\"genes\"").unwrap(), SomeK::Genes);
+        assert_eq!(read("4").unwrap(), SomeK::Fixed(4));
+        assert_eq!(read("10000").unwrap(), SomeK::Fixed(10_000));
+        for bad in ["0", "-3", "2.5", "4.0", "10001", "\"gene\"", "true", "[4]"] {
+            let e = read(bad).unwrap_err().to_string();
+            assert!(e.contains("some_k"), "{bad}: {e}");
+            assert!(e.contains("genes"), "{bad}: {e}");
+        }
+        assert_eq!("8".parse::<SomeK>().unwrap(), SomeK::Fixed(8));
+        assert!("eight".parse::<SomeK>().is_err());
+        assert_eq!(SomeK::Fixed(8).to_string(), "8");
+        assert_eq!(
+            toml::Value::try_from(SomeK::Genes).unwrap(),
+            toml::Value::String("genes".into())
+        );
+    }
+
     #[test]
     fn gene_kinds_drive_the_bounds() {
         let layout = layout();
         let kinds: Vec<GeneKind> = layout.iter().map(|g| g.kind).collect();
         assert!(kinds.contains(&GeneKind::Phase) && kinds.contains(&GeneKind::V1));
-        let m = Mutator::new(MutationOperator::SomeHard, 1.0, &layout).unwrap();
+        let m = Mutator::new(MutationOperator::SomeHard, 1.0, SomeK::Genes, &layout).unwrap();
         let mut child = Vec::new();
         let e = m
             .mutate(&[0.0; 3], &mut child, &mut Pcg64::seed_from_u64(1))

@@ -23,7 +23,7 @@ use crate::controller::genome_layout;
 use crate::evaluation::Evaluator;
 use crate::identity::{RunSpec, StopReason, derive_seed};
 use crate::morphology::Robot;
-use crate::mutation::{MutationOperator, Mutator};
+use crate::mutation::{MutationOperator, Mutator, SomeK};
 use crate::run::{RunError, grid_at, map_elites};
 use crate::sim::Model;
 
@@ -299,6 +299,7 @@ fn measure_sensitivity(
     evaluator: &mut Evaluator,
     archive: &Archive,
     options: &ProbeOptions,
+    some_k: SomeK,
     rng: &mut Pcg64,
 ) -> Result<Vec<ElitePerturbation>, RunError> {
     let filled = archive.filled();
@@ -309,7 +310,7 @@ fn measure_sensitivity(
     let layout = genome_layout(robot);
     let mutators = step_plan(options)
         .into_iter()
-        .map(|(m, s)| Mutator::new(m, s, &layout))
+        .map(|(m, s)| Mutator::new(m, s, some_k, &layout))
         .collect::<Result<Vec<_>, _>>()?;
     let mut child = Vec::with_capacity(layout.len());
     let mut out = Vec::with_capacity(count);
@@ -496,6 +497,7 @@ impl ProbeRuns<'_> {
             self.model.clone(),
             fine.evaluation,
             fine.behaviour.behaviour_config(&fine.evaluation),
+            fine.controller.phase_unit,
         )?;
         let mut tilted = 0u64;
         let mut initial = Vec::new();
@@ -528,8 +530,14 @@ impl ProbeRuns<'_> {
             options.master_seed,
             &format!("probe/{}/run={i}/sensitivity", robot.seed_key()),
         ));
-        let samples =
-            measure_sensitivity(robot, &mut evaluator, &outcome.archive, options, &mut rng)?;
+        let samples = measure_sensitivity(
+            robot,
+            &mut evaluator,
+            &outcome.archive,
+            options,
+            self.fine.map_elites.some_k,
+            &mut rng,
+        )?;
         Ok(RunResult {
             run,
             archive: outcome.archive,

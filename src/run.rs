@@ -203,11 +203,12 @@ impl Breeder {
                 sigma: spec.sigma,
                 layout: &layout,
                 line_sigma: me.line_sigma,
+                some_k: me.some_k,
             },
         )?;
         Ok(Breeder {
             neutral: neutral_genome(robot),
-            initial: Mutator::new(me.initial_mutation, me.initial_sigma, &layout)?,
+            initial: Mutator::new(me.initial_mutation, me.initial_sigma, me.some_k, &layout)?,
             parents: Vec::with_capacity(variation.parents()),
             variation,
         })
@@ -261,6 +262,7 @@ pub(crate) fn run_in_dir(
         model,
         settings.evaluation,
         settings.behaviour.behaviour_config(&settings.evaluation),
+        settings.controller.phase_unit,
     )?;
     let mut progress = logs::ProgressLog::create(dir)?;
     let outcome = map_elites(spec, settings, robot, &mut evaluator, |step| {
@@ -296,6 +298,7 @@ mod tests {
             model.clone(),
             EvaluationConfig::default(),
             BehaviourConfig::default(),
+            crate::controller::PhaseUnit::Period,
         )
         .unwrap()
     }

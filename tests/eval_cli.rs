@@ -141,3 +141,132 @@ fn genome_lists_names_and_the_neutral_genome() {
         assert!(table.contains(name), "{name} missing from\n{table}");
     }
 }
+
+/// The descriptors and fitness of an eval's JSON line, without the genome it printed.
+fn scores(stdout: &[u8]) -> Vec<serde_json::Value> {
+    String::from_utf8_lossy(stdout)
+        .lines()
+        .map(|l| {
+            let mut v: serde_json::Value = serde_json::from_str(l).unwrap();
+            v.as_object_mut().unwrap().remove("genome");
+            v
+        })
+        .collect()
+}
+
+/// A gait keeps its meaning across the phase units: the stored forward walk written in
+/// radians and read in radians walks as it does in periods; a file written in one unit
+/// and run in the other is converted, and stderr says so; the same numbers read in the
+/// other unit without a stated unit are another gait.
+#[test]
+fn a_genome_file_is_read_in_the_unit_it_was_written_in() {
+    let dir = tempfile::tempdir().unwrap();
+    let periods = "tests/data/genomes/robot3-forward.json";
+    let genes: Vec<f64> = serde_json::from_str(&std::fs::read_to_string(periods).unwrap()).unwrap();
+    // robot3's layout: the genome command names each gene; phases end in .phase(_diff).
+    let listing = gaitmap(&["genome", "--robot", "robot3"]);
+    let names: Vec<String> = String::from_utf8(listing.stdout)
+        .unwrap()
+        .lines()
+        .skip(2)
+        .filter_map(|l| l.split_whitespace().nth(1).map(str::to_string))
+        .take(genes.len())
+        .collect();
+    assert_eq!(names.len(), genes.len(), "{names:?}");
+    let tau = std::f64::consts::TAU;
+    let in_radians: Vec<f64> = genes
+        .iter()
+        .zip(&names)
+        .map(|(g, n)| {
+            if n.ends_with(".phase") || n.ends_with(".phase_diff") {
+                g * tau
+            } else {
+                *g
+            }
+        })
+        .collect();
+    assert!(in_radians != genes, "the forward walk has phases");
+    let radian_file = dir.path().join("radian.json");
+    std::fs::write(
+        &radian_file,
+        serde_json::json!({"phase_unit": "radian", "genes": in_radians}).to_string(),
+    )
+    .unwrap();
+    let bare_radians = dir.path().join("bare.json");
+    std::fs::write(&bare_radians, serde_json::to_string(&in_radians).unwrap()).unwrap();
+    let radian_path = radian_file.to_str().unwrap();
+    let run = |file: &str, unit: &str| {
+        let o = gaitmap(&[
+            "eval",
+            "--robot",
+            "robot3",
+            "--genome",
+            file,
+            "--evaluations",
+            "2",
+            "--phase-unit",
+            unit,
+        ]);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        o
+    };
+    // The same walk: a phase × 2π / 2π may differ from the phase in its last bit, so the
+    // scores agree to 1e-6, not bit for bit.
+    let close = |a: &[serde_json::Value], b: &[serde_json::Value]| {
+        assert_eq!(a.len(), b.len());
+        for (x, y) in a.iter().zip(b) {
+            for field in ["fitness", "turn_rate", "forward_speed", "mean_height"] {
+                let (p, q) = (x[field].as_f64().unwrap(), y[field].as_f64().unwrap());
+                assert!((p - q).abs() < 1e-6, "{field}: {p} vs {q}");
+            }
+        }
+    };
+    let reference = scores(&run(periods, "period").stdout);
+    let same = run(radian_path, "radian");
+    close(&reference, &scores(&same.stdout));
+    assert!(
+        same.stderr.is_empty(),
+        "{}",
+        String::from_utf8_lossy(&same.stderr)
+    );
+    // Written in radians, run in periods: converted, said so, the same walk.
+    let converted = run(radian_path, "period");
+    let note = String::from_utf8_lossy(&converted.stderr);
+    assert!(
+        note.contains("converted") && note.contains("radian"),
+        "{note}"
+    );
+    close(&reference, &scores(&converted.stdout));
+    // A bare array is in periods: the radian numbers read so are another gait.
+    let other = scores(&run(bare_radians.to_str().unwrap(), "period").stdout);
+    let fitness = |v: &[serde_json::Value]| v[0]["fitness"].as_f64().unwrap();
+    assert!((fitness(&reference) - fitness(&other)).abs() > 1e-3);
+    // A unit the file cannot have is refused on one line.
+    let bad = dir.path().join("bad.json");
+    std::fs::write(&bad, r#"{"phase_unit": "degree", "genes": [0.0]}"#).unwrap();
+    let o = gaitmap(&[
+        "eval",
+        "--robot",
+        "robot3",
+        "--genome",
+        bad.to_str().unwrap(),
+    ]);
+    assert!(!o.status.success());
+    let e = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        e.contains("genome file") && e.trim().lines().count() == 1,
+        "{e}"
+    );
+    // `genome --json --phase-unit radian` writes the unit with the genes.
+    let o = gaitmap(&[
+        "genome",
+        "--robot",
+        "robot3",
+        "--json",
+        "--phase-unit",
+        "radian",
+    ]);
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(v["phase_unit"], "radian");
+    assert_eq!(v["genes"].as_array().unwrap().len(), genes.len());
+}

@@ -198,18 +198,28 @@ fn full_contact_buffers_make_an_evaluation_unstable() {
     let robot = gaitmap::morphology::load("robots/examples/lizard-mjcf.toml").unwrap();
     let xml = with_size(starved_contacts("nconmax=\"2\""))(LIZARD_XML);
     let model = Arc::new(gaitmap::sim::Model::from_xml("lizard", &xml).unwrap());
-    let mut ev =
-        gaitmap::evaluation::Evaluator::new(&robot, model, Default::default(), Default::default())
-            .unwrap();
+    let mut ev = gaitmap::evaluation::Evaluator::new(
+        &robot,
+        model,
+        Default::default(),
+        Default::default(),
+        Default::default(),
+    )
+    .unwrap();
     let neutral = gaitmap::controller::neutral_genome(&robot);
     let e = ev.evaluate(&neutral).unwrap();
     assert!(e.unstable, "{e:?}");
     assert_eq!(ev.unstable_evaluations(), 1);
     // With the example's own buffers the same evaluation is stable.
     let model = Arc::new(gaitmap::sim::Model::from_xml("lizard", LIZARD_XML).unwrap());
-    let mut ev =
-        gaitmap::evaluation::Evaluator::new(&robot, model, Default::default(), Default::default())
-            .unwrap();
+    let mut ev = gaitmap::evaluation::Evaluator::new(
+        &robot,
+        model,
+        Default::default(),
+        Default::default(),
+        Default::default(),
+    )
+    .unwrap();
     assert!(!ev.evaluate(&neutral).unwrap().unstable);
 }
 

@@ -56,7 +56,14 @@ fn stored(robot: &str, gait: &str) -> Vec<TraceRow> {
 
 fn simulate(r: &Robot, genome: &[f64]) -> Vec<TraceRow> {
     let model = Arc::new(Model::from_xml(&r.name, &to_mjcf(r)).unwrap());
-    let mut ev = Evaluator::new(r, model, EvaluationConfig::default(), Default::default()).unwrap();
+    let mut ev = Evaluator::new(
+        r,
+        model,
+        EvaluationConfig::default(),
+        Default::default(),
+        Default::default(),
+    )
+    .unwrap();
     evaluate_repeatedly(&mut ev, genome, EVALUATIONS).unwrap().1
 }
 

@@ -53,6 +53,7 @@ fn the_report_summarises_the_elites_of_its_runs() {
             model.clone(),
             fine.evaluation,
             fine.behaviour.behaviour_config(&fine.evaluation),
+            fine.controller.phase_unit,
         )
         .unwrap();
         let mut initial = Vec::new();

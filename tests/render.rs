@@ -42,6 +42,7 @@ fn evaluator(r: &Robot, model: Arc<Model>) -> Evaluator {
         model,
         EvaluationConfig::default(),
         BehaviourConfig::default(),
+        Default::default(),
     )
     .unwrap()
 }

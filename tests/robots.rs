@@ -354,6 +354,7 @@ fn a_symmetric_gait_walks_straight_on_every_robot() {
             load(name),
             EvaluationConfig::default(),
             Default::default(),
+            Default::default(),
         )
         .unwrap();
         let mut rng = rand_pcg::Pcg64::seed_from_u64(5);

@@ -226,3 +226,88 @@ fn variation_and_selection_are_sweep_factors() {
         "{analysed}"
     );
 }
+
+/// The paper's two unstated readings as factors: their values name the runs, reach each
+/// run's `meta.json` and `done.json`, and a run at the defaults names neither (its
+/// settings are what they were before the readings were settings). k = 1 makes
+/// `some-hard` mutate every gene; both runs of a unit share nothing but their robot.
+#[test]
+fn the_papers_open_readings_are_settings_and_factors() {
+    let tmp = tempfile::tempdir().unwrap();
+    let path = tmp.path().join("r.toml");
+    std::fs::write(
+        &path,
+        r#"
+[map_elites]
+evaluations = 24
+initial_population = 8
+
+[sweep]
+robots = ["robot2"]
+sigmas = [0.2]
+resolutions = [5]
+mutations = ["some-hard"]
+runs = 1
+resamples = 99
+
+[sweep.factors]
+"map_elites.some_k" = ["genes", 1]
+"controller.phase_unit" = ["period", "radian"]
+"#,
+    )
+    .unwrap();
+    let out = tmp.path().join("out");
+    let o = quiet_sweep(&path, &out);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let (header, rows) = csv(&out.join("summary.csv"));
+    assert!(
+        header.contains(&"map_elites.some_k".to_string()),
+        "{header:?}"
+    );
+    assert!(
+        header.contains(&"controller.phase_unit".to_string()),
+        "{header:?}"
+    );
+    assert_eq!(rows.len(), 4);
+    let folder = |unit: &str, k: &str| {
+        out.join("runs").join(format!(
+            "robot2-r5-some-hard-s0.2-controller.phase_unit={unit}-map_elites.some_k={k}-00"
+        ))
+    };
+    let settings = |dir: &Path, file: &str| -> serde_json::Value {
+        let v: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(dir.join(file)).unwrap()).unwrap();
+        v["settings"].clone()
+    };
+    for file in ["meta.json", "done.json"] {
+        let s = settings(&folder("radian", "1"), file);
+        assert_eq!(s["controller"]["phase_unit"], "radian", "{file}: {s}");
+        assert_eq!(s["map_elites"]["some_k"], 1, "{file}: {s}");
+        let s = settings(&folder("period", "genes"), file);
+        assert!(s.get("controller").is_none(), "{file}: {s}");
+        assert!(s["map_elites"].get("some_k").is_none(), "{file}: {s}");
+    }
+    // The sweep's own record of its configuration names both factors, and resuming it
+    // finds every run finished.
+    let again = quiet_sweep(&out.join("sweep.toml"), &out);
+    assert!(
+        again.status.success(),
+        "{}",
+        String::from_utf8_lossy(&again.stderr)
+    );
+    let dry = common::gaitmap(&[
+        "sweep",
+        "--config",
+        out.join("sweep.toml").to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+        "--dry-run",
+    ]);
+    let text = String::from_utf8_lossy(&dry.stdout);
+    assert!(text.contains("4 runs (4 finished)"), "{text}");
+    assert!(
+        text.contains("map_elites.some_k swept over genes, 1")
+            && text.contains("controller.phase_unit swept over period, radian"),
+        "{text}"
+    );
+}

@@ -6,13 +6,14 @@ use std::path::{Path, PathBuf};
 use anyhow::{Context, bail};
 use serde::Serialize;
 
+use crate::controller::{PhaseUnit, genome_layout};
 use crate::evaluation::{EvaluationConfig, Evaluator, TraceRow};
 use crate::fsutil::AtomicFile;
 use crate::morphology::{Robot, load};
 
 #[derive(Debug, clap::Args)]
 #[command(
-    after_help = "Examples:\n  gaitmap eval --robot robot4 --random 7\n  gaitmap eval --robot robot2 --genome gait.json --evaluations 3 --trace trace.csv\n\nA genome file is a JSON array of the robot's genome length (see `gaitmap genome`)."
+    after_help = "Examples:\n  gaitmap eval --robot robot4 --random 7\n  gaitmap eval --robot robot2 --genome gait.json --evaluations 3 --trace trace.csv\n\nA genome file is a JSON array of the robot's genome length (see `gaitmap genome`), its\nphases in periods, or {\"phase_unit\": \"radian\", \"genes\": [...]}. A file in another unit\nthan --phase-unit is converted (the same gait), and a note says so on stderr."
 )]
 #[command(group(clap::ArgGroup::new("gait").required(true).args(["genome", "random"])))]
 pub struct Args {
@@ -33,6 +34,14 @@ pub struct Args {
     /// Write every sample as CSV (evaluation, sample, t, x, y, z, yaw, pitch, roll, qw, qx, qy, qz)
     #[arg(long)]
     pub trace: Option<PathBuf>,
+    /// What the phase genes are measured in (`controller.phase_unit`): period or radian
+    #[arg(long, default_value = "period", value_parser = parse_phase_unit)]
+    pub phase_unit: PhaseUnit,
+}
+
+/// `--phase-unit`: a [`PhaseUnit`] by name.
+pub(crate) fn parse_phase_unit(s: &str) -> Result<PhaseUnit, String> {
+    s.parse()
 }
 
 /// The robot a `--robot` value names: a built-in robot's name or the path of a robot
@@ -41,16 +50,58 @@ pub(crate) fn robot_arg(reference: &str) -> anyhow::Result<Robot> {
     Ok(load(reference)?)
 }
 
-/// Reads a genome file: a JSON array of numbers.
-pub(crate) fn read_genome(path: &Path) -> anyhow::Result<Vec<f64>> {
+/// A genome file as written: a bare array (its phases in periods, as every version before
+/// `controller.phase_unit` wrote them) or the genes with their phase unit.
+#[derive(serde::Deserialize)]
+#[serde(untagged)]
+enum GenomeFile {
+    Genes(Vec<f64>),
+    WithUnit {
+        phase_unit: PhaseUnit,
+        genes: Vec<f64>,
+    },
+}
+
+/// Reads a genome file for `robot`, its phases in `unit`: a file written in the other
+/// unit is converted (the same gait), and a note on stderr says so. A genome is never
+/// read in a unit it was not written in.
+pub(crate) fn read_genome(path: &Path, robot: &Robot, unit: PhaseUnit) -> anyhow::Result<Vec<f64>> {
     let text = std::fs::read_to_string(path)
         .with_context(|| format!("cannot read genome file {}", path.display()))?;
-    serde_json::from_str(&text).with_context(|| {
-        format!(
-            "genome file {} is not a JSON array of numbers",
+    let file: GenomeFile = serde_json::from_str(&text).map_err(|_| {
+        anyhow::anyhow!(
+            "genome file {} is not a JSON array of numbers, nor {{\"phase_unit\": \"period\" or \"radian\", \"genes\": [numbers]}}",
             path.display()
         )
-    })
+    })?;
+    let (written_in, mut genes) = match file {
+        GenomeFile::Genes(genes) => (PhaseUnit::Period, genes),
+        GenomeFile::WithUnit { phase_unit, genes } => (phase_unit, genes),
+    };
+    check_genome_length(&genes, robot)?;
+    if written_in != unit {
+        written_in.convert(unit, &genome_layout(robot), &mut genes);
+        eprintln!(
+            "note: genome file {} has its phases in {}s; converted to {}s (the same gait)",
+            path.display(),
+            written_in,
+            unit
+        );
+    }
+    Ok(genes)
+}
+
+/// The genome has the robot's genome length.
+pub(crate) fn check_genome_length(genome: &[f64], robot: &Robot) -> anyhow::Result<()> {
+    if genome.len() != robot.genome_len() {
+        bail!(
+            "genome has {} genes but {} needs {}",
+            genome.len(),
+            robot.name,
+            robot.genome_len()
+        );
+    }
+    Ok(())
 }
 
 /// One evaluation as printed: its descriptors and fitness, or, when it was unstable
@@ -94,24 +145,18 @@ impl<'a> Line<'a> {
 pub fn run(args: &Args) -> anyhow::Result<()> {
     let robot = robot_arg(&args.robot)?;
     let genome = match (&args.genome, args.random) {
-        (Some(path), _) => read_genome(path)?,
+        (Some(path), _) => read_genome(path, &robot, args.phase_unit)?,
         (None, Some(seed)) => initial_genome(&robot, seed)?,
         (None, None) => bail!("give --genome FILE or --random SEED"),
     };
-    if genome.len() != robot.genome_len() {
-        bail!(
-            "genome has {} genes but {} needs {}",
-            genome.len(),
-            robot.name,
-            robot.genome_len()
-        );
-    }
+    check_genome_length(&genome, &robot)?;
     let model = crate::model::compile(&robot)?;
     let mut evaluator = Evaluator::new(
         &robot,
         model,
         EvaluationConfig::default(),
         Default::default(),
+        args.phase_unit,
     )?;
     // Streamed, evaluation by evaluation: memory does not grow with --evaluations.
     let mut trace = match &args.trace {
@@ -164,8 +209,12 @@ fn initial_genome(robot: &Robot, seed: u64) -> anyhow::Result<Vec<f64>> {
     use rand::SeedableRng;
     let defaults = crate::config::MapElitesSettings::default();
     let layout = crate::controller::genome_layout(robot);
-    let mutator =
-        crate::mutation::Mutator::new(defaults.initial_mutation, defaults.initial_sigma, &layout)?;
+    let mutator = crate::mutation::Mutator::new(
+        defaults.initial_mutation,
+        defaults.initial_sigma,
+        defaults.some_k,
+        &layout,
+    )?;
     let mut genome = Vec::new();
     let mut rng = rand_pcg::Pcg64::seed_from_u64(seed);
     mutator.mutate(

@@ -3,7 +3,7 @@
 
 use anyhow::Context;
 
-use crate::controller::{genome_layout, neutral_genome};
+use crate::controller::{PhaseUnit, genome_layout, neutral_genome};
 
 #[derive(Debug, clap::Args)]
 #[command(
@@ -16,16 +16,25 @@ pub struct Args {
     /// Print only the neutral genome as a JSON array (a genome file for `gaitmap eval`)
     #[arg(long)]
     pub json: bool,
+    /// With --json: the unit its phases are written in; radian writes
+    /// {"phase_unit": "radian", "genes": [...]}, so that no reader takes it for periods
+    #[arg(long, requires = "json", default_value = "period",
+          value_parser = super::eval::parse_phase_unit)]
+    pub phase_unit: PhaseUnit,
 }
 
 pub fn run(args: &Args) -> anyhow::Result<()> {
     let robot = super::eval::robot_arg(&args.robot)?;
     let neutral = neutral_genome(&robot);
     if args.json {
-        println!(
-            "{}",
-            serde_json::to_string(&neutral).context("serialising the genome")?
-        );
+        let text = match args.phase_unit {
+            PhaseUnit::Period => serde_json::to_string(&neutral),
+            unit => serde_json::to_string(&serde_json::json!({
+                "phase_unit": unit.name(),
+                "genes": neutral,
+            })),
+        };
+        println!("{}", text.context("serialising the genome")?);
         return Ok(());
     }
     println!("{}: {} genes", robot.name, neutral.len());

@@ -102,7 +102,7 @@ fn list(robots: &[Robot]) -> anyhow::Result<()> {
         let mass = model.total_mass_kg();
         // Stand with the neutral gait for one evaluation (5 s) and read the mean height.
         let cfg = EvaluationConfig::default();
-        let mut ev = Evaluator::new(r, model, cfg, Default::default())?;
+        let mut ev = Evaluator::new(r, model, cfg, Default::default(), Default::default())?;
         let height = ev.evaluate(&neutral_genome(r))?.behaviour.mean_height;
         // A robot of one's own MJCF has pairs, not a leg count.
         let legs = r

@@ -10,6 +10,7 @@ use anyhow::bail;
 
 use crate::commands::eval::{read_genome, robot_arg};
 use crate::config::BehaviourSettings;
+use crate::controller::PhaseUnit;
 use crate::evaluation::{EvaluationConfig, Evaluator};
 use crate::morphology::Robot;
 use crate::render::video::{OutputFormat, VideoSettings, VideoWriter, write_png};
@@ -38,6 +39,11 @@ pub struct Args {
     /// JSON file holding a genome (an array of numbers, see `gaitmap genome --json`)
     #[arg(long, requires = "robot")]
     pub genome: Option<PathBuf>,
+    /// With --genome: what its phase genes are measured in, period or radian (a run's
+    /// elites are filmed in their run's unit)
+    #[arg(long, requires = "genome", default_value = "period",
+          value_parser = crate::commands::eval::parse_phase_unit)]
+    pub phase_unit: PhaseUnit,
     /// A run folder (with archive.csv and done.json): film one of its elites
     #[arg(long, requires = "elite")]
     pub run: Option<PathBuf>,
@@ -106,6 +112,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         Arc::clone(&model),
         subject.evaluation,
         subject.behaviour.behaviour_config(&subject.evaluation),
+        subject.phase_unit,
     )?;
     let mut writer = VideoWriter::create(
         &args.out,
@@ -181,6 +188,7 @@ struct Subject {
     genome: Option<Vec<f64>>,
     evaluation: EvaluationConfig,
     behaviour: BehaviourSettings,
+    phase_unit: PhaseUnit,
     /// For an elite of a run: which one, and what the run measured.
     label: Option<String>,
 }
@@ -191,7 +199,7 @@ fn subject(args: &Args) -> anyhow::Result<Subject> {
         (Some(name), _) => {
             let robot = robot_arg(name)?;
             let genome = match &args.genome {
-                Some(path) => Some(read_genome(path)?),
+                Some(path) => Some(read_genome(path, &robot, args.phase_unit)?),
                 None => None,
             };
             Ok(Subject {
@@ -199,6 +207,7 @@ fn subject(args: &Args) -> anyhow::Result<Subject> {
                 genome,
                 evaluation: EvaluationConfig::default(),
                 behaviour: BehaviourSettings::default(),
+                phase_unit: args.phase_unit,
                 label: None,
             })
         }
@@ -221,6 +230,7 @@ fn subject(args: &Args) -> anyhow::Result<Subject> {
                 genome: Some(elite.genome.clone()),
                 evaluation: run.settings.evaluation,
                 behaviour: run.settings.behaviour,
+                phase_unit: run.settings.controller.phase_unit,
                 label: Some(label),
             })
         }

@@ -42,6 +42,15 @@ pub(crate) fn spell(value: &toml::Value) -> Result<String, String> {
     Ok(text)
 }
 
+/// The fields of `section` left out of the serialised settings while they hold their
+/// defaults (so that earlier runs keep their identity and seals).
+fn omitted_when_default(section: &str) -> &'static [&'static str] {
+    match section {
+        "map_elites" => &super::MapElitesSettings::OMITTED_WHEN_DEFAULT,
+        _ => &[],
+    }
+}
+
 /// `base` with the setting `key` (`section.field`) set to `value`, validated.
 pub(crate) fn apply(
     base: &RunSettings,
@@ -50,6 +59,14 @@ pub(crate) fn apply(
 ) -> Result<RunSettings, ConfigError> {
     let bad = |why: String| ConfigError::Invalid(format!("sweep.factors: \"{key}\" {why}"));
     let mut table = toml::Value::try_from(base).map_err(|e| bad(format!("cannot be set: {e}")))?;
+    if let Some(t) = table.as_table_mut() {
+        // The controller's section, left out at its defaults, is still there to be set.
+        if !t.contains_key("controller") {
+            let defaults = toml::Value::try_from(crate::controller::ControllerSettings::default())
+                .map_err(|e| bad(format!("cannot be set: {e}")))?;
+            t.insert("controller".into(), defaults);
+        }
+    }
     let sections: Vec<String> = table
         .as_table()
         .map(|t| t.keys().cloned().collect())
@@ -66,7 +83,7 @@ pub(crate) fn apply(
             sections.join(", ")
         )));
     };
-    if section == "map_elites" && super::MapElitesSettings::OMITTED_WHEN_DEFAULT.contains(&field) {
+    if omitted_when_default(section).contains(&field) {
         fields.entry(field).or_insert_with(|| value.clone());
     }
     let Some(slot) = fields.get_mut(field) else {
@@ -260,6 +277,75 @@ mod tests {
                 .to_string();
             assert!(e.contains(want) && e.contains(value), "{e}");
         }
+    }
+
+    /// The two readings the paper leaves open: left out of the settings at their
+    /// defaults (a default run's settings are byte for byte what they were before they
+    /// existed), written when set, and factors like any setting.
+    #[test]
+    fn the_open_readings_are_omitted_at_their_defaults_and_can_be_factors() {
+        use crate::controller::PhaseUnit;
+        use crate::mutation::SomeK;
+        let base = RunSettings::default();
+        let text = toml::to_string(&base).unwrap();
+        assert!(
+            !text.contains("controller") && !text.contains("phase_unit"),
+            "{text}"
+        );
+        assert!(!text.contains("some_k"), "{text}");
+        let json = serde_json::to_string(&base).unwrap();
+        assert!(
+            !json.contains("controller") && !json.contains("some_k"),
+            "{json}"
+        );
+        let s = apply(
+            &base,
+            "controller.phase_unit",
+            &toml::Value::String("radian".into()),
+        )
+        .unwrap();
+        assert_eq!(s.controller.phase_unit, PhaseUnit::Radian);
+        assert_eq!(
+            RunSettings {
+                controller: base.controller,
+                ..s.clone()
+            },
+            base
+        );
+        let written = toml::to_string(&s).unwrap();
+        assert!(written.contains("[controller]") && written.contains("phase_unit = \"radian\""));
+        assert_eq!(toml::from_str::<RunSettings>(&written).unwrap(), s);
+        let s = apply(&base, "map_elites.some_k", &toml::Value::Integer(4)).unwrap();
+        assert_eq!(s.map_elites.some_k, SomeK::Fixed(4));
+        assert!(toml::to_string(&s).unwrap().contains("some_k = 4"));
+        let s = apply(
+            &base,
+            "map_elites.some_k",
+            &toml::Value::String("genes".into()),
+        )
+        .unwrap();
+        assert_eq!(s, base);
+        // Bad values name the key, on one line.
+        for (key, value) in [
+            ("map_elites.some_k", toml::Value::Integer(0)),
+            ("map_elites.some_k", toml::Value::Integer(-1)),
+            ("map_elites.some_k", toml::Value::Integer(10_001)),
+            ("map_elites.some_k", toml::Value::Float(2.5)),
+            ("map_elites.some_k", toml::Value::String("all".into())),
+            ("map_elites.some_k", toml::Value::Boolean(true)),
+            (
+                "controller.phase_unit",
+                toml::Value::String("degree".into()),
+            ),
+            ("controller.phase_unit", toml::Value::Integer(1)),
+        ] {
+            let e = apply(&base, key, &value).unwrap_err().to_string();
+            assert!(e.contains(key) && !e.contains('\n'), "{key} = {value}: {e}");
+        }
+        let e = apply(&base, "controller.unit", &toml::Value::Integer(1))
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("its settings: phase_unit"), "{e}");
     }
 
     #[test]

@@ -401,6 +401,7 @@ fn make_video(
         model,
         settings.evaluation,
         settings.behaviour.behaviour_config(&settings.evaluation),
+        settings.controller.phase_unit,
     )
     .map_err(|e| fail(e.to_string()))?;
     let file = format!("{}-cell{}.webm", file_safe(name), elite.cell);

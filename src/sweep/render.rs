@@ -150,5 +150,29 @@ pub fn render_dry_run(config: &Config, out: &Path) -> Result<String, SweepError>
         },
         out.display()
     );
+    let _ = writeln!(s, "{}", open_readings(config));
     Ok(s)
+}
+
+/// The readings of the paper's two unstated points that the runs use
+/// (docs/experiment.md): each setting's value, or the values a factor sweeps.
+fn open_readings(config: &Config) -> String {
+    let value = |key: &str, default: String| match config.sweep.factors.get(key) {
+        Some(values) => {
+            let spelled: Vec<String> = values
+                .iter()
+                .map(|v| crate::config::factors::spell(v).unwrap_or_else(|_| v.to_string()))
+                .collect();
+            format!("{key} swept over {}", spelled.join(", "))
+        }
+        None => format!("{key} = {default}"),
+    };
+    format!(
+        "Readings the paper leaves open: {}; {}.",
+        value("map_elites.some_k", config.map_elites.some_k.to_string()),
+        value(
+            "controller.phase_unit",
+            config.controller.phase_unit.to_string()
+        )
+    )
 }

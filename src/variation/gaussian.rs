@@ -12,6 +12,7 @@ pub(super) fn build(setup: &Setup) -> Result<Box<dyn Variation>, MutationError> 
     Ok(Box::new(Mutator::new(
         setup.operator,
         setup.sigma,
+        setup.some_k,
         setup.layout,
     )?))
 }

@@ -20,12 +20,13 @@ use rand_distr::{Distribution, Normal, StandardNormal};
 use rand_pcg::Pcg64;
 
 use super::{Setup, Variation, check_lengths};
-use crate::mutation::{MutationError, MutationOperator, bounded_genes, gaussian};
+use crate::mutation::{MutationError, MutationOperator, SomeK, bounded_genes, gaussian};
 
 /// Iso+LineDD for one run.
 #[derive(Debug, Clone)]
 pub struct IsoLineDd {
     operator: MutationOperator,
+    some_k: SomeK,
     iso: Normal<f64>,
     line_sigma: f64,
     bounded: Vec<bool>,
@@ -43,6 +44,7 @@ impl IsoLineDd {
         }
         Ok(IsoLineDd {
             operator: setup.operator,
+            some_k: setup.some_k,
             iso,
             line_sigma: setup.line_sigma,
             bounded: bounded_genes(setup.layout),
@@ -69,7 +71,9 @@ impl Variation for IsoLineDd {
         child.extend(x.iter().zip(y).map(|(xi, yi)| xi + line * (yi - xi)));
         self.operator
             .selection()
-            .each_gene(x.len(), rng, |i, rng| child[i] += self.iso.sample(rng));
+            .each_gene(x.len(), self.some_k, rng, |i, rng| {
+                child[i] += self.iso.sample(rng);
+            });
         let bounds = self.operator.bounds();
         for (gene, &bounded) in child.iter_mut().zip(&self.bounded) {
             if bounded {
@@ -94,6 +98,7 @@ mod tests {
             sigma,
             layout: &layout,
             line_sigma,
+            some_k: crate::mutation::SomeK::Genes,
         })
         .unwrap()
     }

@@ -11,7 +11,7 @@
 use rand_pcg::Pcg64;
 
 use crate::controller::Gene;
-use crate::mutation::{MutationError, MutationOperator};
+use crate::mutation::{MutationError, MutationOperator, SomeK};
 use crate::registry;
 
 pub mod cauchy;
@@ -47,6 +47,8 @@ pub struct Setup<'a> {
     pub layout: &'a [Gene],
     /// σ₂ of Iso+LineDD's line term (`map_elites.line_sigma`).
     pub line_sigma: f64,
+    /// The k of `some` (`map_elites.some_k`).
+    pub some_k: SomeK,
 }
 
 /// One operator as `map_elites.variation` names it; `build` makes it for one run.
@@ -102,6 +104,7 @@ mod tests {
             sigma,
             layout,
             line_sigma: 0.2,
+            some_k: SomeK::Genes,
         }
     }
 
