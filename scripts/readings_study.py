@@ -41,8 +41,29 @@ here = os.path.dirname(os.path.abspath(__file__))
 gaitmap = args.gaitmap or os.path.join(here, "..", "target", "release", "gaitmap")
 paper = tomllib.load(open(os.path.join(here, "..", "reference", "paper.toml"), "rb"))
 
-with open(os.path.join(args.out, "summary.csv"), newline="") as f:
-    rows = list(csv.DictReader(f))
+def finished_runs(out):
+    """The finished runs' rows from their done.json, for a sweep still running."""
+    import glob
+    import json
+
+    rows = []
+    for path in sorted(glob.glob(os.path.join(out, "runs", "*", "done.json"))):
+        done = json.load(open(path))
+        run = done["run"]
+        row = {"sigma": str(run["sigma"]), "precision": done["precision"],
+               "coverage": done["coverage"]}
+        row.update(run.get("factors", {}))
+        rows.append(row)
+    return rows
+
+
+summary = os.path.join(args.out, "summary.csv")
+if os.path.exists(summary):
+    with open(summary, newline="") as f:
+        rows = list(csv.DictReader(f))
+else:
+    rows = finished_runs(args.out)
+    print(f"(no summary.csv yet: the {len(rows)} finished runs' done.json)")
 if not rows or K not in rows[0] or UNIT not in rows[0]:
     sys.exit(f"readings_study: {args.out}/summary.csv has no {K} and {UNIT} columns")
 for r in rows:
@@ -107,6 +128,8 @@ print("| paper | all operators | " + " | ".join(paper_line) + " |")
 
 def analyze(subset, factor, label):
     """Pareto deltas of `factor` on the rows `subset` (every other column pooled)."""
+    if len({r[factor] for r in subset}) < 2:
+        return []
     with tempfile.TemporaryDirectory() as tmp:
         table = os.path.join(tmp, "runs.csv")
         with open(table, "w", newline="") as f:

@@ -3,8 +3,9 @@
 //! its identity gives ([`crate::identity::derive_seed`]).
 
 use crate::config::Config;
+use crate::controller::PhaseUnit;
 use crate::identity::{RunSpec, derive_seed, identity};
-use crate::mutation::MutationOperator;
+use crate::mutation::{MutationOperator, SomeK};
 
 /// The named sweeps.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
@@ -32,6 +33,8 @@ impl Preset {
 
     pub fn config(self) -> Config {
         let mut c = Config::default();
+        c.map_elites.some_k = PRESET_SOME_K;
+        c.controller.phase_unit = PRESET_PHASE_UNIT;
         if self == Preset::Reproduce {
             c.map_elites.evaluations = REPRODUCE_EVALUATIONS;
         }
@@ -47,6 +50,16 @@ impl Preset {
         c
     }
 }
+
+/// The k of `some` the presets use, chosen with the phase unit by calibration on robot3's
+/// boxes (docs/readings.md). A configuration file that names no `map_elites.some_k` gets
+/// the reading of earlier versions, the genome length, so that every folder made before
+/// keeps its meaning; the shipped configurations name it.
+pub const PRESET_SOME_K: SomeK = SomeK::Genes;
+
+/// The unit of a phase gene the presets use (see [`PRESET_SOME_K`]); a configuration file
+/// that names none gets periods.
+pub const PRESET_PHASE_UNIT: PhaseUnit = PhaseUnit::Period;
 
 /// Evaluations per run of the quick preset.
 pub const QUICK_EVALUATIONS: u64 = 800;
