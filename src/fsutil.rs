@@ -113,8 +113,42 @@ pub(crate) struct AtomicFile {
     _interrupt: crate::interrupt::Registered,
 }
 
+/// `path` may be replaced by a rename: it does not exist, or is a regular file or a
+/// symbolic link (the rename replaces the link, never what it points to). A device, FIFO,
+/// socket or folder is refused before anything is written: renaming a file over
+/// `/dev/null` would break the machine, and a pipe or device is no result file.
+pub(crate) fn check_replaceable(path: &Path) -> std::io::Result<()> {
+    use std::os::unix::fs::FileTypeExt;
+    let Ok(meta) = std::fs::symlink_metadata(path) else {
+        return Ok(());
+    };
+    let t = meta.file_type();
+    let what = if t.is_file() || t.is_symlink() {
+        return Ok(());
+    } else if t.is_dir() {
+        "a folder"
+    } else if t.is_fifo() {
+        "a FIFO"
+    } else if t.is_socket() {
+        "a socket"
+    } else if t.is_block_device() || t.is_char_device() {
+        "a device"
+    } else {
+        "not a regular file"
+    };
+    Err(std::io::Error::new(
+        std::io::ErrorKind::InvalidInput,
+        format!(
+            "{} is {what}: gaitmap writes its outputs only as regular files (through a \
+             temporary file renamed into place), so it is left alone; name a file",
+            path.display()
+        ),
+    ))
+}
+
 impl AtomicFile {
     pub fn create(path: &Path) -> std::io::Result<AtomicFile> {
+        check_replaceable(path)?;
         let tmp = temporary_name(path);
         let (file, registered) =
             crate::interrupt::guard_file(&tmp, || std::fs::File::create(&tmp))?;
@@ -160,6 +194,7 @@ impl Drop for AtomicFile {
 /// the target, so a reader (or a resumed sweep) sees either the old file or the whole new
 /// one. The temporary file is removed when anything fails.
 pub(crate) fn write_atomically(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
+    check_replaceable(path)?;
     let tmp = temporary_name(path);
     let result = (|| {
         let (mut file, _interrupt) =

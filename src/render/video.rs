@@ -186,6 +186,10 @@ impl VideoWriter {
                 }
             }
             OutputFormat::WebM | OutputFormat::Mp4 => {
+                crate::fsutil::check_replaceable(path).map_err(|source| VideoError::Write {
+                    path: path.to_path_buf(),
+                    source,
+                })?;
                 spawn_ffmpeg(path, &format, width, height, settings)?
             }
         };

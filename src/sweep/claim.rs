@@ -113,6 +113,11 @@ pub enum ClaimError {
         dir.display()
     )]
     Unrenewed { dir: PathBuf, reason: String },
+    #[error(
+        "{} is {what}, not a plain folder: refused (a run folder is never written or cleared through a link; move it away or replace it with a folder)",
+        dir.display()
+    )]
+    NotAPlainFolder { dir: PathBuf, what: &'static str },
     #[error("cannot claim {}", dir.display())]
     Io {
         dir: PathBuf,
@@ -201,6 +206,7 @@ impl Claims {
             dir: dir.to_path_buf(),
             source,
         };
+        check_plain_folder(dir)?;
         std::fs::create_dir_all(dir).map_err(io)?;
         let path = dir.join(CLAIM_FILE);
         let me = Holder::new(new_token());
@@ -387,6 +393,36 @@ impl Drop for Claim<'_> {
             let _ = std::fs::remove_file(self.dir.join(CLAIM_FILE));
         }
     }
+}
+
+/// `dir` is a plain folder or does not exist yet: a symbolic link (to a folder or not),
+/// a file, a device, a FIFO or a socket is refused, so that clearing a run folder never
+/// deletes anything outside the sweep.
+fn check_plain_folder(dir: &Path) -> Result<(), ClaimError> {
+    use std::os::unix::fs::FileTypeExt;
+    let Ok(meta) = std::fs::symlink_metadata(dir) else {
+        return Ok(());
+    };
+    let t = meta.file_type();
+    let what = if t.is_symlink() {
+        "a symbolic link"
+    } else if t.is_dir() {
+        return Ok(());
+    } else if t.is_file() {
+        "a file"
+    } else if t.is_fifo() {
+        "a FIFO"
+    } else if t.is_socket() {
+        "a socket"
+    } else if t.is_block_device() || t.is_char_device() {
+        "a device"
+    } else {
+        "not a folder"
+    };
+    Err(ClaimError::NotAPlainFolder {
+        dir: dir.to_path_buf(),
+        what,
+    })
 }
 
 fn new_token() -> String {

@@ -1,0 +1,123 @@
+//! Nothing outside the folder it was given: a run folder that is a symbolic link is
+//! refused, never cleared through, and an output named by a device node, FIFO or socket
+//! is refused before anything is written (a rename over `/dev/null` would break the
+//! machine). Every special file here is made in the test's own temporary folder.
+
+use std::os::unix::fs::FileTypeExt;
+use std::path::Path;
+use std::process::Command;
+
+mod common;
+use common::{fails_with_one_line, gaitmap, quiet_sweep};
+
+/// A character device with /dev/full's numbers in `dir` (as root), else a FIFO: either is
+/// a special file that a rename must not replace.
+fn special_file(path: &Path) -> &'static str {
+    let made = Command::new("mknod")
+        .arg(path)
+        .args(["c", "1", "7"])
+        .status()
+        .is_ok_and(|s| s.success());
+    if made {
+        return "a device";
+    }
+    assert!(Command::new("mkfifo").arg(path).status().unwrap().success());
+    "a FIFO"
+}
+
+fn still_special(path: &Path) -> bool {
+    let t = std::fs::symlink_metadata(path).unwrap().file_type();
+    t.is_char_device() || t.is_fifo()
+}
+
+#[test]
+fn a_run_folder_that_is_a_symlink_is_refused_and_nothing_behind_it_deleted() {
+    let tmp = tempfile::tempdir().unwrap();
+    let victim = tmp.path().join("victim");
+    std::fs::create_dir(&victim).unwrap();
+    std::fs::write(victim.join("precious.txt"), "keep me").unwrap();
+    std::fs::write(victim.join("progress.csv"), "not a run's").unwrap();
+    let config = tmp.path().join("c.toml");
+    std::fs::write(
+        &config,
+        r#"
+[map_elites]
+evaluations = 12
+initial_population = 6
+
+[sweep]
+robots = ["robot2"]
+sigmas = [0.2]
+resolutions = [5]
+mutations = ["all-hard"]
+runs = 2
+resamples = 99
+"#,
+    )
+    .unwrap();
+    let out = tmp.path().join("out");
+    std::fs::create_dir_all(out.join("runs")).unwrap();
+    let link = out.join("runs").join("robot2-r5-all-hard-s0.2-01");
+    std::os::unix::fs::symlink(&victim, &link).unwrap();
+    let o = quiet_sweep(&config, &out);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(!o.status.success(), "the linked run cannot be made: {err}");
+    assert!(
+        err.contains("robot2-r5-all-hard-s0.2-01") && err.contains("symbolic link"),
+        "{err}"
+    );
+    assert_eq!(
+        std::fs::read_to_string(victim.join("precious.txt")).unwrap(),
+        "keep me"
+    );
+    assert_eq!(
+        std::fs::read_to_string(victim.join("progress.csv")).unwrap(),
+        "not a run's"
+    );
+    assert_eq!(std::fs::read_dir(&victim).unwrap().count(), 2);
+    assert!(
+        std::fs::symlink_metadata(&link)
+            .unwrap()
+            .file_type()
+            .is_symlink()
+    );
+    // The other run was made as usual.
+    assert!(
+        out.join("runs/robot2-r5-all-hard-s0.2-00/done.json")
+            .exists()
+    );
+}
+
+#[test]
+fn outputs_never_replace_a_device_or_fifo() {
+    let tmp = tempfile::tempdir().unwrap();
+    let trace = tmp.path().join("trace.csv");
+    let what = special_file(&trace);
+    let o = gaitmap(&[
+        "eval",
+        "--robot",
+        "robot2",
+        "--random",
+        "1",
+        "--trace",
+        trace.to_str().unwrap(),
+    ]);
+    fails_with_one_line(&o, &["trace.csv", what], "eval --trace");
+    assert!(still_special(&trace));
+
+    // models --out DIR writes DIR/robot2.xml ... through a rename: a special file there
+    // stays as it is.
+    let models = tmp.path().join("models");
+    std::fs::create_dir(&models).unwrap();
+    let xml = models.join("robot2.xml");
+    let what = special_file(&xml);
+    let o = gaitmap(&["models", "--out", models.to_str().unwrap()]);
+    fails_with_one_line(&o, &["robot2.xml", what], "models --out");
+    assert!(still_special(&xml));
+    // Nothing was left beside it: no temporary files.
+    let names: Vec<String> = std::fs::read_dir(&models)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    assert_eq!(names, ["robot2.xml"], "{names:?}");
+}
