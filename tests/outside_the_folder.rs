@@ -121,3 +121,43 @@ fn outputs_never_replace_a_device_or_fifo() {
         .collect();
     assert_eq!(names, ["robot2.xml"], "{names:?}");
 }
+
+/// An MJCF that reads another file (an include, a mesh, a compiler folder) is refused on
+/// one line: those bytes would be in neither the robot's hash nor its runs' records.
+#[test]
+fn an_mjcf_that_reads_other_files_is_refused() {
+    let tmp = tempfile::tempdir().unwrap();
+    let description = std::fs::read_to_string("robots/examples/lizard-mjcf.toml").unwrap();
+    let xml = std::fs::read_to_string("robots/examples/lizard.xml").unwrap();
+    std::fs::write(tmp.path().join("extra.xml"), "<mujoco/>").unwrap();
+    let robot = tmp.path().join("lizard-mjcf.toml");
+    std::fs::write(&robot, &description).unwrap();
+    // As shipped, self-contained: it evaluates.
+    std::fs::write(tmp.path().join("lizard.xml"), &xml).unwrap();
+    let ok = gaitmap(&["eval", "--robot", robot.to_str().unwrap(), "--random", "1"]);
+    assert!(
+        ok.status.success(),
+        "{}",
+        String::from_utf8_lossy(&ok.stderr)
+    );
+    for (insert, want) in [
+        (
+            "<include file=\"extra.xml\"/>",
+            "<include file=\"extra.xml\">",
+        ),
+        (
+            "<asset><mesh name=\"shell\" file=\"shell.stl\"/></asset>",
+            "<mesh file=\"shell.stl\">",
+        ),
+        (
+            "<compiler meshdir=\"meshes\"/>",
+            "<compiler meshdir=\"meshes\">",
+        ),
+    ] {
+        let edited = xml.replacen("<worldbody>", &format!("{insert}<worldbody>"), 1);
+        assert_ne!(edited, xml);
+        std::fs::write(tmp.path().join("lizard.xml"), &edited).unwrap();
+        let o = gaitmap(&["eval", "--robot", robot.to_str().unwrap(), "--random", "1"]);
+        fails_with_one_line(&o, &["mjcf.file", want, "self-contained"], insert);
+    }
+}

@@ -529,6 +529,16 @@ fn own_mjcf(
         .mjcf
         .clone()
         .ok_or_else(|| c.fail("mjcf.file", "the MJCF text is missing"))?;
+    if let Some(reference) = external_reference(&xml) {
+        return Err(c.fail(
+            "mjcf.file",
+            format!(
+                "{reference} refers to another file, which would be neither hashed nor \
+                 recorded with the runs: gaitmap takes self-contained MJCF only (inline \
+                 included files; use built-in geom shapes instead of meshes and height fields)"
+            ),
+        ));
+    }
     let file = Path::new(&source.origin)
         .parent()
         .unwrap_or(Path::new(""))
@@ -541,6 +551,48 @@ fn own_mjcf(
         torso: m.torso.clone(),
         units,
     })
+}
+
+/// The first place where `xml` refers to another file, as `<element attribute="value">`:
+/// an `<include>`, a mesh, height field, texture or skin read from a file, or a
+/// `<compiler>` folder for them. MuJoCo would read those bytes behind the robot's hash,
+/// so that editing them changed a recorded robot without changing its identity.
+pub(crate) fn external_reference(xml: &str) -> Option<String> {
+    use quick_xml::events::Event;
+    const FILE_ATTRIBUTES: [&str; 11] = [
+        "file",
+        "meshdir",
+        "texturedir",
+        "assetdir",
+        "fileright",
+        "fileleft",
+        "fileup",
+        "filedown",
+        "filefront",
+        "fileback",
+        "filename",
+    ];
+    let mut reader = quick_xml::Reader::from_str(xml);
+    loop {
+        match reader.read_event() {
+            Ok(Event::Start(e) | Event::Empty(e)) => {
+                let element = e.name().into_inner().to_string();
+                for attr in e.attributes().flatten() {
+                    let key = attr.key.into_inner().to_string();
+                    if FILE_ATTRIBUTES.contains(&key.as_str()) {
+                        let value = attr.value.to_string();
+                        return Some(format!("<{element} {key}=\"{value}\">"));
+                    }
+                }
+                if element == "include" {
+                    return Some("<include>".into());
+                }
+            }
+            // A malformed document is MuJoCo's to refuse, with its own message.
+            Ok(Event::Eof) | Err(_) => return None,
+            Ok(_) => {}
+        }
+    }
 }
 
 /// Refuses the first legged-robot field given beside `[mjcf]`.
