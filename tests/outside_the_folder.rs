@@ -161,3 +161,31 @@ fn an_mjcf_that_reads_other_files_is_refused() {
         fails_with_one_line(&o, &["mjcf.file", want, "self-contained"], insert);
     }
 }
+
+/// A robot welded (or connected) to the world scores every gait as a steady stand: the
+/// battery's weld gave fitness 11.45 at speed 0 for every gait. Refused on one line.
+#[test]
+fn an_mjcf_that_pins_its_robot_to_the_world_is_refused() {
+    let tmp = tempfile::tempdir().unwrap();
+    let description = std::fs::read_to_string("robots/examples/lizard-mjcf.toml").unwrap();
+    let xml = std::fs::read_to_string("robots/examples/lizard.xml").unwrap();
+    let robot = tmp.path().join("lizard-mjcf.toml");
+    std::fs::write(&robot, &description).unwrap();
+    for (constraint, want) in [
+        ("<weld body1=\"base\"/>", "<weld body1=\"base\">"),
+        (
+            "<connect body1=\"world\" body2=\"base\" anchor=\"0 0 0\"/>",
+            "<connect body1=\"world\" body2=\"base\">",
+        ),
+    ] {
+        let edited = xml.replacen(
+            "</mujoco>",
+            &format!("<equality>{constraint}</equality></mujoco>"),
+            1,
+        );
+        assert_ne!(edited, xml);
+        std::fs::write(tmp.path().join("lizard.xml"), &edited).unwrap();
+        let o = gaitmap(&["eval", "--robot", robot.to_str().unwrap(), "--random", "1"]);
+        fails_with_one_line(&o, &["mjcf.file", want, "world"], constraint);
+    }
+}

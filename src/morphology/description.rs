@@ -539,6 +539,15 @@ fn own_mjcf(
             ),
         ));
     }
+    if let Some(constraint) = world_attachment(&xml) {
+        return Err(c.fail(
+            "mjcf.file",
+            format!(
+                "{constraint} holds the robot to the world (or to a mocap body), so every \
+                 gait would score without walking: remove the constraint"
+            ),
+        ));
+    }
     let file = Path::new(&source.origin)
         .parent()
         .unwrap_or(Path::new(""))
@@ -593,6 +602,49 @@ pub(crate) fn external_reference(xml: &str) -> Option<String> {
             Ok(_) => {}
         }
     }
+}
+
+/// The first equality constraint of `xml` that ties a body to the world or to a mocap
+/// body (a weld or connect naming one body only, or naming `world`), as
+/// `<weld body1="…">`: with one, the torso never falls and every gait scores as standing.
+pub(crate) fn world_attachment(xml: &str) -> Option<String> {
+    use quick_xml::events::Event;
+    let mut reader = quick_xml::Reader::from_str(xml);
+    let mut mocap = BTreeSet::new();
+    let mut constraints = Vec::new();
+    loop {
+        match reader.read_event() {
+            Ok(Event::Start(e) | Event::Empty(e)) => {
+                let element = e.name().into_inner().to_string();
+                let attr = |key: &str| {
+                    e.attributes()
+                        .flatten()
+                        .find(|a| a.key.into_inner() == key)
+                        .map(|a| a.value.to_string())
+                };
+                if element == "body" && attr("mocap").as_deref() == Some("true") {
+                    mocap.extend(attr("name"));
+                }
+                if element == "weld" || element == "connect" {
+                    constraints.push((element, attr("body1"), attr("body2")));
+                }
+            }
+            Ok(Event::Eof) | Err(_) => break,
+            Ok(_) => {}
+        }
+    }
+    constraints.into_iter().find_map(|(element, b1, b2)| {
+        let pinned =
+            |b: &Option<String>| b.as_ref().is_none_or(|n| n == "world" || mocap.contains(n));
+        // Site-based constraints (MuJoCo 3) name no bodies: refused alike, as unchecked.
+        (pinned(&b1) || pinned(&b2)).then(|| {
+            let named = |k: &str, b: &Option<String>| {
+                b.as_ref()
+                    .map_or(String::new(), |n| format!(" {k}=\"{n}\""))
+            };
+            format!("<{element}{}{}>", named("body1", &b1), named("body2", &b2))
+        })
+    })
 }
 
 /// Refuses the first legged-robot field given beside `[mjcf]`.
