@@ -537,10 +537,11 @@ impl Config {
     /// Reads and parses a TOML file. The result is not yet validated (command-line
     /// overrides come first); call [`Config::validate`].
     pub fn from_file(path: &Path) -> Result<Config, ConfigError> {
-        let text = std::fs::read_to_string(path).map_err(|source| ConfigError::Read {
-            path: path.to_path_buf(),
-            source,
-        })?;
+        let text = crate::fsutil::read_text_bounded(path, crate::fsutil::limits::SMALL_TEXT, false)
+            .map_err(|source| ConfigError::Read {
+                path: path.to_path_buf(),
+                source,
+            })?;
         Self::from_toml(&text, path)
     }
 

@@ -4,6 +4,69 @@
 use std::io::{BufWriter, Write};
 use std::path::{Path, PathBuf};
 
+/// The most a file of each kind that gaitmap reads whole may hold: far beyond what any
+/// real one holds, far below what would exhaust memory. A larger file is refused.
+pub mod limits {
+    /// A configuration, a study file, a sweep folder's `sweep.toml`, a robot
+    /// description, a genome file.
+    pub const SMALL_TEXT: u64 = 4 << 20;
+    /// An own robot's MJCF file.
+    pub const MJCF: u64 = 64 << 20;
+    /// A run's `meta.json` or `done.json` (meta.json holds the robot's MJCF text).
+    pub const RUN_RECORD: u64 = 128 << 20;
+    /// A claim: one holder's JSON object.
+    pub const CLAIM: u64 = 64 << 10;
+}
+
+/// Reads the whole text file `path` if it is a regular file of at most `max_bytes`, or,
+/// with `pipe_allowed`, a pipe (`--genome <(…)`) that ends within `max_bytes`. Anything
+/// else (`/dev/zero`, a device, a folder, a socket, a FIFO where no pipe is meant) is
+/// refused before a byte is read, with an I/O error of kind `InvalidData` that says why:
+/// a read never runs without end.
+pub(crate) fn read_text_bounded(
+    path: &Path,
+    max_bytes: u64,
+    pipe_allowed: bool,
+) -> std::io::Result<String> {
+    use std::io::Read;
+    use std::os::unix::fs::FileTypeExt;
+    let meta = std::fs::metadata(path)?;
+    let refuse = |why: String| Err(std::io::Error::new(std::io::ErrorKind::InvalidData, why));
+    let t = meta.file_type();
+    let pipe = t.is_fifo() && pipe_allowed;
+    if !(t.is_file() || pipe) {
+        let what = if t.is_dir() {
+            "a folder"
+        } else if t.is_fifo() {
+            "a FIFO"
+        } else if t.is_char_device() || t.is_block_device() {
+            "a device"
+        } else if t.is_socket() {
+            "a socket"
+        } else {
+            "not a regular file"
+        };
+        return refuse(format!("{what}, not a regular file"));
+    }
+    if meta.len() > max_bytes {
+        return refuse(format!(
+            "{} bytes, more than the {max_bytes} such a file may hold",
+            meta.len()
+        ));
+    }
+    // `take` guards a file that grows while it is read, and a pipe.
+    let mut bytes = Vec::new();
+    std::fs::File::open(path)?
+        .take(max_bytes + 1)
+        .read_to_end(&mut bytes)?;
+    if bytes.len() as u64 > max_bytes {
+        return refuse(format!(
+            "more than the {max_bytes} bytes such a file may hold"
+        ));
+    }
+    String::from_utf8(bytes).or_else(|_| refuse("not UTF-8 text".into()))
+}
+
 /// Opens `path` for reading if it is a regular file of at most `max_bytes`: a damaged or
 /// hostile results folder may hold a link to `/dev/zero` (read without end) or a sparse
 /// file of gigabytes where a sweep writes kilobytes. Refused before a byte is read, with

@@ -189,3 +189,73 @@ fn an_mjcf_that_pins_its_robot_to_the_world_is_refused() {
         fails_with_one_line(&o, &["mjcf.file", want, "world"], constraint);
     }
 }
+
+/// A zero device (/dev/zero's numbers, made here) as root, else a FIFO without a writer:
+/// read without a bound, either would never end.
+fn endless_file(path: &Path) {
+    let made = Command::new("mknod")
+        .arg(path)
+        .args(["c", "1", "5"])
+        .status()
+        .is_ok_and(|s| s.success());
+    if !made {
+        assert!(Command::new("mkfifo").arg(path).status().unwrap().success());
+    }
+}
+
+/// Every file gaitmap reads whole is a regular file of bounded size: a description,
+/// `mjcf.file`, `--config`, `--genome`, `--study`, a folder's `sweep.toml` and `claim.json`
+/// pointed at an endless file are refused at once, on one line, instead of being read
+/// until memory runs out.
+#[test]
+fn endless_files_are_refused_before_they_are_read() {
+    let tmp = tempfile::tempdir().unwrap();
+    let zero = tmp.path().join("zero");
+    endless_file(&zero);
+    let z = zero.to_str().unwrap();
+    let link = |name: &str| {
+        let p = tmp.path().join(name);
+        std::os::unix::fs::symlink(&zero, &p).unwrap();
+        p.to_str().unwrap().to_string()
+    };
+    let started = std::time::Instant::now();
+    let description = link("robot.toml");
+    for (args, what) in [
+        (
+            vec!["eval", "--robot", description.as_str(), "--random", "1"],
+            "description",
+        ),
+        (vec!["eval", "--robot", "robot2", "--genome", z], "--genome"),
+        (vec!["sweep", "--config", z, "--dry-run"], "--config"),
+        (vec!["analyze", "--study", z], "--study"),
+    ] {
+        let o = gaitmap(&args);
+        fails_with_one_line(&o, &["not a regular file"], what);
+    }
+    // mjcf.file: the lizard's description beside an endless lizard.xml.
+    let lizard = tmp.path().join("lizard");
+    std::fs::create_dir(&lizard).unwrap();
+    std::fs::copy(
+        "robots/examples/lizard-mjcf.toml",
+        lizard.join("lizard-mjcf.toml"),
+    )
+    .unwrap();
+    std::os::unix::fs::symlink(&zero, lizard.join("lizard.xml")).unwrap();
+    let o = gaitmap(&[
+        "eval",
+        "--robot",
+        lizard.join("lizard-mjcf.toml").to_str().unwrap(),
+        "--random",
+        "1",
+    ]);
+    fails_with_one_line(&o, &["mjcf.file", "not a regular file"], "mjcf.file");
+    // A sweep folder whose sweep.toml is endless.
+    let out = tmp.path().join("out");
+    std::fs::create_dir(&out).unwrap();
+    std::os::unix::fs::symlink(&zero, out.join("sweep.toml")).unwrap();
+    let config = tmp.path().join("c.toml");
+    std::fs::write(&config, "[map_elites]\nevaluations = 12\ninitial_population = 6\n[sweep]\nrobots = [\"robot2\"]\nsigmas = [0.2]\nresolutions = [5]\nmutations = [\"all-hard\"]\nruns = 1\n").unwrap();
+    let o = quiet_sweep(&config, &out);
+    fails_with_one_line(&o, &["sweep.toml", "not a regular file"], "DIR/sweep.toml");
+    assert!(started.elapsed().as_secs() < 60, "{:?}", started.elapsed());
+}

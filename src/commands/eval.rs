@@ -66,7 +66,7 @@ enum GenomeFile {
 /// unit is converted (the same gait), and a note on stderr says so. A genome is never
 /// read in a unit it was not written in.
 pub(crate) fn read_genome(path: &Path, robot: &Robot, unit: PhaseUnit) -> anyhow::Result<Vec<f64>> {
-    let text = std::fs::read_to_string(path)
+    let text = crate::fsutil::read_text_bounded(path, crate::fsutil::limits::SMALL_TEXT, true)
         .with_context(|| format!("cannot read genome file {}", path.display()))?;
     let file: GenomeFile = serde_json::from_str(&text).map_err(|_| {
         anyhow::anyhow!(

@@ -80,7 +80,7 @@ pub fn check(dir: &Path, robots: &[Robot]) -> anyhow::Result<Vec<String>> {
     for r in robots {
         let path = dir.join(format!("{}.xml", r.name));
         let want = to_mjcf(r);
-        match std::fs::read_to_string(&path) {
+        match crate::fsutil::read_text_bounded(&path, crate::fsutil::limits::MJCF, false) {
             Ok(have) if have == want => {}
             Ok(_) => stale.push(path.display().to_string()),
             Err(e) if e.kind() == std::io::ErrorKind::NotFound => {

@@ -582,10 +582,11 @@ pub fn write_meta(
 /// Reads `dir/meta.json`.
 pub(crate) fn read_meta(dir: &Path) -> Result<Meta, LogError> {
     let path = dir.join(META_FILE);
-    let text = std::fs::read_to_string(&path).map_err(|source| LogError::Read {
-        path: path.clone(),
-        source,
-    })?;
+    let text = crate::fsutil::read_text_bounded(&path, crate::fsutil::limits::RUN_RECORD, false)
+        .map_err(|source| LogError::Read {
+            path: path.clone(),
+            source,
+        })?;
     serde_json::from_str(&text).map_err(|e| LogError::Invalid {
         path,
         what: "meta.json",
@@ -743,7 +744,11 @@ impl Done {
     /// file has the recorded size and hash (hashing reads the files: the cost of
     /// verifying, measured in the README).
     pub fn read_valid(dir: &Path, spec: &RunSpec, settings: &RunSettings) -> Completion {
-        let Ok(text) = std::fs::read_to_string(dir.join(DONE_FILE)) else {
+        let Ok(text) = crate::fsutil::read_text_bounded(
+            &dir.join(DONE_FILE),
+            crate::fsutil::limits::RUN_RECORD,
+            false,
+        ) else {
             return Completion::Unfinished;
         };
         let damaged = |why: String| Completion::Damaged(why);

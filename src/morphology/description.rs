@@ -11,6 +11,8 @@
 //! is [`crate::model`]'s business; this module reads text and compiles nothing.
 
 use std::collections::{BTreeMap, BTreeSet};
+
+use crate::fsutil::{limits, read_text_bounded};
 use std::path::{Path, PathBuf};
 
 use nalgebra::{Rotation3, Vector3};
@@ -167,7 +169,7 @@ pub fn load(reference: &str) -> Result<Robot, RobotError> {
         Some(m) if !m.file.is_empty() => {
             let dir = path.parent().unwrap_or(Path::new("."));
             let xml = dir.join(&m.file);
-            Some(std::fs::read_to_string(&xml).map_err(|e| {
+            Some(read_text_bounded(&xml, limits::MJCF, false).map_err(|e| {
                 invalid(
                     reference,
                     "mjcf.file",
@@ -217,7 +219,7 @@ pub(crate) fn from_text(text: &str, origin: &str) -> Result<Robot, RobotError> {
 }
 
 fn read(path: &Path) -> Result<String, RobotError> {
-    std::fs::read_to_string(path).map_err(|source| RobotError::Read {
+    read_text_bounded(path, limits::SMALL_TEXT, false).map_err(|source| RobotError::Read {
         path: path.to_path_buf(),
         source,
     })

@@ -50,10 +50,12 @@ pub(crate) struct RunElites {
 fn identity(dir: &Path) -> Result<(PathBuf, RunSpec, RunSettings), ElitesError> {
     let done = dir.join(DONE_FILE);
     if done.is_file() {
-        let text = std::fs::read_to_string(&done).map_err(|e| ElitesError::Read {
-            path: done.clone(),
-            message: e.to_string(),
-        })?;
+        let text =
+            crate::fsutil::read_text_bounded(&done, crate::fsutil::limits::RUN_RECORD, false)
+                .map_err(|e| ElitesError::Read {
+                    path: done.clone(),
+                    message: e.to_string(),
+                })?;
         let d: Done = serde_json::from_str(&text).map_err(|e| ElitesError::Invalid {
             path: done.clone(),
             message: e.to_string(),

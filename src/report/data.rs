@@ -191,7 +191,7 @@ pub(crate) fn read_sweep(dir: &Path) -> Result<SweepData, ReportError> {
     }
 
     let sweep_config = SWEEP_CONFIG_FILES.iter().find_map(|name| {
-        std::fs::read_to_string(dir.join(name))
+        crate::fsutil::read_text_bounded(&dir.join(name), crate::fsutil::limits::SMALL_TEXT, false)
             .ok()
             .map(|text| (name.to_string(), text))
     });

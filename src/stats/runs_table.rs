@@ -108,10 +108,11 @@ pub struct StudyFile {
 impl StudyFile {
     /// Reads `path`; a relative `table` is taken from the study file's folder.
     pub fn read(path: &Path) -> Result<(StudySpec, Option<PathBuf>), StatsError> {
-        let text = std::fs::read_to_string(path).map_err(|source| StatsError::Io {
-            path: path.to_path_buf(),
-            source,
-        })?;
+        let text = crate::fsutil::read_text_bounded(path, crate::fsutil::limits::SMALL_TEXT, false)
+            .map_err(|source| StatsError::Io {
+                path: path.to_path_buf(),
+                source,
+            })?;
         let file: StudyFile = toml::from_str(&text).map_err(|e| {
             StatsError::BadStudy(format!(
                 "{}: {}",

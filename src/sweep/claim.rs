@@ -466,7 +466,12 @@ fn write_holder(path: &Path, holder: &Holder) -> std::io::Result<()> {
 }
 
 fn read_holder(dir: &Path) -> Option<Holder> {
-    let text = std::fs::read_to_string(dir.join(CLAIM_FILE)).ok()?;
+    let text = crate::fsutil::read_text_bounded(
+        &dir.join(CLAIM_FILE),
+        crate::fsutil::limits::CLAIM,
+        false,
+    )
+    .ok()?;
     serde_json::from_str(&text).ok()
 }
 
