@@ -259,3 +259,39 @@ fn endless_files_are_refused_before_they_are_read() {
     fails_with_one_line(&o, &["sweep.toml", "not a regular file"], "DIR/sweep.toml");
     assert!(started.elapsed().as_secs() < 60, "{:?}", started.elapsed());
 }
+
+/// Names are bounded where a robot is read, so that gaitmap never writes a file its own
+/// readers refuse: a 100 000-character actuator name used to be accepted, then the
+/// sweep refused its own archive.csv (a line over 64 KiB).
+#[test]
+fn names_are_bounded_when_a_robot_is_read() {
+    let tmp = tempfile::tempdir().unwrap();
+    let description = std::fs::read_to_string("robots/examples/lizard-mjcf.toml").unwrap();
+    std::fs::copy("robots/examples/lizard.xml", tmp.path().join("lizard.xml")).unwrap();
+    let long = "a".repeat(100_000);
+    for (from, to, want) in [
+        (
+            "left = \"fl_hip\"",
+            format!("left = \"{long}\""),
+            "mjcf.pairs[0].left",
+        ),
+        (
+            "name = \"front_hip\"",
+            format!("name = \"{long}\""),
+            "mjcf.pairs[0].name",
+        ),
+        (
+            "name = \"lizard\"",
+            format!("name = \"{}\"", "l".repeat(65)),
+            "name",
+        ),
+    ] {
+        let edited = description.replacen(from, &to, 1);
+        assert_ne!(edited, description, "{from}");
+        let robot = tmp.path().join("lizard-mjcf.toml");
+        std::fs::write(&robot, edited).unwrap();
+        let o = gaitmap(&["eval", "--robot", robot.to_str().unwrap(), "--random", "1"]);
+        fails_with_one_line(&o, &[want, "64"], from);
+        assert!(o.stderr.len() < 2_000, "the message quotes no whole name");
+    }
+}

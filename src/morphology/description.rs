@@ -447,6 +447,15 @@ impl Checker<'_> {
     }
 
     fn name(&self, field: &str, s: &str) -> Result<(), RobotError> {
+        if s.len() > MAX_NAME_BYTES {
+            return Err(self.fail(
+                field,
+                format!(
+                    "a name of {} bytes is longer than the {MAX_NAME_BYTES} a name may have",
+                    s.len()
+                ),
+            ));
+        }
         let ok = !s.is_empty()
             && s.chars()
                 .all(|c| c.is_ascii_alphanumeric() || c == '-' || c == '_');
@@ -501,6 +510,15 @@ fn turned(heading_rad: f64, v: Vector3<f64>) -> Vector3<f64> {
     Rotation3::from_axis_angle(&Vector3::z_axis(), -heading_rad) * v
 }
 
+/// The longest name of a robot, a unit, a servo, a leg or an actuator, in bytes: names
+/// become folder names and CSV column names.
+pub(crate) const MAX_NAME_BYTES: usize = 64;
+
+/// The longest genome: with names of [`MAX_NAME_BYTES`], an `archive.csv` header or row
+/// stays far within the line length every reader of gaitmap's files accepts
+/// ([`crate::fsutil::MAX_LINE_BYTES`]), so gaitmap never writes a file it would refuse.
+pub(crate) const MAX_GENES: usize = 400;
+
 fn build(file: RobotFile, source: Source) -> Result<Robot, RobotError> {
     let c = Checker {
         origin: &source.origin,
@@ -510,11 +528,32 @@ fn build(file: RobotFile, source: Source) -> Result<Robot, RobotError> {
         Some(m) => Body::Mjcf(own_mjcf(&c, &file, m, &source)?),
         None => Body::Legged(legged(&c, &file)?),
     };
-    Ok(Robot {
+    let genes: usize = match &body {
+        Body::Mjcf(m) => m.units.iter().map(ControlUnit::genes).sum(),
+        Body::Legged(_) => 0,
+    };
+    if genes > MAX_GENES {
+        return Err(c.fail(
+            "mjcf",
+            format!("a genome of {genes} genes is more than the {MAX_GENES} gaitmap takes"),
+        ));
+    }
+    let robot = Robot {
         name: file.name,
         body,
         source,
-    })
+    };
+    if robot.genome_len() > MAX_GENES {
+        return Err(RobotError::Invalid {
+            origin: robot.source.origin.clone(),
+            field: "legs".into(),
+            message: format!(
+                "a genome of {} genes is more than the {MAX_GENES} gaitmap takes",
+                robot.genome_len()
+            ),
+        });
+    }
+    Ok(robot)
 }
 
 /// A model of one's own (`[mjcf]`): its table checked, its control units listed.
@@ -699,6 +738,20 @@ fn control_units(c: &Checker, m: &MjcfFile) -> Result<Vec<ControlUnit>, RobotErr
     let mut once = |field: String, actuator: &str| -> Result<(), RobotError> {
         if actuator.is_empty() {
             return Err(c.fail(field, "give an actuator name"));
+        }
+        if actuator.len() > MAX_NAME_BYTES
+            || actuator
+                .chars()
+                .any(|ch| ch.is_control() || ch == '"' || ch == ',')
+        {
+            return Err(c.fail(
+                field,
+                format!(
+                    "{:?} is not an actuator name gaitmap takes (at most {MAX_NAME_BYTES} \
+                     bytes, no control characters, quotes or commas: it names CSV columns)",
+                    actuator.chars().take(80).collect::<String>()
+                ),
+            ));
         }
         if !seen.insert(actuator.to_string()) {
             return Err(c.fail(field, format!("actuator {actuator:?} is listed twice")));
