@@ -283,6 +283,7 @@ impl Controller {
         }
         let mut waves = Vec::with_capacity(self.nu);
         let mut g = genome;
+        let mut first_gene = 0;
         for unit in &self.units {
             // Pair: phase, phase_diff, duty, v0, v1; midline: phase, duty, v0, v1.
             let (phases, shape, used) = match unit.len() {
@@ -290,19 +291,43 @@ impl Controller {
                 _ => ([g[0], g[0]], &g[1..4], 4),
             };
             let duty = wrap_duty(shape[0]).clamp(DUTY_EPSILON, 1.0 - DUTY_EPSILON);
-            for (&(actuator, half), phase) in unit.iter().zip(phases) {
+            for (side, (&(actuator, half), phase)) in unit.iter().zip(phases).enumerate() {
                 // In periods: a radian gene of 2π is one period. (The period unit divides
                 // by 1, which leaves every bit of the value as it was.)
-                let phase = phase / self.phase_period;
-                waves.push(JointWave {
+                let mut phase = phase / self.phase_period;
+                if !phase.is_finite() {
+                    // φ + Δφ overflowed (two genes near 1e308): each gene's place in the
+                    // period first, then their sum. Only then, so that an ordinary gait's
+                    // phase keeps every bit it had.
+                    let place = |x: f64| {
+                        let p = x / self.phase_period;
+                        p - p.floor()
+                    };
+                    phase = place(g[0]) + place(g[1]);
+                }
+                let wave = JointWave {
                     actuator,
                     phase: phase - phase.floor(),
                     duty,
                     v0_rad: shape[1] * half,
                     v1_rad: shape[2] * half,
-                });
+                };
+                // MuJoCo zeroes a non-finite control (BADCTRL) and the robot would stand
+                // still, scored as a valid gait.
+                if ![wave.phase, wave.v0_rad, wave.v1_rad]
+                    .iter()
+                    .all(|x| x.is_finite())
+                {
+                    let index = first_gene + if side == 0 { 0 } else { 1 };
+                    return Err(GenomeError::NotFinite {
+                        index,
+                        name: self.gene_names[index].clone(),
+                    });
+                }
+                waves.push(wave);
             }
             g = &g[used..];
+            first_gene += used;
         }
         Ok(Gait {
             waves,
@@ -467,6 +492,33 @@ mod tests {
                 .unwrap_err()
                 .contains("period, radian")
         );
+    }
+
+    /// Genes near the largest float give finite set points or a named error, never a NaN
+    /// control (which MuJoCo zeroes: the robot would stand, scored as a gait).
+    #[test]
+    fn huge_genes_give_finite_set_points() {
+        let (r, c) = controller("robot2");
+        let mut g = neutral_genome(&r);
+        g[0] = 1e308;
+        g[1] = 1e308;
+        g[3] = -1e308;
+        g[4] = 1e308;
+        let m = Model::from_xml("robot2", &to_mjcf(&r)).unwrap();
+        let gait = c.gait("robot2", &g).unwrap();
+        let mut ctrl = vec![0.0; m.nu()];
+        for t in [0.0, 0.37, 2.5] {
+            gait.set_points(t, &mut ctrl);
+            assert!(ctrl.iter().all(|x| x.is_finite()), "{ctrl:?}");
+        }
+        // The phases' places in the period add up as the genes' would: 1e308 is a whole
+        // number of periods, so both legs of the pair start at phase 0, at v0.
+        gait.set_points(0.0, &mut ctrl);
+        for joint in ["front_left_hip", "front_right_hip"] {
+            let a = m.actuator_id(joint).unwrap();
+            let half = m.actuator_ctrl_range(a)[1];
+            assert_eq!(ctrl[a], -1e308 * half, "{joint}");
+        }
     }
 
     #[test]

@@ -489,6 +489,8 @@ pub enum Warning {
     BadQvel,
     ContactFull,
     ConstraintFull,
+    /// A control was not finite: MuJoCo set it to 0 (the joint holds still).
+    BadCtrl,
 }
 
 impl Warning {
@@ -499,6 +501,7 @@ impl Warning {
             Warning::BadQvel => ffi::mjWARN_BADQVEL,
             Warning::ContactFull => ffi::mjWARN_CONTACTFULL,
             Warning::ConstraintFull => ffi::mjWARN_CNSTRFULL,
+            Warning::BadCtrl => ffi::mjWARN_BADCTRL,
         }) as usize
     }
 }
@@ -711,6 +714,7 @@ impl Simulation {
             Warning::BadQvel,
             Warning::ContactFull,
             Warning::ConstraintFull,
+            Warning::BadCtrl,
         ]
         .iter()
         .any(|k| w[k.index()].number > 0)
