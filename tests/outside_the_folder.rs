@@ -295,3 +295,49 @@ fn names_are_bounded_when_a_robot_is_read() {
         assert!(o.stderr.len() < 2_000, "the message quotes no whole name");
     }
 }
+
+/// A marker cannot put other numbers into summary.csv: a done.json hand-edited to an
+/// unsealed marker of an earlier version, with a forged precision, counts as damaged
+/// (its measures are recomputed from archive.csv), and merge leaves it out.
+#[test]
+fn a_forged_marker_never_reaches_the_summary() {
+    let tmp = tempfile::tempdir().unwrap();
+    let config = tmp.path().join("c.toml");
+    std::fs::write(
+        &config,
+        "[map_elites]\nevaluations = 12\ninitial_population = 6\n[sweep]\nrobots = [\"robot2\"]\nsigmas = [0.2]\nresolutions = [5]\nmutations = [\"all-hard\"]\nruns = 2\nresamples = 99\n",
+    )
+    .unwrap();
+    let out = tmp.path().join("out");
+    let o = quiet_sweep(&config, &out);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let done_path = out.join("runs/robot2-r5-all-hard-s0.2-00/done.json");
+    let mut done: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&done_path).unwrap()).unwrap();
+    let honest = done["precision"].as_f64().unwrap();
+    assert!((honest - 9.908).abs() > 1e-3);
+    done["precision"] = serde_json::json!(9.908);
+    done["marker_blake3"] = serde_json::Value::Null;
+    done["file_blake3"] = serde_json::Value::Null;
+    std::fs::write(&done_path, serde_json::to_string_pretty(&done).unwrap()).unwrap();
+    let o = gaitmap(&["merge", out.to_str().unwrap(), "--no-media"]);
+    let summary = std::fs::read_to_string(out.join("summary.csv")).unwrap_or_default();
+    assert!(!summary.contains("9.908"), "{summary}");
+    assert_eq!(
+        summary.lines().count(),
+        2,
+        "the header and the honest run: {summary}"
+    );
+    assert_eq!(
+        o.status.code(),
+        Some(3),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    let said = format!(
+        "{}{}",
+        String::from_utf8_lossy(&o.stdout),
+        String::from_utf8_lossy(&o.stderr)
+    );
+    assert!(said.contains("robot2-r5-all-hard-s0.2-00"), "{said}");
+}

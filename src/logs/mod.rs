@@ -787,7 +787,40 @@ impl Done {
                 }
             }
         }
+        if let Err(why) = done.measures_match_archive(dir) {
+            return damaged(why);
+        }
         Completion::Finished(Box::new(done))
+    }
+
+    /// The marker's final measures are its archive's, recomputed from `archive.csv`: a
+    /// seal proves that a marker is whole, not who wrote it, and a marker of an earlier
+    /// version has none, so a hand-edited precision would otherwise reach `summary.csv`.
+    fn measures_match_archive(&self, dir: &Path) -> Result<(), String> {
+        let (rows, _) = read_archive(dir).map_err(|e| format!("archive.csv: {e}"))?;
+        let cells = f64::from(self.run.resolution).powi(2);
+        let n = rows.len() as f64;
+        let qd_score: f64 = rows.iter().map(|r| r.fitness).sum();
+        let max_fitness = rows.iter().map(|r| r.fitness).fold(0.0, f64::max);
+        let expected = [
+            (
+                "precision",
+                if rows.is_empty() { 0.0 } else { qd_score / n },
+                self.precision,
+            ),
+            ("coverage", n / cells, self.coverage),
+            ("reliability", qd_score / cells, self.reliability),
+            ("qd_score", qd_score, self.qd_score),
+            ("max_fitness", max_fitness, self.max_fitness),
+        ];
+        for (name, from_archive, recorded) in expected {
+            if (from_archive - recorded).abs() > 1e-9 * from_archive.abs().max(1.0) {
+                return Err(format!(
+                    "done.json's {name} ({recorded}) is not its archive.csv's ({from_archive})"
+                ));
+            }
+        }
+        Ok(())
     }
 
     /// The run's row of `summary.csv`.
