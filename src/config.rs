@@ -32,6 +32,9 @@ pub(crate) const MAX_SWEEP_RESOLUTION: u32 = 100;
 pub(crate) const SIGMA_RANGE: (f64, f64) = (1e-4, 10.0);
 /// Runs per combination of a sweep.
 pub(crate) const MAX_RUNS: u32 = 10_000;
+/// Runs of one sweep: 35 × the paper's 2 880. Checked before the plan is built, which
+/// holds every run (a plan of 10⁶ runs took over 1 GB in a dry run).
+pub(crate) const MAX_PLANNED_RUNS: u128 = 100_000;
 /// Bootstrap resamples of an analysis.
 pub(crate) const MAX_RESAMPLES: usize = 10_000_000;
 /// Periods of one evaluation (pre-evaluation and sampled), and the period's length, s:
@@ -582,7 +585,32 @@ impl Config {
     pub(crate) fn validate(&self) -> Result<(), ConfigError> {
         self.run_settings().validate()?;
         self.sweep.validate()?;
+        self.check_plan_size()?;
         factors::check(&self.run_settings(), &self.sweep.factors)
+    }
+
+    /// The number of runs the sweep plans, counted before any plan is built: at most
+    /// [`MAX_PLANNED_RUNS`].
+    fn check_plan_size(&self) -> Result<(), ConfigError> {
+        let s = &self.sweep;
+        let runs = [
+            s.robots.len(),
+            s.sigmas.len(),
+            s.resolutions.len(),
+            s.mutations.len(),
+            s.runs as usize,
+        ]
+        .into_iter()
+        .chain(s.factors.values().map(Vec::len))
+        .fold(1u128, |n, k| n.saturating_mul(k as u128));
+        if runs > MAX_PLANNED_RUNS {
+            return Err(ConfigError::Invalid(format!(
+                "the sweep would make {runs} runs, more than the {MAX_PLANNED_RUNS} one sweep \
+                 may plan: split it into several sweeps (robots × sigmas × resolutions × \
+                 mutations × factor values × runs)"
+            )));
+        }
+        Ok(())
     }
 
     /// [`RunSettings::check_budget`] for the settings of every combination of the setting

@@ -71,10 +71,12 @@ pub fn analyze_study(study: &Study, options: &AnalyzeOptions) -> Result<Analysis
 /// The options' own limits: at least one resample and one run per arm, a confidence
 /// strictly inside (0, 1).
 fn check_options(options: &AnalyzeOptions) -> Result<(), StatsError> {
-    if options.resamples == 0 {
-        return Err(StatsError::BadOption(
-            "--resamples must be at least 1".into(),
-        ));
+    let most = crate::config::MAX_RESAMPLES;
+    if options.resamples == 0 || options.resamples > most {
+        return Err(StatsError::BadOption(format!(
+            "--resamples must be from 1 to {most}, not {}",
+            options.resamples
+        )));
     }
     if !(options.confidence > 0.0 && options.confidence < 1.0) {
         return Err(StatsError::BadOption(format!(

@@ -38,8 +38,9 @@ pub(crate) fn steps_per_s(robot: &str) -> f64 {
 #[derive(Debug, Clone, PartialEq)]
 pub struct Projection {
     pub runs: usize,
-    pub evaluations: u64,
-    pub physics_steps: u64,
+    /// Wide enough that no plan a configuration allows can wrap.
+    pub evaluations: u128,
+    pub physics_steps: u128,
     pub core_hours: f64,
 }
 /// Projected cost of `runs` at the full budget (early stops only make it cheaper), each
@@ -64,17 +65,18 @@ pub fn projection(
             .timestep_s();
         timestep.insert(robot.name, dt);
     }
-    let (mut evaluations, mut steps, mut seconds) = (0u64, 0u64, 0.0);
+    let (mut evaluations, mut steps, mut seconds) = (0u128, 0u128, 0.0);
     for (r, run_settings) in runs.iter().zip(settings) {
         let dt = timestep.get(&r.robot).copied().unwrap_or(1.0 / 128.0);
         let per_evaluation = run_settings
             .evaluation
             .steps_per_evaluation(dt)
             .map_err(|e| ConfigError::Invalid(format!("{}: {e}", r.robot)))?;
-        let budget = run_settings.map_elites.evaluations;
+        let budget = u128::from(run_settings.map_elites.evaluations);
+        let run_steps = budget * u128::from(per_evaluation);
         evaluations += budget;
-        steps += budget * per_evaluation;
-        seconds += (budget * per_evaluation) as f64 / steps_per_s(&r.robot);
+        steps += run_steps;
+        seconds += run_steps as f64 / steps_per_s(&r.robot);
     }
     Ok(Projection {
         runs: runs.len(),

@@ -121,7 +121,7 @@ pub fn render_dry_run(config: &Config, out: &Path) -> Result<String, SweepError>
     let cores = crate::provenance::cores();
     // A setting factor over the budget gives the runs budgets of their own.
     let base = config.map_elites.evaluations;
-    let per_run = if p.evaluations == base * p.runs as u64 {
+    let per_run = if p.evaluations == u128::from(base) * p.runs as u128 {
         format!(" × {base} evaluations")
     } else {
         " (budgets differ by setting factor)".to_string()

@@ -1,7 +1,10 @@
-//! Nothing outside the folder it was given: a run folder that is a symbolic link is
-//! refused, never cleared through, and an output named by a device node, FIFO or socket
-//! is refused before anything is written (a rename over `/dev/null` would break the
-//! machine). Every special file here is made in the test's own temporary folder.
+//! The second hostile battery's problems, each as it was found: nothing outside the
+//! folder it was given (a run folder that is a symbolic link is never cleared through; an
+//! output named by a device, FIFO or socket is refused before anything is written, as a
+//! rename over `/dev/null` would break the machine), nothing taken on trust (robots that
+//! read other files or are pinned to the world, endless reads, forged markers, huge
+//! genes, unbounded plans). Every special file here is made in the test's own temporary
+//! folder.
 
 use std::os::unix::fs::FileTypeExt;
 use std::path::Path;
@@ -340,4 +343,56 @@ fn a_forged_marker_never_reaches_the_summary() {
         String::from_utf8_lossy(&o.stderr)
     );
     assert!(said.contains("robot2-r5-all-hard-s0.2-00"), "{said}");
+}
+
+/// The limits the README promises are the CLI's: --resamples over 10⁷ is refused on one
+/// line (it aborted after asking for 10 GB), a plan of more runs than a sweep may hold is
+/// refused before it is built, and the dry run's cost does not wrap.
+#[test]
+fn promised_limits_are_enforced_before_work_starts() {
+    let tmp = tempfile::tempdir().unwrap();
+    let table = tmp.path().join("t.csv");
+    std::fs::write(&table, "run,k,precision,coverage\n0,a,1,0.1\n1,b,2,0.2\n").unwrap();
+    let o = gaitmap(&[
+        "analyze",
+        "--table",
+        table.to_str().unwrap(),
+        "--objectives",
+        "precision:max,coverage:max",
+        "--factor",
+        "k",
+        "--resamples",
+        "100000000",
+    ]);
+    fails_with_one_line(&o, &["--resamples", "10000000"], "--resamples 1e8");
+    let config = tmp.path().join("big.toml");
+    std::fs::write(
+        &config,
+        "[sweep]\nruns = 1000\n[sweep.factors]\n\"map_elites.initial_population\" = [10, 20, 30, 40, 50, 60, 70, 80, 90, 100]\n",
+    )
+    .unwrap();
+    let started = std::time::Instant::now();
+    let o = gaitmap(&["sweep", "--config", config.to_str().unwrap(), "--dry-run"]);
+    fails_with_one_line(
+        &o,
+        &["2400000 runs", "100000"],
+        "a plan of 2.4 million runs",
+    );
+    assert!(started.elapsed().as_secs() < 10);
+    // A plan near the largest a sweep may hold, at the largest budget and the longest
+    // evaluation, projects its exact step count (the count is 128-bit: no plan wraps).
+    std::fs::write(
+        &config,
+        "[evaluation]\nperiod_s = 60.0\nevaluation_periods = 1000\n[map_elites]\nevaluations = 10000000\n[sweep]\nruns = 400\n",
+    )
+    .unwrap();
+    let o = gaitmap(&["sweep", "--config", config.to_str().unwrap(), "--dry-run"]);
+    let text = String::from_utf8_lossy(&o.stdout);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let steps: u128 = 96_000 * 10_000_000 * 1_001 * 60 * 128;
+    assert!(
+        text.contains(&format!("{steps} physics steps")),
+        "{}",
+        text.lines().last().unwrap_or("")
+    );
 }
