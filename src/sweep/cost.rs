@@ -139,7 +139,7 @@ runs = 3
         };
         assert_eq!(
             p.physics_steps,
-            3 * (100 + 300) * (steps(3) + steps(6)),
+            u128::from(3 * (100 + 300) * (steps(3) + steps(6))),
             "every combination at its own budget and length"
         );
     }
