@@ -147,11 +147,13 @@ def analyze(subset, factor, label):
         if done.returncode != 0:
             sys.exit(f"readings_study: analyze failed on {label}: {done.stderr.strip()}")
         with open(os.path.join(out, "effects.csv"), newline="") as f:
-            return [e for e in csv.DictReader(f) if e["measure"] == "pareto"]
+            return list(csv.DictReader(f))
 
 
-def delta_text(effects, a, b):
+def delta_text(effects, a, b, measure="pareto"):
     for e in effects:
+        if e["measure"] != measure:
+            continue
         sign = 1
         if (e["a"], e["b"]) == (b, a):
             sign = -1
@@ -169,6 +171,7 @@ def delta_text(effects, a, b):
 print("\nPareto delta (precision, coverage) of `some` at k against `all` (k = 1),")
 print("inside one phase unit and sigma; 99 % interval, * significant\n")
 others = [k for k in ks if k != "1"]
+measures = {}
 print("| phase unit | σ | " + " | ".join(f"k {k}" for k in others) + " |")
 print("|---|---|" + "---|" * len(others))
 for unit in units:
@@ -176,6 +179,15 @@ for unit in units:
         subset = [r for r in rows if r[UNIT] == unit and r["sigma"] == s]
         effects = analyze(subset, K, f"{unit} σ {s}")
         print(f"| {unit} | {s} | " + " | ".join(delta_text(effects, k, "1") for k in others) + " |")
+        for measure in ("coverage", "precision"):
+            measures[(unit, s, measure)] = [delta_text(effects, k, "1", measure) for k in others]
+
+print("\nCliff's delta of `some` at k against `all`, per measure (the Pareto delta counts a")
+print("trade-off, more coverage for less precision, as no difference)\n")
+print("| phase unit | σ | measure | " + " | ".join(f"k {k}" for k in others) + " |")
+print("|---|---|---|" + "---|" * len(others))
+for (unit, s, measure), texts in measures.items():
+    print(f"| {unit} | {s} | {measure} | " + " | ".join(texts) + " |")
 
 pairs = [(b, a) for a, b in zip(sigmas, sigmas[1:])]
 if "0.05" in sigmas and "0.8" in sigmas:

@@ -311,3 +311,18 @@ resamples = 99
         "{text}"
     );
 }
+
+/// The presets use the calibrated readings (docs/readings.md), and their dry run says so.
+#[test]
+fn the_presets_name_their_readings_in_the_dry_run() {
+    for preset in ["quick", "paper"] {
+        let o = common::gaitmap(&["sweep", "--preset", preset, "--dry-run"]);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        let text = String::from_utf8_lossy(&o.stdout);
+        assert!(
+            text.contains("map_elites.some_k = 4; controller.phase_unit = radian"),
+            "{preset}: {}",
+            text.lines().last().unwrap_or("")
+        );
+    }
+}

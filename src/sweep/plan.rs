@@ -51,15 +51,19 @@ impl Preset {
     }
 }
 
-/// The k of `some` the presets use, chosen with the phase unit by calibration on robot3's
-/// boxes (docs/readings.md). A configuration file that names no `map_elites.some_k` gets
-/// the reading of earlier versions, the genome length, so that every folder made before
-/// keeps its meaning; the shipped configurations name it.
-pub const PRESET_SOME_K: SomeK = SomeK::Genes;
+/// The k of `some` the presets use, chosen with the phase unit by the readings' study on
+/// robot3 (docs/readings.md: at k ≤ 2 `some` is `all`, at k ≥ 8 it stays apart; at 4 the
+/// two differ in no Pareto delta, as the paper's Table III finds, and σ 0.2 loses least
+/// precision). A configuration file that names no `map_elites.some_k` gets the reading
+/// of earlier versions, the genome length, so that every folder made before keeps its
+/// meaning; the shipped configurations name it.
+pub const PRESET_SOME_K: SomeK = SomeK::Fixed(4);
 
-/// The unit of a phase gene the presets use (see [`PRESET_SOME_K`]); a configuration file
-/// that names none gets periods.
-pub const PRESET_PHASE_UNIT: PhaseUnit = PhaseUnit::Period;
+/// The unit of a phase gene the presets use (see [`PRESET_SOME_K`]): in radians, `all`'s
+/// coverage rises with σ from 0.05 to 0.2 to 0.8 as the paper's does; in periods σ 0.2
+/// already covers almost as much as 0.8. A configuration file that names none gets
+/// periods.
+pub const PRESET_PHASE_UNIT: PhaseUnit = PhaseUnit::Radian;
 
 /// Evaluations per run of the quick preset.
 pub const QUICK_EVALUATIONS: u64 = 800;
