@@ -396,3 +396,57 @@ fn promised_limits_are_enforced_before_work_starts() {
         text.lines().last().unwrap_or("")
     );
 }
+
+/// An analysis of a table never writes over its own input, and its column names never
+/// become paths: `eval/return` made analyze fail half-way, a name with `../` wrote a
+/// figure outside --out.
+#[test]
+fn a_tables_names_stay_inside_its_output_folder() {
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path().join("study");
+    std::fs::create_dir(&dir).unwrap();
+    let mut rows = String::from("run,algo,eval/return,../escape\n");
+    for i in 0..8 {
+        let algo = if i % 2 == 0 { "a" } else { "b" };
+        rows.push_str(&format!("{i},{algo},{},{}\n", i * 3 % 7, (i * 5) % 4));
+    }
+    // Named as an output of the analysis, in the folder it would write to: refused, kept.
+    let table = dir.join("effects.csv");
+    std::fs::write(&table, &rows).unwrap();
+    let args = |t: &Path| {
+        vec![
+            "analyze".to_string(),
+            "--table".into(),
+            t.to_str().unwrap().into(),
+            "--objectives".into(),
+            "eval/return:max,../escape:min".into(),
+            "--factor".into(),
+            "algo".into(),
+            "--resamples".into(),
+            "99".into(),
+        ]
+    };
+    let run = |a: Vec<String>| gaitmap(&a.iter().map(String::as_str).collect::<Vec<_>>());
+    let o = run(args(&table));
+    fails_with_one_line(&o, &["effects.csv", "--out"], "a table named effects.csv");
+    assert_eq!(std::fs::read_to_string(&table).unwrap(), rows);
+    // Under another name the same table is analysed, and everything lands inside --out.
+    let table = dir.join("runs.csv");
+    std::fs::write(&table, &rows).unwrap();
+    let out = dir.join("out");
+    let mut a = args(&table);
+    a.extend(["--out".to_string(), out.to_str().unwrap().to_string()]);
+    let o = run(a);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let mut outside: Vec<String> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    outside.sort();
+    assert_eq!(outside, ["effects.csv", "out", "runs.csv"], "{outside:?}");
+    assert!(
+        std::fs::read_dir(tmp.path()).unwrap().count() == 1,
+        "nothing beside the study folder"
+    );
+    assert!(out.join("effects.csv").is_file());
+}

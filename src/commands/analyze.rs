@@ -176,6 +176,41 @@ fn table_traces(
     Ok(Some((ids, traces)))
 }
 
+/// The files an analysis of a table writes into `out` may not be its own inputs (a table
+/// named `effects.csv` in its own folder, the default `--out`, was overwritten half-way).
+fn refuse_overwriting_inputs(
+    args: &Args,
+    table: &std::path::Path,
+    out: &std::path::Path,
+) -> anyhow::Result<()> {
+    let outputs: Vec<PathBuf> = stats::OUTPUT_FILES
+        .iter()
+        .chain(&[
+            stats::budget::EFFECTS_AT_FILE,
+            stats::budget::EFFECTS_AT_MARKDOWN,
+        ])
+        .map(|f| out.join(f))
+        .collect();
+    // Compared as the file system sees them: the same file by two spellings is the same.
+    let same = |a: &std::path::Path, b: &std::path::Path| match (a.canonicalize(), b.canonicalize())
+    {
+        (Ok(x), Ok(y)) => x == y,
+        _ => false,
+    };
+    let inputs = [Some(table), args.traces.as_deref(), args.study.as_deref()];
+    for input in inputs.into_iter().flatten() {
+        if let Some(output) = outputs.iter().find(|o| same(input, o)) {
+            anyhow::bail!(
+                "{} is an input of this analysis and also a file it writes ({}): rename the \
+                 input or give another --out",
+                input.display(),
+                output.display()
+            );
+        }
+    }
+    Ok(())
+}
+
 /// `--table` (or `--study`): the study of a table of runs, its tables written to `--out`.
 fn analyze_table(args: &Args, options: &AnalyzeOptions) -> anyhow::Result<()> {
     let (spec, table) = table_spec(args)?;
@@ -186,6 +221,7 @@ fn analyze_table(args: &Args, options: &AnalyzeOptions) -> anyhow::Result<()> {
             .parent()
             .map_or_else(|| PathBuf::from("."), PathBuf::from),
     };
+    refuse_overwriting_inputs(args, &table, &out)?;
     let traces = table_traces(args, &table, &spec)?;
     // Every check before anything is written.
     let at = match (&args.at, &traces) {

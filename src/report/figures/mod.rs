@@ -241,7 +241,7 @@ fn effect_size_figures(analysis: &Analysis) -> Vec<Planned> {
             let plot = effect_intervals(analysis, measure)?;
             let file = FigureFile::planned(
                 FigureKind::EffectSizes,
-                format!("effects-{}", measure.name()),
+                format!("effects-{}", file_safe(measure.name())),
                 format!(
                     "Graphical representation of the effect sizes ({}). Each row is a \
                      column b of the tables; colour and label give a. Thin lines: {} % \
@@ -264,7 +264,7 @@ fn budget_figures(budget: &[BudgetEffectRow]) -> Vec<Planned> {
         .map(|(parameter, plot)| {
             let file = FigureFile::planned(
                 FigureKind::Budget,
-                format!("budget-{}", parameter.name()),
+                format!("budget-{}", file_safe(parameter.name())),
                 format!(
                     "{}: each pair's Pareto delta d_ab and its {} % interval after {} \
                      evaluations (effects-at.csv, gaitmap analyze --at). Filled: \
@@ -378,9 +378,14 @@ pub(crate) fn values_in_order(runs: &[RunSummary], parameter: Parameter) -> Vec<
     crate::stats::in_order(runs.iter().map(|r| parameter.value(r)))
 }
 
-/// A name usable in a file name.
+/// A name usable in a file name, one per name: letters, digits, `-` and `_` kept, every
+/// other character `_`, and, when that changed the name, a short hash of the name after
+/// it, so that two names never share a file (`eval/return` and `eval_return`) and no
+/// name reaches outside the report's folder (`../x`).
 fn file_safe(s: &str) -> String {
-    s.chars()
+    let safe: String = s
+        .chars()
+        .take(64)
         .map(|c| {
             if c.is_ascii_alphanumeric() || c == '-' || c == '_' {
                 c
@@ -388,7 +393,12 @@ fn file_safe(s: &str) -> String {
                 '_'
             }
         })
-        .collect()
+        .collect();
+    if safe == s {
+        return safe;
+    }
+    let hash = blake3::hash(s.as_bytes()).to_hex();
+    format!("{safe}-{}", &hash.as_str()[..8])
 }
 
 /// One robot's box plots, and how many runs they show.
@@ -666,6 +676,9 @@ mod tests {
             .collect();
         crate::stats::sort_values(&mut v);
         assert_eq!(v, ["0.05", "0.10", "0.4", "0.8", "all-hard", "some-soft"]);
-        assert_eq!(file_safe("robot 2/x"), "robot_2_x");
+        assert!(file_safe("robot 2/x").starts_with("robot_2_x-"));
+        assert_eq!(file_safe("robot2"), "robot2");
+        assert_ne!(file_safe("eval/return"), file_safe("eval_return"));
+        assert!(!file_safe("../../x").contains('/') && !file_safe("../x").contains(".."));
     }
 }
