@@ -119,6 +119,8 @@ pub struct PaperComparison {
     /// Set when the paper's σ 0.05 was compared with this sweep's σ 0.01 (its Table I
     /// prints 0.01, its results say 0.05): one sentence.
     pub sigma_reading: Option<String>,
+    /// The coverage of our intervals, as the effects say (the paper's are 99 %).
+    pub confidence: f64,
 }
 
 impl PaperComparison {
@@ -322,6 +324,9 @@ fn measure_of(run: &RunSummary, m: Measure) -> f64 {
     }
 }
 
+/// The coverage of the paper's intervals (its Table III: 99 %).
+const PAPER_CONFIDENCE: f64 = 0.99;
+
 /// Compares the analysis of `runs` (whose summary rows are `rows`) with the paper.
 pub fn compare(
     rows: &[SummaryRow],
@@ -397,6 +402,7 @@ pub fn compare(
         agreeing,
         analysis: analysis_source.to_string(),
         sigma_reading,
+        confidence: analysis.options.confidence,
     }
 }
 
@@ -475,10 +481,19 @@ pub(crate) fn render_text(c: &PaperComparison) -> String {
 
 /// Table III beside ours, cell by cell, with the reasons for insufficient data.
 fn table3_text(s: &mut String, c: &PaperComparison) {
+    let percent = c.confidence * 100.0;
     let _ = writeln!(
         s,
-        "\nTable III, Pareto delta d_ab (paper: printed value ± half-width; ours: delta [99 % interval])"
+        "\nTable III, Pareto delta d_ab (paper: printed value ± half-width; ours: delta [{percent} % interval])"
     );
+    if (c.confidence - PAPER_CONFIDENCE).abs() > 1e-9 {
+        let _ = writeln!(
+            s,
+            "note: our intervals are {percent} %, the paper's 99 %: the sig and signif columns \
+             compare significance at two levels (analyze with --confidence 0.99 to compare like \
+             with like)"
+        );
+    }
     let _ = writeln!(
         s,
         "{:<11} {:>5} {:>5}  {:>17} {:>4}  {:>24} {:>4}  {:>5} {:>6} {:>7}",

@@ -32,6 +32,8 @@ pub(crate) const MAX_SWEEP_RESOLUTION: u32 = 100;
 pub(crate) const SIGMA_RANGE: (f64, f64) = (1e-4, 10.0);
 /// Runs per combination of a sweep.
 pub(crate) const MAX_RUNS: u32 = 10_000;
+/// The widest extent of a descriptor (the paper's are ±3 rad/s and ±0.75 m/s).
+pub(crate) const MAX_EXTENT_SPAN: f64 = 1e6;
 /// Runs of one sweep: 35 × the paper's 2 880. Checked before the plan is built, which
 /// holds every run (a plan of 10⁶ runs took over 1 GB in a dry run).
 pub(crate) const MAX_PLANNED_RUNS: u128 = 100_000;
@@ -245,6 +247,16 @@ impl RunSettings {
             if !(lo.is_finite() && hi.is_finite() && lo < hi) {
                 return Err(ConfigError::Invalid(format!(
                     "map_elites.{name} must be [lo, hi] with lo < hi, not [{lo}, {hi}]"
+                )));
+            }
+            // A span of ±1e308 overflows to infinity, and the report's axes looped on it.
+            if !(hi - lo <= MAX_EXTENT_SPAN
+                && lo.abs() <= MAX_EXTENT_SPAN
+                && hi.abs() <= MAX_EXTENT_SPAN)
+            {
+                return Err(ConfigError::Invalid(format!(
+                    "map_elites.{name} must lie within ±{MAX_EXTENT_SPAN} with a span of at \
+                     most {MAX_EXTENT_SPAN}, not [{lo}, {hi}]"
                 )));
             }
         }

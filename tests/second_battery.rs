@@ -450,3 +450,74 @@ fn a_tables_names_stay_inside_its_output_folder() {
     );
     assert!(out.join("effects.csv").is_file());
 }
+
+/// Huge finite values end within seconds: extents of ±1e308 are refused on one line, and
+/// a table whose objectives reach ±1e308 is analysed and drawn (the report's axes looped
+/// for ever on a span that overflowed to infinity).
+#[test]
+fn huge_finite_values_end_within_seconds() {
+    let tmp = tempfile::tempdir().unwrap();
+    let config = tmp.path().join("c.toml");
+    std::fs::write(
+        &config,
+        "[map_elites]\nturn_rate_extent = [-1e308, 1e308]\n",
+    )
+    .unwrap();
+    let o = gaitmap(&["sweep", "--config", config.to_str().unwrap(), "--dry-run"]);
+    fails_with_one_line(&o, &["turn_rate_extent", "1000000"], "extents of ±1e308");
+    let table = tmp.path().join("runs.csv");
+    let mut rows = String::from("run,algo,qd,cost\n");
+    for i in 0..8 {
+        let algo = if i % 2 == 0 { "a" } else { "b" };
+        let big = if i % 3 == 0 { "1e308" } else { "-1e308" };
+        rows.push_str(&format!("{i},{algo},{big},{}\n", i as f64 * 1.7e307));
+    }
+    std::fs::write(&table, rows).unwrap();
+    let started = std::time::Instant::now();
+    let o = gaitmap(&[
+        "analyze",
+        "--table",
+        table.to_str().unwrap(),
+        "--objectives",
+        "qd:max,cost:min",
+        "--factor",
+        "algo",
+        "--resamples",
+        "99",
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(started.elapsed().as_secs() < 30, "{:?}", started.elapsed());
+    assert!(tmp.path().join("report/index.html").is_file());
+}
+
+/// compare names the confidence its effects were computed at: a 50 % interval was printed
+/// as "[99 % interval]" and judged against the paper's.
+#[test]
+fn compare_labels_the_confidence_of_its_intervals() {
+    let tmp = tempfile::tempdir().unwrap();
+    let config = tmp.path().join("c.toml");
+    std::fs::write(
+        &config,
+        "[map_elites]\nevaluations = 12\ninitial_population = 6\n[sweep]\nrobots = [\"robot3\"]\nsigmas = [0.05, 0.2]\nresolutions = [5]\nmutations = [\"all-hard\"]\nruns = 3\nresamples = 99\n",
+    )
+    .unwrap();
+    let out = tmp.path().join("out");
+    let o = quiet_sweep(&config, &out);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let dir = out.to_str().unwrap();
+    let o = gaitmap(&["compare", dir]);
+    let text = String::from_utf8_lossy(&o.stdout);
+    assert!(
+        text.contains("[99 % interval]") && !text.contains("note: our intervals"),
+        "{text}"
+    );
+    let o = gaitmap(&["analyze", dir, "--confidence", "0.5", "--resamples", "99"]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let o = gaitmap(&["compare", dir]);
+    let text = String::from_utf8_lossy(&o.stdout);
+    assert!(
+        text.contains("[50 % interval]") && text.contains("note: our intervals are 50 %"),
+        "{text}"
+    );
+    assert!(!text.contains("[99 % interval]"), "{text}");
+}

@@ -199,11 +199,17 @@ pub(crate) fn tick(x: f64) -> String {
     }
 }
 
-/// `[lo, hi]` padded by `pad` of its span, or a unit span around a single value.
+/// The largest magnitude an axis shows: beyond it an axis has no useful ticks, and a
+/// span of ±1e308 overflowed to infinity, on which the plotting looped for ever.
+pub(crate) const MAX_AXIS: f64 = 1e15;
+
+/// `[lo, hi]` padded by `pad` of its span, or a unit span around a single value; always
+/// finite, within ±[`MAX_AXIS`] (points beyond are drawn off the chart).
 pub(crate) fn padded(lo: f64, hi: f64, pad: f64) -> (f64, f64) {
     if !(lo.is_finite() && hi.is_finite()) {
         return (0.0, 1.0);
     }
+    let (lo, hi) = (lo.clamp(-MAX_AXIS, MAX_AXIS), hi.clamp(-MAX_AXIS, MAX_AXIS));
     if hi - lo < 1e-12 {
         let half = if lo.abs() > 1e-12 {
             lo.abs() * 0.1
@@ -247,5 +253,7 @@ mod tests {
         assert_eq!(padded(0.0, 1.0, 0.1), (-0.1, 1.1));
         assert_eq!(padded(2.0, 2.0, 0.1), (1.8, 2.2));
         assert_eq!(padded(0.0, 0.0, 0.1), (-0.5, 0.5));
+        let (a, b) = padded(-1e308, 1e308, 0.1);
+        assert!(a.is_finite() && b.is_finite() && a < b && b <= 1.2 * MAX_AXIS);
     }
 }
