@@ -1000,6 +1000,7 @@ mod tests {
             agreeing: 0,
             analysis: HOSTILE.to_string(),
             sigma_reading: Some(HOSTILE.to_string()),
+            confidence: 0.99,
         };
         render(&Page {
             data: &data,
