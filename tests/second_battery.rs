@@ -470,7 +470,7 @@ fn huge_finite_values_end_within_seconds() {
     for i in 0..8 {
         let algo = if i % 2 == 0 { "a" } else { "b" };
         let big = if i % 3 == 0 { "1e308" } else { "-1e308" };
-        rows.push_str(&format!("{i},{algo},{big},{}\n", i as f64 * 1.7e307));
+        rows.push_str(&format!("{i},{algo},{big},{}\n", f64::from(i) * 1.7e307));
     }
     std::fs::write(&table, rows).unwrap();
     let started = std::time::Instant::now();
