@@ -40,27 +40,23 @@ impl Selection {
         mut touch: impl FnMut(usize, &mut R),
     ) {
         // k = 1 picks every gene: `all`, with its draws (no coin per gene).
-        let every_gene = self == Selection::All || some_k.of(n) <= 1;
-        match self {
-            _ if every_gene => {
-                for i in 0..n {
-                    touch(i, rng);
-                }
+        if self == Selection::All || some_k.of(n) <= 1 {
+            for i in 0..n {
+                touch(i, rng);
             }
-            Selection::All | Selection::Some => {
-                let p = 1.0 / some_k.of(n) as f64;
-                let mut any = false;
-                for i in 0..n {
-                    if rng.random_bool(p) {
-                        touch(i, rng);
-                        any = true;
-                    }
-                }
-                if !any && n > 0 {
-                    let i = rng.random_range(0..n);
-                    touch(i, rng);
-                }
+            return;
+        }
+        let p = 1.0 / some_k.of(n) as f64;
+        let mut any = false;
+        for i in 0..n {
+            if rng.random_bool(p) {
+                touch(i, rng);
+                any = true;
             }
+        }
+        if !any && n > 0 {
+            let i = rng.random_range(0..n);
+            touch(i, rng);
         }
     }
 }

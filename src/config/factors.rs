@@ -42,15 +42,6 @@ pub(crate) fn spell(value: &toml::Value) -> Result<String, String> {
     Ok(text)
 }
 
-/// The fields of `section` left out of the serialised settings while they hold their
-/// defaults (so that earlier runs keep their identity and seals).
-fn omitted_when_default(section: &str) -> &'static [&'static str] {
-    match section {
-        "map_elites" => &super::MapElitesSettings::OMITTED_WHEN_DEFAULT,
-        _ => &[],
-    }
-}
-
 /// `base` with the setting `key` (`section.field`) set to `value`, validated.
 pub(crate) fn apply(
     base: &RunSettings,
@@ -83,7 +74,7 @@ pub(crate) fn apply(
             sections.join(", ")
         )));
     };
-    if omitted_when_default(section).contains(&field) {
+    if section == "map_elites" && super::MapElitesSettings::OMITTED_WHEN_DEFAULT.contains(&field) {
         fields.entry(field).or_insert_with(|| value.clone());
     }
     let Some(slot) = fields.get_mut(field) else {
