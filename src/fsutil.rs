@@ -35,18 +35,7 @@ pub(crate) fn read_text_bounded(
     let t = meta.file_type();
     let pipe = t.is_fifo() && pipe_allowed;
     if !(t.is_file() || pipe) {
-        let what = if t.is_dir() {
-            "a folder"
-        } else if t.is_fifo() {
-            "a FIFO"
-        } else if t.is_char_device() || t.is_block_device() {
-            "a device"
-        } else if t.is_socket() {
-            "a socket"
-        } else {
-            "not a regular file"
-        };
-        return refuse(format!("{what}, not a regular file"));
+        return refuse(format!("{}, not a regular file", file_kind(t)));
     }
     if meta.len() > max_bytes {
         return refuse(format!(
@@ -176,20 +165,16 @@ pub(crate) struct AtomicFile {
     _interrupt: crate::interrupt::Registered,
 }
 
-/// `path` may be replaced by a rename: it does not exist, or is a regular file or a
-/// symbolic link (the rename replaces the link, never what it points to). A device, FIFO,
-/// socket or folder is refused before anything is written: renaming a file over
-/// `/dev/null` would break the machine, and a pipe or device is no result file.
-pub(crate) fn check_replaceable(path: &Path) -> std::io::Result<()> {
+/// What kind of file `t` is, as messages name it: "a folder", "a symbolic link", "a
+/// FIFO", "a device", … (the one namer of every refusal of a file by its kind).
+pub(crate) fn file_kind(t: std::fs::FileType) -> &'static str {
     use std::os::unix::fs::FileTypeExt;
-    let Ok(meta) = std::fs::symlink_metadata(path) else {
-        return Ok(());
-    };
-    let t = meta.file_type();
-    let what = if t.is_file() || t.is_symlink() {
-        return Ok(());
+    if t.is_symlink() {
+        "a symbolic link"
     } else if t.is_dir() {
         "a folder"
+    } else if t.is_file() {
+        "a file"
     } else if t.is_fifo() {
         "a FIFO"
     } else if t.is_socket() {
@@ -197,8 +182,23 @@ pub(crate) fn check_replaceable(path: &Path) -> std::io::Result<()> {
     } else if t.is_block_device() || t.is_char_device() {
         "a device"
     } else {
-        "not a regular file"
+        "a special file"
+    }
+}
+
+/// `path` may be replaced by a rename: it does not exist, or is a regular file or a
+/// symbolic link (the rename replaces the link, never what it points to). A device, FIFO,
+/// socket or folder is refused before anything is written: renaming a file over
+/// `/dev/null` would break the machine, and a pipe or device is no result file.
+pub(crate) fn check_replaceable(path: &Path) -> std::io::Result<()> {
+    let Ok(meta) = std::fs::symlink_metadata(path) else {
+        return Ok(());
     };
+    let t = meta.file_type();
+    if t.is_file() || t.is_symlink() {
+        return Ok(());
+    }
+    let what = file_kind(t);
     Err(std::io::Error::new(
         std::io::ErrorKind::InvalidInput,
         format!(

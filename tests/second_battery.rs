@@ -13,12 +13,18 @@ use std::process::Command;
 mod common;
 use common::{fails_with_one_line, gaitmap, quiet_sweep};
 
-/// A character device with /dev/full's numbers in `dir` (as root), else a FIFO: either is
+/// A character device with /dev/full's numbers at `path` (as root), else a FIFO: either is
 /// a special file that a rename must not replace.
 fn special_file(path: &Path) -> &'static str {
+    device_or_fifo(path, "7")
+}
+
+/// A character device 1:`minor` at `path` when mknod may make one (as root), else a FIFO;
+/// says which.
+fn device_or_fifo(path: &Path, minor: &str) -> &'static str {
     let made = Command::new("mknod")
         .arg(path)
-        .args(["c", "1", "7"])
+        .args(["c", "1", minor])
         .status()
         .is_ok_and(|s| s.success());
     if made {
@@ -196,14 +202,7 @@ fn an_mjcf_that_pins_its_robot_to_the_world_is_refused() {
 /// A zero device (/dev/zero's numbers, made here) as root, else a FIFO without a writer:
 /// read without a bound, either would never end.
 fn endless_file(path: &Path) {
-    let made = Command::new("mknod")
-        .arg(path)
-        .args(["c", "1", "5"])
-        .status()
-        .is_ok_and(|s| s.success());
-    if !made {
-        assert!(Command::new("mkfifo").arg(path).status().unwrap().success());
-    }
+    device_or_fifo(path, "5");
 }
 
 /// Every file gaitmap reads whole is a regular file of bounded size: a description,

@@ -399,29 +399,15 @@ impl Drop for Claim<'_> {
 /// a file, a device, a FIFO or a socket is refused, so that clearing a run folder never
 /// deletes anything outside the sweep.
 fn check_plain_folder(dir: &Path) -> Result<(), ClaimError> {
-    use std::os::unix::fs::FileTypeExt;
     let Ok(meta) = std::fs::symlink_metadata(dir) else {
         return Ok(());
     };
-    let t = meta.file_type();
-    let what = if t.is_symlink() {
-        "a symbolic link"
-    } else if t.is_dir() {
+    if meta.file_type().is_dir() {
         return Ok(());
-    } else if t.is_file() {
-        "a file"
-    } else if t.is_fifo() {
-        "a FIFO"
-    } else if t.is_socket() {
-        "a socket"
-    } else if t.is_block_device() || t.is_char_device() {
-        "a device"
-    } else {
-        "not a folder"
-    };
+    }
     Err(ClaimError::NotAPlainFolder {
         dir: dir.to_path_buf(),
-        what,
+        what: crate::fsutil::file_kind(meta.file_type()),
     })
 }
 
