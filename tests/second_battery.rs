@@ -520,3 +520,70 @@ fn compare_labels_the_confidence_of_its_intervals() {
     );
     assert!(!text.contains("[99 % interval]"), "{text}");
 }
+
+/// Problem 11: ffmpeg refusing its parameters ended gaitmap with SIGPIPE (exit 141, no
+/// message, the temporary video and ffmpeg's log left behind).
+#[test]
+fn an_encoder_that_refuses_fails_on_one_line_and_leaves_nothing() {
+    let dir = tempfile::tempdir().unwrap();
+    let render =
+        |out: &str, [width, height]: [&str; 2], extra: &[&str], path: Option<&std::ffi::OsStr>| {
+            let mut command = Command::new(env!("CARGO_BIN_EXE_gaitmap"));
+            command
+                .current_dir(dir.path())
+                .args(["render", "--robot", "robot2", "--genome"])
+                .arg(
+                    Path::new(env!("CARGO_MANIFEST_DIR"))
+                        .join("tests/data/genomes/robot2-forward.json"),
+                )
+                .args(["--out", out, "--width", width, "--height", height])
+                .args(extra);
+            if let Some(p) = path {
+                command.env("PATH", p);
+            }
+            command.output().unwrap()
+        };
+    let left = || -> Vec<String> {
+        std::fs::read_dir(dir.path())
+            .unwrap()
+            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+            .filter(|n| n != "bin")
+            .collect()
+    };
+
+    let out = render("g.webm", ["64", "48"], &["--quality", "70"], None);
+    fails_with_one_line(&out, &["g.webm", "quality 70", "0-63"], "VP9 quality 70");
+    let out = render("g.mp4", ["64", "48"], &["--quality", "52"], None);
+    fails_with_one_line(&out, &["g.mp4", "quality 52", "0-51"], "H.264 quality 52");
+    let out = render("g.mp4", ["65", "49"], &[], None);
+    fails_with_one_line(
+        &out,
+        &["g.mp4", "even width and height", "65 × 49"],
+        "odd MP4",
+    );
+    assert_eq!(left(), Vec::<String>::new(), "nothing is written");
+
+    // An encoder that stops at once, as ffmpeg does on a setting it refuses: its own
+    // message, on one line, and neither the temporary video nor the log stays.
+    let bin = dir.path().join("bin");
+    std::fs::create_dir(&bin).unwrap();
+    let fake = bin.join("ffmpeg");
+    std::fs::write(
+        &fake,
+        "#!/bin/sh\necho 'fake encoder: parameter refused' >&2\nexit 1\n",
+    )
+    .unwrap();
+    std::fs::set_permissions(&fake, std::os::unix::fs::PermissionsExt::from_mode(0o755)).unwrap();
+    let path = std::env::join_paths(
+        std::iter::once(bin.clone())
+            .chain(std::env::split_paths(&std::env::var_os("PATH").unwrap())),
+    )
+    .unwrap();
+    let out = render("g.webm", ["64", "48"], &[], Some(&path));
+    fails_with_one_line(
+        &out,
+        &["g.webm", "fake encoder: parameter refused"],
+        "encoder that stops",
+    );
+    assert_eq!(left(), Vec::<String>::new(), "nothing is left behind");
+}

@@ -21,7 +21,7 @@ use crate::sim::{Model, Simulation};
 #[derive(Debug, clap::Args)]
 #[command(after_help = "Examples:\n  \
     gaitmap render --robot robot3 --out robot3.png\n  \
-    gaitmap render --robot robot2 --genome tests/data/genomes/robot2-walk.json --out gait.webm\n  \
+    gaitmap render --robot robot2 --genome tests/data/genomes/robot2-forward.json --out gait.webm\n  \
     gaitmap render --run results/sweep-quick/runs/robot3-r5-all-hard-s0.4-00 --best --out best.mp4\n  \
     gaitmap render --run DIR --cell 12 --fps 25 --width 480 --height 360 --out 'frames/%04d.png'\n\n\
 The format follows the extension: .png (one picture; a %04d pattern writes every frame),\n\

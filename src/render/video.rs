@@ -24,6 +24,8 @@ pub enum VideoError {
     NoFfmpeg(PathBuf),
     #[error("ffmpeg failed writing {}: {message}", path.display())]
     Ffmpeg { path: PathBuf, message: String },
+    #[error("cannot write {}: {message}", path.display())]
+    Setting { path: PathBuf, message: String },
     #[error("cannot write {}: {source}", path.display())]
     Write {
         path: PathBuf,
@@ -130,6 +132,32 @@ pub(crate) struct VideoSettings {
     pub quality: Option<u32>,
 }
 
+impl VideoSettings {
+    /// The encoder's limits, checked before ffmpeg starts so that a setting it would refuse
+    /// gets a one-line error of ours instead of a closed pipe: VP9's quality is 0–63,
+    /// H.264's 0–51, and H.264 in 4:2:0 needs an even width and height.
+    fn check(&self, format: &OutputFormat, (width, height): (u32, u32)) -> Result<(), String> {
+        let (codec, max_quality) = match format {
+            OutputFormat::WebM => ("VP9 (.webm)", 63),
+            _ => ("H.264 (.mp4)", 51),
+        };
+        if let Some(q) = self.quality.filter(|&q| q > max_quality) {
+            return Err(format!(
+                "quality {q} is outside {codec}'s 0-{max_quality} (lower is better)"
+            ));
+        }
+        if *format == OutputFormat::Mp4 && (width % 2 == 1 || height % 2 == 1) {
+            return Err(format!(
+                "{codec} needs an even width and height, not {width} × {height} (or use .webm)"
+            ));
+        }
+        if self.frames_per_s == 0 {
+            return Err("0 frames per second".into());
+        }
+        Ok(())
+    }
+}
+
 /// What was written.
 #[derive(Debug, Clone, PartialEq)]
 pub(crate) struct Written {
@@ -186,6 +214,12 @@ impl VideoWriter {
                 }
             }
             OutputFormat::WebM | OutputFormat::Mp4 => {
+                settings
+                    .check(&format, (width, height))
+                    .map_err(|message| VideoError::Setting {
+                        path: path.to_path_buf(),
+                        message,
+                    })?;
                 crate::fsutil::check_replaceable(path).map_err(|source| VideoError::Write {
                     path: path.to_path_buf(),
                     source,
@@ -225,7 +259,13 @@ impl VideoWriter {
             }
             Sink::Ffmpeg { stdin, .. } => {
                 let pipe = stdin.as_mut().expect("open until finish");
-                if let Err(e) = pipe.write_all(&frame.rgb) {
+                // An encoder that has stopped closes the pipe: the write fails with EPIPE
+                // instead of ending gaitmap with SIGPIPE (main restores its default).
+                let written = {
+                    let _quiet = PipeSignalBlocked::new();
+                    pipe.write_all(&frame.rgb)
+                };
+                if let Err(e) = written {
                     return Err(self.ffmpeg_failed(Some(e)));
                 }
             }
@@ -340,7 +380,7 @@ fn spawn_ffmpeg(
     settings: VideoSettings,
 ) -> Result<Sink, VideoError> {
     let temporary = temporary(path, "");
-    let stderr_file = temporary.with_extension("log");
+    let stderr_file = self::temporary(path, ".log");
     let args = ffmpeg_args(format, (width, height), settings, &temporary);
     let stderr = std::fs::File::create(&stderr_file).map_err(|source| VideoError::Write {
         path: path.to_path_buf(),
@@ -373,6 +413,45 @@ fn spawn_ffmpeg(
         stderr_file,
         temporary,
     })
+}
+
+/// SIGPIPE blocked on this thread while it lives. A write to a closed pipe then fails with
+/// EPIPE; the SIGPIPE it leaves pending on the thread is taken before the mask is restored,
+/// so it is never delivered.
+struct PipeSignalBlocked {
+    old: libc::sigset_t,
+}
+
+impl PipeSignalBlocked {
+    fn new() -> PipeSignalBlocked {
+        // SAFETY: plain signal-set calls on values owned here; pthread_sigmask changes only
+        // this thread's mask.
+        unsafe {
+            let mut pipe: libc::sigset_t = std::mem::zeroed();
+            let mut old: libc::sigset_t = std::mem::zeroed();
+            libc::sigemptyset(&mut pipe);
+            libc::sigaddset(&mut pipe, libc::SIGPIPE);
+            libc::pthread_sigmask(libc::SIG_BLOCK, &pipe, &mut old);
+            PipeSignalBlocked { old }
+        }
+    }
+}
+
+impl Drop for PipeSignalBlocked {
+    fn drop(&mut self) {
+        // SAFETY: as in `new`; sigtimedwait with a zero timeout only takes a pending SIGPIPE.
+        unsafe {
+            let mut pipe: libc::sigset_t = std::mem::zeroed();
+            libc::sigemptyset(&mut pipe);
+            libc::sigaddset(&mut pipe, libc::SIGPIPE);
+            let zero = libc::timespec {
+                tv_sec: 0,
+                tv_nsec: 0,
+            };
+            while libc::sigtimedwait(&pipe, std::ptr::null_mut(), &zero) == libc::SIGPIPE {}
+            libc::pthread_sigmask(libc::SIG_SETMASK, &self.old, std::ptr::null_mut());
+        }
+    }
 }
 
 /// ffmpeg's command line: raw RGB frames on stdin, encoded as `format` into `output`.
