@@ -422,16 +422,24 @@ struct PipeSignalBlocked {
     old: libc::sigset_t,
 }
 
+/// The signal set holding SIGPIPE alone.
+fn sigpipe_set() -> libc::sigset_t {
+    // SAFETY: sigemptyset and sigaddset fill a set owned here.
+    unsafe {
+        let mut set: libc::sigset_t = std::mem::zeroed();
+        libc::sigemptyset(&raw mut set);
+        libc::sigaddset(&raw mut set, libc::SIGPIPE);
+        set
+    }
+}
+
 impl PipeSignalBlocked {
     fn new() -> PipeSignalBlocked {
-        // SAFETY: plain signal-set calls on values owned here; pthread_sigmask changes only
-        // this thread's mask.
+        let pipe = sigpipe_set();
+        // SAFETY: pthread_sigmask changes only this thread's mask, from sets owned here.
         unsafe {
-            let mut pipe: libc::sigset_t = std::mem::zeroed();
             let mut old: libc::sigset_t = std::mem::zeroed();
-            libc::sigemptyset(&mut pipe);
-            libc::sigaddset(&mut pipe, libc::SIGPIPE);
-            libc::pthread_sigmask(libc::SIG_BLOCK, &pipe, &mut old);
+            libc::pthread_sigmask(libc::SIG_BLOCK, &raw const pipe, &raw mut old);
             PipeSignalBlocked { old }
         }
     }
@@ -439,17 +447,17 @@ impl PipeSignalBlocked {
 
 impl Drop for PipeSignalBlocked {
     fn drop(&mut self) {
+        let pipe = sigpipe_set();
+        let zero = libc::timespec {
+            tv_sec: 0,
+            tv_nsec: 0,
+        };
         // SAFETY: as in `new`; sigtimedwait with a zero timeout only takes a pending SIGPIPE.
         unsafe {
-            let mut pipe: libc::sigset_t = std::mem::zeroed();
-            libc::sigemptyset(&mut pipe);
-            libc::sigaddset(&mut pipe, libc::SIGPIPE);
-            let zero = libc::timespec {
-                tv_sec: 0,
-                tv_nsec: 0,
-            };
-            while libc::sigtimedwait(&pipe, std::ptr::null_mut(), &zero) == libc::SIGPIPE {}
-            libc::pthread_sigmask(libc::SIG_SETMASK, &self.old, std::ptr::null_mut());
+            while libc::sigtimedwait(&raw const pipe, std::ptr::null_mut(), &raw const zero)
+                == libc::SIGPIPE
+            {}
+            libc::pthread_sigmask(libc::SIG_SETMASK, &raw const self.old, std::ptr::null_mut());
         }
     }
 }
