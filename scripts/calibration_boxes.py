@@ -3,8 +3,13 @@
 but read off every run's progress file, so it works on a calibration loop that is still
 running (unfinished runs count once they have reached N) and at any budget.
 
-    python3 scripts/calibration_boxes.py DIR [--at N] [--robot NAME] [--resample B] [--by-operator]
+    python3 scripts/calibration_boxes.py DIR [DIR ...] [--at N] [--robot NAME] [--resample B] [--by-operator]
                                          [--reevaluate] [--floor-shift DH] [--eval-robot R] [--gaitmap BIN]
+
+Several folders (two master seeds of one plan, say) are pooled: their runs count as one
+sweep's. After the boxes, the calibration's four targets are checked (issue 35: at least
+25/30 boxes; the `all` and `some` boxes inside in coverage and precision; coverage rising
+with σ at every step; precision at σ 0.2 no more than 0.5 below σ 0.05's).
 
 Without --at, N is the largest evaluation count every run has reached. With --resample,
 also how far k would move by chance: B times, the runs that share σ, resolution and
@@ -47,7 +52,7 @@ import tomllib
 from progress_files import progress_file, run_identity, whole_rows
 
 parser = argparse.ArgumentParser()
-parser.add_argument("out")
+parser.add_argument("out", nargs="+")
 parser.add_argument("--at", type=int)
 parser.add_argument("--robot", default="robot3")
 parser.add_argument("--resample", type=int, default=0, metavar="B")
@@ -62,7 +67,10 @@ paper = tomllib.load(open(os.path.join(here, "..", "reference", "paper.toml"), "
 
 
 runs = []
-for run in sorted(glob.glob(os.path.join(args.out, "runs", f"{args.robot}-r*"))):
+folders = [
+    run for out in args.out for run in sorted(glob.glob(os.path.join(out, "runs", f"{args.robot}-r*")))
+]
+for run in folders:
     path = progress_file(run)
     if path is None:
         continue
@@ -81,7 +89,7 @@ for run in sorted(glob.glob(os.path.join(args.out, "runs", f"{args.robot}-r*")))
         }
     )
 if not runs:
-    sys.exit(f"{args.out}: no {args.robot} runs")
+    sys.exit(f"{', '.join(args.out)}: no {args.robot} runs")
 at = args.at or min(int(r["rows"][-1]["evaluation"]) for r in runs)
 for r in runs:
     row = next((x for x in r["rows"] if int(x["evaluation"]) == at), None)
@@ -200,6 +208,38 @@ for r in reached:
 if 0.05 in by_sigma and 0.2 in by_sigma:
     low, mid = statistics.median(by_sigma[0.05]), statistics.median(by_sigma[0.2])
     print(f"precision gap, median at σ 0.05 minus median at σ 0.2: {low - mid:.2f} ({low:.2f} − {mid:.2f})")
+
+
+def target_lines(runs, inside):
+    """The calibration's four targets, each met or missed, with its numbers."""
+    def median_of(parameter, value, measure):
+        m = box_median({"parameter": parameter, "value": value, "measure": measure}, runs)
+        return m[0] if m else None
+
+    boxes = {(b["parameter"], str(b["value"]), b["measure"]): b for b in paper["robot3_boxplot"]}
+    lines = [f"{'met' if inside >= 25 else 'missed'}: {inside}/30 boxes (target ≥ 25)"]
+    for selection in ("all", "some"):
+        parts = []
+        ok = True
+        for measure in ("coverage", "precision"):
+            m = median_of("selection", selection, measure)
+            box = boxes[("selection", selection, measure)]
+            ok = ok and m is not None and holds(box, m)
+            parts.append(f"{measure} {m:.3f} in [{box['q1']:.3f}, {box['q3']:.3f}]" if m is not None else f"{measure} –")
+        lines.append(f"{'met' if ok else 'missed'}: the {selection} box inside ({'; '.join(parts)})")
+    sigmas = sorted({float(r["sigma"]) for r in runs})
+    coverage = [median_of("sigma", s, "coverage") for s in sigmas]
+    rising = all(a < b for a, b in zip(coverage, coverage[1:]))
+    lines.append(f"{'met' if rising else 'missed'}: coverage rising with σ at every step ("
+                 + " / ".join(f"{c:.3f}" for c in coverage) + ")")
+    low, mid = median_of("sigma", 0.05, "precision"), median_of("sigma", 0.2, "precision")
+    if low is not None and mid is not None:
+        lines.append(f"{'met' if low - mid <= 0.5 else 'missed'}: precision gap σ 0.05 − σ 0.2 "
+                     f"{low - mid:.2f} (target ≤ 0.5; the paper's 0.13)")
+    return lines
+
+
+print("\n".join(target_lines(reached, inside)))
 
 if args.resample > 0:
     strata = {}
