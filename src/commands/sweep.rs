@@ -66,6 +66,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     let threads = super::threads_flag(args.threads)?;
     config.validate()?;
     config.check_budgets(args.allow_short_budget)?;
+    sweep::check_folder_names(&config)?;
     let out = args
         .out
         .clone()
@@ -106,6 +107,11 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
             for f in &failures {
                 eprintln!("gaitmap: run failed: {f}");
             }
+            if failures.len() == total {
+                anyhow::bail!(
+                    "every one of the {total} runs failed (listed above): run the same command again to redo them once the cause is fixed"
+                );
+            }
             anyhow::bail!(
                 "{} of {total} runs failed (listed above); the others are finished: run the same command again to redo the failed ones",
                 failures.len()
@@ -138,6 +144,12 @@ fn configuration(args: &Args) -> anyhow::Result<(Config, String)> {
         config.sweep.runs = r;
     }
     if let Some(e) = args.evaluations {
+        // A factor of the same key would set every run's budget after the flag.
+        if config.sweep.factors.contains_key("map_elites.evaluations") {
+            anyhow::bail!(
+                "--evaluations {e} and the sweep factor \"map_elites.evaluations\" both set the budget: drop the flag or the factor"
+            );
+        }
         config.map_elites.evaluations = e;
     }
     config.resolve_engine()?;

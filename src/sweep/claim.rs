@@ -118,7 +118,7 @@ pub enum ClaimError {
         dir.display()
     )]
     NotAPlainFolder { dir: PathBuf, what: &'static str },
-    #[error("cannot claim {}", dir.display())]
+    #[error("cannot claim {}: {source}", dir.display())]
     Io {
         dir: PathBuf,
         #[source]
@@ -398,7 +398,7 @@ impl Drop for Claim<'_> {
 /// `dir` is a plain folder or does not exist yet: a symbolic link (to a folder or not),
 /// a file, a device, a FIFO or a socket is refused, so that clearing a run folder never
 /// deletes anything outside the sweep.
-fn check_plain_folder(dir: &Path) -> Result<(), ClaimError> {
+pub(super) fn check_plain_folder(dir: &Path) -> Result<(), ClaimError> {
     let Ok(meta) = std::fs::symlink_metadata(dir) else {
         return Ok(());
     };

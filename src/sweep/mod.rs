@@ -21,7 +21,7 @@ use std::time::Instant;
 use rayon::prelude::*;
 
 pub use cost::{MEASURED_STEPS_PER_S, Projection, duration, projection};
-pub use plan::{Preset, QUICK_EVALUATIONS, plan};
+pub use plan::{Preset, QUICK_EVALUATIONS, check_folder_names, plan};
 pub use render::{render_dry_run, render_summary};
 pub use shard::{Shard, ShardError};
 
@@ -99,6 +99,8 @@ pub enum SweepError {
     Report(#[from] crate::report::ReportError),
     #[error(transparent)]
     Shard(#[from] ShardError),
+    #[error(transparent)]
+    Claim(#[from] claim::ClaimError),
     /// Every failed run, in plan order; the finished ones stay finished.
     #[error("{} of {total} runs failed; first: {}", failures.len(), failures[0])]
     RunsFailed {
@@ -199,16 +201,10 @@ fn prepare(
     // Filled in from the build by Config::resolve_engine.
     config.check_engine()?;
     check_writable(out)?;
+    // `runs/` as a file or a link would fail every run, one by one.
+    claim::check_plain_folder(&out.join("runs"))?;
     own_folder(config, out)?;
-    // What a killed process of this host left behind at the top (the report step's
-    // temporary files); run folders are cleared when claimed.
-    for dir in [
-        out.to_path_buf(),
-        out.join("report"),
-        out.join("report/media"),
-    ] {
-        crate::fsutil::remove_stale_temporaries(&dir);
-    }
+    remove_stale_report_temporaries(out);
     let runs = plan(config);
     let in_scope: Vec<usize> = (0..runs.len())
         .filter(|&i| shard.is_none_or(|s| s.contains(i)))
@@ -685,6 +681,7 @@ pub fn merge(
 ) -> Result<Merge, SweepError> {
     config.validate()?;
     check_writable(out)?;
+    remove_stale_report_temporaries(out);
     let runs = plan(config);
     let all: Vec<usize> = (0..runs.len()).collect();
     let mut finished = Vec::new();
@@ -790,6 +787,19 @@ pub fn run_dir(out: &Path, spec: &RunSpec) -> PathBuf {
 }
 
 /// Creates `dir` if needed and proves it writable by writing and removing a probe file.
+/// What a killed process of this host left behind at the top of a sweep folder: the
+/// report step's temporary files (a summary, a figure, a video being encoded). Run folders
+/// are cleared when claimed.
+fn remove_stale_report_temporaries(out: &Path) {
+    for dir in [
+        out.to_path_buf(),
+        out.join("report"),
+        out.join("report/media"),
+    ] {
+        crate::fsutil::remove_stale_temporaries(&dir);
+    }
+}
+
 pub(crate) fn check_writable(dir: &Path) -> Result<(), SweepError> {
     let unwritable = |source| SweepError::Unwritable {
         path: dir.to_path_buf(),

@@ -2,7 +2,7 @@
 //! × σ × resolution × mutation operator × run index in a fixed order, each with the seed
 //! its identity gives ([`crate::identity::derive_seed`]).
 
-use crate::config::Config;
+use crate::config::{Config, ConfigError};
 use crate::controller::PhaseUnit;
 use crate::identity::{RunSpec, derive_seed, identity};
 use crate::mutation::{MutationOperator, SomeK};
@@ -111,6 +111,29 @@ pub fn plan(config: &Config) -> Vec<RunSpec> {
         }
     }
     runs
+}
+
+/// The most bytes a file name may have (Linux's NAME_MAX, and most file systems').
+const MAX_FOLDER_NAME: usize = 255;
+
+/// Every run folder's name fits in a file name: a long robot name with many setting factors
+/// can pass it, and the sweep would then fail at its first run, after the dry run had
+/// listed the plan as fine.
+pub fn check_folder_names(config: &Config) -> Result<(), ConfigError> {
+    let longest = plan(config)
+        .iter()
+        .map(RunSpec::name)
+        .max_by_key(String::len)
+        .unwrap_or_default();
+    if longest.len() > MAX_FOLDER_NAME {
+        return Err(ConfigError::Invalid(format!(
+            "a run folder's name would be {} bytes, more than the {MAX_FOLDER_NAME} a file name \
+             may have ({}…): sweep fewer setting factors at once, or give the robot a shorter name",
+            longest.len(),
+            longest.chars().take(60).collect::<String>()
+        )));
+    }
+    Ok(())
 }
 
 #[cfg(test)]
