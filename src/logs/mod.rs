@@ -367,6 +367,7 @@ pub(crate) fn read_archive(dir: &Path) -> Result<(Vec<ArchiveRow>, Vec<String>),
         .map(String::from)
         .collect();
     let mut rows = Vec::new();
+    let mut cells = std::collections::BTreeMap::new();
     for record in reader.records() {
         let record = record.map_err(|e| read_or_invalid(&path, "archive.csv", e))?;
         // By position: the genes are the trailing fields.
@@ -395,9 +396,32 @@ pub(crate) fn read_archive(dir: &Path) -> Result<(Vec<ArchiveRow>, Vec<String>),
                 genes.len()
             )));
         }
+        let line = record.position().map_or(0, csv::Position::line);
+        once_per_cell(&mut cells, &row, line).map_err(invalid)?;
         rows.push(row);
     }
     Ok((rows, genes))
+}
+
+/// A map holds one elite per cell: a second row of a cell (or of its grid position) would
+/// count it twice. `seen` maps each cell and position read so far to its line.
+fn once_per_cell(
+    seen: &mut std::collections::BTreeMap<(&'static str, (usize, usize)), u64>,
+    row: &ArchiveRow,
+    line: u64,
+) -> Result<(), String> {
+    for (what, key) in [
+        ("cell", (row.cell, usize::MAX)),
+        ("grid position", (row.turn_index, row.forward_index)),
+    ] {
+        if let Some(first) = seen.insert((what, key), line) {
+            return Err(format!(
+                "line {line}: the {what} of line {first} again (cell {}, turn index {}, forward index {}): a map holds one elite per cell",
+                row.cell, row.turn_index, row.forward_index
+            ));
+        }
+    }
+    Ok(())
 }
 
 /// A CSV error while reading `path`: an I/O error stays one, anything else means the file

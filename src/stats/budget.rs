@@ -217,7 +217,7 @@ pub(crate) fn runs_at(
         })
         .collect();
     let runs = super::from_rows(rows, &dir.join(logs::SUMMARY_FILE))?;
-    let at: Vec<Vec<logs::MapMeasures>> = (0..rows.len())
+    let at: Vec<(std::path::PathBuf, logs::MeasuresAt)> = (0..rows.len())
         .into_par_iter()
         .map(|i| {
             let folder = super::summary::run_folder(
@@ -226,7 +226,16 @@ pub(crate) fn runs_at(
                 i,
                 "the run index, to find the run's folder under runs/",
             )?;
-            Ok(logs::read_measures_at(&folder, &counts)?.at)
+            let read = logs::read_measures_at(&folder, &counts)?;
+            Ok((folder, read))
+        })
+        .collect::<Result<_, StatsError>>()?;
+    let at: Vec<Vec<logs::MapMeasures>> = runs
+        .iter()
+        .zip(at)
+        .map(|(run, (folder, read))| {
+            check_last_row(run, &read.last, &folder)?;
+            Ok(read.at)
         })
         .collect::<Result<_, StatsError>>()?;
     let read: Vec<(RunSummary, Vec<logs::MapMeasures>)> = runs.into_iter().zip(at).collect();
@@ -249,6 +258,37 @@ pub(crate) fn runs_at(
                 .collect()
         })
         .collect())
+}
+
+/// A run's `progress.csv` ends at the map its summary row states (which merge checked
+/// against `archive.csv`): a progress file that says otherwise was edited or belongs to
+/// another run, and the tables after each mark would read it as if it were this run's.
+fn check_last_row(
+    run: &RunSummary,
+    last: &logs::MapMeasures,
+    folder: &Path,
+) -> Result<(), StatsError> {
+    let close = |a: f64, b: f64| (a - b).abs() <= 1e-9 * a.abs().max(b.abs()).max(1.0);
+    let m = &last.measures;
+    let pairs = [
+        ("precision", m.precision, run.precision),
+        ("coverage", m.coverage, run.coverage),
+        ("reliability", m.reliability, run.reliability),
+    ];
+    match pairs
+        .iter()
+        .find(|(_, ours, theirs)| !close(*ours, *theirs))
+    {
+        None => Ok(()),
+        Some((name, progress, summary)) => Err(StatsError::BadTable {
+            path: folder.join(logs::PROGRESS_FILE),
+            message: format!(
+                "its last row has {name} {progress}, but summary.csv has {summary} for this run: \
+                 the two files disagree (edited, or copied from another run); redo the run or \
+                 restore its folder"
+            ),
+        }),
+    }
 }
 
 /// [`super::analyze`] at each mark on the sweep folder `dir`; writes `effects-at.csv` and

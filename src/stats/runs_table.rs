@@ -313,8 +313,18 @@ fn study_of(spec: &StudySpec, columns: &[String], runs: Vec<StudyRun>) -> Study 
     }
 }
 
-/// A factor needs two values to compare.
+/// A factor needs two values to compare, and no column spells one number two ways.
 fn check_values(study: &Study, spec: &StudySpec) -> Result<(), String> {
+    for (column, parameter) in study.columns.iter().enumerate() {
+        let values = super::in_order(study.runs.iter().map(|r| r.values[column].clone()));
+        if let Some((a, b)) = super::value::two_spellings(&values) {
+            return Err(format!(
+                "column `{}` spells one number as `{a}` and as `{b}`, which would be two \
+                 values of it with the runs split between them: write it one way",
+                parameter.name()
+            ));
+        }
+    }
     for f in &spec.factors {
         let column = study.column(Parameter::named(&f.name));
         let values = super::in_order(study.runs.iter().map(|r| r.values[column].clone()));

@@ -103,9 +103,28 @@ pub(crate) fn in_order<I: IntoIterator<Item = Value>>(values: I) -> Vec<Value> {
     set.into_iter().collect()
 }
 
+/// Two spellings of one number among the distinct values `ordered` (of [`in_order`]), as
+/// `0.05` and `0.050`: each would be a value of its own, splitting one group's runs in two.
+pub(crate) fn two_spellings(ordered: &[Value]) -> Option<(&Value, &Value)> {
+    ordered
+        .windows(2)
+        .find(|w| w[0].number.is_some() && w[0].number == w[1].number)
+        .map(|w| (&w[0], &w[1]))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn two_spellings_of_one_number_are_found() {
+        let of = |texts: &[&str]| in_order(texts.iter().map(|t| Value::new(*t)));
+        let values = of(&["0.1", "0.05", "x", "0.050"]);
+        let (a, b) = two_spellings(&values).unwrap();
+        assert_eq!((a.text(), b.text()), ("0.05", "0.050"));
+        assert!(two_spellings(&of(&["0.05", "0.1", "5e-2x"])).is_none());
+        assert!(two_spellings(&of(&["a", "b"])).is_none());
+    }
 
     fn sorted(texts: &[&str]) -> Vec<String> {
         in_order(texts.iter().map(|t| Value::new(*t)))
