@@ -121,6 +121,10 @@ pub struct PaperComparison {
     pub sigma_reading: Option<String>,
     /// The coverage of our intervals, as the effects say (the paper's are 99 %).
     pub confidence: f64,
+    /// The paper's robot names whose runs here are of another description with that name
+    /// (not gaitmap's built-in robot): compared with the paper's robot all the same.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub not_builtin: Vec<String>,
 }
 
 impl PaperComparison {
@@ -403,6 +407,7 @@ pub fn compare(
         analysis: analysis_source.to_string(),
         sigma_reading,
         confidence: analysis.options.confidence,
+        not_builtin: Vec::new(),
     }
 }
 
@@ -416,13 +421,33 @@ pub(crate) fn compare_dir(
     let rows = logs::read_summary(&path)?;
     let runs = stats::from_rows(&rows, &path)?;
     let (analysis, source) = stats::load_analysis(dir, &runs)?;
-    Ok(compare(
-        &rows,
-        &runs,
-        &analysis,
-        &source.describe(),
-        reference,
-    ))
+    let mut comparison = compare(&rows, &runs, &analysis, &source.describe(), reference);
+    comparison.not_builtin = not_builtin(dir, &rows);
+    Ok(comparison)
+}
+
+/// The built-in robots' names whose runs in `dir` are of another description with that
+/// name, as their first run's `meta.json` says (a row without a readable folder says
+/// nothing).
+pub(crate) fn not_builtin(dir: &Path, rows: &[SummaryRow]) -> Vec<String> {
+    let mut seen = BTreeSet::new();
+    let mut other = Vec::new();
+    for (i, row) in rows.iter().enumerate() {
+        if !crate::morphology::ROBOT_NAMES.contains(&row.robot.as_str())
+            || !seen.insert(row.robot.clone())
+        {
+            continue;
+        }
+        let meta = stats::summary::run_folder(dir, rows, i, "the run index")
+            .ok()
+            .and_then(|folder| logs::read_meta(&folder).ok());
+        if let Some(meta) = meta
+            && crate::morphology::seed_key(&row.robot, &meta.run.robot_hash) != row.robot
+        {
+            other.push(row.robot.clone());
+        }
+    }
+    other
 }
 
 /// `+0.123` with a real minus sign.
@@ -462,6 +487,12 @@ pub(crate) fn render_text(c: &PaperComparison) -> String {
     let _ = writeln!(s, "Effect sizes: {}.", c.analysis);
     if let Some(note) = &c.sigma_reading {
         let _ = writeln!(s, "σ: {note}.");
+    }
+    for name in &c.not_builtin {
+        let _ = writeln!(
+            s,
+            "Note: {name} here is another robot description called {name}, not gaitmap's built-in {name}; it is compared with the paper's {name} all the same."
+        );
     }
     table3_text(&mut s, c);
     let _ = writeln!(s, "\n{}", c.summary_line());

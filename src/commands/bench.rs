@@ -31,6 +31,21 @@ pub struct Args {
     pub json: bool,
 }
 
+/// `--memory`, checked before the measurements: the run's own check comes after them and
+/// names the sweep's flags.
+fn check_memory(evaluations: u64) -> anyhow::Result<()> {
+    let initial = crate::config::Config::default()
+        .map_elites
+        .initial_population;
+    let most = crate::config::MAX_EVALUATIONS;
+    if evaluations != 0 && !(initial < evaluations && evaluations <= most) {
+        anyhow::bail!(
+            "--memory {evaluations}: the memory trace needs more evaluations than the initial population ({initial}) and at most {most} (0: no trace)"
+        );
+    }
+    Ok(())
+}
+
 pub fn run(args: &Args) -> anyhow::Result<()> {
     let robots = match &args.robot {
         Some(r) => {
@@ -45,6 +60,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     if !(args.seconds.is_finite() && args.seconds > 0.0) {
         anyhow::bail!("--seconds must be a positive number");
     }
+    check_memory(args.memory)?;
     let threads = super::threads_flag(args.threads)?.unwrap_or_else(crate::provenance::cores);
     let options = BenchOptions {
         robots,

@@ -72,8 +72,8 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     }
     println!(
         "finish them with (resumes, skipping finished runs):\n  gaitmap sweep --config {} --out {}",
-        config_path.display(),
-        args.dir.display()
+        super::signals::shell_quote(&config_path.to_string_lossy()),
+        super::signals::shell_quote(&args.dir.to_string_lossy())
     );
     std::process::exit(INCOMPLETE);
 }

@@ -15,16 +15,25 @@ pub(crate) fn this_command() -> String {
     std::env::args()
         .enumerate()
         .map(|(i, a)| {
-            let a = if i == 0 { "gaitmap".to_string() } else { a };
-            if !a.is_empty()
-                && a.chars()
-                    .all(|c| c.is_ascii_alphanumeric() || "-_./=:,+@%".contains(c))
-            {
-                a
+            if i == 0 {
+                "gaitmap".to_string()
             } else {
-                format!("'{}'", a.replace('\'', r"'\''"))
+                shell_quote(&a)
             }
         })
         .collect::<Vec<_>>()
         .join(" ")
+}
+
+/// `word` as a shell reads it back: as it is when plain, else in single quotes.
+pub(crate) fn shell_quote(word: &str) -> String {
+    if !word.is_empty()
+        && word
+            .chars()
+            .all(|c| c.is_ascii_alphanumeric() || "-_./=:,+@%".contains(c))
+    {
+        word.to_string()
+    } else {
+        format!("'{}'", word.replace('\'', r"'\''"))
+    }
 }

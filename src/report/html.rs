@@ -619,6 +619,12 @@ fn paper_intro(c: &PaperComparison) -> Markup {
         @if let Some(note) = &c.sigma_reading {
             p.note { "σ: " (note) "." }
         }
+        @for name in &c.not_builtin {
+            p.note {
+                (name) " here is another robot description called " (name) ", not gaitmap's \
+                 built-in " (name) "; it is compared with the paper's " (name) " all the same."
+            }
+        }
     }
 }
 
@@ -996,6 +1002,7 @@ mod tests {
                 ours: Some(HOSTILE.to_string()),
             }],
             medians: Vec::new(),
+            not_builtin: vec![HOSTILE.to_string()],
             compared: 0,
             agreeing: 0,
             analysis: HOSTILE.to_string(),

@@ -120,13 +120,14 @@ pub fn write_report_with(
         Vec::new()
     };
     let figures = figures::write_figures(&data, &analysis, &budget, &out)?;
-    let paper = crate::compare::compare(
+    let mut paper = crate::compare::compare(
         &data.rows,
         &data.runs,
         &analysis,
         &source.describe(),
         &crate::reference::paper(),
     );
+    paper.not_builtin = crate::compare::not_builtin(dir, &data.rows);
     let media = match &options.media {
         Some(limits) => {
             let robots = figures::robots(&data.runs);
