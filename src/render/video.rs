@@ -176,6 +176,11 @@ enum Sink {
         stdin: Option<ChildStdin>,
         stderr_file: PathBuf,
         temporary: PathBuf,
+        /// The encoder's pid for the interruption's undo (0 once it is waited for, when the
+        /// pid may belong to another process).
+        encoder: std::sync::Arc<std::sync::atomic::AtomicI32>,
+        /// Removes the temporary video and ffmpeg's log if the process is interrupted.
+        _interrupt: crate::interrupt::Registered,
     },
 }
 
@@ -280,9 +285,11 @@ impl VideoWriter {
                 child,
                 stdin,
                 stderr_file,
+                encoder,
                 ..
             } => {
                 drop(stdin.take());
+                waited_for(encoder);
                 let _ = child.wait();
                 let log = std::fs::read_to_string(&*stderr_file).unwrap_or_default();
                 let last = log.lines().rev().find(|l| !l.trim().is_empty());
@@ -317,9 +324,11 @@ impl VideoWriter {
                 child,
                 stdin,
                 temporary,
+                encoder,
                 ..
             } => {
                 drop(stdin.take());
+                waited_for(encoder);
                 let status = child.wait().map_err(|source| VideoError::Write {
                     path: path.clone(),
                     source,
@@ -351,10 +360,13 @@ impl Drop for VideoWriter {
                 stdin,
                 stderr_file,
                 temporary,
+                encoder,
+                ..
             } => {
                 if !self.finished {
                     drop(stdin.take());
                     let _ = child.kill();
+                    waited_for(encoder);
                     let _ = child.wait();
                     let _ = std::fs::remove_file(&*temporary);
                 }
@@ -371,6 +383,12 @@ impl Drop for VideoWriter {
     }
 }
 
+/// Before the encoder is waited for: its pid may then be reused, so an interruption must
+/// no longer kill it.
+fn waited_for(encoder: &std::sync::atomic::AtomicI32) {
+    crate::interrupt::unseen(|| encoder.store(0, std::sync::atomic::Ordering::SeqCst));
+}
+
 /// Starts ffmpeg reading raw frames on stdin into a temporary file beside `path`.
 fn spawn_ffmpeg(
     path: &Path,
@@ -382,7 +400,26 @@ fn spawn_ffmpeg(
     let temporary = temporary(path, "");
     let stderr_file = self::temporary(path, ".log");
     let args = ffmpeg_args(format, (width, height), settings, &temporary);
-    let stderr = std::fs::File::create(&stderr_file).map_err(|source| VideoError::Write {
+    // On an interruption: stop the encoder first, so that it cannot create the video
+    // after it was removed, then remove what it wrote.
+    let (video, log) = (temporary.clone(), stderr_file.clone());
+    let encoder = std::sync::Arc::new(std::sync::atomic::AtomicI32::new(0));
+    let pid = std::sync::Arc::clone(&encoder);
+    let (stderr, interrupt) = crate::interrupt::guard(
+        || std::fs::File::create(&stderr_file),
+        move || {
+            let pid = pid.load(std::sync::atomic::Ordering::SeqCst);
+            if pid > 0 {
+                // SAFETY: kill(2) on our own child's pid, which it keeps until we wait.
+                unsafe {
+                    libc::kill(pid, libc::SIGKILL);
+                }
+            }
+            let _ = std::fs::remove_file(video);
+            let _ = std::fs::remove_file(log);
+        },
+    )
+    .map_err(|source| VideoError::Write {
         path: path.to_path_buf(),
         source,
     })?;
@@ -406,12 +443,18 @@ fn spawn_ffmpeg(
             });
         }
     };
+    encoder.store(
+        i32::try_from(child.id()).unwrap_or(0),
+        std::sync::atomic::Ordering::SeqCst,
+    );
     let stdin = child.stdin.take();
     Ok(Sink::Ffmpeg {
         child,
         stdin,
         stderr_file,
         temporary,
+        encoder,
+        _interrupt: interrupt,
     })
 }
 
