@@ -1,7 +1,7 @@
-//! The MAP-Elites map of SPEC §5: a fixed r × r grid over (turn rate, forward speed), one
-//! elite per cell, and the measures of a map (precision, coverage, reliability,
-//! QD-score). Fixed size: it never grows after construction beyond one genome per cell.
-//! It does not evaluate or mutate.
+//! The MAP-Elites map of docs/experiment.md, "MAP-Elites": a fixed r × r grid over (turn
+//! rate, forward speed), one elite per cell, and the measures of a map (precision,
+//! coverage, reliability, QD-score). Fixed size: it never grows after construction beyond
+//! one genome per cell. It does not evaluate or mutate.
 
 use serde::{Deserialize, Serialize};
 
@@ -16,7 +16,7 @@ pub struct Grid {
 }
 
 /// ⌊(b − lo)/(hi − lo)·r⌋, with descriptors outside [lo, hi) sent to the edge cell
-/// (SPEC §5). `hi` itself belongs to the last cell. NaN has no cell.
+/// (docs/experiment.md, "MAP-Elites"). `hi` itself belongs to the last cell. NaN has no cell.
 pub fn cell_index(b: f64, [lo, hi]: [f64; 2], r: usize) -> Option<usize> {
     if b.is_nan() || r == 0 {
         return None;
@@ -58,11 +58,11 @@ pub struct Elite {
     pub fitness: f64,
 }
 
-/// The measures of SPEC §5 for one map, with m(x) the elite's fitness or 0: their one
-/// definition. A row that logs a map carries this struct (`progress.csv`'s rows, the map
-/// after some evaluation in the statistics and the report); `summary.csv` and `done.json`
-/// spell the final ones in their own column order, each converted in one place
-/// ([`crate::logs::Done::new`]).
+/// The measures of docs/experiment.md, "MAP-Elites" for one map, with m(x) the elite's
+/// fitness or 0: their one definition. A row that logs a map carries this struct
+/// (`progress.csv`'s rows, the map after some evaluation in the statistics and the report);
+/// `summary.csv` and `done.json` spell the final ones in their own column order, each
+/// converted in one place ([`crate::logs::Done::new`]).
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
 pub struct Measures {
     /// C = n / N, with n the filled cells and N all cells.

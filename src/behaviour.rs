@@ -1,6 +1,7 @@
-//! Behaviour descriptors and fitness from one evaluation's samples (SPEC §4): turn rate,
-//! adjusted forward speed through the centre of curvature, SE_R, the penalty and the
-//! fitness. Pure functions of the samples; no simulation here.
+//! Behaviour descriptors and fitness from one evaluation's samples (docs/experiment.md,
+//! "Behaviour and fitness"): turn rate, adjusted forward speed through the centre of
+//! curvature, SE_R, the penalty and the fitness. Pure functions of the samples; no
+//! simulation here.
 
 use nalgebra::{Matrix2, Vector2};
 use serde::Serialize;
@@ -16,11 +17,13 @@ pub(crate) struct Sample {
     pub height_m: f64,
 }
 
-/// How b_T = Σ Δψᵢ / Δt reads its Δt (SPEC §4, an open point of the paper).
+/// How b_T = Σ Δψᵢ / Δt reads its Δt (docs/experiment.md, "Behaviour and fitness", an open
+/// point of the paper).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, serde::Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum TurnRateReading {
-    /// Δt is the whole sampled time N·Δt: the physical average turn rate (SPEC's default).
+    /// Δt is the whole sampled time N·Δt: the physical average turn rate (the default of
+    /// docs/experiment.md, "Behaviour and fitness").
     #[default]
     Average,
     /// Δt is the sample interval, as in b_F = RΘ/Δt: N = 16 × the average rate.
@@ -120,7 +123,8 @@ fn left_normal(psi: f64) -> Vector2<f64> {
     Vector2::new(-psi.sin(), psi.cos())
 }
 
-/// Radius, its standard error and the signed speed along the heading, SPEC §4.
+/// Radius, its standard error and the signed speed along the heading, docs/experiment.md,
+/// "Behaviour and fitness".
 fn curvature(samples: &[Sample], cfg: &BehaviourConfig) -> (f64, f64, f64) {
     let n = samples.len() - 1;
     let k = cfg.samples_per_period.min(n);
@@ -309,7 +313,8 @@ mod tests {
                 .collect();
             let b = describe(&s, &cfg());
             assert_abs_diff_eq!(b.forward_speed, 0.0, epsilon = 1e-12);
-            // Offsets u·t, t = 0 … 4 s: their spread, with the 1/N of SPEC §4.
+            // Offsets u·t, t = 0 … 4 s: their spread, with the 1/N of docs/experiment.md,
+            // "Behaviour and fitness".
             let offsets: Vec<f64> = (0..=N).map(|i| u * i as f64 * DT).collect();
             let m = offsets.iter().sum::<f64>() / 17.0;
             let want = (offsets.iter().map(|o| (o - m).powi(2)).sum::<f64>() / 16.0).sqrt();

@@ -1,7 +1,8 @@
-//! Our results against the paper's: its Table III (Pareto deltas, SPEC §7) cell by cell
-//! beside ours, the orders beneath it side by side, and robot3's final medians beside the
-//! ones read off its box-plot figure ([`crate::reference`]). Only what both have is
-//! compared, and how our sweep is smaller than the paper's is stated with it.
+//! Our results against the paper's: its Table III (Pareto deltas, docs/experiment.md,
+//! "Statistics") cell by cell beside ours, the orders beneath it side by side, and robot3's
+//! final medians beside the ones read off its box-plot figure ([`crate::reference`]). Only
+//! what both have is compared, and how our sweep is smaller than the paper's is stated with
+//! it.
 //!
 //! This module compares results it is given; it runs nothing and writes nothing (the
 //! command and the report render it).

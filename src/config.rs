@@ -1,6 +1,7 @@
-//! The experiment's configuration: every number of SPEC §3–§7 as a default that a TOML
-//! file (`gaitmap sweep --config FILE`, see `configs/example.toml`) or the command line may
-//! change. Unknown keys are errors, so a typo never silently falls back to a default.
+//! The experiment's configuration: every number of docs/experiment.md, "Evaluation" to
+//! "Statistics" as a default that a TOML file (`gaitmap sweep --config FILE`, see
+//! `configs/example.toml`) or the command line may change. Unknown keys are errors, so a
+//! typo never silently falls back to a default.
 //!
 //! This module parses and validates; it runs nothing. [`RunSettings`] is the part of the
 //! configuration one MAP-Elites run depends on (recorded in each run's `meta.json`);
@@ -83,8 +84,8 @@ fn one_line(message: &str) -> String {
         .join(" ")
 }
 
-/// The penalty and fitness weights of SPEC §4 (the sampling interval follows from the
-/// evaluation timing, so it is not set here).
+/// The penalty and fitness weights of docs/experiment.md, "Behaviour and fitness" (the
+/// sampling interval follows from the evaluation timing, so it is not set here).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct BehaviourSettings {
@@ -96,8 +97,9 @@ pub struct BehaviourSettings {
     pub height_scale_m: f64,
     /// Fitness = max(0, −fitness_scale · log10(penalty)).
     pub fitness_scale: f64,
-    /// The Δt of b_T = Σ Δψᵢ/Δt: "average" (the whole sampled time, SPEC's reading) or
-    /// "literal" (the sample interval, as in b_F; 16 × larger).
+    /// The Δt of b_T = Σ Δψᵢ/Δt: "average" (the whole sampled time, the default of
+    /// docs/experiment.md, "Behaviour and fitness") or "literal" (the sample interval, as
+    /// in b_F; 16 × larger).
     pub turn_rate_reading: TurnRateReading,
 }
 
@@ -128,7 +130,8 @@ impl BehaviourSettings {
     }
 }
 
-/// The MAP-Elites loop of SPEC §5 apart from the swept parameters (σ, r, operator).
+/// The MAP-Elites loop of docs/experiment.md, "MAP-Elites" apart from the swept parameters
+/// (σ, r, operator).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct MapElitesSettings {
@@ -331,7 +334,7 @@ impl RunSettings {
             ));
         }
         // Every evaluation of every robot counts steps: a period must be a whole number
-        // of each robot's time steps, and a sample interval too (SPEC §3).
+        // of each robot's time steps, and a sample interval too (docs/experiment.md, "Evaluation").
         for name in ROBOT_NAMES {
             // (Other robots' time steps are checked where their evaluator is made.)
             let Some(timestep_s) =
@@ -400,7 +403,8 @@ pub(crate) fn check_evaluations(evaluations: u64) -> Result<(), ConfigError> {
     Ok(())
 }
 
-/// Which runs a sweep makes (SPEC §6) and how it is analysed (SPEC §7).
+/// Which runs a sweep makes (docs/experiment.md, "The sweep") and how it is analysed
+/// (docs/experiment.md, "Statistics").
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct SweepConfig {
@@ -434,7 +438,7 @@ pub struct SweepConfig {
 }
 
 impl Default for SweepConfig {
-    /// The paper's grid (SPEC §6).
+    /// The paper's grid (docs/experiment.md, "The sweep").
     fn default() -> Self {
         SweepConfig {
             robots: ROBOT_NAMES

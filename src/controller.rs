@@ -1,4 +1,5 @@
-//! The open-loop gait controller of SPEC §2: genome → one periodic set point per joint.
+//! The open-loop gait controller of docs/experiment.md, "Controller and genome": genome →
+//! one periodic set point per joint.
 //!
 //! A genome is a flat vector of genes laid out unit by unit (see
 //! [`crate::morphology::ControlUnit`]): a left/right pair has `phase, phase_diff, duty, v0,
@@ -95,8 +96,8 @@ impl ControllerSettings {
     }
 }
 
-/// What a gene means, which decides how mutation treats it (SPEC §5: v0/v1 are bounded,
-/// phases and d are not).
+/// What a gene means, which decides how mutation treats it (docs/experiment.md,
+/// "MAP-Elites": v0/v1 are bounded, phases and d are not).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum GeneKind {
     Phase,
@@ -124,7 +125,8 @@ impl GeneKind {
             GeneKind::V1 => "v1",
         }
     }
-    /// The neutral genome's value (SPEC §2): d = 0.5, everything else 0.
+    /// The neutral genome's value (docs/experiment.md, "Controller and genome"): d = 0.5,
+    /// everything else 0.
     pub fn neutral(self) -> f64 {
         if self == GeneKind::Duty { 0.5 } else { 0.0 }
     }
@@ -175,9 +177,10 @@ pub fn neutral_genome(robot: &Robot) -> Vec<f64> {
         .collect()
 }
 
-/// The triangle wrap of SPEC §2 mapping an unbounded d onto D ∈ [0, 1] without jumps:
-/// D = d − ⌊d⌋ when ⌊d⌋ is even, ⌈d⌉ − d otherwise. (⌊d⌋ + 1 stands for ⌈d⌉ so that the
-/// odd integers themselves map to 1, their limit from both sides, not to 0.)
+/// The triangle wrap of docs/experiment.md, "Controller and genome" mapping an unbounded d
+/// onto D ∈ [0, 1] without jumps: D = d − ⌊d⌋ when ⌊d⌋ is even, ⌈d⌉ − d otherwise. (⌊d⌋ + 1
+/// stands for ⌈d⌉ so that the odd integers themselves map to 1, their limit from both
+/// sides, not to 0.)
 pub(crate) fn wrap_duty(d: f64) -> f64 {
     let fl = d.floor();
     if (fl as i64).rem_euclid(2) == 0 {
@@ -187,8 +190,8 @@ pub(crate) fn wrap_duty(d: f64) -> f64 {
     }
 }
 
-/// Set point in [−1, 1] units at phase position τ ∈ [0, 1) (SPEC §2): rising from v0 to v1
-/// over the duty cycle D, falling back over the rest.
+/// Set point in [−1, 1] units at phase position τ ∈ [0, 1) (docs/experiment.md, "Controller
+/// and genome"): rising from v0 to v1 over the duty cycle D, falling back over the rest.
 pub(crate) fn waveform(tau: f64, duty: f64, v0: f64, v1: f64) -> f64 {
     if tau < duty {
         v0 + (v1 - v0) * tau / duty

@@ -1,8 +1,8 @@
-//! The continuous evaluation protocol of SPEC §3: one simulation kept alive across gaits,
-//! a pre-evaluation period, then sampled evaluation periods; tilted and unstable
-//! detection (SPEC §3: MuJoCo's BADQACC, BADQPOS, BADQVEL, CONTACTFULL, CNSTRFULL
-//! warnings, or a non-finite sample). Time is counted in steps, never read from MuJoCo's `time`, which a reset
-//! sets back to 0.
+//! The continuous evaluation protocol of docs/experiment.md, "Evaluation": one simulation
+//! kept alive across gaits, a pre-evaluation period, then sampled evaluation periods;
+//! tilted and unstable detection (docs/experiment.md, "Evaluation": MuJoCo's BADQACC,
+//! BADQPOS, BADQVEL, CONTACTFULL, CNSTRFULL warnings, or a non-finite sample). Time is
+//! counted in steps, never read from MuJoCo's `time`, which a reset sets back to 0.
 
 use std::sync::Arc;
 

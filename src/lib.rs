@@ -1,6 +1,7 @@
 //! gaitmap: MAP-Elites over walking gaits of legged robots simulated in MuJoCo, and the
 //! multi-objective analysis of the paper "Multi-objective Analysis of MAP-Elites
-//! Performance". See SPEC.md for the experiment; modules follow its sections:
+//! Performance". docs/experiment.md describes the experiment as gaitmap runs it; modules
+//! follow its sections:
 //!
 //! config ─▶ sweep ─▶ run ─▶ evaluation ─▶ archive ─▶ logs ─▶ stats
 //! with `morphology` (robot → MJCF), `controller` (genome → set points), `sim` (MuJoCo)

@@ -1,13 +1,14 @@
 //! A robot compiled into a MuJoCo model, checked against what the controller and the
 //! evaluation assume of it: every actuator of the genome is a position servo on a joint
 //! whose range is symmetric about the standing pose 0, every actuator of the model is in
-//! the genome, and the torso is a free-floating body of the given name. Then what SPEC §1
-//! asks of every robot: finite values, gravity along −z, a floor under the robot, a time
-//! step a sweep can afford, and standing on the neutral gait (all set points 0) for 10 s.
-//! For the legged descriptions of [`crate::morphology`] most of this holds by construction
-//! and the checks are cheap; for a model of one's own MJCF this is where a wrong layout or
-//! a model that would give normal-looking nonsense is caught, when the robot is loaded.
-//! The only simulation here is that 10 s stand, on a simulation of its own.
+//! the genome, and the torso is a free-floating body of the given name. Then what
+//! docs/experiment.md, "Robots" asks of every robot: finite values, gravity along −z, a
+//! floor under the robot, a time step a sweep can afford, and standing on the neutral gait
+//! (all set points 0) for 10 s. For the legged descriptions of [`crate::morphology`] most
+//! of this holds by construction and the checks are cheap; for a model of one's own MJCF
+//! this is where a wrong layout or a model that would give normal-looking nonsense is
+//! caught, when the robot is loaded. The only simulation here is that 10 s stand, on a
+//! simulation of its own.
 
 use std::sync::Arc;
 
@@ -31,7 +32,8 @@ pub enum ModelError {
         origin: String,
         message: String,
     },
-    /// The model fails one of SPEC §1's checks of every robot (`check` names it).
+    /// The model fails one of the checks every robot must pass (docs/experiment.md,
+    /// "Robots"; `check` names it).
     #[error("{file}: {check}: {message}")]
     Physics {
         file: String,
@@ -42,7 +44,7 @@ pub enum ModelError {
 
 /// Gravity's magnitude, m/s²: within an order of magnitude of the Earth's.
 pub(crate) const GRAVITY_RANGE: (f64, f64) = (1.0, 100.0);
-/// How long the neutral gait must hold the robot up (SPEC §1), s.
+/// How long the neutral gait must hold the robot up (docs/experiment.md, "Robots"), s.
 pub(crate) const STAND_S: f64 = 10.0;
 /// Standing: the torso's up axis at most this far from vertical after [`STAND_S`], degrees.
 pub(crate) const STAND_TILT_DEG: f64 = 30.0;
@@ -167,10 +169,10 @@ fn file_of(robot: &Robot) -> String {
     }
 }
 
-/// SPEC §1's checks of every robot, in order (each assumes the ones before): finite
-/// values, gravity along −z, a plausible time step, a floor under the torso the robot can
-/// touch, and a 10 s stand on the neutral gait. Runs after [`check`] (which found the
-/// torso).
+/// The checks every robot must pass (docs/experiment.md, "Robots"), in order (each assumes
+/// the ones before): finite values, gravity along −z, a plausible time step, a floor under
+/// the torso the robot can touch, and a 10 s stand on the neutral gait. Runs after
+/// [`check`] (which found the torso).
 pub(crate) fn check_physics(robot: &Robot, model: &Arc<Model>) -> Result<(), ModelError> {
     let fail = |check: &'static str, message: String| ModelError::Physics {
         file: file_of(robot),

@@ -1,6 +1,7 @@
-//! The four mutation operators of SPEC §5: gene selection (`all` or `some`) × bounds
-//! (`hard` clamps, `soft` reflects) for the bounded genes v0/v1. Phases and d are never
-//! bounded. This module only varies genomes; it neither evaluates nor selects parents.
+//! The four mutation operators of docs/experiment.md, "MAP-Elites": gene selection (`all`
+//! or `some`) × bounds (`hard` clamps, `soft` reflects) for the bounded genes v0/v1. Phases
+//! and d are never bounded. This module only varies genomes; it neither evaluates nor
+//! selects parents.
 
 use std::fmt;
 use std::str::FromStr;

@@ -124,9 +124,10 @@ pub struct CellShare {
 
 /// How noisy and how sensitive the descriptors are (issue: calibrating on the paper's
 /// boxes). Noise: the standard deviation of b_T and b_F over re-evaluations of one elite,
-/// each from the state another elite left (the continuing simulation of SPEC §3), median
-/// over the elites. Steps: [`MutationStep`] for each measured σ. Noise alone fills
-/// neighbouring cells at any σ; steps much wider than a cell skip over cells.
+/// each from the state another elite left (the continuing simulation of docs/experiment.md,
+/// "Evaluation"), median over the elites. Steps: [`MutationStep`] for each measured σ.
+/// Noise alone fills neighbouring cells at any σ; steps much wider than a cell skip over
+/// cells.
 ///
 /// Fitness is noisy the same way, and a cell keeps its best evaluation, so an elite's
 /// stored fitness is partly luck: `fitness_excess` is the stored fitness minus the mean of

@@ -7,8 +7,9 @@
 //!
 //! This module only holds what the paper printed. It does not compare our results with it
 //! (that belongs to the report), and it is not configuration: the experiment's defaults are
-//! in `config` and SPEC.md, which settle what the paper leaves ambiguous (σ 0.01 in Table I
-//! against 0.05 in every result, the four operators behind the 240 combinations).
+//! in `config` and docs/experiment.md, which settle what the paper leaves ambiguous (σ 0.01
+//! in Table I against 0.05 in every result, the four operators behind the 240
+//! combinations).
 
 use std::collections::BTreeMap;
 
@@ -359,8 +360,8 @@ mod tests {
     #[test]
     fn the_240_combinations_need_four_mutation_operators() {
         // Table I lists two mutation types, yet 240 = 4 robots × 5 σ × 3 resolutions × 4:
-        // the operators are all/some × hard/soft (SPEC §5), though the paper only names
-        // "all-hard" and "some-soft" in passing.
+        // the operators are all/some × hard/soft (docs/experiment.md, "MAP-Elites"), though
+        // the paper only names "all-hard" and "some-soft" in passing.
         let s = paper().setup;
         let printed = s.robots.len() * s.sigmas_printed.len() * s.resolutions.len();
         assert_eq!(printed * s.mutation_types.len(), 120);

@@ -1,6 +1,7 @@
-//! One MAP-Elites run (SPEC §5): an initial population from the neutral genome, then
-//! uniform parent selection, mutation, continuous evaluation and insertion until the
-//! budget or the tilted early stop; the map's measures after every evaluation.
+//! One MAP-Elites run (docs/experiment.md, "MAP-Elites"): an initial population from the
+//! neutral genome, then uniform parent selection, mutation, continuous evaluation and
+//! insertion until the budget or the tilted early stop; the map's measures after every
+//! evaluation.
 //!
 //! [`map_elites`] is the loop itself, reporting each evaluation to a callback;
 //! [`run_in_dir`] runs it into a run folder through [`crate::logs`]. Which runs to make
@@ -75,8 +76,9 @@ pub fn grid_at(settings: &RunSettings, resolution: usize) -> Grid {
     }
 }
 
-/// The MAP-Elites loop of SPEC §5 on one evaluator (one live simulation for the whole
-/// run). `on_step` sees every evaluation in order; an error from it ends the run.
+/// The MAP-Elites loop of docs/experiment.md, "MAP-Elites" on one evaluator (one live
+/// simulation for the whole run). `on_step` sees every evaluation in order; an error from
+/// it ends the run.
 ///
 /// Parents come from the run's parent selection (`map_elites.selection`, [`selection`]),
 /// children from its variation operator (`map_elites.variation`, [`variation`]). The

@@ -1,7 +1,8 @@
-//! Bad input as a hostile but honest user gives it (issue 23): models of one's own that
-//! abort MuJoCo or would give normal-looking nonsense, values out of range, damaged files.
-//! Each case must end in one line naming the problem and a non-zero exit (never 134, a
-//! hang or a half-written file), or, inside a run, in an evaluation marked unstable.
+//! Bad input as a hostile but honest user gives it (the first hostile battery): models of
+//! one's own that abort MuJoCo or would give normal-looking nonsense, values out of range,
+//! damaged files. Each case must end in one line naming the problem and a non-zero exit
+//! (never 134, a hang or a half-written file), or, inside a run, in an evaluation marked
+//! unstable.
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};

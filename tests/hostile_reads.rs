@@ -1,7 +1,7 @@
-//! Damaged or hostile sweep folders and sizes a sweep would not finish (issue 23, the
-//! reads and bounds): summaries and archives checked when read, files no sweep writes
-//! refused before reading, σ and resolution limits, `--threads` capped, flags that cannot
-//! be combined. Each case ends in one line naming the problem and a non-zero exit.
+//! Damaged or hostile sweep folders and sizes a sweep would not finish (the first hostile
+//! battery's reads and bounds): summaries and archives checked when read, files no sweep
+//! writes refused before reading, σ and resolution limits, `--threads` capped, flags that
+//! cannot be combined. Each case ends in one line naming the problem and a non-zero exit.
 
 use std::path::Path;
 

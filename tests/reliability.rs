@@ -153,8 +153,9 @@ fn two_sweeps_on_one_folder_never_mix_their_files() {
     assert_eq!(tree(&out), before, "the refused sweep wrote something");
 }
 
-/// The second order of issue 22's race: the other configuration arrives while the first
-/// sweep is still running. It is refused on one line; the first finishes intact.
+/// The second order of the race between two configurations on one folder: the other arrives
+/// while the first sweep is still running. It is refused on one line; the first finishes
+/// intact.
 #[test]
 fn another_configuration_is_refused_while_the_first_sweep_runs() {
     let tmp = tempfile::tempdir().unwrap();

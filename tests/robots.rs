@@ -1,5 +1,6 @@
-//! The four robots as MuJoCo compiles them from the checked-in `models/` files (SPEC §1),
-//! and the safe layer's handling of broken models and MuJoCo errors.
+//! The four robots as MuJoCo compiles them from the checked-in `models/` files
+//! (docs/experiment.md, "Robots"), and the safe layer's handling of broken models and
+//! MuJoCo errors.
 
 use std::path::PathBuf;
 use std::sync::Arc;

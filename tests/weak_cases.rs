@@ -1,6 +1,6 @@
-//! The second hostile battery's WEAK cases (issue 36, problem 15): answers that were not
-//! wrong enough to lose data but told the user something false or too little. Each test
-//! fails on the code before the fix.
+//! The second hostile battery's WEAK cases (its problem 15): answers that were not wrong
+//! enough to lose data but told the user something false or too little. Each test fails
+//! on the code before the fix.
 
 use std::path::Path;
 use std::process::Command;

@@ -1,6 +1,7 @@
-//! `gaitmap analyze DIR`: effect-size tables from a sweep's `summary.csv` (SPEC §7), or
-//! `gaitmap analyze --table FILE.csv`: the same tables from any tool's table of runs. A
-//! thin wrapper over [`gaitmap::stats`](crate::stats).
+//! `gaitmap analyze DIR`: effect-size tables from a sweep's `summary.csv`
+//! (docs/experiment.md, "Statistics"), or `gaitmap analyze --table FILE.csv`: the same
+//! tables from any tool's table of runs. A thin wrapper over
+//! [`gaitmap::stats`](crate::stats).
 
 use std::path::PathBuf;
 

@@ -1,5 +1,6 @@
 //! `gaitmap eval`: K consecutive evaluations of one gait from the robot's initial pose,
-//! one JSON object per evaluation on stdout (SPEC §3–§4), optionally every sample as CSV.
+//! one JSON object per evaluation on stdout (docs/experiment.md, "Evaluation" and
+//! "Behaviour and fitness"), optionally every sample as CSV.
 
 use std::path::{Path, PathBuf};
 
@@ -105,8 +106,8 @@ pub(crate) fn check_genome_length(genome: &[f64], robot: &Robot) -> anyhow::Resu
 }
 
 /// One evaluation as printed: its descriptors and fitness, or, when it was unstable
-/// (SPEC §3: MuJoCo reset the state or dropped contacts), no numbers that could be read
-/// as a score.
+/// (docs/experiment.md, "Evaluation": MuJoCo reset the state or dropped contacts), no
+/// numbers that could be read as a score.
 #[derive(Serialize)]
 #[serde(untagged)]
 enum Line<'a> {
@@ -203,8 +204,8 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     Ok(())
 }
 
-/// A genome drawn as the initial population draws one (SPEC §5): the neutral genome
-/// mutated with the default initial operator and σ, from `seed`.
+/// A genome drawn as the initial population draws one (docs/experiment.md, "MAP-Elites"):
+/// the neutral genome mutated with the default initial operator and σ, from `seed`.
 fn initial_genome(robot: &Robot, seed: u64) -> anyhow::Result<Vec<f64>> {
     use rand::SeedableRng;
     let defaults = crate::config::MapElitesSettings::default();

@@ -1,5 +1,5 @@
 //! `gaitmap genome --robot R`: the robot's gene names in genome order and its neutral
-//! genome (SPEC §2).
+//! genome (docs/experiment.md, "Controller and genome").
 
 use anyhow::Context;
 

@@ -1,5 +1,5 @@
-//! `gaitmap report DIR`: the sweep's figures and HTML page (SPEC §8). A thin wrapper over
-//! [`gaitmap::report::write_report`](crate::report::write_report).
+//! `gaitmap report DIR`: the sweep's figures and HTML page (docs/experiment.md, "Figures").
+//! A thin wrapper over [`gaitmap::report::write_report`](crate::report::write_report).
 
 use std::path::PathBuf;
 

@@ -1,5 +1,6 @@
-//! `gaitmap sweep`: the experiment's sweep of MAP-Elites runs (SPEC §6), resumable, with
-//! the statistics at the end. A thin wrapper over [`crate::sweep`].
+//! `gaitmap sweep`: the experiment's sweep of MAP-Elites runs (docs/experiment.md, "The
+//! sweep"), resumable, with the statistics at the end. A thin wrapper over
+//! [`crate::sweep`].
 
 use std::io::IsTerminal;
 use std::path::PathBuf;

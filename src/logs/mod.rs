@@ -374,7 +374,8 @@ pub(crate) fn read_archive(dir: &Path) -> Result<(Vec<ArchiveRow>, Vec<String>),
         let row: ArchiveRow = record
             .deserialize(None)
             .map_err(|e| invalid(row_error(&e, &headers, &record)))?;
-        // Fitness is max(0, …) (SPEC §4): a NaN or negative one would turn comparisons.
+        // Fitness is max(0, …) (docs/experiment.md, "Behaviour and fitness"): a NaN or
+        // negative one would turn comparisons.
         let valid = row.fitness.is_finite()
             && row.fitness >= 0.0
             && row.turn_rate.is_finite()

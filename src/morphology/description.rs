@@ -23,8 +23,8 @@ use super::{
     robots,
 };
 
-/// The period the time step must divide: the gait's set-point cycle (SPEC §3, 1 s), so
-/// that every period is a whole number of physics steps.
+/// The period the time step must divide: the gait's set-point cycle (docs/experiment.md,
+/// "Evaluation", 1 s), so that every period is a whole number of physics steps.
 pub(crate) const CONTROL_PERIOD_S: f64 = 1.0;
 
 /// Plausible ranges of a servo-driven robot's physical values, a few orders of magnitude

@@ -1,7 +1,8 @@
-//! Robot morphologies (SPEC §1): a robot description — trunk segments, spine joints, legs
-//! as chains of joints and links, servos, or a MuJoCo model of one's own with the genome
-//! layout it needs — read from a TOML file ([`description`]), and its translation into
-//! MJCF. The paper's four robots are such files, embedded in the binary ([`robots`]).
+//! Robot morphologies (docs/experiment.md, "Robots"): a robot description — trunk segments,
+//! spine joints, legs as chains of joints and links, servos, or a MuJoCo model of one's own
+//! with the genome layout it needs — read from a TOML file ([`description`]), and its
+//! translation into MJCF. The paper's four robots are such files, embedded in the binary
+//! ([`robots`]).
 //!
 //! Conventions: x forward, y left, z up. A leg is described once, as the left member of
 //! its pair, in the trunk's frame at the standing pose; the right member is its mirror
@@ -215,8 +216,9 @@ pub struct OwnMjcf {
     pub units: Vec<ControlUnit>,
 }
 
-/// A unit of the symmetric genome encoding (SPEC §2): either a left/right joint pair that
-/// shares d, v0, v1 and differs in phase, or a midline joint.
+/// A unit of the symmetric genome encoding (docs/experiment.md, "Controller and genome"):
+/// either a left/right joint pair that shares d, v0, v1 and differs in phase, or a midline
+/// joint.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub enum ControlUnit {
     /// Joint names of the left and right member.
@@ -285,7 +287,8 @@ impl Robot {
         }
     }
 
-    /// Genome length k (SPEC §2): 5 genes per pair, 4 per midline joint.
+    /// Genome length k (docs/experiment.md, "Controller and genome"): 5 genes per pair, 4
+    /// per midline joint.
     pub fn genome_len(&self) -> usize {
         self.control_units().iter().map(ControlUnit::genes).sum()
     }
@@ -401,9 +404,9 @@ impl Legged {
     }
 
     /// Where the front segment's centre lies in the torso's frame, m. The torso's origin
-    /// is the body reference point of SPEC §1: on a one-segment trunk its centre; with a
-    /// spine, the first spine joint's axis, near the middle of the robot, so that turning
-    /// on the spot moves the reference point little.
+    /// is the body reference point of docs/experiment.md, "Robots": on a one-segment trunk
+    /// its centre; with a spine, the first spine joint's axis, near the middle of the
+    /// robot, so that turning on the spot moves the reference point little.
     pub(crate) fn front_segment_centre_x_m(&self) -> f64 {
         match self.spine.first() {
             Some(sp) => self.segments[0].length_m / 2.0 + sp.gap_m / 2.0,

@@ -1,4 +1,4 @@
-//! The paper's four morphologies (SPEC §1 table), our own design, as the description
+//! The paper's four morphologies (docs/experiment.md, "Robots"), our own design, as the description
 //! files `robots/robot2.toml` … `robot5.toml` embedded in the binary: robot2 (4 legs, 6
 //! joints), robot3 (4 legs, 9 joints, one spine joint), robot4 (4 legs, 10 joints,
 //! three-joint front legs), robot5 (6 legs, 14 joints, two spine joints).
@@ -38,11 +38,12 @@
 //!   tail-down lurch ends on its end, not over it. robot4's hip lift acts on the long
 //!   femur like a lever that can lift the trunk off its feet; its range is kept small
 //!   (±0.1 rad, the foot moves ±3 cm).
-//! - **Fitness.** The tibia is short (0.06 m), so the hips (the torso's origin, SPEC's
-//!   reference point) stand 0.072 m high and the height term 10^(−h̄/0.05) of the penalty
-//!   is 0.036: it caps the fitness of a perfectly steady gait at about 7 and puts the
-//!   steady small-σ maps near the paper's precision of ≈ 5 (at 0.12 m, the design
-//!   before, the term was 0.004 and σ 0.05 maps reached ≈ 6.7 after 3 000 evaluations).
+//! - **Fitness.** The tibia is short (0.06 m), so the hips (the torso's origin, the
+//!   reference point of docs/experiment.md, "Robots") stand 0.072 m high and the height
+//!   term 10^(−h̄/0.05) of the penalty is 0.036: it caps the fitness of a perfectly steady
+//!   gait at about 7 and puts the steady small-σ maps near the paper's precision of ≈ 5
+//!   (at 0.12 m, the design before, the term was 0.004 and σ 0.05 maps reached ≈ 6.7 after
+//!   3 000 evaluations).
 
 use super::Robot;
 use super::description::{Source, from_text};
@@ -86,7 +87,8 @@ mod tests {
 
     #[test]
     fn structure_matches_the_paper_table() {
-        // (legs, joints, genome length) from SPEC §1 and §2.
+        // (legs, joints, genome length) from docs/experiment.md, "Robots" and "Controller
+        // and genome".
         let expected = [(4, 6, 15), (4, 9, 24), (4, 10, 25), (6, 14, 38)];
         for (name, (legs, joints, k)) in ROBOT_NAMES.iter().zip(expected) {
             let r = robot(name).unwrap();

@@ -8,7 +8,7 @@
 //! follows the robot's planar position (smoothly, so the gait's sway does not shake the
 //! picture) with a fixed world azimuth, so turning shows against the floor's grid; a disc
 //! and an arrow mark the start position and heading, a line traces the path of the torso
-//! reference point and dots mark its samples (SPEC §3).
+//! reference point and dots mark its samples (docs/experiment.md, "Evaluation").
 //!
 //! This module does not choose which gaits to film (the command and the report do) and
 //! does not print.
@@ -253,7 +253,8 @@ impl FilmClock {
         ((i as f64 / f64::from(self.frames_per_s)) / self.dt_s).round() as u64
     }
 
-    /// Whether step `in_evaluation` of an evaluation is one of its samples (SPEC §3).
+    /// Whether step `in_evaluation` of an evaluation is one of its samples
+    /// (docs/experiment.md, "Evaluation").
     fn is_sample(&self, in_evaluation: u64) -> bool {
         in_evaluation >= self.pre_steps
             && (in_evaluation - self.pre_steps).is_multiple_of(self.sample_steps)

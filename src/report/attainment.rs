@@ -1,7 +1,7 @@
 //! Attainment surfaces of 2-D point sets under maximisation: the boundary of the region
-//! that at least k of n points dominate (SPEC §8, the shaded "half-dominated" areas of the
-//! paper's "Precision and coverage" figure, where k = ⌈n/2⌉ is the median attainment
-//! surface).
+//! that at least k of n points dominate (docs/experiment.md, "Figures", the shaded
+//! "half-dominated" areas of the paper's "Precision and coverage" figure, where k = ⌈n/2⌉
+//! is the median attainment surface).
 //!
 //! A point z is *attained* by a run p when p weakly dominates it (p ≥ z in both
 //! objectives). The k-attained region {z : at least k points weakly dominate z} is a

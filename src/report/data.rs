@@ -17,7 +17,8 @@ use crate::identity::RunSpec;
 use crate::logs::{self, LogError, Meta, SummaryRow};
 use crate::stats::{self, RunSummary};
 
-/// The paper's budget, against which the marks of the traces are placed (SPEC §8).
+/// The paper's budget, against which the marks of the traces are placed
+/// (docs/experiment.md, "Figures").
 pub(crate) const PAPER_BUDGET: u64 = 20_000;
 /// The paper's marks: evaluations 350, 1250 and 5000 of 20 000.
 pub(crate) const PAPER_MARKS: [u64; 3] = [350, 1250, 5000];

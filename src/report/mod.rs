@@ -1,7 +1,7 @@
-//! The sweep's report (SPEC §8): every figure of the paper as SVG and PNG, and one HTML
-//! page, `DIR/report/index.html`, that shows them with the effect-size tables, the partial
-//! orders, the run counts, the configuration and the versions. The page works offline: its
-//! CSS is inline and its images are files beside it.
+//! The sweep's report (docs/experiment.md, "Figures"): every figure of the paper as SVG and
+//! PNG, and one HTML page, `DIR/report/index.html`, that shows them with the effect-size
+//! tables, the partial orders, the run counts, the configuration and the versions. The page
+//! works offline: its CSS is inline and its images are files beside it.
 //!
 //! Data flows `DIR/{summary.csv, runs/*, effects.csv}` ─▶ [`data`] ─▶ [`figures`] (with
 //! [`attainment`] for the median attainment areas, drawn through [`plot`]) and [`html`].

@@ -1,5 +1,5 @@
-//! The paper's parent selection (SPEC §5): one filled cell, every one equally likely
-//! (one draw of an index among the filled cells, in cell order).
+//! The paper's parent selection (docs/experiment.md, "MAP-Elites"): one filled cell, every
+//! one equally likely (one draw of an index among the filled cells, in cell order).
 
 use rand::RngExt;
 use rand_pcg::Pcg64;

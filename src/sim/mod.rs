@@ -703,9 +703,9 @@ impl Simulation {
     }
 
     /// Whether MuJoCo raised, since the last [`Simulation::clear_warnings`], a warning
-    /// that makes the physics untrustworthy (SPEC §3): a bad acceleration, position or
-    /// velocity (MuJoCo then reset the state) or a full contact or constraint buffer
-    /// (MuJoCo then dropped contacts or constraints).
+    /// that makes the physics untrustworthy (docs/experiment.md, "Evaluation"): a bad
+    /// acceleration, position or velocity (MuJoCo then reset the state) or a full contact
+    /// or constraint buffer (MuJoCo then dropped contacts or constraints).
     pub fn unstable(&self) -> bool {
         let w = &self.data().warning;
         [

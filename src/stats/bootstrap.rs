@@ -1,7 +1,8 @@
-//! The stratified percentile bootstrap of SPEC §7: resample the runs of every group × arm
-//! cell with replacement, recompute the equally weighted group average of each delta, and
-//! read intervals off the percentiles of the B replicates. Seeded, and independent of the
-//! thread count: resample r always draws from its own generator.
+//! The stratified percentile bootstrap of docs/experiment.md, "Statistics": resample the
+//! runs of every group × arm cell with replacement, recompute the equally weighted group
+//! average of each delta, and read intervals off the percentiles of the B replicates.
+//! Seeded, and independent of the thread count: resample r always draws from its own
+//! generator.
 //!
 //! A resample is represented by how often each run was drawn (its weight), so no values
 //! are copied: each delta is prepared once per group as a *kernel* (ranks for Cliff's
@@ -150,7 +151,7 @@ pub struct Interval {
 }
 
 impl Interval {
-    /// Significant when the interval excludes 0 (SPEC §7).
+    /// Significant when the interval excludes 0 (docs/experiment.md, "Statistics").
     pub(crate) fn excludes_zero(&self) -> bool {
         self.low > 0.0 || self.high < 0.0
     }

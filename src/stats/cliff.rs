@@ -1,12 +1,14 @@
-//! Effect sizes of SPEC §7 between two samples: Cliff's delta δ_ab = P(a > b) − P(a < b)
-//! on one measure, and the Pareto delta d_ab = P(a ≻ b) − P(a ≺ b) on objective vectors.
-//! Point estimates only; stratification lives in `mod.rs`, intervals in `bootstrap.rs`.
+//! Effect sizes of docs/experiment.md, "Statistics" between two samples: Cliff's delta
+//! δ_ab = P(a > b) − P(a < b) on one measure, and the Pareto delta d_ab = P(a ≻ b) −
+//! P(a ≺ b) on objective vectors. Point estimates only; stratification lives in `mod.rs`,
+//! intervals in `bootstrap.rs`.
 
 use std::cmp::Ordering;
 
 /// Cliff's delta δ_ab = P(a > b) − P(a < b) over all |a|·|b| pairs, ties counting 0
-/// (SPEC §7), computed exactly in O((n + m) log(n + m)) by sorting `b` and counting, for
-/// every value of `a`, the values of `b` below and above it by binary search.
+/// (docs/experiment.md, "Statistics"), computed exactly in O((n + m) log(n + m)) by sorting
+/// `b` and counting, for every value of `a`, the values of `b` below and above it by binary
+/// search.
 ///
 /// Returns 0 when either sample is empty. Values must not be NaN.
 pub(crate) fn cliffs_delta(a: &[f64], b: &[f64]) -> f64 {
@@ -27,7 +29,7 @@ pub(crate) fn cliffs_delta(a: &[f64], b: &[f64]) -> f64 {
 
 /// Pareto dominance between two objective vectors, all objectives maximised:
 /// `Greater` when `x ≻ y` (≥ in all, > in at least one), `Less` when `y ≻ x`, `Equal` when
-/// the vectors are equal or incomparable (SPEC §7).
+/// the vectors are equal or incomparable (docs/experiment.md, "Statistics").
 pub(crate) fn pareto_compare(x: &[f64], y: &[f64]) -> Ordering {
     debug_assert_eq!(x.len(), y.len(), "objective vectors of one length");
     let mut better = false;
@@ -53,8 +55,9 @@ pub(crate) fn pareto_sign(x: &[f64], y: &[f64]) -> i32 {
 }
 
 /// The Pareto delta d_ab = P(a ≻ b) − P(a ≺ b) over all pairs; equal or incomparable
-/// pairs count 0 (SPEC §7, paper §"Pareto Domination"). O(n·m): dominance does not rank a
-/// sample, so there is no sorting shortcut. Returns 0 when either sample is empty.
+/// pairs count 0 (docs/experiment.md, "Statistics", paper §"Pareto Domination"). O(n·m):
+/// dominance does not rank a sample, so there is no sorting shortcut. Returns 0 when either
+/// sample is empty.
 pub(crate) fn pareto_delta<V: AsRef<[f64]>>(a: &[V], b: &[V]) -> f64 {
     if a.is_empty() || b.is_empty() {
         return 0.0;
@@ -70,8 +73,8 @@ pub(crate) fn pareto_delta<V: AsRef<[f64]>>(a: &[V], b: &[V]) -> f64 {
     wins as f64 / (a.len() as f64 * b.len() as f64)
 }
 
-/// The stratified delta of SPEC §7: the groups' deltas averaged with equal weight.
-/// Returns 0 for no groups.
+/// The stratified delta of docs/experiment.md, "Statistics": the groups' deltas averaged
+/// with equal weight. Returns 0 for no groups.
 pub(crate) fn stratified_mean(group_deltas: &[f64]) -> f64 {
     if group_deltas.is_empty() {
         0.0

@@ -1,7 +1,7 @@
-//! Statistics of SPEC §7: which parameter values give better final repertoires, as
-//! stratified effect sizes (Cliff's delta per measure, the Pareto delta over (precision,
-//! coverage)) with bootstrap intervals, the partial orders they imply, and the tables of
-//! the paper's Table III.
+//! Statistics of docs/experiment.md, "Statistics": which parameter values give better final
+//! repertoires, as stratified effect sizes (Cliff's delta per measure, the Pareto delta
+//! over (precision, coverage)) with bootstrap intervals, the partial orders they imply, and
+//! the tables of the paper's Table III.
 //!
 //! Data flows `summary.csv` ─▶ [`summary`] ─▶ comparisons here (grouping, [`cliff`],
 //! [`bootstrap`]) ─▶ [`order`] ─▶ [`table`] ─▶ `effects.{csv,md,tex}`. Figures are not
@@ -119,7 +119,7 @@ pub enum StatsError {
 /// module documentation, "Enough data").
 pub(crate) const MIN_RUNS_PER_ARM: usize = 3;
 
-/// Settings of the bootstrap (SPEC §7 defaults).
+/// Settings of the bootstrap (docs/experiment.md, "Statistics" defaults).
 #[derive(Debug, Clone, PartialEq)]
 pub struct AnalyzeOptions {
     /// Bootstrap resamples B.

@@ -1,5 +1,5 @@
 //! The partial order a parameter's significant comparisons imply, written in the paper's
-//! notation beneath each effect-size table (SPEC §7, paper Table III):
+//! notation beneath each effect-size table (docs/experiment.md, "Statistics", paper Table III):
 //! `5 ≻ 7 ≻ 9`, `0.4 ≻ {0.8, 0.2} ≻ 0.1 ≻ 0.05`.
 //!
 //! The rule, chosen so the paper's own table comes out as printed:

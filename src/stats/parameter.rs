@@ -1,8 +1,8 @@
 //! What the statistics compare: the parameters (factors) whose values are compared, how
-//! each comparison is stratified, and the measures (SPEC §5, §7). The paper's five
-//! parameters and its measures are variants with their titles and groupings; a study of
-//! another tool names its own ([`Parameter::Named`], [`Measure::Objective`]). Vocabulary
-//! only; nothing is computed here.
+//! each comparison is stratified, and the measures (docs/experiment.md, "MAP-Elites" and
+//! "Statistics"). The paper's five parameters and its measures are variants with their
+//! titles and groupings; a study of another tool names its own ([`Parameter::Named`],
+//! [`Measure::Objective`]). Vocabulary only; nothing is computed here.
 
 use std::collections::BTreeSet;
 use std::sync::Mutex;
@@ -10,9 +10,9 @@ use std::sync::Mutex;
 use super::{RunSummary, Value};
 use crate::identity::RunSpec;
 
-/// A parameter whose values are compared (SPEC §6, §7), or a column runs are grouped by.
-/// Serialised and deserialised by its [`Parameter::name`], as `effects.csv` and
-/// `reference/paper.toml` name it.
+/// A parameter whose values are compared (docs/experiment.md, "The sweep" and
+/// "Statistics"), or a column runs are grouped by. Serialised and deserialised by its
+/// [`Parameter::name`], as `effects.csv` and `reference/paper.toml` name it.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub enum Parameter {
     Resolution,
@@ -170,7 +170,7 @@ pub(crate) fn grouping_text(grouped_by: &[Parameter]) -> String {
 pub enum Measure {
     /// Pareto delta d_ab over the objectives (the paper's Table III: precision, coverage).
     Pareto,
-    /// Cliff's delta δ_ab on one final measure (SPEC §5).
+    /// Cliff's delta δ_ab on one final measure (docs/experiment.md, "MAP-Elites").
     Precision,
     Coverage,
     Reliability,

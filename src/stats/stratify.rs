@@ -1,7 +1,7 @@
-//! The comparisons of SPEC §7: for each parameter with at least two values, every pair of
-//! values on every measure, compared inside the parameter's groups ([`Parameter::grouping`])
-//! with equal group weights, and a stratified bootstrap interval for each. Reads nothing
-//! and writes nothing.
+//! The comparisons of docs/experiment.md, "Statistics": for each parameter with at least
+//! two values, every pair of values on every measure, compared inside the parameter's
+//! groups ([`Parameter::grouping`]) with equal group weights, and a stratified bootstrap
+//! interval for each. Reads nothing and writes nothing.
 
 use std::collections::BTreeMap;
 
@@ -15,8 +15,8 @@ use super::{
     Value, cliff,
 };
 
-/// All comparisons of SPEC §7 on a sweep's `runs`: the paper's study of them
-/// ([`Study::of_sweep`]).
+/// All comparisons of docs/experiment.md, "Statistics" on a sweep's `runs`: the paper's
+/// study of them ([`Study::of_sweep`]).
 pub fn analyze(runs: &[RunSummary], options: &AnalyzeOptions) -> Result<Analysis, StatsError> {
     analyze_study(&Study::of_sweep(runs), options)
 }

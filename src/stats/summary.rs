@@ -9,7 +9,8 @@ use super::{StatsError, Value};
 use crate::logs::{self, SummaryRow};
 use crate::mutation::MutationOperator;
 
-/// The final state of one run, as far as the statistics of SPEC §7 need it.
+/// The final state of one run, as far as the statistics of docs/experiment.md, "Statistics"
+/// need it.
 ///
 /// Parameter values are [`Value`]s: spelled as `summary.csv` spells them, ordered by
 /// number.
@@ -64,8 +65,8 @@ impl RunSummary {
         if !row.sigma.is_finite() {
             return Err(bad("sigma", row.sigma.to_string(), "a finite number"));
         }
-        // The measures' ranges (SPEC §5): coverage n/N, precision and reliability sums of
-        // fitnesses ≥ 0.
+        // The measures' ranges (docs/experiment.md, "MAP-Elites"): coverage n/N, precision
+        // and reliability sums of fitnesses ≥ 0.
         for (column, value, ok, expected) in [
             (
                 "coverage",

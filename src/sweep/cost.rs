@@ -7,8 +7,9 @@ use crate::identity::RunSpec;
 /// Physics steps per second of one core, per robot: robot3's single-thread pipeline rate
 /// of `gaitmap bench` (release build) on the 2-core development machine in a quiet hour,
 /// and the other robots at their raw rates relative to robot3's, the mean of two
-/// measurements with the calibrated robots (issue 21: 1.224 / 1 / 0.859 / 0.785). Used
-/// by `--dry-run` to project core-hours; `gaitmap bench` measures them on your machine.
+/// measurements with the calibrated robots (1.224 / 1 / 0.859 / 0.785; docs/performance.md).
+/// Used by `--dry-run` to project core-hours; `gaitmap bench` measures them on your
+/// machine.
 pub const MEASURED_STEPS_PER_S: [(&str, f64); 4] = [
     ("robot2", 93_800.0),
     ("robot3", 76_600.0),
@@ -57,9 +58,9 @@ pub fn projection(
         let Ok(robot) = crate::morphology::load(reference) else {
             continue;
         };
-        // Compiled and checked (SPEC §1) as the sweep would, so that a dry run refuses
-        // what the sweep would refuse; cheap (one 10 s stand), and a model of one's own
-        // MJCF holds its time step.
+        // Compiled and checked (docs/experiment.md, "Robots") as the sweep would, so that a
+        // dry run refuses what the sweep would refuse; cheap (one 10 s stand), and a model
+        // of one's own MJCF holds its time step.
         let dt = crate::model::compile(&robot)
             .map_err(|e| ConfigError::Invalid(e.to_string()))?
             .timestep_s();

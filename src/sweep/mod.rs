@@ -1,5 +1,6 @@
-//! The sweep of SPEC §6: every combination of robot × σ × resolution × mutation operator,
-//! several runs each, in parallel, resumable, with the statistics of SPEC §7 at the end.
+//! The sweep of docs/experiment.md, "The sweep": every combination of robot × σ ×
+//! resolution × mutation operator, several runs each, in parallel, resumable, with the
+//! statistics of docs/experiment.md, "Statistics" at the end.
 //!
 //! The run folders are the unit of truth: a run is finished when its folder's
 //! completion marker is valid ([`crate::logs::Done::read_valid`]); `summary.csv` is
@@ -745,8 +746,9 @@ pub fn merge(
     })
 }
 
-/// The statistics of SPEC §7 over the finished runs, when a compared parameter (one of
-/// the paper's or a setting factor) has at least two values among them.
+/// The statistics of docs/experiment.md, "Statistics" over the finished runs, when a
+/// compared parameter (one of the paper's or a setting factor) has at least two values
+/// among them.
 fn analyze(
     config: &Config,
     out: &Path,
@@ -829,7 +831,7 @@ mod tests {
         (config, spec)
     }
 
-    /// The hole of issue 22: renewals that failed were dropped (`let _ = write_holder`),
+    /// The hole this closes: renewals that failed were dropped (`let _ = write_holder`),
     /// so the run went on writing while its claim aged towards "stale" and could be taken
     /// over. Now the run stops at its next evaluation, unfinished, and says why.
     #[test]

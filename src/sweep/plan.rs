@@ -17,8 +17,8 @@ pub enum Preset {
     /// 12 runs, but 5 000 evaluations instead of 20 000: a quarter of the paper's cost,
     /// overnight on an 8-core workstation or within the hour on 64 cores.
     Reproduce,
-    /// SPEC §6 in full: 4 robots × 5 σ × 3 resolutions × 4 operators × 12 runs × 20 000
-    /// evaluations.
+    /// docs/experiment.md, "The sweep" in full: 4 robots × 5 σ × 3 resolutions × 4
+    /// operators × 12 runs × 20 000 evaluations.
     Paper,
 }
 

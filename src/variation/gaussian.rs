@@ -1,7 +1,7 @@
-//! The paper's variation (SPEC §5): one parent, Gaussian noise N(0, σ²) on all genes or on
-//! some (each with probability 1/k), bounded genes clamped (hard) or reflected (soft).
-//! The noise itself is [`crate::mutation::Mutator`], which also makes the initial
-//! population.
+//! The paper's variation (docs/experiment.md, "MAP-Elites"): one parent, Gaussian noise
+//! N(0, σ²) on all genes or on some (each with probability 1/k), bounded genes clamped
+//! (hard) or reflected (soft). The noise itself is [`crate::mutation::Mutator`], which also
+//! makes the initial population.
 
 use rand_pcg::Pcg64;
 

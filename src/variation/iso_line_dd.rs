@@ -11,9 +11,10 @@
 //! - σ₂ is `map_elites.line_sigma`, default 0.2: their value. It multiplies a difference
 //!   of genomes, so it does not depend on the genes' scale.
 //! - The paper's operator keeps its two halves: `all`/`some` chooses the genes that get
-//!   the isotropic noise (every gene, or each with probability 1/k as in SPEC §5); the
-//!   line step moves every gene, as the formula does. `hard`/`soft` puts the bounded
-//!   genes (v0, v1) back into [−1, 1] after both steps (clamped or reflected).
+//!   the isotropic noise (every gene, or each with probability 1/k as in
+//!   docs/experiment.md, "MAP-Elites"); the line step moves every gene, as the formula
+//!   does. `hard`/`soft` puts the bounded genes (v0, v1) back into [−1, 1] after both steps
+//!   (clamped or reflected).
 //! - Draws: the line's N(0, 1) first, then the isotropic noise in gene order.
 
 use rand_distr::{Distribution, Normal, StandardNormal};

@@ -1,8 +1,8 @@
 //! Variation: how MAP-Elites makes a child genome from parents drawn from the map. Each
 //! operator is a type implementing [`Variation`] in a file of its own, registered by name
 //! in [`OPERATORS`]; a run's `map_elites.variation` names one (a sweep factor like any
-//! setting). Today's four Gaussian operators of SPEC §5 are [`gaussian`], the default;
-//! [`iso_line_dd`] is Vassiliades & Mouret's (2018) Iso+LineDD.
+//! setting). Today's four Gaussian operators of docs/experiment.md, "MAP-Elites" are
+//! [`gaussian`], the default; [`iso_line_dd`] is Vassiliades & Mouret's (2018) Iso+LineDD.
 //!
 //! Every operator is built from the same [`Setup`]: the run's operator name
 //! (`all`/`some` × `hard`/`soft`), σ and genome layout, so σ and the paper's operators

@@ -1,7 +1,7 @@
-//! The report's figures (SPEC §8): which ones there are, and how the sweep's data becomes
-//! each figure's plain data. Each drawing submodule draws one kind of figure from that data
-//! and knows nothing about files or runs; `of_table` makes the figures of a table of runs
-//! from another tool (`gaitmap analyze --table`).
+//! The report's figures (docs/experiment.md, "Figures"): which ones there are, and how the
+//! sweep's data becomes each figure's plain data. Each drawing submodule draws one kind of
+//! figure from that data and knows nothing about files or runs; `of_table` makes the
+//! figures of a table of runs from another tool (`gaitmap analyze --table`).
 //!
 //! Colours follow a parameter's values in table order (numbers ascending, names
 //! alphabetically), the same in every figure.
