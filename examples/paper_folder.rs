@@ -4,7 +4,7 @@
 //! a sealed done.json with the files' sizes and hashes, written by the library's own
 //! `Done::write`; plus the sweep.toml a sweep writes. No physics runs, so the folder
 //! costs minutes to write, not the paper's core-months. For measuring merge at paper
-//! scale (README, "What verifying costs").
+//! scale (docs/performance.md, "Verifying and merging at paper scale").
 //!
 //!     cargo run --release --example paper_folder -- DIR [ROWS]
 //!

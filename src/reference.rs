@@ -454,7 +454,7 @@ mod tests {
     fn reliability_lies_between_precision_times_the_extreme_coverages() {
         // G = P·C for every run, so each quantile of G lies between the same quantile of P
         // times the smallest and the largest C of the box. Whiskers are the runs' extremes
-        // (no outliers are drawn; see the README), so they bound C.
+        // (no outliers are drawn; see reference/README.md), so they bound C.
         let r = paper();
         for b in r
             .robot3_boxplot

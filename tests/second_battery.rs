@@ -344,7 +344,7 @@ fn a_forged_marker_never_reaches_the_summary() {
     assert!(said.contains("robot2-r5-all-hard-s0.2-00"), "{said}");
 }
 
-/// The limits the README promises are the CLI's: --resamples over 10⁷ is refused on one
+/// The limits docs/file-formats.md promises are the CLI's: --resamples over 10⁷ is refused on one
 /// line (it aborted after asking for 10 GB), a plan of more runs than a sweep may hold is
 /// refused before it is built, and the dry run's cost does not wrap.
 #[test]

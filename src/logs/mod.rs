@@ -767,7 +767,7 @@ impl Done {
     /// Whether `dir` holds the finished run `spec` made with `settings`: the marker
     /// reads back, its own hash holds, it names this run and settings, and every logged
     /// file has the recorded size and hash (hashing reads the files: the cost of
-    /// verifying, measured in the README).
+    /// verifying, measured in docs/performance.md).
     pub fn read_valid(dir: &Path, spec: &RunSpec, settings: &RunSettings) -> Completion {
         let Ok(text) = crate::fsutil::read_text_bounded(
             &dir.join(DONE_FILE),

@@ -2,8 +2,8 @@
 //! robot (trunk segments, spine joints, leg pairs with their joints and links, named
 //! servos, friction, contact softness, time step) or a MuJoCo model of one's own (`[mjcf]`:
 //! the MJCF file, its torso and which actuators form the genome's pairs and midline
-//! units). `robots/*.toml` holds the four built-in robots in this form, and README
-//! "Your own robot" walks through a file.
+//! units). `robots/*.toml` holds the four built-in robots in this form, and
+//! docs/own-robot.md walks through a file.
 //!
 //! Everything is checked when a file is read, and every error is one line naming the
 //! file and the field (`robots/x.toml: legs[0].joints[1].range_rad: …`). What can only
@@ -28,7 +28,7 @@ use super::{
 pub(crate) const CONTROL_PERIOD_S: f64 = 1.0;
 
 /// Plausible ranges of a servo-driven robot's physical values, a few orders of magnitude
-/// around the built-in robots' (README "Your own robot"): beyond them a description is a
+/// around the built-in robots' (docs/own-robot.md): beyond them a description is a
 /// typo or a trick, and the simulation would be unstable or take forever.
 /// Time step, s: from 1/10 000 s (a paper sweep's run is then 10⁹ steps) to 1/16 s; the
 /// built-in robots use 1/128 s, lizard 1/200 s.

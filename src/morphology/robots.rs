@@ -18,8 +18,8 @@
 //!   b_F by 0.28 of a 5 × 5 cell, σ 0.05 roamed half the map and σ 0.2 filled it as fast
 //!   as σ 0.8; at ±0.6 rad the step is 0.12 of a cell (0.23 with the short tibia below)
 //!   and σ 0.05 stays near the initial population's cells, as the paper's robot3 did
-//!   (`gaitmap probe`'s noise and step lines; README "Calibrating a robot on the paper's
-//!   boxes"). robot3's knees turn ±0.3 rad (robot4's and robot5's ±0.6): with them robot3's
+//!   (`gaitmap probe`'s noise and step lines; docs/robots.md, "Calibrating a robot on the
+//!   paper's boxes"). robot3's knees turn ±0.3 rad (robot4's and robot5's ±0.6): with them robot3's
 //!   coverage rises with σ at every step of the paper's sweep and 23 of its 30 boxes hold
 //!   our medians (20 with ±0.6 rad knees). By operator, all-soft covers less at σ 0.05–0.2
 //!   and some-hard more at σ 0.1–0.2; all-hard covers as before. robot5's hips swing
@@ -29,8 +29,8 @@
 //!   hips and the ±0.5 rad spine its probe still reached 0.63 m/s and σ 0.4 still filled
 //!   15 cells in 2 of 3 runs, and halving the spine's range brought it to 0.44 m/s.
 //!   robot2's hips swing ±0.45 rad and its knees ±0.3, so that it covers less and is more
-//!   precise than the others, as the paper's robot2 is (README "The robots in the
-//!   experiment itself").
+//!   precise than the others, as the paper's robot2 is (docs/robots.md, "The robots in
+//!   the experiment itself").
 //! - **No tipping over.** The front legs point 0.35 rad forward of sideways and the rear
 //!   legs as far back, so that even at the ends of their swing no foot comes near the
 //!   midline and the front feet stay ahead of the rear ones: the support never collapses

@@ -19,7 +19,7 @@ pub const MEASURED_STEPS_PER_S: [(&str, f64); 4] = [
 
 /// How much faster the second engine (MuJoCo 4.2.0) runs the pipeline per core than the
 /// default: 1.74 on robot3 and 1.75 on robot5, measured side by side by
-/// `scripts/bench-engines` (README, "A second engine").
+/// `scripts/bench-engines` (docs/engines.md, "Speed").
 pub const SECOND_ENGINE_SPEEDUP: f64 = 1.74;
 
 /// One core's projected rate for `robot` on this build's engine.

@@ -1,6 +1,6 @@
 //! Cauchy mutation (Yao & Liu's "fast" mutation, 1997): x' = x + σ·Cauchy(0, 1) on every
 //! gene, heavy-tailed steps of scale σ; bounded genes clamped or reflected as the run's
-//! operator says. The README's worked example of adding an operator is this file.
+//! operator says. docs/extending.md's worked example of adding an operator is this file.
 use rand_distr::{Cauchy, Distribution};
 use rand_pcg::Pcg64;
 
