@@ -25,6 +25,8 @@ python3 scripts/module-graph
 step "scripts/function-lengths"
 python3 scripts/function-lengths --most 5
 
+step "scripts/check-links"; python3 scripts/check-links
+
 step "cargo build --release --locked"
 cargo build --release --locked
 
