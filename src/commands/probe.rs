@@ -55,8 +55,9 @@ pub struct Args {
     /// [default: --mutation]
     #[arg(long, value_delimiter = ',')]
     pub step_mutations: Vec<String>,
-    /// TOML configuration (its [evaluation], [behaviour] and [map_elites] tables and
-    /// sweep.master_seed are used), e.g. configs/example.toml
+    /// TOML configuration (its [evaluation], [behaviour], [map_elites] and [controller]
+    /// tables and sweep.master_seed are used), e.g. configs/example.toml [default: the
+    /// presets' settings, with map_elites.some_k = 4 and controller.phase_unit = radian]
     #[arg(long)]
     pub config: Option<PathBuf>,
     /// Print one JSON object instead of the text report
@@ -67,7 +68,8 @@ pub struct Args {
 pub fn run(args: &Args) -> anyhow::Result<()> {
     let config = match &args.config {
         Some(path) => Config::from_file(path)?,
-        None => Config::default(),
+        // As a sweep without --config: the presets' readings of what the paper leaves open.
+        None => crate::sweep::Preset::Paper.config(),
     };
     let settings = config.run_settings();
     settings.validate()?;
@@ -119,6 +121,10 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         );
         None
     };
+    eprintln!(
+        "probe: map_elites.some_k = {}, controller.phase_unit = {} (docs/readings.md)",
+        settings.map_elites.some_k, settings.controller.phase_unit
+    );
     let report = probe::probe(&robot, model, &settings, &options, &|p| {
         if let Some(bar) = &bar {
             bar.set_position(p.evaluations_done);
