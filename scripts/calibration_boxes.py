@@ -7,7 +7,7 @@ running (unfinished runs count once they have reached N) and at any budget.
                                          [--reevaluate] [--floor-shift DH] [--eval-robot R] [--gaitmap BIN]
 
 Several folders (two master seeds of one plan, say) are pooled: their runs count as one
-sweep's. After the boxes, the calibration's four targets are checked (issue 35: at least
+sweep's. After the boxes, the calibration's four targets are checked (docs/decisions/0007-readings-as-settings.md: at least
 25/30 boxes; the `all` and `some` boxes inside in coverage and precision; coverage rising
 with σ at every step; precision at σ 0.2 no more than 0.5 below σ 0.05's).
 
@@ -18,7 +18,7 @@ replacement, and the 5–95 % range of the B counts is printed. A change of the 
 moves k by less than that range has not been shown to help. Strata holding one run only
 (the all-hard loop of configs/calibrate.toml with 1 run each) cannot vary, so the range
 is then too narrow; it is a lower bound on the noise of k. With --by-operator, also the
-median coverage / precision of each σ × operator (the README's operator tables), which the
+median coverage / precision of each σ × operator (the operator tables of docs/readings.md), which the
 boxes mix: a σ box holds all four operators' runs.
 
 With --reevaluate (finished runs only), every elite of every final archive is evaluated

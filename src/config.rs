@@ -58,7 +58,7 @@ pub enum ConfigError {
     #[error(transparent)]
     Robot(#[from] crate::morphology::RobotError),
     #[error(
-        "the configuration's runs are made with {stated}, but this gaitmap is built with {build}: use a build of that engine (README, \"A second engine\") or another --out"
+        "the configuration's runs are made with {stated}, but this gaitmap is built with {build}: use a build of that engine (docs/engines.md) or another --out"
     )]
     OtherEngine { stated: String, build: String },
     #[error("sigma must be in [{lo}, {hi}], not {0:?}", lo = SIGMA_RANGE.0, hi = SIGMA_RANGE.1)]

@@ -1,5 +1,5 @@
-//! The README's worked example of adding a variation operator is the shipped `cauchy`
-//! operator: the README must show its file and its registration line exactly as they
+//! docs/extending.md's worked example of adding a variation operator is the shipped `cauchy`
+//! operator: the page must show its file and its registration line exactly as they
 //! are in `src/`, so a reader copying them gets code that compiles today.
 
 fn read(path: &str) -> String {
@@ -9,12 +9,12 @@ fn read(path: &str) -> String {
 
 #[test]
 fn the_readme_shows_the_cauchy_operator_as_it_is_in_src() {
-    let readme = read("README.md");
+    let readme = read("docs/extending.md");
     let file = read("src/variation/cauchy.rs");
     let block = format!("```rust\n// src/variation/cauchy.rs\n{file}```\n");
     assert!(
         readme.contains(&block),
-        "README.md's copy of src/variation/cauchy.rs differs from the file"
+        "docs/extending.md's copy of src/variation/cauchy.rs differs from the file"
     );
     let registry = read("src/variation/mod.rs");
     let line = registry
@@ -23,7 +23,7 @@ fn the_readme_shows_the_cauchy_operator_as_it_is_in_src() {
         .expect("cauchy is registered");
     assert!(
         readme.contains(&format!("```rust\n{line}\n```")),
-        "README.md's registration line differs from src/variation/mod.rs: {line}"
+        "docs/extending.md's registration line differs from src/variation/mod.rs: {line}"
     );
     assert!(registry.contains("pub mod cauchy;"));
 }
