@@ -140,8 +140,11 @@ fn write_run(folder: &Path, budget: u64, r: u32, (c, p): (f64, f64), noise: &mut
     let tau = budget as f64 / 8.0;
     for e in 1..=budget {
         let t = e as f64;
-        let coverage = c * (1.0 - (-t / tau).exp());
-        let precision = p * (1.0 - (-t / (tau * 0.5)).exp());
+        // The last row is the run's final map, as summary.csv states it (analyze --at
+        // refuses a progress file that ends elsewhere).
+        let approach = |scale: f64| if e == budget { 1.0 } else { 1.0 - (-t / scale).exp() };
+        let coverage = c * approach(tau);
+        let precision = p * approach(tau * 0.5);
         let _ = writeln!(
             progress,
             "{e},{coverage},{precision},{},{},1.5,0.1,0.2,3,1,0,0",
@@ -154,8 +157,17 @@ fn write_run(folder: &Path, budget: u64, r: u32, (c, p): (f64, f64), noise: &mut
         String::from("cell,turn_index,forward_index,turn_rate,forward_speed,fitness,g0,g1\n");
     let cells = r * r;
     let filled = (c * f64::from(cells)).round() as u32;
+    // A stride prime to the number of cells, so that no cell is filled twice (7 was not,
+    // for 7 × 7: the archive held each of 7 cells several times).
+    let gcd = |mut a: u32, mut b: u32| {
+        while b != 0 {
+            (a, b) = (b, a % b);
+        }
+        a
+    };
+    let stride = (7..).find(|s| gcd(*s, cells) == 1).unwrap();
     for k in 0..filled.max(1) {
-        let cell = (k * 7) % cells;
+        let cell = (k * stride) % cells;
         let (t, f) = (cell / r, cell % r);
         let _ = writeln!(
             archive,
