@@ -72,6 +72,19 @@ fn the_command_reference_is_the_binarys_help() {
     }
 }
 
+/// The README's table of commands has a row for every command the binary has.
+#[test]
+fn the_readmes_table_lists_every_command() {
+    let readme =
+        std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("README.md")).unwrap();
+    for c in commands(&help(&[])) {
+        assert!(
+            readme.contains(&format!("| `gaitmap {c}")),
+            "README.md's table of commands has no row for `gaitmap {c}`"
+        );
+    }
+}
+
 #[test]
 fn every_command_shows_an_example() {
     for c in commands(&help(&[])) {
