@@ -36,6 +36,9 @@ cargo test --release --locked
 step "cargo clippy --release --locked --all-targets -- -D warnings"
 cargo clippy --release --locked --all-targets -- -D warnings
 
+step "cargo doc --no-deps (rustdoc warnings are errors)"
+RUSTDOCFLAGS="-D warnings" cargo doc --no-deps --release --locked
+
 step "gaitmap models --check"
 cargo run --release --locked -q -- models --check
 

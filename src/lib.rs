@@ -7,6 +7,37 @@
 //! with `morphology` (robot → MJCF), `controller` (genome → set points), `sim` (MuJoCo)
 //! and `behaviour` (samples → descriptors, fitness) beneath the evaluation; `reference`
 //! holds the paper's own published results to compare with.
+//!
+//! One evaluation of a gait, as `gaitmap eval` makes it: robot3's neutral genome (every
+//! joint at its middle set point, no motion) stands still.
+//!
+//! ```
+//! use std::sync::Arc;
+//!
+//! use gaitmap::behaviour::BehaviourConfig;
+//! use gaitmap::controller::neutral_genome;
+//! use gaitmap::evaluation::{EvaluationConfig, Evaluator};
+//! use gaitmap::morphology::{robot, to_mjcf};
+//! use gaitmap::sim::Model;
+//!
+//! let robot3 = robot("robot3").expect("a built-in robot");
+//! let model = Arc::new(Model::from_xml(&robot3.name, &to_mjcf(&robot3))?);
+//! let mut evaluator = Evaluator::new(
+//!     &robot3,
+//!     model,
+//!     EvaluationConfig::default(),
+//!     BehaviourConfig::default(),
+//!     Default::default(), // the phase genes' unit: periods
+//! )?;
+//! let standing = evaluator.evaluate(&neutral_genome(&robot3))?;
+//! assert!(!standing.tilted && !standing.unstable);
+//! assert!(standing.behaviour.forward_speed.abs() < 0.05, "a still gait stays put");
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
+
+// The modules' documentation is for the people who maintain them, and links the private
+// items it is about.
+#![allow(rustdoc::private_intra_doc_links)]
 
 pub mod archive;
 pub mod behaviour;

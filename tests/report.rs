@@ -142,7 +142,13 @@ fn write_run(folder: &Path, budget: u64, r: u32, (c, p): (f64, f64), noise: &mut
         let t = e as f64;
         // The last row is the run's final map, as summary.csv states it (analyze --at
         // refuses a progress file that ends elsewhere).
-        let approach = |scale: f64| if e == budget { 1.0 } else { 1.0 - (-t / scale).exp() };
+        let approach = |scale: f64| {
+            if e == budget {
+                1.0
+            } else {
+                1.0 - (-t / scale).exp()
+            }
+        };
         let coverage = c * approach(tau);
         let precision = p * approach(tau * 0.5);
         let _ = writeln!(

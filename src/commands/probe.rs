@@ -55,8 +55,8 @@ pub struct Args {
     /// [default: --mutation]
     #[arg(long, value_delimiter = ',')]
     pub step_mutations: Vec<String>,
-    /// TOML configuration (its [evaluation], [behaviour], [map_elites] and [controller]
-    /// tables and sweep.master_seed are used), e.g. configs/example.toml [default: the
+    /// TOML configuration (its evaluation, behaviour, map_elites and controller tables and
+    /// sweep.master_seed are used), e.g. configs/example.toml [default: the
     /// presets' settings, with map_elites.some_k = 4 and controller.phase_unit = radian]
     #[arg(long)]
     pub config: Option<PathBuf>,

@@ -35,7 +35,7 @@ pub struct Args {
     /// run 0 of a sweep]
     #[arg(long)]
     pub seed: Option<u64>,
-    /// TOML configuration (the [evaluation], [behaviour], [map_elites] tables and
+    /// TOML configuration (its evaluation, behaviour, map_elites and controller tables and
     /// sweep.master_seed are used), e.g. configs/example.toml
     #[arg(long)]
     pub config: Option<PathBuf>,

@@ -29,7 +29,7 @@ pub struct Args {
     /// defaults
     #[arg(long)]
     pub config: Option<PathBuf>,
-    /// Output folder [default: results/sweep-<preset>, or results/sweep-<config name>]
+    /// Output folder [default: results/sweep-PRESET, or results/sweep-NAME for --config NAME.toml]
     #[arg(long)]
     pub out: Option<PathBuf>,
     /// Worker threads [default: all cores]

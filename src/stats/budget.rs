@@ -1,4 +1,4 @@
-//! Effects over the budget: the comparisons of [`analyze`] on the maps the runs had after
+//! Effects over the budget: the comparisons of [`super::analyze`] on the maps the runs had after
 //! given evaluation counts (the paper's trace marks 350, 1 250, 5 000, or any), read from
 //! every run's `progress.csv` in one streaming pass each, and where a verdict changes from
 //! one mark to the next. `effects-at.csv` holds every table at every mark.
