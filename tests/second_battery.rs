@@ -565,20 +565,10 @@ fn an_encoder_that_refuses_fails_on_one_line_and_leaves_nothing() {
 
     // An encoder that stops at once, as ffmpeg does on a setting it refuses: its own
     // message, on one line, and neither the temporary video nor the log stays.
-    let bin = dir.path().join("bin");
-    std::fs::create_dir(&bin).unwrap();
-    let fake = bin.join("ffmpeg");
-    std::fs::write(
-        &fake,
-        "#!/bin/sh\necho 'fake encoder: parameter refused' >&2\nexit 1\n",
-    )
-    .unwrap();
-    std::fs::set_permissions(&fake, std::os::unix::fs::PermissionsExt::from_mode(0o755)).unwrap();
-    let path = std::env::join_paths(
-        std::iter::once(bin.clone())
-            .chain(std::env::split_paths(&std::env::var_os("PATH").unwrap())),
-    )
-    .unwrap();
+    let path = common::fake_ffmpeg(
+        dir.path(),
+        "echo 'fake encoder: parameter refused' >&2\nexit 1\n",
+    );
     let out = render("g.webm", ["64", "48"], &[], Some(&path));
     fails_with_one_line(
         &out,

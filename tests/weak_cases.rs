@@ -258,19 +258,7 @@ fn compare_says_when_robot3_is_another_description() {
 #[test]
 fn an_interrupted_video_leaves_nothing_behind() {
     let tmp = tempfile::tempdir().unwrap();
-    let bin = tmp.path().join("bin");
-    std::fs::create_dir(&bin).unwrap();
-    let fake = bin.join("ffmpeg");
-    std::fs::write(
-        &fake,
-        "#!/bin/sh\nfor a; do out=$a; done\nexec cat > \"$out\"\n",
-    )
-    .unwrap();
-    std::fs::set_permissions(&fake, std::os::unix::fs::PermissionsExt::from_mode(0o755)).unwrap();
-    let path = std::env::join_paths(
-        std::iter::once(bin).chain(std::env::split_paths(&std::env::var_os("PATH").unwrap())),
-    )
-    .unwrap();
+    let path = common::fake_ffmpeg(tmp.path(), "for a; do out=$a; done\nexec cat > \"$out\"\n");
     let work = tmp.path().join("work");
     std::fs::create_dir(&work).unwrap();
     let mut child = Command::new(env!("CARGO_BIN_EXE_gaitmap"))

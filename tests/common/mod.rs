@@ -68,3 +68,18 @@ mutations = ["all-hard", "some-soft"]
 runs = 2
 resamples = 99
 "#;
+
+/// An `ffmpeg` of `script` (a shell script's body after `#!/bin/sh`) in `dir/bin`, and the
+/// PATH that finds it before any other: for tests of an encoder that misbehaves.
+pub fn fake_ffmpeg(dir: &std::path::Path, script: &str) -> std::ffi::OsString {
+    use std::os::unix::fs::PermissionsExt;
+    let bin = dir.join("bin");
+    std::fs::create_dir_all(&bin).unwrap();
+    let fake = bin.join("ffmpeg");
+    std::fs::write(&fake, format!("#!/bin/sh\n{script}")).unwrap();
+    std::fs::set_permissions(&fake, std::fs::Permissions::from_mode(0o755)).unwrap();
+    std::env::join_paths(
+        std::iter::once(bin).chain(std::env::split_paths(&std::env::var_os("PATH").unwrap())),
+    )
+    .unwrap()
+}
