@@ -217,7 +217,7 @@ pub(crate) fn runs_at(
         })
         .collect();
     let runs = super::from_rows(rows, &dir.join(logs::SUMMARY_FILE))?;
-    let at: Vec<(std::path::PathBuf, logs::MeasuresAt)> = (0..rows.len())
+    let at: Vec<Vec<logs::MapMeasures>> = (0..rows.len())
         .into_par_iter()
         .map(|i| {
             let folder = super::summary::run_folder(
@@ -227,14 +227,7 @@ pub(crate) fn runs_at(
                 "the run index, to find the run's folder under runs/",
             )?;
             let read = logs::read_measures_at(&folder, &counts)?;
-            Ok((folder, read))
-        })
-        .collect::<Result<_, StatsError>>()?;
-    let at: Vec<Vec<logs::MapMeasures>> = runs
-        .iter()
-        .zip(at)
-        .map(|(run, (folder, read))| {
-            check_last_row(run, &read.last, &folder)?;
+            check_last_row(&runs[i], &read.last, &folder)?;
             Ok(read.at)
         })
         .collect::<Result<_, StatsError>>()?;
