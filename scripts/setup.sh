@@ -16,9 +16,13 @@ set -euo pipefail
 declare -A GROUP_PACKAGES=(
     # C compiler for the shim (cc crate) and the usual build tools.
     [build]="build-essential pkg-config"
-    # MuJoCo 2.2 headers + library, and libclang for bindgen (libclang-dev pulls in
-    # clang's builtin headers, so the clang binary itself is not needed).
-    [mujoco]="libmujoco-dev libclang-dev"
+    # MuJoCo 2.2 headers + library. The FFI bindings are checked in, so a build needs no
+    # libclang.
+    [mujoco]="libmujoco-dev"
+    # libclang for bindgen, to make the bindings afresh: scripts/check-bindings (in the
+    # test command) and scripts/regenerate-bindings (libclang-dev pulls in clang's
+    # builtin headers, so the clang binary itself is not needed).
+    [bindgen]="libclang-dev"
     # mujoco-simulate, MuJoCo's own viewer (optional, for looking at models/robot*.xml).
     [viewer]="libmujoco-samples"
     # venv for scripts/check-mujoco3 (installs MuJoCo >= 3 from PyPI).

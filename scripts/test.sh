@@ -1,13 +1,17 @@
 #!/usr/bin/env bash
 # The project's test command (also what .ci/run runs): checks that the module graph flows
-# one way (scripts/module-graph) and that no function of src/ is over 80 lines
-# (scripts/function-lengths), builds the release binary, runs every cargo test in release
-# mode, runs clippy with the [lints] of Cargo.toml (warnings are errors), checks that models/ matches the generator, checks the
+# one way and the crates depend only as they may (scripts/module-graph) and that no
+# function of src/ is over 80 lines (scripts/function-lengths), builds the release binary,
+# runs every cargo test of the workspace in release mode, runs clippy with the [lints] of
+# Cargo.toml (warnings are errors), tests the statistics crate with MuJoCo and libclang
+# hidden (scripts/check-stats-alone), checks the checked-in FFI bindings against bindgen
+# (scripts/check-bindings), checks that models/ matches the generator, checks the
 # models in MuJoCo >= 3, makes a small sweep, checks its report in headless Chromium and
 # recomputes its Pareto deltas by brute force (scripts/check-stratified-delta), runs a
 # small pyribs study and analyses its table of runs (scripts/pyribs-study), and runs the sweep as a Slurm job array on a one-node cluster (scripts/test-slurm).
 # Expects the system packages from scripts/setup.sh; installs the optional groups the
-# last two steps need (report: chromium; slurm: slurm-wlm, munge) itself.
+# later steps need (bindgen: libclang-dev; report: chromium; slurm: slurm-wlm, munge)
+# itself.
 set -euo pipefail
 
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
@@ -33,11 +37,18 @@ cargo build --release --locked
 step "cargo test --release --locked"
 cargo test --release --locked
 
-step "cargo clippy --release --locked --all-targets -- -D warnings"
-cargo clippy --release --locked --all-targets -- -D warnings
+step "cargo clippy --release --locked --workspace --all-targets -- -D warnings"
+cargo clippy --release --locked --workspace --all-targets -- -D warnings
 
 step "cargo doc --no-deps (rustdoc warnings are errors)"
 RUSTDOCFLAGS="-D warnings" cargo doc --no-deps --release --locked
+
+step "scripts/check-stats-alone: gaitmap-stats built and tested with MuJoCo and libclang hidden"
+bash scripts/check-stats-alone
+
+step "scripts/check-bindings: the checked-in FFI bindings against a fresh bindgen run"
+bash scripts/setup.sh --with bindgen
+bash scripts/check-bindings
 
 step "gaitmap models --check"
 cargo run --release --locked -q -- models --check

@@ -21,8 +21,8 @@ use crate::identity::RunSpec;
 use crate::morphology::Robot;
 use crate::mutation::MutationOperator;
 use crate::run::{RunError, compile_robot, run_in_dir};
-use crate::sim::{Model, Simulation};
 use crate::sweep::{Preset, plan};
+use gaitmap_mujoco::{Model, Simulation};
 
 /// What to measure.
 /// Why a benchmark could not be made.
@@ -181,7 +181,7 @@ fn paired_run(
         mutation: MutationOperator::AllSoft,
         run: 0,
         seed,
-        engine: crate::sim::engine::tag(),
+        engine: gaitmap_mujoco::engine::tag(),
     };
     std::fs::create_dir_all(dir).map_err(|source| crate::logs::LogError::Write {
         path: dir.to_path_buf(),
@@ -321,7 +321,7 @@ pub fn run(options: &BenchOptions, progress: &dyn Fn(&str)) -> Result<BenchRepor
         parallel,
         paper_core_hours,
         memory,
-        mujoco: crate::sim::version_string(),
+        mujoco: gaitmap_mujoco::version_string(),
     })
 }
 
@@ -421,7 +421,7 @@ fn memory_trace(name: &str, evaluations: u64, dir: &Path) -> Result<MemoryTrace,
         mutation: MutationOperator::AllSoft,
         run: 0,
         seed: 7,
-        engine: crate::sim::engine::tag(),
+        engine: gaitmap_mujoco::engine::tag(),
     };
     run_in_dir(&spec, &settings, &robot, model, dir, &|step| {
         if step.evaluation % every == 0

@@ -676,7 +676,7 @@ mod tests {
         let runs = rows
             .iter()
             .enumerate()
-            .map(|(i, r)| RunSummary::from_row(r, Path::new("s"), i).unwrap())
+            .map(|(i, r)| crate::stats::summary::run_summary(r, Path::new("s"), i).unwrap())
             .collect();
         (rows, runs)
     }

@@ -39,7 +39,7 @@ pub(crate) const MAX_EXTENT_SPAN: f64 = 1e6;
 /// holds every run (a plan of 10⁶ runs took over 1 GB in a dry run).
 pub(crate) const MAX_PLANNED_RUNS: u128 = 100_000;
 /// Bootstrap resamples of an analysis.
-pub(crate) const MAX_RESAMPLES: usize = 10_000_000;
+pub(crate) use gaitmap_stats::MAX_RESAMPLES;
 /// Periods of one evaluation (pre-evaluation and sampled), and the period's length, s:
 /// an evaluation keeps its samples in memory.
 pub(crate) const MAX_PERIODS: u32 = 1_000;
@@ -425,7 +425,7 @@ pub struct SweepConfig {
     /// A comparison with fewer runs of a value in one of its groups is insufficient
     /// data, never significant (see [`crate::stats`], "Enough data").
     pub min_runs_per_arm: usize,
-    /// The physics engine of the sweep's runs ([`crate::sim::engine::tag`]): left out for
+    /// The physics engine of the sweep's runs ([`gaitmap_mujoco::engine::tag`]): left out for
     /// the default engine, MuJoCo 2.2.2. A sweep fills it in from its build
     /// ([`Config::resolve_engine`]), so a folder's `sweep.toml` names its engine and a
     /// build of another engine is refused there.
@@ -576,7 +576,7 @@ impl Config {
     /// Fills in the engine of this build when the configuration names none; refuses one
     /// that names another engine (`mujoco 2.2.2` is the default's `None`).
     pub fn resolve_engine(&mut self) -> Result<(), ConfigError> {
-        use crate::sim::engine;
+        use gaitmap_mujoco::engine;
         match &self.sweep.engine {
             None => self.sweep.engine = engine::tag(),
             Some(stated) if *stated == engine::describe(None) => self.sweep.engine = None,
@@ -587,7 +587,7 @@ impl Config {
 
     /// The configuration's runs are to be made with this build's engine.
     pub(crate) fn check_engine(&self) -> Result<(), ConfigError> {
-        use crate::sim::engine;
+        use gaitmap_mujoco::engine;
         let build = engine::tag();
         if self.sweep.engine == build {
             return Ok(());
@@ -694,7 +694,7 @@ mod tests {
 
     #[test]
     fn the_engine_is_the_builds_unless_the_configuration_names_another() {
-        use crate::sim::engine::{describe, tag};
+        use gaitmap_mujoco::engine::{describe, tag};
         let mut c = Config::default();
         c.resolve_engine().unwrap();
         assert_eq!(c.sweep.engine, tag());

@@ -9,7 +9,7 @@
 use serde::{Deserialize, Serialize};
 
 use crate::morphology::{ControlUnit, Robot};
-use crate::sim::{Model, SimError};
+use gaitmap_mujoco::{Model, SimError};
 
 /// Smallest duty cycle; D is kept in [ε, 1 − ε] so the waveform never divides by zero.
 pub(crate) const DUTY_EPSILON: f64 = 1e-3;

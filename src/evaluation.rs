@@ -12,7 +12,7 @@ use serde::{Deserialize, Serialize};
 use crate::behaviour::{Behaviour, BehaviourConfig, Sample, describe, unwrap_angle};
 use crate::controller::{Controller, GenomeError, PhaseUnit};
 use crate::morphology::Robot;
-use crate::sim::{Model, SimError, Simulation};
+use gaitmap_mujoco::{Model, SimError, Simulation};
 
 /// Timing of one evaluation and the tilt limit; defaults are the paper's.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]

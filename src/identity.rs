@@ -3,6 +3,7 @@
 //! evaluation and at the end. Leaf types that the loop ([`crate::run`]), its logs
 //! ([`crate::logs`]), the sweep and the statistics share; nothing here runs anything.
 
+use gaitmap_stats::{Parameter, Value};
 use serde::{Deserialize, Serialize};
 
 use crate::archive::{Archive, Measures};
@@ -33,7 +34,7 @@ pub struct RunSpec {
     /// Index among the runs of one combination, from 0.
     pub run: u32,
     pub seed: u64,
-    /// The physics engine the run is made with ([`crate::sim::engine::tag`]): `None` for
+    /// The physics engine the run is made with ([`gaitmap_mujoco::engine::tag`]): `None` for
     /// the default, MuJoCo 2.2.2, and then absent from the files, as before there was a
     /// second engine. Part of the run's identity (a run of another engine is another run)
     /// but not of its seed, so both engines' runs of one sweep draw the same numbers.
@@ -42,6 +43,20 @@ pub struct RunSpec {
 }
 
 impl RunSpec {
+    /// This run's value of `parameter`, spelled as in summary.csv (the statistics'
+    /// parameters, [`gaitmap_stats::Parameter`]).
+    pub fn value_of(&self, parameter: Parameter) -> Value {
+        Value::new(match parameter {
+            Parameter::Resolution => self.resolution.to_string(),
+            Parameter::Sigma => self.sigma.to_string(),
+            Parameter::Mutation => self.mutation.name().to_string(),
+            Parameter::Selection => self.mutation.selection().name().to_string(),
+            Parameter::Bounds => self.mutation.bounds().name().to_string(),
+            Parameter::Robot => self.robot.clone(),
+            Parameter::Named(name) => self.factors.get(name).cloned().unwrap_or_default(),
+        })
+    }
+
     /// The folder name, e.g. `robot2-r5-all-hard-s0.05-00`; with setting factors, their
     /// values before the run index: `robot2-r5-all-hard-s0.05-map_elites.initial_population=20-00`.
     pub fn name(&self) -> String {
@@ -167,6 +182,26 @@ pub fn derive_seed(master_seed: u64, identity: &str) -> u64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn values_are_spelled_like_the_summary() {
+        let spec = RunSpec {
+            robot: "robot3".into(),
+            robot_hash: String::new(),
+            resolution: 7,
+            sigma: 0.1,
+            mutation: crate::mutation::MutationOperator::SomeSoft,
+            factors: Default::default(),
+            run: 2,
+            seed: 99,
+            engine: None,
+        };
+        assert_eq!(spec.value_of(Parameter::Sigma), 0.1f64.to_string());
+        assert_eq!(spec.value_of(Parameter::Selection), "some");
+        assert_eq!(spec.value_of(Parameter::Bounds), "soft");
+        assert_eq!(spec.value_of(Parameter::Resolution), "7");
+        assert_eq!(spec.value_of(Parameter::Mutation), "some-soft");
+    }
 
     #[test]
     fn names_and_identities() {

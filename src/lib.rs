@@ -62,8 +62,10 @@ pub mod render;
 pub mod report;
 pub mod run;
 pub mod selection;
-pub mod sim;
-pub mod spelling;
+/// The MuJoCo layer (the crate `gaitmap-mujoco`), under the name the modules grew up with.
+pub use gaitmap_mujoco as sim;
+/// How numbers are spelled in every file gaitmap writes (from `gaitmap-stats`).
+pub use gaitmap_stats::spelling;
 pub mod stats;
 pub mod sweep;
 pub mod variation;

@@ -14,7 +14,7 @@ use std::sync::Arc;
 
 use crate::morphology::description::{CONTROL_PERIOD_S, TIMESTEP_RANGE_S};
 use crate::morphology::{Body, ControlUnit, Robot, to_mjcf};
-use crate::sim::{Model, SimError, Simulation};
+use gaitmap_mujoco::{Model, SimError, Simulation};
 
 /// MuJoCo's joint type numbers.
 const FREE_JOINT: i32 = 0;

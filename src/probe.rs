@@ -25,7 +25,7 @@ use crate::identity::{RunSpec, StopReason, derive_seed};
 use crate::morphology::Robot;
 use crate::mutation::{MutationOperator, Mutator, SomeK};
 use crate::run::{RunError, grid_at, map_elites};
-use crate::sim::Model;
+use gaitmap_mujoco::Model;
 
 /// What to probe with.
 #[derive(Debug, Clone)]
@@ -491,7 +491,7 @@ impl ProbeRuns<'_> {
                 options.master_seed,
                 &format!("probe/{}/run={i}", robot.seed_key()),
             ),
-            engine: crate::sim::engine::tag(),
+            engine: gaitmap_mujoco::engine::tag(),
         };
         let mut evaluator = Evaluator::new(
             robot,

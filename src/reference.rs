@@ -228,6 +228,49 @@ mod tests {
     use super::*;
     use crate::stats::order::{Notation, PartialOrder};
 
+    /// The order derived from the bold cells of the paper's Table III, as transcribed in
+    /// `reference/paper.toml` (whose tests check the transcription).
+    fn paper_order(parameter: Parameter, notation: Notation) -> String {
+        let paper = paper();
+        let labels: Vec<String> = paper
+            .table3_values(parameter)
+            .into_iter()
+            .map(String::from)
+            .collect();
+        PartialOrder::from_significance(&paper.table3_significance(parameter))
+            .render(&labels, notation)
+    }
+
+    #[test]
+    fn paper_table_iii_resolutions() {
+        assert_eq!(
+            paper_order(Parameter::Resolution, Notation::Unicode),
+            "5 ≻ 7 ≻ 9"
+        );
+        assert_eq!(
+            paper_order(Parameter::Resolution, Notation::Latex),
+            "5 \\succ 7 \\succ 9"
+        );
+    }
+
+    #[test]
+    fn paper_table_iii_magnitudes() {
+        assert_eq!(
+            paper_order(Parameter::Sigma, Notation::Unicode),
+            "0.4 ≻ {0.8, 0.2} ≻ 0.1 ≻ 0.05"
+        );
+        // Character for character the line printed beneath the paper's table.
+        assert_eq!(
+            format!("${}$", paper_order(Parameter::Sigma, Notation::Latex)),
+            r"$0.4 \succ \left\lbrace 0.8, 0.2 \right\rbrace \succ 0.1 \succ 0.05$"
+        );
+    }
+
+    #[test]
+    fn paper_table_iii_mutation_types_print_no_order() {
+        assert_eq!(paper_order(Parameter::Selection, Notation::Unicode), "");
+    }
+
     const BOX_MEASURES: [Measure; 3] =
         [Measure::Coverage, Measure::Reliability, Measure::Precision];
     const TABLE_PARAMETERS: [Parameter; 3] = [

@@ -24,8 +24,8 @@ use crate::model::{ModelError, compile};
 use crate::morphology::{Robot, RobotError, load};
 use crate::mutation::{MutationError, Mutator};
 use crate::selection::{self, ParentSelection};
-use crate::sim::{Model, SimError};
 use crate::variation::{self, Variation};
+use gaitmap_mujoco::{Model, SimError};
 
 #[derive(Debug, thiserror::Error)]
 pub enum RunError {
@@ -163,13 +163,13 @@ pub fn map_elites(
 /// The run's robot is the one `spec` names, in the version it names, and this build's
 /// engine is the one it names.
 fn check_robot_and_engine(spec: &RunSpec, robot: &Robot) -> Result<(), RunError> {
-    let build = crate::sim::engine::tag();
+    let build = gaitmap_mujoco::engine::tag();
     if spec.engine != build {
         return Err(RunError::OtherEngine(format!(
             "{} is to be made with {}, but this gaitmap is built with {}",
             spec.name(),
-            crate::sim::engine::describe(spec.engine.as_deref()),
-            crate::sim::engine::describe(build.as_deref())
+            gaitmap_mujoco::engine::describe(spec.engine.as_deref()),
+            gaitmap_mujoco::engine::describe(build.as_deref())
         )));
     }
     if spec.robot == robot.name && spec.robot_hash == robot.source.hash {
@@ -315,7 +315,7 @@ mod tests {
             factors: Default::default(),
             run: 0,
             seed: 11,
-            engine: crate::sim::engine::tag(),
+            engine: gaitmap_mujoco::engine::tag(),
         }
     }
 

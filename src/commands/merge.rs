@@ -43,7 +43,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     // The folder's own sweep.toml names its engine (nothing: the default). A configuration
     // given by hand that names none means this build's, as it does for a sweep.
     if args.config.is_some() && config.sweep.engine.is_none() {
-        config.sweep.engine = crate::sim::engine::tag();
+        config.sweep.engine = gaitmap_mujoco::engine::tag();
     }
     let report = crate::report::ReportOptions::with_media(!args.no_media);
     // The library's messages name the folder and the reason on one line.

@@ -15,8 +15,8 @@ use crate::evaluation::{EvaluationConfig, Evaluator};
 use crate::morphology::Robot;
 use crate::render::video::{OutputFormat, VideoSettings, VideoWriter, write_png};
 use crate::render::{Film, FilmSettings, GlPlatform, RenderSettings, elites, film, still};
-use crate::sim::render::Renderer;
-use crate::sim::{Model, Simulation};
+use gaitmap_mujoco::render::Renderer;
+use gaitmap_mujoco::{Model, Simulation};
 
 #[derive(Debug, clap::Args)]
 #[command(after_help = "Examples:\n  \

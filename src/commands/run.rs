@@ -80,7 +80,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         seed: args
             .seed
             .unwrap_or_else(|| derive_seed(config.sweep.master_seed, &identity)),
-        engine: crate::sim::engine::tag(),
+        engine: gaitmap_mujoco::engine::tag(),
     };
     spec.validate()?;
     prepare(&args.out, &spec, &settings)?;

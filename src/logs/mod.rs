@@ -15,7 +15,8 @@
 //! merge, statistics, report), so a renamed column is a compile error, not a silent
 //! mismatch. The file names are defined here too.
 
-pub use crate::spelling as format;
+pub use gaitmap_stats::columns::{Columns, missing_columns, optional_by_serde, row_error};
+pub use gaitmap_stats::spelling as format;
 
 use std::fs::File;
 use std::io::BufWriter;
@@ -532,33 +533,6 @@ pub(crate) fn read_measures_at(dir: &Path, marks: &[u64]) -> Result<MeasuresAt, 
     Ok(MeasuresAt { at, last })
 }
 
-/// Why a CSV row does not deserialise, in words for people: its line and, by header
-/// name, the column and the value that is wrong, or the column the header lacks.
-pub(crate) fn row_error(
-    e: &csv::Error,
-    headers: &csv::StringRecord,
-    record: &csv::StringRecord,
-) -> String {
-    let line = e
-        .position()
-        .or(record.position())
-        .map_or(0, csv::Position::line);
-    match e.kind() {
-        csv::ErrorKind::Deserialize { err, .. } => match err.field() {
-            Some(i) => format!(
-                "line {line}: {} `{}` is not valid ({})",
-                headers.get(i as usize).unwrap_or("?"),
-                record.get(i as usize).unwrap_or(""),
-                err.kind()
-            ),
-            // Missing columns are found from the header before any row is read
-            // ([`missing_columns`]); what is left has no field to name.
-            None => format!("line {line}: {}", err.kind()),
-        },
-        _ => format!("line {line}: {e}"),
-    }
-}
-
 /// `meta.json`: how the run was made.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Meta {
@@ -594,7 +568,7 @@ pub fn write_meta(
         robot: Some(robot.clone()),
         gaitmap_version: env!("CARGO_PKG_VERSION").to_string(),
         git_commit: git_commit(),
-        mujoco_version: crate::sim::version_string(),
+        mujoco_version: gaitmap_mujoco::version_string(),
         host: host_name(),
         started: rfc3339(started),
         ended: rfc3339(ended),
@@ -926,15 +900,7 @@ fn row_fields(row: &SummaryRow) -> Result<Vec<String>, csv::Error> {
 
 /// The columns of `summary.csv`: [`SummaryRow`]'s field names, in order.
 pub(crate) fn summary_columns() -> Vec<String> {
-    field_names::<SummaryRow>()
-}
-
-/// A CSV row type read by column name: which of its columns a file may lack (the fields
-/// serde fills in when absent: `#[serde(default)]` and `Option`s). The other columns are
-/// required, and a file's header is checked for them before any row is read
-/// ([`missing_columns`]); a unit test checks each list against serde's own behaviour.
-pub(crate) trait Columns: for<'de> Deserialize<'de> {
-    const OPTIONAL: &'static [&'static str];
+    gaitmap_stats::columns::field_names::<SummaryRow>()
 }
 
 impl Columns for SummaryRow {
@@ -948,80 +914,6 @@ impl Columns for SummaryRow {
         "unstable_evaluations",
         "wall_s",
     ];
-}
-
-/// The required columns of `T` that `headers` lacks, as one message (e.g. "it has no
-/// columns `x`, `y`"), or None when none is missing.
-pub(crate) fn missing_columns<T: Columns>(headers: &csv::StringRecord) -> Option<String> {
-    let missing: Vec<String> = field_names::<T>()
-        .into_iter()
-        .filter(|c| !T::OPTIONAL.contains(&c.as_str()) && !headers.iter().any(|h| h == c))
-        .map(|c| format!("`{c}`"))
-        .collect();
-    match missing.len() {
-        0 => None,
-        1 => Some(format!("it has no column {}", missing[0])),
-        _ => Some(format!("it has no columns {}", missing.join(", "))),
-    }
-}
-
-/// The columns of `T` that serde lets a file lack: for each column, `sample` written as
-/// CSV without it and read back. For the tests of [`Columns::OPTIONAL`].
-#[cfg(test)]
-pub(crate) fn optional_by_serde<T: Columns + Serialize>(sample: &T) -> Vec<String> {
-    let mut w = csv::Writer::from_writer(Vec::new());
-    w.serialize(sample).unwrap();
-    let text = String::from_utf8(w.into_inner().unwrap()).unwrap();
-    let mut reader = csv::Reader::from_reader(text.as_bytes());
-    let headers = reader.headers().unwrap().clone();
-    let record = reader.records().next().unwrap().unwrap();
-    (0..headers.len())
-        .filter(|&drop| {
-            let keep = |r: &csv::StringRecord| -> csv::StringRecord {
-                r.iter()
-                    .enumerate()
-                    .filter(|&(i, _)| i != drop)
-                    .map(|(_, f)| f)
-                    .collect()
-            };
-            keep(&record)
-                .deserialize::<T>(Some(&keep(&headers)))
-                .is_ok()
-        })
-        .map(|i| headers[i].to_string())
-        .collect()
-}
-
-/// The field names of a row type, in order, as serde sees them (its CSV header).
-fn field_names<T: for<'de> Deserialize<'de>>() -> Vec<String> {
-    use serde::de::{self, Visitor};
-    struct Names(Vec<String>);
-    impl<'de> de::Deserializer<'de> for &mut Names {
-        type Error = de::value::Error;
-        fn deserialize_any<V: Visitor<'de>>(self, _: V) -> Result<V::Value, Self::Error> {
-            Err(de::Error::custom("only structs have field names"))
-        }
-        fn deserialize_struct<V: Visitor<'de>>(
-            self,
-            _name: &'static str,
-            fields: &'static [&'static str],
-            _visitor: V,
-        ) -> Result<V::Value, Self::Error> {
-            self.0 = fields
-                .iter()
-                .map(std::string::ToString::to_string)
-                .collect();
-            Err(de::Error::custom("names collected"))
-        }
-        serde::forward_to_deserialize_any! {
-            bool i8 i16 i32 i64 i128 u8 u16 u32 u64 u128 f32 f64 char str string bytes
-            byte_buf option unit unit_struct newtype_struct seq tuple tuple_struct map enum
-            identifier ignored_any
-        }
-    }
-    let mut names = Names(Vec::new());
-    let _ = T::deserialize(&mut names);
-    names.0
 }
 
 /// Reads a `summary.csv`: its rows, by column name (extra columns are ignored). An empty

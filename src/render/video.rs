@@ -7,7 +7,7 @@ use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::{Child, ChildStdin, Command, Stdio};
 
-use crate::sim::render::Frame;
+use gaitmap_mujoco::render::Frame;
 
 #[derive(Debug, thiserror::Error)]
 pub enum VideoError {

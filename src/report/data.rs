@@ -320,7 +320,7 @@ mod tests {
                 factors: Default::default(),
                 run: 0,
                 seed: 1,
-                engine: crate::sim::engine::tag(),
+                engine: gaitmap_mujoco::engine::tag(),
             },
             settings,
             robot: None,

@@ -934,7 +934,7 @@ fn version_rows(data: &SweepData) -> [(&'static str, String); 5] {
             format!(
                 "{} (MuJoCo {})",
                 env!("CARGO_PKG_VERSION"),
-                crate::sim::version_string()
+                gaitmap_mujoco::version_string()
             ),
         ),
         (

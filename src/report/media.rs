@@ -20,8 +20,8 @@ use crate::morphology::{Robot, description::from_source, robot};
 use crate::render::elites::{Elite, read_run};
 use crate::render::video::{VideoSettings, VideoWriter, write_png};
 use crate::render::{FilmSettings, GlPlatform, RenderSettings, film, still};
-use crate::sim::Simulation;
-use crate::sim::render::Renderer;
+use gaitmap_mujoco::Simulation;
+use gaitmap_mujoco::render::Renderer;
 
 /// The folder inside the report folder that holds the media.
 pub(crate) const MEDIA_DIR: &str = "media";
@@ -140,7 +140,7 @@ fn file_safe(s: &str) -> String {
 /// Why the gaits of `best` cannot be filmed here: they were made on another engine than
 /// this build's, and a video re-simulates them.
 fn other_engine(best: &[(String, &RunFolder)]) -> Option<String> {
-    use crate::sim::engine;
+    use gaitmap_mujoco::engine;
     let build = engine::tag();
     let (_, folder) = best.iter().find(|(_, f)| f.spec().engine != build)?;
     Some(format!(

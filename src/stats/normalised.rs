@@ -17,15 +17,8 @@ use std::path::Path;
 
 use rayon::prelude::*;
 
-use super::{RunSummary, StatsError};
+use super::{Normalised, RunSummary, StatsError};
 use crate::logs::{self, SummaryRow};
-
-/// A run's normalised measures.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Normalised {
-    pub precision: f64,
-    pub reliability: f64,
-}
 
 /// One run's final map: its group (robot, resolution) and (cell, fitness) per elite.
 #[derive(Debug, Clone, PartialEq)]

@@ -5,108 +5,72 @@
 
 use std::path::{Path, PathBuf};
 
-use super::{StatsError, Value};
+use super::{RunSummary, StatsError, Value};
 use crate::logs::{self, SummaryRow};
-use crate::mutation::MutationOperator;
 
-/// The final state of one run, as far as the statistics of docs/experiment.md, "Statistics"
-/// need it.
-///
-/// Parameter values are [`Value`]s: spelled as `summary.csv` spells them, ordered by
-/// number.
-#[derive(Debug, Clone, PartialEq)]
-pub struct RunSummary {
-    pub robot: String,
-    pub resolution: Value,
-    pub sigma: Value,
-    pub mutation: MutationOperator,
-    pub precision: f64,
-    pub coverage: f64,
-    pub reliability: f64,
-    /// Mouret & Clune's normalised measures, when they were computed
-    /// ([`super::normalised`]).
-    pub normalised: Option<super::normalised::Normalised>,
-    /// The run's values of the sweep's setting factors, by key (none: the paper's four
-    /// factors alone).
-    pub factors: std::collections::BTreeMap<String, Value>,
-}
-
-impl RunSummary {
-    /// The selection half of the operator (`all` or `some`).
-    pub fn selection(&self) -> &'static str {
-        self.mutation.selection().name()
+/// A summary row for analysis, or why it cannot be one (`line` names it).
+pub(crate) fn run_summary(
+    row: &SummaryRow,
+    path: &Path,
+    line: usize,
+) -> Result<RunSummary, StatsError> {
+    let bad = |column: &'static str, value: String, expected: &'static str| StatsError::BadValue {
+        path: path.to_path_buf(),
+        line: line as u64,
+        column: column.to_string(),
+        value,
+        expected,
+    };
+    if row.robot.is_empty() {
+        return Err(bad("robot", String::new(), "a robot name"));
     }
-
-    /// The bounds half of the operator (`hard` or `soft`).
-    pub fn bounds(&self) -> &'static str {
-        self.mutation.bounds().name()
+    if row.resolution == 0 {
+        return Err(bad("resolution", "0".into(), "a positive integer"));
     }
-
-    /// A summary row for analysis, or why it cannot be one (`line` names it).
-    pub(crate) fn from_row(
-        row: &SummaryRow,
-        path: &Path,
-        line: usize,
-    ) -> Result<RunSummary, StatsError> {
-        let bad =
-            |column: &'static str, value: String, expected: &'static str| StatsError::BadValue {
-                path: path.to_path_buf(),
-                line: line as u64,
-                column: column.to_string(),
-                value,
-                expected,
-            };
-        if row.robot.is_empty() {
-            return Err(bad("robot", String::new(), "a robot name"));
-        }
-        if row.resolution == 0 {
-            return Err(bad("resolution", "0".into(), "a positive integer"));
-        }
-        if !row.sigma.is_finite() {
-            return Err(bad("sigma", row.sigma.to_string(), "a finite number"));
-        }
-        // The measures' ranges (docs/experiment.md, "MAP-Elites"): coverage n/N, precision
-        // and reliability sums of fitnesses ≥ 0.
-        for (column, value, ok, expected) in [
-            (
-                "coverage",
-                row.coverage,
-                (0.0..=1.0).contains(&row.coverage),
-                "a number in [0, 1]",
-            ),
-            (
-                "precision",
-                row.precision,
-                row.precision.is_finite() && row.precision >= 0.0,
-                "a finite number ≥ 0",
-            ),
-            (
-                "reliability",
-                row.reliability,
-                row.reliability.is_finite() && row.reliability >= 0.0,
-                "a finite number ≥ 0",
-            ),
-        ] {
-            if !ok {
-                return Err(bad(column, value.to_string(), expected));
-            }
-        }
-        Ok(RunSummary {
-            robot: row.robot.clone(),
-            resolution: Value::new(row.resolution.to_string()),
-            sigma: Value::new(row.sigma.to_string()),
-            mutation: row.mutation,
-            precision: row.precision,
-            coverage: row.coverage,
-            reliability: row.reliability,
-            normalised: None,
-            factors: row
-                .factors
-                .iter()
-                .map(|(k, v)| (k.clone(), Value::new(v.as_str())))
-                .collect(),
-        })
+    if !row.sigma.is_finite() {
+        return Err(bad("sigma", row.sigma.to_string(), "a finite number"));
     }
+    // The measures' ranges (docs/experiment.md, "MAP-Elites"): coverage n/N, precision
+    // and reliability sums of fitnesses ≥ 0.
+    for (column, value, ok, expected) in [
+        (
+            "coverage",
+            row.coverage,
+            (0.0..=1.0).contains(&row.coverage),
+            "a number in [0, 1]",
+        ),
+        (
+            "precision",
+            row.precision,
+            row.precision.is_finite() && row.precision >= 0.0,
+            "a finite number ≥ 0",
+        ),
+        (
+            "reliability",
+            row.reliability,
+            row.reliability.is_finite() && row.reliability >= 0.0,
+            "a finite number ≥ 0",
+        ),
+    ] {
+        if !ok {
+            return Err(bad(column, value.to_string(), expected));
+        }
+    }
+    Ok(RunSummary {
+        robot: row.robot.clone(),
+        resolution: Value::new(row.resolution.to_string()),
+        sigma: Value::new(row.sigma.to_string()),
+        mutation: row.mutation.name().to_string(),
+        precision: row.precision,
+        coverage: row.coverage,
+        reliability: row.reliability,
+        normalised: None,
+        factors: row
+            .factors
+            .iter()
+            .map(|(k, v)| (k.clone(), Value::new(v.as_str())))
+            .collect(),
+    })
 }
 
 /// Reads `path` (a `summary.csv`) for analysis: at least one run, every value usable.
@@ -136,7 +100,7 @@ pub fn from_rows(rows: &[SummaryRow], path: &Path) -> Result<Vec<RunSummary>, St
     let runs = rows
         .iter()
         .enumerate()
-        .map(|(i, row)| RunSummary::from_row(row, path, i + 2))
+        .map(|(i, row)| run_summary(row, path, i + 2))
         .collect::<Result<Vec<_>, _>>()?;
     refuse_duplicates(rows, path)?;
     Ok(runs)
@@ -234,7 +198,7 @@ mod tests {
         assert_eq!(r.sigma, "0.4");
         assert_eq!(r.sigma.number(), Some(0.4));
         assert_eq!((r.selection(), r.bounds()), ("some", "soft"));
-        assert_eq!(r.mutation, MutationOperator::SomeSoft);
+        assert_eq!(r.mutation, "some-soft");
         assert_eq!((r.precision, r.coverage, r.reliability), (1.5, 0.25, 0.375));
     }
 
@@ -252,7 +216,7 @@ mod tests {
     fn a_missing_column_is_named() {
         let text = "robot,resolution,mutation,sigma,precision,reliability\nr,5,all-hard,0.1,1,1\n";
         let err = parse(text).unwrap_err();
-        assert!(matches!(err, StatsError::Log(_)), "{err:?}");
+        assert!(matches!(err, StatsError::Input(_)), "{err:?}");
         assert!(err.to_string().contains("coverage"), "{err}");
     }
 
@@ -284,7 +248,7 @@ mod tests {
             ),
         ] {
             let err = parse(&text).unwrap_err();
-            assert!(matches!(err, StatsError::Log(_)), "{err:?}");
+            assert!(matches!(err, StatsError::Input(_)), "{err:?}");
             let msg = err.to_string();
             assert!(msg.contains("line 2") && msg.contains(column), "{msg}");
         }

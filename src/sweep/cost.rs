@@ -28,7 +28,7 @@ pub(crate) fn steps_per_s(robot: &str) -> f64 {
         .iter()
         .find(|(r, _)| *r == robot)
         .map_or(45_000.0, |(_, s)| *s);
-    if crate::sim::engine::MODERN {
+    if gaitmap_mujoco::engine::MODERN {
         default_engine * SECOND_ENGINE_SPEEDUP
     } else {
         default_engine

@@ -31,9 +31,9 @@ use crate::identity::RunSpec;
 use crate::logs::{self, Completion, Done, LogError};
 use crate::morphology::Robot;
 use crate::run::{self, RunError, compile_robot};
-use crate::sim::Model;
 use crate::stats::{self, AnalyzeOptions, StatsError};
 use claim::{ClaimError, Claims};
+use gaitmap_mujoco::Model;
 
 /// A run of the sweep that failed, and why.
 #[derive(Debug, thiserror::Error)]
@@ -755,7 +755,7 @@ fn analyze(
     finished: &[Done],
 ) -> Result<Option<stats::Analysis>, SweepError> {
     let varies = |parameter: stats::Parameter| {
-        let values = finished.iter().map(|d| parameter.of_spec(&d.run));
+        let values = finished.iter().map(|d| d.run.value_of(parameter));
         stats::in_order(values).len() >= 2
     };
     let setting_factors = config

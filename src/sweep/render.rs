@@ -52,7 +52,7 @@ pub fn render_summary(report: &SweepReport, out: &Path) -> String {
     for parameter in parameters {
         let mut groups: BTreeMap<Value, Vec<&Done>> = BTreeMap::new();
         for d in &report.finished {
-            groups.entry(parameter.of_spec(&d.run)).or_default().push(d);
+            groups.entry(d.run.value_of(parameter)).or_default().push(d);
         }
         let name = parameter.name();
         for (value, runs) in groups {
@@ -143,7 +143,7 @@ pub fn render_dry_run(config: &Config, out: &Path) -> Result<String, SweepError>
         duration(p.core_hours * 3600.0 / 8.0),
         duration(p.core_hours * 3600.0 / 64.0),
         rate.join(", "),
-        if crate::sim::engine::MODERN {
+        if gaitmap_mujoco::engine::MODERN {
             " × SECOND_ENGINE_SPEEDUP for MuJoCo >= 3"
         } else {
             ""

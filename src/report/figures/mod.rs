@@ -469,7 +469,7 @@ fn coverage_precision(
                     let folders: Vec<&RunFolder> = data
                         .folders
                         .iter()
-                        .filter(|f| &f.spec().robot == robot && parameter.of_spec(f.spec()) == *v)
+                        .filter(|f| &f.spec().robot == robot && f.spec().value_of(parameter) == *v)
                         .collect();
                     let trace = mean_trace(&folders);
                     let marks =

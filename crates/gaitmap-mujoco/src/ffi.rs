@@ -1,4 +1,5 @@
-//! Raw bindgen output for the MuJoCo 2.2 headers and our C shim. Nothing here is safe to
+//! Raw bindgen output for the MuJoCo headers and our C shim (checked in under `bindings/`,
+//! one file per MuJoCo version; `build.rs` picks the one of the headers). Nothing here is safe to
 //! call directly: go through [`super::Model`] and [`super::Simulation`].
 #![allow(
     non_upper_case_globals,
@@ -10,4 +11,4 @@
     clippy::all
 )]
 
-include!(concat!(env!("OUT_DIR"), "/mujoco_bindings.rs"));
+include!(env!("GAITMAP_BINDINGS"));

@@ -98,14 +98,14 @@ impl PartialOrd for Value {
 }
 
 /// The distinct values among `values`, in the one order.
-pub(crate) fn in_order<I: IntoIterator<Item = Value>>(values: I) -> Vec<Value> {
+pub fn in_order<I: IntoIterator<Item = Value>>(values: I) -> Vec<Value> {
     let set: std::collections::BTreeSet<Value> = values.into_iter().collect();
     set.into_iter().collect()
 }
 
 /// Two spellings of one number among the distinct values `ordered` (of [`in_order`]), as
 /// `0.05` and `0.050`: each would be a value of its own, splitting one group's runs in two.
-pub(crate) fn two_spellings(ordered: &[Value]) -> Option<(&Value, &Value)> {
+pub fn two_spellings(ordered: &[Value]) -> Option<(&Value, &Value)> {
     ordered
         .windows(2)
         .find(|w| w[0].number.is_some() && w[0].number == w[1].number)

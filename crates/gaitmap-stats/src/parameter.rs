@@ -8,7 +8,6 @@ use std::collections::BTreeSet;
 use std::sync::Mutex;
 
 use super::{RunSummary, Value};
-use crate::identity::RunSpec;
 
 /// A parameter whose values are compared (docs/experiment.md, "The sweep" and
 /// "Statistics"), or a column runs are grouped by. Serialised and deserialised by its
@@ -60,7 +59,7 @@ impl<'de> serde::Deserialize<'de> for Parameter {
 
 impl Parameter {
     /// In the order of the tables.
-    pub(crate) const ALL: [Parameter; 5] = [
+    pub const ALL: [Parameter; 5] = [
         Parameter::Resolution,
         Parameter::Sigma,
         Parameter::Selection,
@@ -91,7 +90,7 @@ impl Parameter {
     }
 
     /// The heading of its table, in the paper's words where it has them.
-    pub(crate) fn title(self) -> &'static str {
+    pub fn title(self) -> &'static str {
         match self {
             Parameter::Resolution => "Map resolutions",
             Parameter::Sigma => "Mutation magnitudes σ",
@@ -104,9 +103,9 @@ impl Parameter {
     }
 
     /// What the paper's comparisons of this parameter are grouped by (see the module
-    /// documentation of [`crate::stats`]): the robot, then the other parameters whose
+    /// documentation of the crate): the robot, then the other parameters whose
     /// values must be equal.
-    pub(crate) fn paper_grouping(self) -> &'static [Parameter] {
+    pub fn paper_grouping(self) -> &'static [Parameter] {
         match self {
             Parameter::Resolution => &[Parameter::Robot, Parameter::Sigma],
             Parameter::Sigma => &[Parameter::Robot, Parameter::Resolution],
@@ -126,7 +125,7 @@ impl Parameter {
             Parameter::Sigma => run.sigma.clone(),
             Parameter::Selection => Value::new(run.selection()),
             Parameter::Bounds => Value::new(run.bounds()),
-            Parameter::Mutation => Value::new(run.mutation.name()),
+            Parameter::Mutation => Value::new(run.mutation.as_str()),
             Parameter::Robot => Value::new(run.robot.as_str()),
             // A setting factor of the sweep (`[sweep.factors]`).
             Parameter::Named(name) => run
@@ -136,24 +135,11 @@ impl Parameter {
                 .unwrap_or_else(|| Value::new("")),
         }
     }
-
-    /// This parameter's value in the run `spec` identifies, spelled as in summary.csv.
-    pub fn of_spec(self, spec: &RunSpec) -> Value {
-        Value::new(match self {
-            Parameter::Resolution => spec.resolution.to_string(),
-            Parameter::Sigma => spec.sigma.to_string(),
-            Parameter::Mutation => spec.mutation.name().to_string(),
-            Parameter::Selection => spec.mutation.selection().name().to_string(),
-            Parameter::Bounds => spec.mutation.bounds().name().to_string(),
-            Parameter::Robot => spec.robot.clone(),
-            Parameter::Named(name) => spec.factors.get(name).cloned().unwrap_or_default(),
-        })
-    }
 }
 
 /// The description of a grouping for the tables, e.g. `robot, sigma` (`none` for a
 /// comparison that pools every run).
-pub(crate) fn grouping_text(grouped_by: &[Parameter]) -> String {
+pub fn grouping_text(grouped_by: &[Parameter]) -> String {
     if grouped_by.is_empty() {
         return "none".into();
     }
@@ -203,7 +189,7 @@ impl<'de> serde::Deserialize<'de> for Measure {
 
 impl Measure {
     /// The paper's measures, in the order of the tables.
-    pub(crate) const ALL: [Measure; 4] = [
+    pub const ALL: [Measure; 4] = [
         Measure::Pareto,
         Measure::Precision,
         Measure::Coverage,
@@ -214,7 +200,7 @@ impl Measure {
     pub const NORMALISED: [Measure; 2] = [Measure::NormalisedPrecision, Measure::GlobalReliability];
 
     /// Every measure of a gaitmap sweep's tables, in the order of the tables.
-    pub(crate) const EVERY: [Measure; 6] = [
+    pub const EVERY: [Measure; 6] = [
         Measure::Pareto,
         Measure::Precision,
         Measure::Coverage,
@@ -244,7 +230,7 @@ impl Measure {
     }
 
     /// This measure of a sweep's run (not the Pareto delta, which is over a vector).
-    pub(super) fn scalar(self, run: &RunSummary) -> f64 {
+    pub fn scalar(self, run: &RunSummary) -> f64 {
         match self {
             Measure::Pareto => unreachable!("the Pareto delta is over a vector"),
             Measure::Precision => run.precision,
@@ -262,30 +248,5 @@ impl Measure {
             }
             Measure::Objective(name) => unreachable!("a sweep's runs have no objective {name:?}"),
         }
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn values_are_spelled_like_the_summary() {
-        let spec = RunSpec {
-            robot: "robot3".into(),
-            robot_hash: String::new(),
-            resolution: 7,
-            sigma: 0.1,
-            mutation: crate::mutation::MutationOperator::SomeSoft,
-            factors: Default::default(),
-            run: 2,
-            seed: 99,
-            engine: None,
-        };
-        assert_eq!(Parameter::Sigma.of_spec(&spec), 0.1f64.to_string());
-        assert_eq!(Parameter::Selection.of_spec(&spec), "some");
-        assert_eq!(Parameter::Bounds.of_spec(&spec), "soft");
-        assert_eq!(Parameter::Resolution.of_spec(&spec), "7");
-        assert_eq!(Parameter::Mutation.of_spec(&spec), "some-soft");
     }
 }

@@ -71,7 +71,7 @@ pub fn analyze_study(study: &Study, options: &AnalyzeOptions) -> Result<Analysis
 /// The options' own limits: at least one resample and one run per arm, a confidence
 /// strictly inside (0, 1).
 fn check_options(options: &AnalyzeOptions) -> Result<(), StatsError> {
-    let most = crate::config::MAX_RESAMPLES;
+    let most = crate::MAX_RESAMPLES;
     if options.resamples == 0 || options.resamples > most {
         return Err(StatsError::BadOption(format!(
             "--resamples must be from 1 to {most}, not {}",
@@ -176,14 +176,14 @@ fn effect_tables(
 }
 
 /// The most values one parameter may have: a table compares every pair of them.
-pub(crate) const MAX_VALUES: usize = 64;
+pub const MAX_VALUES: usize = 64;
 
 /// The most pairs of runs all comparisons may make together. Each pair is a dominance
 /// sign of the Pareto delta (4 bytes, held while its comparison is computed), recomputed
 /// for each of the `resamples`: the paper's sweep makes 535 680 pairs (2.7 s of analysis
 /// on two 2 GHz cores), this bound is about 190 times that (at most 400 MB, some minutes).
 /// A summary.csv of 1.6 M rows, legal by its size, took 24 GB before the bound.
-pub(crate) const MAX_RUN_PAIRINGS: u128 = 100_000_000;
+pub const MAX_RUN_PAIRINGS: u128 = 100_000_000;
 
 /// Pairs of runs that one parameter's comparisons hold: in every group, each run of a
 /// value with each run of every other value.
@@ -202,7 +202,7 @@ fn run_pairings(cells: &Cells) -> u128 {
 /// grouping columns.
 type Cells = BTreeMap<Vec<Value>, BTreeMap<usize, Vec<usize>>>;
 
-pub(super) fn cells(study: &Study, factor: &Factor, values: &[String]) -> Cells {
+pub fn cells(study: &Study, factor: &Factor, values: &[String]) -> Cells {
     let column = study.column(factor.parameter);
     let grouping: Vec<usize> = factor.grouped_by.iter().map(|&g| study.column(g)).collect();
     let mut cells = Cells::new();
@@ -224,7 +224,7 @@ pub(super) fn cells(study: &Study, factor: &Factor, values: &[String]) -> Cells 
 }
 
 /// Distinct values of `parameter` in table order ([`Value`]'s order), spelled.
-pub(super) fn table_values(study: &Study, parameter: Parameter) -> Vec<String> {
+pub fn table_values(study: &Study, parameter: Parameter) -> Vec<String> {
     let column = study.column(parameter);
     super::in_order(study.runs.iter().map(|run| run.values[column].clone()))
         .into_iter()
@@ -234,7 +234,7 @@ pub(super) fn table_values(study: &Study, parameter: Parameter) -> Vec<String> {
 
 /// Value `a` against value `b` of `factor` on each of the study's measures; `None` when
 /// no group holds both.
-pub(super) fn compare(
+pub fn compare(
     study: &Study,
     factor: &Factor,
     (a, ia): (&str, usize),
@@ -310,7 +310,7 @@ pub(super) fn compare(
 /// Why a comparison whose smallest group arm holds `fewest` runs cannot be significant
 /// (the rule of the module documentation of [`crate::stats`], "Enough data"), if it
 /// cannot.
-pub(super) fn insufficient_data(
+pub fn insufficient_data(
     fewest: usize,
     delta: f64,
     interval: &super::bootstrap::Interval,
@@ -334,7 +334,7 @@ pub(super) fn insufficient_data(
 
 /// A stable 64-bit name of a comparison (FNV-1a), so its bootstrap stream depends only on
 /// the seed and what is compared, not on which other values are in the file.
-pub(super) fn comparison_id(parameter: Parameter, a: &str, b: &str) -> u64 {
+pub fn comparison_id(parameter: Parameter, a: &str, b: &str) -> u64 {
     let mut hash: u64 = 0xcbf2_9ce4_8422_2325;
     for byte in [parameter.name(), a, b].join("\u{1f}").bytes() {
         hash = (hash ^ u64::from(byte)).wrapping_mul(0x0000_0100_0000_01b3);

@@ -35,7 +35,7 @@ enum Kernel {
 /// The two arms (runs with value a and runs with value b) of one group, with one kernel
 /// per measure. Arms must not be empty.
 #[derive(Debug, Clone)]
-pub(crate) struct GroupArms {
+pub struct GroupArms {
     n_a: usize,
     n_b: usize,
     kernels: Vec<Kernel>,
@@ -60,7 +60,7 @@ impl GroupArms {
     }
 
     /// Adds a Cliff's delta on one scalar measure; `a[i]` belongs to run i of arm a.
-    pub(crate) fn add_cliffs_delta(&mut self, a: &[f64], b: &[f64]) {
+    pub fn add_cliffs_delta(&mut self, a: &[f64], b: &[f64]) {
         assert_eq!((a.len(), b.len()), (self.n_a, self.n_b));
         let mut levels: Vec<f64> = a.iter().chain(b).copied().collect();
         levels.sort_unstable_by(f64::total_cmp);
@@ -74,7 +74,7 @@ impl GroupArms {
     }
 
     /// Adds a Pareto delta on objective vectors (all maximised).
-    pub(crate) fn add_pareto_delta<V: AsRef<[f64]>>(&mut self, a: &[V], b: &[V]) {
+    pub fn add_pareto_delta<V: AsRef<[f64]>>(&mut self, a: &[V], b: &[V]) {
         assert_eq!((a.len(), b.len()), (self.n_a, self.n_b));
         let signs = a
             .iter()
@@ -152,18 +152,14 @@ pub struct Interval {
 
 impl Interval {
     /// Significant when the interval excludes 0 (docs/experiment.md, "Statistics").
-    pub(crate) fn excludes_zero(&self) -> bool {
+    pub fn excludes_zero(&self) -> bool {
         self.low > 0.0 || self.high < 0.0
     }
 }
 
 /// The stratified bootstrap: `resamples` replicates of the equally weighted group average
 /// of every measure. Returns one sorted distribution per measure.
-pub(crate) fn stratified_bootstrap(
-    groups: &[GroupArms],
-    resamples: usize,
-    seed: u64,
-) -> Vec<Vec<f64>> {
+pub fn stratified_bootstrap(groups: &[GroupArms], resamples: usize, seed: u64) -> Vec<Vec<f64>> {
     let measures = groups.first().map_or(0, GroupArms::measures);
     assert!(groups.iter().all(|g| g.measures() == measures));
     let max_a = groups.iter().map(GroupArms::n_a).max().unwrap_or(0);
@@ -216,7 +212,7 @@ fn draw_counts(rng: &mut Pcg64, weights: &mut [i32]) {
 }
 
 /// SplitMix64 finaliser over (seed, index): decorrelated per-resample seeds.
-pub(crate) fn mix(seed: u64, index: u64) -> u64 {
+pub fn mix(seed: u64, index: u64) -> u64 {
     let mut z = seed
         ^ index
             .wrapping_mul(0x9E37_79B9_7F4A_7C15)
@@ -229,7 +225,7 @@ pub(crate) fn mix(seed: u64, index: u64) -> u64 {
 /// The p-quantile of a sorted sample, at position (B + 1)·p with linear interpolation
 /// (Hyndman–Fan type 6), clamped to the extremes. With B = 9 999 the 0.5 % and 99.5 %
 /// points are exactly the 50th and 9 950th order statistics.
-pub(crate) fn percentile(sorted: &[f64], p: f64) -> f64 {
+pub fn percentile(sorted: &[f64], p: f64) -> f64 {
     assert!(!sorted.is_empty());
     let h = (sorted.len() as f64 + 1.0) * p;
     if h <= 1.0 {
@@ -244,7 +240,7 @@ pub(crate) fn percentile(sorted: &[f64], p: f64) -> f64 {
 }
 
 /// The central `confidence` interval and the quartiles of a sorted bootstrap distribution.
-pub(crate) fn percentile_interval(sorted: &[f64], confidence: f64) -> Interval {
+pub fn percentile_interval(sorted: &[f64], confidence: f64) -> Interval {
     let tail = (1.0 - confidence) / 2.0;
     Interval {
         low: percentile(sorted, tail),
@@ -257,7 +253,7 @@ pub(crate) fn percentile_interval(sorted: &[f64], confidence: f64) -> Interval {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::stats::cliff::{cliffs_delta, pareto_delta, stratified_mean};
+    use crate::cliff::{cliffs_delta, pareto_delta, stratified_mean};
     use approx::assert_abs_diff_eq;
     use proptest::prelude::*;
 

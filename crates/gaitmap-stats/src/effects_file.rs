@@ -1,106 +1,61 @@
-//! Reading `effects.csv` (written by [`crate::stats::render_csv`], one
+//! Reading `effects.csv` (written by [`crate::render_csv`], one
 //! [`EffectRow`] per comparison) back into an [`Analysis`], with the partial orders
-//! derived from its significant pairs as the analysis derives them; and choosing between
-//! the file and a fresh analysis ([`load_analysis`]), for the report and the comparison
-//! with the paper.
+//! derived from its significant pairs as the analysis derives them.
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 use super::order::{PartialOrder, Significance};
 use super::table::EffectRow;
 use super::{
-    Analysis, AnalyzeOptions, Comparison, EffectTable, Measure, Parameter, RunSummary, StatsError,
-    analyze, sort_values,
+    Analysis, AnalyzeOptions, Comparison, EffectTable, Measure, Parameter, StatsError, sort_values,
 };
-
-/// Where an analysis comes from.
-#[derive(Debug, Clone, PartialEq)]
-pub enum AnalysisSource {
-    /// `DIR/effects.csv`, as `gaitmap analyze` wrote it.
-    File(PathBuf),
-    /// Computed on the spot with these options, because effects.csv was missing or
-    /// older than summary.csv.
-    Computed { reason: String },
-}
-
-impl AnalysisSource {
-    /// Where the effect sizes come from, in one line: the file, or why they were computed.
-    pub(crate) fn describe(&self) -> String {
-        match self {
-            AnalysisSource::File(p) => p.display().to_string(),
-            AnalysisSource::Computed { reason } => reason.clone(),
-        }
-    }
-}
-
-/// `dir/effects.csv` when it is at least as new as `dir/summary.csv` (whose rows are
-/// `runs`), else a fresh analysis with the default options (nothing is written).
-pub fn load_analysis(
-    dir: &Path,
-    runs: &[RunSummary],
-) -> Result<(Analysis, AnalysisSource), StatsError> {
-    let effects = dir.join(super::OUTPUT_FILES[0]);
-    let modified = |p: &Path| std::fs::metadata(p).and_then(|m| m.modified()).ok();
-    let reason = match (
-        modified(&effects),
-        modified(&dir.join(crate::logs::SUMMARY_FILE)),
-    ) {
-        (None, _) => "effects.csv is missing".to_string(),
-        (Some(e), Some(s)) if e < s => "effects.csv is older than summary.csv".to_string(),
-        _ => {
-            let analysis = read_effects(&effects, runs.len())?;
-            return Ok((analysis, AnalysisSource::File(effects)));
-        }
-    };
-    let options = AnalyzeOptions::default();
-    let analysis = analyze(runs, &options)?;
-    Ok((
-        analysis,
-        AnalysisSource::Computed {
-            reason: format!(
-                "{reason}; computed here with B = {}, {} % intervals, seed {} \
-                 (run `gaitmap analyze` to write the tables)",
-                options.resamples,
-                options.confidence * 100.0,
-                options.seed
-            ),
-        },
-    ))
-}
 
 /// What one table of `effects.csv` is of: its measure, factor and grouping.
 type TableKey = (Measure, Parameter, Vec<Parameter>);
 
 /// Parses `path`; `runs` is the number of runs in the summary it was made from.
 pub fn read_effects(path: &Path, runs: usize) -> Result<Analysis, StatsError> {
+    let file = std::fs::File::open(path).map_err(|source| StatsError::Io {
+        path: path.to_path_buf(),
+        source,
+    })?;
+    parse_effects(file, path, runs)
+}
+
+/// [`read_effects`] of CSV text from `input`; `path` only names the source in errors.
+pub fn parse_effects<R: std::io::Read>(
+    input: R,
+    path: &Path,
+    runs: usize,
+) -> Result<Analysis, StatsError> {
     let csv_error = |source| StatsError::Csv {
         path: path.to_path_buf(),
         source,
     };
     let mut reader = csv::ReaderBuilder::new()
         .trim(csv::Trim::All)
-        .from_path(path)
-        .map_err(csv_error)?;
+        .from_reader(input);
     let headers = reader.headers().map_err(csv_error)?.clone();
-    if let Some(message) = crate::logs::missing_columns::<EffectRow>(&headers) {
-        return Err(StatsError::Log(crate::logs::LogError::Invalid {
+    if let Some(message) = crate::columns::missing_columns::<EffectRow>(&headers) {
+        return Err(StatsError::Invalid {
             path: path.to_path_buf(),
             what: "effects.csv",
             message,
-        }));
+        });
     }
     let mut options = AnalyzeOptions::default();
     // In the file's order: measure by measure, factors in their table order.
     let mut tables: Vec<(TableKey, Vec<Comparison>)> = Vec::new();
     for record in reader.records() {
         let record = record.map_err(csv_error)?;
-        let row: EffectRow = record.deserialize(Some(&headers)).map_err(|e| {
-            StatsError::Log(crate::logs::LogError::Invalid {
-                path: path.to_path_buf(),
-                what: "effects.csv",
-                message: crate::logs::row_error(&e, &headers, &record),
-            })
-        })?;
+        let row: EffectRow =
+            record
+                .deserialize(Some(&headers))
+                .map_err(|e| StatsError::Invalid {
+                    path: path.to_path_buf(),
+                    what: "effects.csv",
+                    message: crate::columns::row_error(&e, &headers, &record),
+                })?;
         options.confidence = row.confidence;
         options.resamples = row.resamples;
         options.min_runs_per_arm = row.min_runs_per_arm;
@@ -155,7 +110,7 @@ pub fn read_effects(path: &Path, runs: usize) -> Result<Analysis, StatsError> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::stats::render_csv;
+    use crate::{RunSummary, analyze, render_csv};
 
     #[test]
     fn effects_csv_reads_back_as_the_analysis_that_wrote_it() {
@@ -166,8 +121,8 @@ mod tests {
                 ([5u32, 7, 9][i as usize % 3], ["0.1", "0.4"][i as usize % 2]);
             runs.push(RunSummary {
                 robot: ["robot2", "robot3"][i as usize % 4 / 2].into(),
-                resolution: crate::stats::Value::new(resolution.to_string()),
-                sigma: crate::stats::Value::new(sigma),
+                resolution: crate::Value::new(resolution.to_string()),
+                sigma: crate::Value::new(sigma),
                 mutation: ["all-hard", "some-soft"][i as usize / 18].parse().unwrap(),
                 precision: 3.0 - f64::from(resolution) * 0.2 + (x * 0.7).sin() * 0.1,
                 coverage: 0.3 + (x * 1.3).cos() * 0.1,

@@ -10,12 +10,12 @@ use super::bootstrap::Interval;
 use super::order::Notation;
 use super::parameter::grouping_text;
 use super::{Analysis, AnalyzeOptions, Comparison, EffectTable, Measure, Parameter};
-use crate::logs::format;
+use crate::spelling as format;
 
 /// One row of `effects.csv`: a comparison, its interval, how it was stratified and the
 /// analysis options. Written by [`render_csv`], read back by the report.
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
-pub(crate) struct EffectRow {
+pub struct EffectRow {
     pub parameter: Parameter,
     pub a: String,
     pub b: String,
@@ -50,7 +50,7 @@ pub(crate) struct EffectRow {
     pub insufficient_data: Option<String>,
 }
 
-impl crate::logs::Columns for EffectRow {
+impl crate::columns::Columns for EffectRow {
     const OPTIONAL: &'static [&'static str] = &[
         "fewest_runs_per_arm",
         "min_runs_per_arm",
@@ -176,7 +176,7 @@ fn measure_heading(measure: Measure, analysis: &Analysis) -> String {
     }
 }
 
-pub(super) fn percent(confidence: f64) -> String {
+pub fn percent(confidence: f64) -> String {
     format!("{}", (confidence * 1000.0).round() / 10.0)
 }
 
@@ -244,7 +244,7 @@ fn markdown_table(md: &mut String, t: &EffectTable) {
 }
 
 /// Why an analysis has no tables, for the reader of an empty `effects.md`.
-pub(crate) fn no_tables_reason(analysis: &Analysis) -> String {
+pub fn no_tables_reason(analysis: &Analysis) -> String {
     if analysis.single_values.is_empty() {
         "No comparisons: no parameter has two values with runs in a common group.".into()
     } else {
@@ -426,9 +426,9 @@ fn latex_cell(c: &Comparison) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::stats::bootstrap::Interval;
-    use crate::stats::order::{PartialOrder, Significance};
-    use crate::stats::{AnalyzeOptions, Parameter};
+    use crate::bootstrap::Interval;
+    use crate::order::{PartialOrder, Significance};
+    use crate::{AnalyzeOptions, Parameter};
 
     #[test]
     fn the_optional_effect_columns_are_those_serde_fills_in() {
@@ -438,8 +438,8 @@ mod tests {
         // the column is there or not.
         let row = EffectRow::new(c, &a.tables[0].grouped_by, &a.options);
         assert_eq!(
-            crate::logs::optional_by_serde(&row),
-            <EffectRow as crate::logs::Columns>::OPTIONAL
+            crate::columns::optional_by_serde(&row),
+            <EffectRow as crate::columns::Columns>::OPTIONAL
         );
     }
 
@@ -472,8 +472,8 @@ mod tests {
         Analysis {
             options: AnalyzeOptions::default(),
             runs: 2880,
-            objectives: crate::stats::study::sweep_objectives().0,
-            pareto: crate::stats::study::sweep_objectives().1,
+            objectives: crate::study::sweep_objectives().0,
+            pareto: crate::study::sweep_objectives().1,
             tables: vec![EffectTable {
                 parameter: Parameter::Resolution,
                 grouped_by: Parameter::Resolution.paper_grouping().to_vec(),

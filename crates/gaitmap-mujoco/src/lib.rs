@@ -42,7 +42,7 @@ pub enum SimError {
 const ERR_LEN: usize = 1024;
 
 /// MuJoCo's version as the headers state it, e.g. 222 (4002000 for 4.2.0).
-pub(crate) const HEADER_VERSION: i32 = ffi::mjVERSION_HEADER as i32;
+pub const HEADER_VERSION: i32 = ffi::mjVERSION_HEADER as i32;
 
 static INIT: Once = Once::new();
 
@@ -63,7 +63,7 @@ fn init() -> Result<(), SimError> {
 }
 
 /// The linked library's version number, e.g. 222.
-pub(crate) fn library_version() -> i32 {
+pub fn library_version() -> i32 {
     // SAFETY: mj_version reads a compile-time constant of the library.
     unsafe { ffi::mj_version() }
 }
@@ -211,10 +211,10 @@ impl Model {
     pub fn gravity(&self) -> [f64; 3] {
         self.raw().opt.gravity
     }
-    pub(crate) fn nq(&self) -> usize {
+    pub fn nq(&self) -> usize {
         self.raw().nq as usize
     }
-    pub(crate) fn nv(&self) -> usize {
+    pub fn nv(&self) -> usize {
         self.raw().nv as usize
     }
     /// Number of actuators (= length of `ctrl`).
@@ -228,7 +228,7 @@ impl Model {
     pub fn nbody(&self) -> usize {
         self.raw().nbody as usize
     }
-    pub(crate) fn ngeom(&self) -> usize {
+    pub fn ngeom(&self) -> usize {
         self.raw().ngeom as usize
     }
 
@@ -268,7 +268,7 @@ impl Model {
     pub fn joint_id(&self, name: &str) -> Result<usize, SimError> {
         self.id("joint", ffi::mjOBJ_JOINT, name)
     }
-    pub(crate) fn actuator_id(&self, name: &str) -> Result<usize, SimError> {
+    pub fn actuator_id(&self, name: &str) -> Result<usize, SimError> {
         self.id("actuator", ffi::mjOBJ_ACTUATOR, name)
     }
 
@@ -318,7 +318,7 @@ impl Model {
         [r[2 * id], r[2 * id + 1]]
     }
     /// Proportional gain of a position actuator (first gain parameter).
-    pub(crate) fn actuator_gain(&self, id: usize) -> f64 {
+    pub fn actuator_gain(&self, id: usize) -> f64 {
         let g = self.slice(
             self.raw().actuator_gainprm,
             ffi::mjNGAIN as usize * self.nu(),
@@ -328,7 +328,7 @@ impl Model {
     /// The gain kp when the actuator is a position servo on one joint (MJCF
     /// `<position>`: no activation dynamics, fixed gain kp, affine bias −kp·q − kv·q̇),
     /// None for any other kind.
-    pub(crate) fn actuator_position_gain(&self, id: usize) -> Option<f64> {
+    pub fn actuator_position_gain(&self, id: usize) -> Option<f64> {
         let r = self.raw();
         let nu = self.nu();
         let trn = self.slice(r.actuator_trntype, nu)[id];
@@ -348,26 +348,26 @@ impl Model {
         position.then_some(kp)
     }
     /// Whether the actuator's control is clamped to its `ctrlrange`.
-    pub(crate) fn actuator_ctrl_limited(&self, id: usize) -> bool {
+    pub fn actuator_ctrl_limited(&self, id: usize) -> bool {
         engine::is_set(self.slice(self.raw().actuator_ctrllimited, self.nu())[id])
     }
     /// Whether the joint's motion is limited to its `range`.
-    pub(crate) fn joint_limited(&self, id: usize) -> bool {
+    pub fn joint_limited(&self, id: usize) -> bool {
         engine::is_set(self.slice(self.raw().jnt_limited, self.njnt())[id])
     }
     /// The body a joint moves.
-    pub(crate) fn joint_body(&self, id: usize) -> usize {
+    pub fn joint_body(&self, id: usize) -> usize {
         self.slice(self.raw().jnt_bodyid, self.njnt())[id] as usize
     }
     /// A body's parent (0: the world).
-    pub(crate) fn body_parent(&self, id: usize) -> usize {
+    pub fn body_parent(&self, id: usize) -> usize {
         self.slice(self.raw().body_parentid, self.nbody())[id] as usize
     }
     pub fn body_mass_kg(&self, id: usize) -> f64 {
         self.slice(self.raw().body_mass, self.nbody())[id]
     }
     /// Total mass of all bodies (the world body has none).
-    pub(crate) fn total_mass_kg(&self) -> f64 {
+    pub fn total_mass_kg(&self) -> f64 {
         self.slice(self.raw().body_mass, self.nbody()).iter().sum()
     }
     /// Sliding friction coefficient of every geom.
@@ -384,7 +384,7 @@ impl Model {
     /// joints, geoms, actuators) that is NaN or infinite, as (MuJoCo's field name, index);
     /// None when all are finite. MuJoCo 2.2's compiler takes `pos="0 0 nan"` or an
     /// infinite size without a word.
-    pub(crate) fn first_non_finite(&self) -> Option<(&'static str, usize)> {
+    pub fn first_non_finite(&self) -> Option<(&'static str, usize)> {
         let r = self.raw();
         let (nq, nv, nbody, njnt, ngeom, nu) = (
             self.nq(),
@@ -446,26 +446,26 @@ impl Model {
     }
 
     /// Whether geom `id` is a plane (MuJoCo's `mjGEOM_PLANE`).
-    pub(crate) fn geom_is_plane(&self, id: usize) -> bool {
+    pub fn geom_is_plane(&self, id: usize) -> bool {
         self.slice(self.raw().geom_type, self.ngeom())[id] == ffi::mjGEOM_PLANE as i32
     }
     /// The body a geom belongs to (0: the world).
-    pub(crate) fn geom_body(&self, id: usize) -> usize {
+    pub fn geom_body(&self, id: usize) -> usize {
         self.slice(self.raw().geom_bodyid, self.ngeom())[id] as usize
     }
     /// A geom's position in its body's frame.
-    pub(crate) fn geom_pos(&self, id: usize) -> [f64; 3] {
+    pub fn geom_pos(&self, id: usize) -> [f64; 3] {
         let p = self.slice(self.raw().geom_pos, 3 * self.ngeom());
         [p[3 * id], p[3 * id + 1], p[3 * id + 2]]
     }
     /// A geom's orientation in its body's frame (w, x, y, z).
-    pub(crate) fn geom_quat(&self, id: usize) -> [f64; 4] {
+    pub fn geom_quat(&self, id: usize) -> [f64; 4] {
         let q = self.slice(self.raw().geom_quat, 4 * self.ngeom());
         [q[4 * id], q[4 * id + 1], q[4 * id + 2], q[4 * id + 3]]
     }
     /// Whether MuJoCo's collision filter lets geoms `a` and `b` touch (contype of one
     /// and conaffinity of the other share a bit).
-    pub(crate) fn geoms_can_collide(&self, a: usize, b: usize) -> bool {
+    pub fn geoms_can_collide(&self, a: usize, b: usize) -> bool {
         let t = self.slice(self.raw().geom_contype, self.ngeom());
         let c = self.slice(self.raw().geom_conaffinity, self.ngeom());
         (t[a] & c[b]) != 0 || (t[b] & c[a]) != 0
@@ -650,14 +650,14 @@ impl Simulation {
     pub fn steps(&self) -> u64 {
         self.steps
     }
-    pub(crate) fn qpos(&self) -> &[f64] {
+    pub fn qpos(&self) -> &[f64] {
         self.slice(self.data().qpos, self.model.nq())
     }
     pub fn qpos_mut(&mut self) -> &mut [f64] {
         let (p, n) = (self.data().qpos, self.model.nq());
         self.slice_mut(p, n)
     }
-    pub(crate) fn qvel(&self) -> &[f64] {
+    pub fn qvel(&self) -> &[f64] {
         self.slice(self.data().qvel, self.model.nv())
     }
     pub fn qvel_mut(&mut self) -> &mut [f64] {
@@ -721,11 +721,11 @@ impl Simulation {
     }
 
     /// Whether positions and velocities are all finite.
-    pub(crate) fn state_is_finite(&self) -> bool {
+    pub fn state_is_finite(&self) -> bool {
         self.qpos().iter().chain(self.qvel()).all(|v| v.is_finite())
     }
 
-    pub(crate) fn clear_warnings(&mut self) {
+    pub fn clear_warnings(&mut self) {
         // SAFETY: exclusive access through &mut self; warning is a plain array in mjData.
         let d = unsafe { self.data.as_mut() };
         for w in &mut d.warning {

@@ -36,13 +36,13 @@ impl Significance {
     }
 
     /// Records that `winner` is significantly better than `loser`.
-    pub(crate) fn set_better(&mut self, winner: usize, loser: usize) {
+    pub fn set_better(&mut self, winner: usize, loser: usize) {
         assert_ne!(winner, loser);
         self.better[winner * self.n + loser] = true;
         self.better[loser * self.n + winner] = false;
     }
 
-    pub(crate) fn is_better(&self, x: usize, y: usize) -> bool {
+    pub fn is_better(&self, x: usize, y: usize) -> bool {
         self.better[x * self.n + y]
     }
 
@@ -73,7 +73,7 @@ pub struct PartialOrder {
 
 impl PartialOrder {
     /// Derives the order by the rule in the module documentation.
-    pub(crate) fn from_significance(s: &Significance) -> Self {
+    pub fn from_significance(s: &Significance) -> Self {
         let n = s.len();
         let equivalent = |x: usize, y: usize| {
             !s.is_better(x, y)
@@ -177,52 +177,6 @@ fn extend(
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    use crate::reference;
-    use crate::stats::Parameter;
-
-    /// The order derived from the bold cells of the paper's Table III, as transcribed in
-    /// `reference/paper.toml` (whose tests check the transcription).
-    fn paper_order(parameter: Parameter, notation: Notation) -> String {
-        let paper = reference::paper();
-        let labels: Vec<String> = paper
-            .table3_values(parameter)
-            .into_iter()
-            .map(String::from)
-            .collect();
-        PartialOrder::from_significance(&paper.table3_significance(parameter))
-            .render(&labels, notation)
-    }
-
-    #[test]
-    fn paper_table_iii_resolutions() {
-        assert_eq!(
-            paper_order(Parameter::Resolution, Notation::Unicode),
-            "5 ≻ 7 ≻ 9"
-        );
-        assert_eq!(
-            paper_order(Parameter::Resolution, Notation::Latex),
-            "5 \\succ 7 \\succ 9"
-        );
-    }
-
-    #[test]
-    fn paper_table_iii_magnitudes() {
-        assert_eq!(
-            paper_order(Parameter::Sigma, Notation::Unicode),
-            "0.4 ≻ {0.8, 0.2} ≻ 0.1 ≻ 0.05"
-        );
-        // Character for character the line printed beneath the paper's table.
-        assert_eq!(
-            format!("${}$", paper_order(Parameter::Sigma, Notation::Latex)),
-            r"$0.4 \succ \left\lbrace 0.8, 0.2 \right\rbrace \succ 0.1 \succ 0.05$"
-        );
-    }
-
-    #[test]
-    fn paper_table_iii_mutation_types_print_no_order() {
-        assert_eq!(paper_order(Parameter::Selection, Notation::Unicode), "");
-    }
 
     fn order(n: usize, wins: &[(usize, usize)]) -> String {
         let mut s = Significance::new(n);

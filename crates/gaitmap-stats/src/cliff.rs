@@ -11,7 +11,7 @@ use std::cmp::Ordering;
 /// search.
 ///
 /// Returns 0 when either sample is empty. Values must not be NaN.
-pub(crate) fn cliffs_delta(a: &[f64], b: &[f64]) -> f64 {
+pub fn cliffs_delta(a: &[f64], b: &[f64]) -> f64 {
     if a.is_empty() || b.is_empty() {
         return 0.0;
     }
@@ -30,7 +30,7 @@ pub(crate) fn cliffs_delta(a: &[f64], b: &[f64]) -> f64 {
 /// Pareto dominance between two objective vectors, all objectives maximised:
 /// `Greater` when `x ≻ y` (≥ in all, > in at least one), `Less` when `y ≻ x`, `Equal` when
 /// the vectors are equal or incomparable (docs/experiment.md, "Statistics").
-pub(crate) fn pareto_compare(x: &[f64], y: &[f64]) -> Ordering {
+pub fn pareto_compare(x: &[f64], y: &[f64]) -> Ordering {
     debug_assert_eq!(x.len(), y.len(), "objective vectors of one length");
     let mut better = false;
     let mut worse = false;
@@ -46,7 +46,7 @@ pub(crate) fn pareto_compare(x: &[f64], y: &[f64]) -> Ordering {
 }
 
 /// The sign of [`pareto_compare`] as −1, 0 or +1.
-pub(crate) fn pareto_sign(x: &[f64], y: &[f64]) -> i32 {
+pub fn pareto_sign(x: &[f64], y: &[f64]) -> i32 {
     match pareto_compare(x, y) {
         Ordering::Greater => 1,
         Ordering::Less => -1,
@@ -58,7 +58,7 @@ pub(crate) fn pareto_sign(x: &[f64], y: &[f64]) -> i32 {
 /// pairs count 0 (docs/experiment.md, "Statistics", paper §"Pareto Domination"). O(n·m):
 /// dominance does not rank a sample, so there is no sorting shortcut. Returns 0 when either
 /// sample is empty.
-pub(crate) fn pareto_delta<V: AsRef<[f64]>>(a: &[V], b: &[V]) -> f64 {
+pub fn pareto_delta<V: AsRef<[f64]>>(a: &[V], b: &[V]) -> f64 {
     if a.is_empty() || b.is_empty() {
         return 0.0;
     }
@@ -75,7 +75,7 @@ pub(crate) fn pareto_delta<V: AsRef<[f64]>>(a: &[V], b: &[V]) -> f64 {
 
 /// The stratified delta of docs/experiment.md, "Statistics": the groups' deltas averaged
 /// with equal weight. Returns 0 for no groups.
-pub(crate) fn stratified_mean(group_deltas: &[f64]) -> f64 {
+pub fn stratified_mean(group_deltas: &[f64]) -> f64 {
     if group_deltas.is_empty() {
         0.0
     } else {
@@ -84,13 +84,13 @@ pub(crate) fn stratified_mean(group_deltas: &[f64]) -> f64 {
 }
 
 #[cfg(test)]
-pub(crate) mod tests {
+pub mod tests {
     use super::*;
     use approx::assert_abs_diff_eq;
     use proptest::prelude::*;
 
     /// The definition, pair by pair, O(n·m).
-    pub(crate) fn cliffs_delta_by_pairs(a: &[f64], b: &[f64]) -> f64 {
+    pub fn cliffs_delta_by_pairs(a: &[f64], b: &[f64]) -> f64 {
         let mut wins = 0i64;
         for x in a {
             for y in b {

@@ -11,7 +11,7 @@ use super::study::{Direction, Factor, Objective, Study, StudyRun};
 use super::{Measure, Parameter, StatsError, Value};
 
 /// The largest table read (a 100 000-run table of a few columns is a few MB).
-pub(crate) const MAX_TABLE_BYTES: u64 = 1 << 30;
+pub const MAX_TABLE_BYTES: u64 = 1 << 30;
 
 /// An objective as the command line gives it: `name:max` or `name:min`.
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -108,11 +108,12 @@ pub struct StudyFile {
 impl StudyFile {
     /// Reads `path`; a relative `table` is taken from the study file's folder.
     pub fn read(path: &Path) -> Result<(StudySpec, Option<PathBuf>), StatsError> {
-        let text = crate::fsutil::read_text_bounded(path, crate::fsutil::limits::SMALL_TEXT, false)
-            .map_err(|source| StatsError::Io {
-                path: path.to_path_buf(),
-                source,
-            })?;
+        let text =
+            crate::bounded::read_text_bounded(path, crate::bounded::limits::SMALL_TEXT, false)
+                .map_err(|source| StatsError::Io {
+                    path: path.to_path_buf(),
+                    source,
+                })?;
         let file: StudyFile = toml::from_str(&text).map_err(|e| {
             StatsError::BadStudy(format!(
                 "{}: {}",
@@ -195,15 +196,29 @@ impl StudySpec {
 /// Reads the table at `path` as `spec` says: one run per row, by column name (extra
 /// columns are ignored; CRLF line ends and quoted fields as CSV has them).
 pub fn read_table(path: &Path, spec: &StudySpec) -> Result<Study, StatsError> {
+    let file = crate::bounded::open_bounded(path, MAX_TABLE_BYTES).map_err(|e| {
+        StatsError::BadTable {
+            path: path.to_path_buf(),
+            message: e.to_string(),
+        }
+    })?;
+    parse_table(file, path, spec)
+}
+
+/// [`read_table`] of CSV text from `input`; `path` only names the source in errors (the
+/// Python package reads a data frame or rows this way, with the messages of the CLI).
+pub fn parse_table<R: std::io::Read>(
+    input: R,
+    path: &Path,
+    spec: &StudySpec,
+) -> Result<Study, StatsError> {
     let bad = |message: String| StatsError::BadTable {
         path: path.to_path_buf(),
         message,
     };
-    let file =
-        crate::fsutil::open_bounded(path, MAX_TABLE_BYTES).map_err(|e| bad(e.to_string()))?;
     let mut reader = csv::ReaderBuilder::new()
         .trim(csv::Trim::All)
-        .from_reader(file);
+        .from_reader(input);
     let headers = reader.headers().map_err(|e| bad(e.to_string()))?.clone();
     if headers.iter().all(str::is_empty) {
         return Err(bad("it is empty (no header)".into()));

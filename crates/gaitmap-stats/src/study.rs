@@ -23,7 +23,7 @@ pub enum Direction {
 
 impl Direction {
     /// The score as a number to maximise.
-    pub(crate) fn oriented(self, score: f64) -> f64 {
+    pub fn oriented(self, score: f64) -> f64 {
         match self {
             Direction::Maximise => score,
             Direction::Minimise => -score,
@@ -64,7 +64,7 @@ pub struct Study {
 /// A sweep's objectives (precision, coverage, reliability, all maximised) and its
 /// Pareto objectives (precision and coverage), as an analysis read back from a sweep's
 /// `effects.csv` has them.
-pub(crate) fn sweep_objectives() -> (Vec<Objective>, Vec<usize>) {
+pub fn sweep_objectives() -> (Vec<Objective>, Vec<usize>) {
     let objectives = Measure::ALL[1..]
         .iter()
         .map(|&measure| Objective {
@@ -155,7 +155,7 @@ impl Study {
     }
 
     /// The index of `parameter` among the columns.
-    pub(crate) fn column(&self, parameter: Parameter) -> usize {
+    pub fn column(&self, parameter: Parameter) -> usize {
         self.columns
             .iter()
             .position(|&c| c == parameter)

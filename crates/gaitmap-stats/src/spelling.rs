@@ -12,7 +12,7 @@ pub fn float<S: Serializer>(x: &f64, s: S) -> Result<S::Ok, S::Error> {
 
 /// An optional f64 as Rust's `Display` writes it, or an empty field.
 #[allow(clippy::ref_option)] // serde's serialize_with passes the field by reference
-pub(crate) fn option_float<S: Serializer>(x: &Option<f64>, s: S) -> Result<S::Ok, S::Error> {
+pub fn option_float<S: Serializer>(x: &Option<f64>, s: S) -> Result<S::Ok, S::Error> {
     match x {
         Some(x) => s.collect_str(x),
         None => s.serialize_none(),
@@ -32,7 +32,7 @@ pub fn floats<S: Serializer>(xs: &[f64], s: S) -> Result<S::Ok, S::Error> {
 
 /// Seconds with three decimals (`12.345`), or an empty field.
 #[allow(clippy::ref_option)] // serde's serialize_with passes the field by reference
-pub(crate) fn option_millis<S: Serializer>(x: &Option<f64>, s: S) -> Result<S::Ok, S::Error> {
+pub fn option_millis<S: Serializer>(x: &Option<f64>, s: S) -> Result<S::Ok, S::Error> {
     match x {
         Some(x) => s.collect_str(&format_args!("{x:.3}")),
         None => s.serialize_none(),
@@ -45,7 +45,7 @@ pub fn flag<S: Serializer>(b: &bool, s: S) -> Result<S::Ok, S::Error> {
 }
 
 /// `1`/`0` (or `true`/`false`) as a flag.
-pub(crate) fn read_flag<'de, D: Deserializer<'de>>(d: D) -> Result<bool, D::Error> {
+pub fn read_flag<'de, D: Deserializer<'de>>(d: D) -> Result<bool, D::Error> {
     let text = String::deserialize(d)?;
     match text.trim() {
         "1" | "true" => Ok(true),
