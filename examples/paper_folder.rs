@@ -28,7 +28,11 @@ fn main() {
         .get(2)
         .map_or(settings.map_elites.evaluations, |s| s.parse().unwrap());
     std::fs::create_dir_all(&out).unwrap();
-    std::fs::write(out.join("sweep.toml"), config.to_toml()).unwrap();
+    std::fs::write(
+        out.join("sweep.toml"),
+        gaitmap::sweep::sweep_file_text(&config),
+    )
+    .unwrap();
     let clock = Instant::now();
     let runs = plan(&config);
     for (i, spec) in runs.iter().enumerate() {
@@ -82,6 +86,7 @@ fn main() {
         logs::write_meta(&dir, spec, &settings, &robot.source, now, now).unwrap();
         let names = [logs::PROGRESS_FILE, logs::ARCHIVE_FILE, logs::META_FILE];
         let done = Done {
+            schema_version: Some(gaitmap::schema::SCHEMA_VERSION),
             run: spec.clone(),
             settings: settings.clone(),
             evaluations: settings.map_elites.evaluations,

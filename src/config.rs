@@ -56,6 +56,8 @@ pub enum ConfigError {
     #[error("malformed config file {}: {}", path.display(), one_line(message))]
     Parse { path: PathBuf, message: String },
     #[error(transparent)]
+    Schema(#[from] crate::schema::SchemaError),
+    #[error(transparent)]
     Robot(#[from] crate::morphology::RobotError),
     #[error(
         "the configuration's runs are made with {stated}, but this gaitmap is built with {build}: use a build of that engine (docs/engines.md) or another --out"
@@ -536,6 +538,11 @@ impl SweepConfig {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
 #[serde(deny_unknown_fields, default)]
 pub struct Config {
+    /// `schema_version`, which a sweep folder's `sweep.toml` carries ([`crate::schema`]):
+    /// checked by [`Config::from_toml`] before the rest is parsed, and no part of the
+    /// configuration, so a `sweep.toml` given as `--config` is the configuration it records.
+    #[serde(default, skip_serializing, rename = "schema_version")]
+    file_schema: serde::de::IgnoredAny,
     pub evaluation: EvaluationConfig,
     pub behaviour: BehaviourSettings,
     pub map_elites: MapElitesSettings,
@@ -547,6 +554,7 @@ pub struct Config {
 impl Config {
     /// Parses TOML text; `path` only names the source in errors.
     pub fn from_toml(text: &str, path: &Path) -> Result<Config, ConfigError> {
+        crate::schema::check_toml(text, path)?;
         toml::from_str(text).map_err(|e| ConfigError::Parse {
             path: path.to_path_buf(),
             message: e.to_string(),
@@ -752,6 +760,24 @@ mod tests {
             assert!(!msg.contains('\n'), "{msg}");
             assert!(msg.contains("x.toml"), "{msg}");
         }
+    }
+
+    #[test]
+    fn a_schema_version_says_how_the_file_is_written_not_what_it_configures() {
+        let text = "[sweep]\nruns = 2\n";
+        let before = Config::from_toml(text, Path::new("old/sweep.toml")).unwrap();
+        let versioned = format!("schema_version = 1\n\n{text}");
+        let now = Config::from_toml(&versioned, Path::new("new/sweep.toml")).unwrap();
+        assert_eq!(now, before);
+        assert!(!now.to_toml().contains("schema_version"));
+        let newer = format!("schema_version = 2\n\n{text}[sweep.unknown_table]\n");
+        let e = Config::from_toml(&newer, Path::new("future/sweep.toml")).unwrap_err();
+        assert!(matches!(e, ConfigError::Schema(_)), "{e}");
+        let msg = e.to_string();
+        assert!(
+            msg.starts_with("future/sweep.toml has schema_version 2, newer than the 1"),
+            "{msg}"
+        );
     }
 
     #[test]

@@ -61,6 +61,7 @@ pub mod registry;
 pub mod render;
 pub mod report;
 pub mod run;
+pub mod schema;
 pub mod selection;
 pub mod sim;
 pub mod spelling;

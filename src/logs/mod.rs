@@ -69,6 +69,8 @@ pub enum LogError {
         what: &'static str,
         message: String,
     },
+    #[error(transparent)]
+    Schema(#[from] crate::schema::SchemaError),
 }
 
 /// One row of `progress.csv`: the map's measures after an evaluation, the candidate's
@@ -562,6 +564,10 @@ pub(crate) fn row_error(
 /// `meta.json`: how the run was made.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Meta {
+    /// The version of the file's format ([`crate::schema`]); None in files written before
+    /// it was recorded.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub schema_version: Option<u32>,
     pub run: RunSpec,
     pub settings: RunSettings,
     /// The robot's description (and MJCF) as the run used it; None in run folders made
@@ -589,6 +595,7 @@ pub fn write_meta(
     ended: SystemTime,
 ) -> Result<(), LogError> {
     let meta = Meta {
+        schema_version: Some(crate::schema::SCHEMA_VERSION),
         run: spec.clone(),
         settings: settings.clone(),
         robot: Some(robot.clone()),
@@ -612,6 +619,7 @@ pub(crate) fn read_meta(dir: &Path) -> Result<Meta, LogError> {
             path: path.clone(),
             source,
         })?;
+    crate::schema::check_json(&text, &path)?;
     serde_json::from_str(&text).map_err(|e| LogError::Invalid {
         path,
         what: "meta.json",
@@ -624,6 +632,10 @@ pub(crate) fn read_meta(dir: &Path) -> Result<Meta, LogError> {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Done {
+    /// The version of the file's format ([`crate::schema`]); None in markers written
+    /// before it was recorded, which then seal the same bytes as they always did.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub schema_version: Option<u32>,
     pub run: RunSpec,
     pub settings: RunSettings,
     pub evaluations: u64,
@@ -660,6 +672,9 @@ pub enum Completion {
     Damaged(String),
     /// A valid marker for a run of this name made with another seed or other settings.
     OtherSettings,
+    /// A marker of a newer format than this build reads ([`crate::schema`]): the run is
+    /// neither redone nor counted, and whoever meets it stops with this error.
+    Newer(crate::schema::SchemaError),
 }
 
 const LOGGED_FILES: [&str; 3] = [PROGRESS_FILE, ARCHIVE_FILE, META_FILE];
@@ -710,6 +725,7 @@ impl Done {
         })?;
         let m = &outcome.measures;
         Ok(Done {
+            schema_version: Some(crate::schema::SCHEMA_VERSION),
             run: spec.clone(),
             settings: settings.clone(),
             evaluations: outcome.evaluations,
@@ -777,6 +793,11 @@ impl Done {
             return Completion::Unfinished;
         };
         let damaged = |why: String| Completion::Damaged(why);
+        match crate::schema::check_json(&text, &dir.join(DONE_FILE)) {
+            Ok(_) => {}
+            Err(e @ crate::schema::SchemaError::Newer { .. }) => return Completion::Newer(e),
+            Err(e) => return damaged(e.to_string()),
+        }
         let done = match serde_json::from_str::<Done>(&text) {
             Ok(d) => d,
             Err(e) => return damaged(format!("done.json does not read back ({e})")),
@@ -1149,6 +1170,8 @@ mod tests {
     fn a_marker() -> Done {
         let config = crate::config::Config::default();
         Done {
+            // As markers were written before the field: their seals must keep holding.
+            schema_version: None,
             run: crate::sweep::plan(&config)[0].clone(),
             settings: config.run_settings(),
             evaluations: 20_000,
@@ -1188,6 +1211,70 @@ mod tests {
         let changed: Done =
             serde_json::from_str(&text.replace("5.123456789012345", "5.123456789012346")).unwrap();
         assert_ne!(changed.seal(), recorded);
+    }
+
+    #[test]
+    fn markers_with_and_without_a_schema_version_keep_their_seals() {
+        // A marker as versions before schema_version wrote it: its canonical bytes, and so
+        // its seal, are what they were (no key, not even a null one).
+        let old = a_marker();
+        assert!(
+            !serde_json::to_string(&old)
+                .unwrap()
+                .contains("schema_version")
+        );
+        let tmp = tempfile::tempdir().unwrap();
+        old.write(tmp.path()).unwrap();
+        let text = std::fs::read_to_string(tmp.path().join(DONE_FILE)).unwrap();
+        assert!(!text.contains("schema_version"), "{text}");
+        let back: Done = serde_json::from_str(&text).unwrap();
+        assert_eq!(back.schema_version, None);
+        assert_eq!(Some(back.seal()), back.marker_blake3);
+        // A new one says its version first, and seals it.
+        let new = Done {
+            schema_version: Some(crate::schema::SCHEMA_VERSION),
+            ..a_marker()
+        };
+        new.write(tmp.path()).unwrap();
+        let text = std::fs::read_to_string(tmp.path().join(DONE_FILE)).unwrap();
+        assert!(
+            text.starts_with("{\n  \"schema_version\": 1,\n  \"run\""),
+            "{text}"
+        );
+        let back: Done = serde_json::from_str(&text).unwrap();
+        let recorded = back.marker_blake3.clone().unwrap();
+        assert_eq!(back.seal(), recorded);
+        let stripped: Done =
+            serde_json::from_str(&text.replacen("  \"schema_version\": 1,\n", "", 1)).unwrap();
+        assert_ne!(stripped.seal(), recorded, "the version is part of the seal");
+    }
+
+    #[test]
+    fn files_of_a_newer_schema_are_refused_not_redone() {
+        let tmp = tempfile::tempdir().unwrap();
+        let done = a_marker();
+        // A newer format may have fields this build does not know.
+        let text = serde_json::to_string_pretty(&done).unwrap().replacen(
+            '{',
+            "{\n  \"schema_version\": 2,\n  \"new_field\": [],",
+            1,
+        );
+        std::fs::write(tmp.path().join(DONE_FILE), &text).unwrap();
+        let Completion::Newer(e) = Done::read_valid(tmp.path(), &done.run, &done.settings) else {
+            panic!("a newer marker is neither finished nor damaged");
+        };
+        let e = e.to_string();
+        assert!(
+            e.contains("done.json has schema_version 2, newer than the 1"),
+            "{e}"
+        );
+        std::fs::write(tmp.path().join(META_FILE), &text).unwrap();
+        let e = read_meta(tmp.path()).unwrap_err().to_string();
+        assert!(
+            e.contains("meta.json has schema_version 2, newer than the 1"),
+            "{e}"
+        );
+        assert_eq!(e.lines().count(), 1);
     }
 
     #[test]

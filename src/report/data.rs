@@ -311,6 +311,7 @@ mod tests {
         let mut settings = crate::config::RunSettings::default();
         settings.map_elites.evaluations = 10;
         let meta = Meta {
+            schema_version: None,
             run: RunSpec {
                 robot: "robot2".into(),
                 robot_hash: String::new(),

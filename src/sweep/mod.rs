@@ -50,6 +50,8 @@ pub enum WorkError {
     Run(#[from] RunError),
     #[error(transparent)]
     Claim(#[from] ClaimError),
+    #[error(transparent)]
+    Schema(#[from] crate::schema::SchemaError),
     #[error("cannot clear {} for the run: {source}", path.display())]
     Clear {
         path: PathBuf,
@@ -102,6 +104,8 @@ pub enum SweepError {
     Shard(#[from] ShardError),
     #[error(transparent)]
     Claim(#[from] claim::ClaimError),
+    #[error(transparent)]
+    Schema(#[from] crate::schema::SchemaError),
     /// Every failed run, in plan order; the finished ones stay finished.
     #[error("{} of {total} runs failed; first: {}", failures.len(), failures[0])]
     RunsFailed {
@@ -231,6 +235,7 @@ fn prepare(
                     path: run_dir(out, spec),
                 });
             }
+            Completion::Newer(e) => return Err(e.into()),
         }
     }
     let mut robots = BTreeMap::new();
@@ -518,6 +523,7 @@ fn make_run(
                 path: dir.to_path_buf(),
             });
         }
+        Completion::Newer(e) => return Worked::Failed(e.into()),
         Completion::Unfinished | Completion::Damaged(_) => {}
     }
     let result = work(&claim);
@@ -551,11 +557,7 @@ pub(crate) const SWEEP_FILE: &str = "sweep.toml";
 /// works on and any other is refused, whether the first sweep is running or finished.
 fn own_folder(config: &Config, out: &Path) -> Result<(), SweepError> {
     let path = out.join(SWEEP_FILE);
-    let text = format!(
-        "# The resolved configuration of this sweep (gaitmap {}).\n{}",
-        env!("CARGO_PKG_VERSION"),
-        config.to_toml()
-    );
+    let text = sweep_file_text(config);
     let write_error = |source| LogError::Write {
         path: path.clone(),
         source,
@@ -565,10 +567,17 @@ fn own_folder(config: &Config, out: &Path) -> Result<(), SweepError> {
         Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists => {}
         Err(e) => return Err(write_error(e).into()),
     }
-    let theirs = Config::from_file(&path).map_err(|e| SweepError::OtherSweep {
-        path: out.to_path_buf(),
-        difference: format!("its {SWEEP_FILE} does not read as a configuration: {e}"),
-    })?;
+    let theirs = match Config::from_file(&path) {
+        Ok(c) => c,
+        // A sweep of a newer gaitmap: not another configuration's, this build's to leave.
+        Err(e @ ConfigError::Schema(_)) => return Err(e.into()),
+        Err(e) => {
+            return Err(SweepError::OtherSweep {
+                path: out.to_path_buf(),
+                difference: format!("its {SWEEP_FILE} does not read as a configuration: {e}"),
+            });
+        }
+    };
     if theirs == *config {
         return Ok(());
     }
@@ -576,6 +585,18 @@ fn own_folder(config: &Config, out: &Path) -> Result<(), SweepError> {
         path: out.to_path_buf(),
         difference: first_difference(&theirs.to_toml(), &config.to_toml()),
     })
+}
+
+/// The text of a sweep folder's `sweep.toml`: the version of its format
+/// ([`crate::schema`]), then the resolved configuration.
+pub fn sweep_file_text(config: &Config) -> String {
+    format!(
+        "# The resolved configuration of this sweep (gaitmap {}).\n{} = {}\n\n{}",
+        env!("CARGO_PKG_VERSION"),
+        crate::schema::KEY,
+        crate::schema::SCHEMA_VERSION,
+        config.to_toml()
+    )
 }
 
 /// The first line where two resolved configurations differ, for the refusal's message:
@@ -704,6 +725,7 @@ pub fn merge(
                     ),
                 });
             }
+            Completion::Newer(e) => return Err(e.into()),
         }
     }
     let names: BTreeSet<String> = runs.iter().map(RunSpec::name).collect();

@@ -109,6 +109,7 @@ pub fn render_dry_run(config: &Config, out: &Path) -> Result<String, SweepError>
             Completion::Unfinished => "to do".to_string(),
             Completion::Damaged(why) => format!("DAMAGED, to redo: {why}"),
             Completion::OtherSettings => "CONFLICT: other settings".to_string(),
+            Completion::Newer(e) => format!("NEWER FORMAT: {e}"),
         };
         let _ = writeln!(s, "{:<40} {:>20}  {status}", spec.name(), spec.seed);
     }

@@ -1,0 +1,153 @@
+//! The files of a sweep folder say what they are (docs/file-formats.md, "Versions"): a
+//! folder written before `schema_version` existed still reads, merges, resumes and
+//! verifies; a file of a newer version is refused on one line and left as it is.
+
+use std::path::{Path, PathBuf};
+
+use gaitmap::config::Config;
+use gaitmap::logs::{self, Completion, Done};
+use gaitmap::sweep::{plan, run_dir};
+
+mod common;
+use common::{fails_with_one_line, gaitmap, quiet_sweep};
+
+/// 2 runs of 30 evaluations (one per operator): a few seconds.
+const TWO_RUNS: &str = r#"
+[map_elites]
+evaluations = 30
+initial_population = 10
+
+[sweep]
+robots = ["robot2"]
+sigmas = [0.2]
+resolutions = [5]
+mutations = ["all-hard", "some-soft"]
+runs = 1
+resamples = 99
+"#;
+
+/// A finished sweep of [`TWO_RUNS`] in `tmp/out`, and its configuration file.
+fn swept(tmp: &Path) -> (PathBuf, PathBuf) {
+    let config = tmp.join("two.toml");
+    std::fs::write(&config, TWO_RUNS).unwrap();
+    let out = tmp.join("out");
+    let o = quiet_sweep(&config, &out);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    (config, out)
+}
+
+fn run_dirs(out: &Path) -> Vec<PathBuf> {
+    let mut dirs: Vec<PathBuf> = std::fs::read_dir(out.join("runs"))
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .collect();
+    dirs.sort();
+    assert_eq!(dirs.len(), 2);
+    dirs
+}
+
+fn read(path: &Path) -> String {
+    std::fs::read_to_string(path).unwrap()
+}
+
+/// Rewrites a run folder as gaitmap 0.2.0 wrote it: `meta.json` without the field, and
+/// `done.json` without it, recording the new meta.json's size and hash and sealed as
+/// every marker without a version is ([`Done::write`]).
+fn as_before_schema_version(dir: &Path) {
+    let meta = dir.join(logs::META_FILE);
+    let text = read(&meta);
+    let old = text.replacen("  \"schema_version\": 1,\n", "", 1);
+    assert_ne!(old, text, "meta.json had the field");
+    std::fs::write(&meta, &old).unwrap();
+    let mut done: Done = serde_json::from_str(&read(&dir.join("done.json"))).unwrap();
+    assert_eq!(done.schema_version, Some(1));
+    done.schema_version = None;
+    done.marker_blake3 = None;
+    done.file_bytes[2] = old.len() as u64;
+    done.file_blake3.as_mut().unwrap()[2] = logs::file_blake3(&meta).unwrap();
+    done.write(dir).unwrap();
+}
+
+fn every_run_finished(out: &Path) {
+    let mut config = Config::from_file(&out.join("sweep.toml")).unwrap();
+    config.resolve_engine().unwrap();
+    for spec in plan(&config) {
+        let dir = run_dir(out, &spec);
+        let completion = Done::read_valid(&dir, &spec, &config.settings_of(&spec.factors));
+        assert!(
+            matches!(completion, Completion::Finished(_)),
+            "{}: {completion:?}",
+            dir.display()
+        );
+    }
+}
+
+#[test]
+fn a_folder_written_before_schema_version_reads_merges_resumes_and_verifies() {
+    let tmp = tempfile::tempdir().unwrap();
+    let (config, out) = swept(tmp.path());
+    let sweep_toml = out.join("sweep.toml");
+    let text = read(&sweep_toml);
+    assert!(text.contains("\nschema_version = 1\n"), "{text}");
+    std::fs::write(&sweep_toml, text.replacen("schema_version = 1\n", "", 1)).unwrap();
+    for dir in run_dirs(&out) {
+        as_before_schema_version(&dir);
+    }
+    let olds: Vec<String> = run_dirs(&out)
+        .iter()
+        .map(|d| read(&d.join("done.json")))
+        .collect();
+    assert!(olds.iter().all(|t| !t.contains("schema_version")));
+    every_run_finished(&out);
+
+    let merge = gaitmap(&["merge", out.to_str().unwrap(), "--no-media"]);
+    let stdout = String::from_utf8_lossy(&merge.stdout);
+    assert!(merge.status.success(), "{stdout}");
+    assert!(stdout.contains("merge: 2 of 2 runs finished"), "{stdout}");
+    // A resume counts the old runs as finished and leaves them as they are.
+    let resume = quiet_sweep(&config, &out);
+    let stdout = String::from_utf8_lossy(&resume.stdout);
+    assert!(resume.status.success(), "{stdout}");
+    assert!(stdout.contains("0 made now, 2 already done"), "{stdout}");
+    let after: Vec<String> = run_dirs(&out)
+        .iter()
+        .map(|d| read(&d.join("done.json")))
+        .collect();
+    assert_eq!(after, olds);
+    assert!(!read(&sweep_toml).contains("schema_version"));
+}
+
+#[test]
+fn files_of_a_newer_schema_version_are_refused_on_one_line_and_left_alone() {
+    let tmp = tempfile::tempdir().unwrap();
+    let (config, out) = swept(tmp.path());
+    let dir = &run_dirs(&out)[0];
+    let done = dir.join("done.json");
+    let text = read(&done);
+    let newer = text.replacen("\"schema_version\": 1,", "\"schema_version\": 2,", 1);
+    assert_ne!(newer, text);
+    std::fs::write(&done, &newer).unwrap();
+    let want = [
+        done.to_str().unwrap(),
+        "has schema_version 2, newer than the 1",
+    ];
+    fails_with_one_line(&quiet_sweep(&config, &out), &want, "sweep");
+    // Not taken for a damaged run and redone: the folder is as it was.
+    assert_eq!(read(&done), newer);
+    assert!(dir.join(logs::ARCHIVE_FILE).is_file());
+    let merge = gaitmap(&["merge", out.to_str().unwrap(), "--no-media"]);
+    fails_with_one_line(&merge, &want, "merge");
+    std::fs::write(&done, &text).unwrap();
+
+    let sweep_toml = out.join("sweep.toml");
+    let newer = read(&sweep_toml).replacen("schema_version = 1", "schema_version = 2", 1);
+    std::fs::write(&sweep_toml, &newer).unwrap();
+    let want = [
+        sweep_toml.to_str().unwrap(),
+        "has schema_version 2, newer than the 1",
+    ];
+    fails_with_one_line(&quiet_sweep(&config, &out), &want, "sweep");
+    let merge = gaitmap(&["merge", out.to_str().unwrap(), "--no-media"]);
+    fails_with_one_line(&merge, &want, "merge");
+    assert_eq!(read(&sweep_toml), newer);
+}
