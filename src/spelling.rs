@@ -1,9 +1,9 @@
 //! How numbers and flags are spelled in gaitmap's CSV files, as serde adapters for the
 //! row types: floats in Rust's shortest round-trip form (`0.05`, `3`, never `3.0` or
 //! `5e-2`), flags as `1`/`0`, wall-clock seconds to the millisecond. Readers accept what
-//! serde's parsers accept (any float syntax; flags also as `true`/`false`).
+//! serde's parsers accept (any float syntax).
 
-use serde::{Deserialize, Deserializer, Serializer};
+use serde::Serializer;
 
 /// An f64 as Rust's `Display` writes it.
 pub fn float<S: Serializer>(x: &f64, s: S) -> Result<S::Ok, S::Error> {
@@ -42,18 +42,6 @@ pub(crate) fn option_millis<S: Serializer>(x: &Option<f64>, s: S) -> Result<S::O
 /// A flag as `1` or `0`.
 pub fn flag<S: Serializer>(b: &bool, s: S) -> Result<S::Ok, S::Error> {
     s.serialize_u8(u8::from(*b))
-}
-
-/// `1`/`0` (or `true`/`false`) as a flag.
-pub(crate) fn read_flag<'de, D: Deserializer<'de>>(d: D) -> Result<bool, D::Error> {
-    let text = String::deserialize(d)?;
-    match text.trim() {
-        "1" | "true" => Ok(true),
-        "0" | "false" => Ok(false),
-        other => Err(serde::de::Error::custom(format!(
-            "{other:?} is not a flag (1 or 0)"
-        ))),
-    }
 }
 
 /// The CSV header of a row type whose fields may be structs of their own (a row carrying

@@ -1,6 +1,7 @@
 //! The files of a sweep folder say what they are (docs/file-formats.md, "Versions"): a
 //! folder written before `schema_version` existed still reads, merges, resumes and
-//! verifies; a file of a newer version is refused on one line and left as it is.
+//! verifies; a file of a newer version is refused on one line and left as it is; and
+//! `progress.csv` is read by its header, whatever the order of its columns.
 
 use std::path::{Path, PathBuf};
 
@@ -150,4 +151,67 @@ fn files_of_a_newer_schema_version_are_refused_on_one_line_and_left_alone() {
     let merge = gaitmap(&["merge", out.to_str().unwrap(), "--no-media"]);
     fails_with_one_line(&merge, &want, "merge");
     assert_eq!(read(&sweep_toml), newer);
+}
+
+/// `progress.csv` with its columns in `order` (names of its header), the fields moving
+/// with their columns.
+fn reorder_columns(path: &Path, order: &[&str]) {
+    let mut reader = csv::Reader::from_path(path).unwrap();
+    let headers = reader.headers().unwrap().clone();
+    let index: Vec<usize> = order
+        .iter()
+        .map(|c| headers.iter().position(|h| h == *c).unwrap())
+        .collect();
+    let mut writer = csv::Writer::from_writer(Vec::new());
+    writer.write_record(order).unwrap();
+    for record in reader.records() {
+        let record = record.unwrap();
+        writer
+            .write_record(index.iter().map(|&i| &record[i]))
+            .unwrap();
+    }
+    std::fs::write(path, writer.into_inner().unwrap()).unwrap();
+}
+
+#[test]
+fn progress_files_are_read_by_their_header() {
+    let tmp = tempfile::tempdir().unwrap();
+    let (_, out) = swept(tmp.path());
+    let dir = out.to_str().unwrap();
+    let analyze = || gaitmap(&["analyze", dir, "--at", "10,20,final", "--resamples", "99"]);
+    let o = analyze();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let before = read(&out.join("effects-at.csv"));
+    assert!(before.lines().count() > 1, "{before}");
+    let progress: Vec<PathBuf> = run_dirs(&out)
+        .iter()
+        .map(|d| d.join(logs::PROGRESS_FILE))
+        .collect();
+    let header = read(&progress[0]).lines().next().unwrap().to_string();
+    let mut reversed: Vec<&str> = header.split(',').collect();
+    reversed.reverse();
+    for p in &progress {
+        reorder_columns(p, &reversed);
+    }
+    assert!(read(&progress[0]).starts_with("unstable,tilted,inserted,cell,"));
+    let o = analyze();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert_eq!(read(&out.join("effects-at.csv")), before);
+
+    // Without a column the readers need: its name and the file, on one line.
+    let without: Vec<&str> = reversed.into_iter().filter(|c| *c != "qd_score").collect();
+    reorder_columns(&progress[1], &without);
+    let want = [progress[1].to_str().unwrap(), "it has no column `qd_score`"];
+    // analyze says what it reads first; the error is the one line after.
+    let o = analyze();
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert!(!o.status.success(), "{stderr}");
+    let errors: Vec<&str> = stderr
+        .lines()
+        .filter(|l| l.starts_with("gaitmap: error:"))
+        .collect();
+    assert_eq!(errors.len(), 1, "{stderr}");
+    for w in want {
+        assert!(errors[0].contains(w), "{stderr} lacks {w}");
+    }
 }

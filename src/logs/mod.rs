@@ -74,9 +74,10 @@ pub enum LogError {
 }
 
 /// One row of `progress.csv`: the map's measures after an evaluation, the candidate's
-/// descriptors and what became of it. Written and read by position under the header
-/// [`ProgressRow::columns`] (the measures' fields stand in place of `measures`).
-#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+/// descriptors and what became of it. Written by position under the header
+/// [`ProgressRow::columns`] (the measures' fields stand in place of `measures`); read by
+/// column name, as [`ProgressMeasures`].
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize)]
 pub(crate) struct ProgressRow {
     pub evaluation: u64,
     pub measures: Measures,
@@ -89,21 +90,43 @@ pub(crate) struct ProgressRow {
     pub forward_speed: f64,
     /// The candidate's cell (empty for NaN descriptors).
     pub cell: Option<usize>,
-    #[serde(
-        serialize_with = "format::flag",
-        deserialize_with = "format::read_flag"
-    )]
+    #[serde(serialize_with = "format::flag")]
     pub inserted: bool,
-    #[serde(
-        serialize_with = "format::flag",
-        deserialize_with = "format::read_flag"
-    )]
+    #[serde(serialize_with = "format::flag")]
     pub tilted: bool,
-    #[serde(
-        serialize_with = "format::flag",
-        deserialize_with = "format::read_flag"
-    )]
+    #[serde(serialize_with = "format::flag")]
     pub unstable: bool,
+}
+
+/// What the readers of `progress.csv` need of a row: the evaluation and the map's
+/// measures after it, read by column name ([`read_measures_at`]), so that the file's other
+/// columns and their order do not matter. Its fields are columns of [`ProgressRow`] (a unit
+/// test checks), flat because the csv crate reads no nested struct by name.
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
+pub(crate) struct ProgressMeasures {
+    pub evaluation: u64,
+    pub coverage: f64,
+    pub precision: f64,
+    pub reliability: f64,
+    pub qd_score: f64,
+}
+
+impl Columns for ProgressMeasures {
+    const OPTIONAL: &'static [&'static str] = &[];
+}
+
+impl ProgressMeasures {
+    fn map(self) -> MapMeasures {
+        MapMeasures {
+            evaluations: self.evaluation,
+            measures: Measures {
+                coverage: self.coverage,
+                precision: self.precision,
+                reliability: self.reliability,
+                qd_score: self.qd_score,
+            },
+        }
+    }
 }
 
 impl ProgressRow {
@@ -479,6 +502,8 @@ pub(crate) struct MeasuresAt {
 /// Streams `dir/progress.csv` once (memory independent of its length) and returns the map
 /// after each of `marks` evaluations (ascending): the state after the last row whose
 /// evaluation is at most the mark. A run that ended before a mark keeps its final map.
+/// Columns are found by name ([`ProgressMeasures`]); a header without one of them is
+/// refused, naming it, before any row is read.
 pub(crate) fn read_measures_at(dir: &Path, marks: &[u64]) -> Result<MeasuresAt, LogError> {
     debug_assert!(marks.windows(2).all(|w| w[0] <= w[1]), "marks ascending");
     let path = dir.join(PROGRESS_FILE);
@@ -496,12 +521,8 @@ pub(crate) fn read_measures_at(dir: &Path, marks: &[u64]) -> Result<MeasuresAt, 
         .headers()
         .map_err(|e| invalid(e.to_string()))?
         .clone();
-    let columns = ProgressRow::columns();
-    if !headers.iter().eq(columns.iter().copied()) {
-        return Err(invalid(format!(
-            "its header is not gaitmap's `{}`",
-            columns.join(",")
-        )));
+    if let Some(missing) = missing_columns::<ProgressMeasures>(&headers) {
+        return Err(invalid(missing));
     }
     let mut at = Vec::with_capacity(marks.len());
     let mut last = MapMeasures::EMPTY;
@@ -512,20 +533,18 @@ pub(crate) fn read_measures_at(dir: &Path, marks: &[u64]) -> Result<MeasuresAt, 
         .map_err(|e| invalid(e.to_string()))?
     {
         rows += 1;
-        let row: ProgressRow = record
-            .deserialize(None)
-            .map_err(|e| invalid(row_error(&e, &headers, &record)))?;
+        let row = record
+            .deserialize::<ProgressMeasures>(Some(&headers))
+            .map_err(|e| invalid(row_error(&e, &headers, &record)))?
+            .map();
         // Marks before this evaluation see the map as it was after the previous row.
-        while at.len() < marks.len() && marks[at.len()] < row.evaluation {
+        while at.len() < marks.len() && marks[at.len()] < row.evaluations {
             at.push(last);
         }
         if !row.measures.is_finite() {
             return Err(invalid(format!("row {rows}: a measure is not finite")));
         }
-        last = MapMeasures {
-            evaluations: row.evaluation,
-            measures: row.measures,
-        };
+        last = row;
     }
     if rows == 0 {
         return Err(invalid("it has no rows".into()));
@@ -1127,7 +1146,7 @@ mod tests {
     }
 
     #[test]
-    fn progress_rows_are_written_and_read_under_the_header_earlier_versions_wrote() {
+    fn progress_rows_are_written_under_the_header_earlier_versions_wrote_and_read_by_name() {
         // As gaitmap has always written progress.csv (the measures' fields flat).
         assert_eq!(
             ProgressRow::columns().join(","),
@@ -1153,18 +1172,33 @@ mod tests {
         };
         assert_eq!(read.at, [after(1, 0.04, 3.0, 0.12, 3.0)]);
         assert_eq!(read.last, after(2, 0.08, 2.5, 0.2, 5.0));
-        // Another header is refused with the expected one.
+        // Read by name: the columns in another order (the fields moved with them) and
+        // without those a reader does not need read the same.
+        let reordered = "unstable,qd_score,tilted,reliability,precision,coverage,evaluation\n\
+                         0,3,0,0.12,3,0.04,1\n\
+                         0,5,0,0.2,2.5,0.08,2\n";
+        std::fs::write(dir.join(PROGRESS_FILE), reordered).unwrap();
+        assert_eq!(read_measures_at(&dir, &[1]).unwrap(), read);
+        // A missing column is named, with the file.
         std::fs::write(
             dir.join(PROGRESS_FILE),
-            text.replacen("coverage,precision", "precision,coverage", 1),
+            text.replacen(",qd_score,", ",qd,", 1),
         )
         .unwrap();
         let e = read_measures_at(&dir, &[1]).unwrap_err().to_string();
         assert!(
-            e.contains("its header is not gaitmap's `evaluation,coverage,"),
+            e.ends_with("progress.csv is not a valid progress.csv: it has no column `qd_score`"),
             "{e}"
         );
         std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
+    fn progress_readers_read_columns_the_writer_writes() {
+        let written = ProgressRow::columns();
+        for column in field_names::<ProgressMeasures>() {
+            assert!(written.contains(&column.as_str()), "{column}");
+        }
     }
 
     fn a_marker() -> Done {
