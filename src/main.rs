@@ -32,6 +32,8 @@ enum Command {
     Bench(commands::bench::Args),
     /// Rebuild summary.csv, statistics and report of a (sharded) sweep; list missing runs
     Merge(commands::merge::Args),
+    /// A sweep folder's runs: identity and state (finished, claimed by whom, damaged, missing)
+    Inspect(commands::inspect::Args),
     /// Effect-size tables (Cliff's delta, Pareto delta, bootstrap CIs) from a sweep's summary.csv
     Analyze(commands::analyze::Args),
     /// A sweep's Table III and robot3 medians beside the paper's
@@ -59,6 +61,7 @@ fn main() {
         Command::Probe(a) => commands::probe::run(a),
         Command::Sweep(a) => commands::sweep::run(a),
         Command::Merge(a) => commands::merge::run(a),
+        Command::Inspect(a) => commands::inspect::run(a),
         Command::Bench(a) => commands::bench::run(a),
         Command::Analyze(a) => commands::analyze::run(a),
         Command::Compare(a) => commands::compare::run(a),

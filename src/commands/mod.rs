@@ -6,6 +6,7 @@ pub mod bench;
 pub mod compare;
 pub mod eval;
 pub mod genome;
+pub mod inspect;
 pub mod merge;
 pub mod models;
 pub mod probe;

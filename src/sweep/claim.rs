@@ -451,7 +451,8 @@ fn write_holder(path: &Path, holder: &Holder) -> std::io::Result<()> {
     crate::fsutil::write_atomically(path, holder_json(holder).as_bytes())
 }
 
-fn read_holder(dir: &Path) -> Option<Holder> {
+/// The holder `dir/claim.json` records; None when there is none or it does not read.
+pub(crate) fn read_holder(dir: &Path) -> Option<Holder> {
     let text = crate::fsutil::read_text_bounded(
         &dir.join(CLAIM_FILE),
         crate::fsutil::limits::CLAIM,

@@ -11,6 +11,7 @@
 
 pub mod claim;
 mod cost;
+mod inspect;
 mod plan;
 mod render;
 mod shard;
@@ -22,6 +23,9 @@ use std::time::Instant;
 use rayon::prelude::*;
 
 pub use cost::{MEASURED_STEPS_PER_S, Projection, duration, projection};
+pub use inspect::{
+    ClaimRecord, Counts, InspectError, InspectedRun, Inspection, State, inspect, render_inspection,
+};
 pub use plan::{Preset, QUICK_EVALUATIONS, check_folder_names, plan};
 pub use render::{render_dry_run, render_summary};
 pub use shard::{Shard, ShardError};
