@@ -32,13 +32,13 @@ elite's penalty 10^(−f/5) gets the floor's change at its re-evaluated mean hei
 the runs' precision and reliability are recomputed, then counted in the boxes; coverage
 and the elites are kept (the floor changes by about the same for every gait, so a
 cell's best gait stays its best).
-Python standard library only (tomllib: Python >= 3.11); an independent reading of the
-files, not gaitmap's.
+The runs and their identities come from `gaitmap inspect DIR --json` (the binary:
+--gaitmap, else $GAITMAP, else target/release/gaitmap). Python standard library only
+(tomllib: Python >= 3.11); otherwise an independent reading of the files, not gaitmap's.
 """
 
 import argparse
 import csv
-import glob
 import json
 import math
 import os
@@ -49,7 +49,7 @@ import sys
 import tempfile
 import tomllib
 
-from progress_files import progress_file, run_identity, whole_rows
+from progress_files import gaitmap_binary, progress_file, runs as sweep_runs, whole_rows
 
 parser = argparse.ArgumentParser()
 parser.add_argument("out", nargs="+")
@@ -67,25 +67,23 @@ paper = tomllib.load(open(os.path.join(here, "..", "reference", "paper.toml"), "
 
 
 runs = []
-folders = [
-    run for out in args.out for run in sorted(glob.glob(os.path.join(out, "runs", f"{args.robot}-r*")))
-]
-for run in folders:
-    path = progress_file(run)
+planned = [run for out in args.out for run in sweep_runs(out, args.robot, args.gaitmap)]
+for run in planned:
+    path = progress_file(run["path"])
     if path is None:
         continue
     rows = whole_rows(path)
     if not rows:
         continue
-    identity = run_identity(run)
+    # As text, as the paper's boxes (reference/paper.toml) name the values.
     runs.append(
         {
-            "resolution": identity["resolution"],
-            "selection": identity["selection"],
-            "operator": f"{identity['selection']}-{identity['bounds']}",
-            "sigma": identity["sigma"],
+            "resolution": str(run["resolution"]),
+            "selection": run["selection"],
+            "operator": run["mutation"],
+            "sigma": str(run["sigma"]),
             "rows": rows,
-            "folder": run,
+            "folder": run["path"],
         }
     )
 if not runs:
@@ -142,7 +140,7 @@ def floor_shifted(run, dh):
 
 
 if args.floor_shift is not None or args.reevaluate:
-    gaitmap = args.gaitmap or os.path.join(here, "..", "target", "release", "gaitmap")
+    gaitmap = gaitmap_binary(args.gaitmap)
     if len(reached) < len(runs) or any(int(r["rows"][-1]["evaluation"]) != at for r in reached):
         sys.exit("re-evaluation reads the final archives: leave --at out and let every run finish")
     for r in reached:

@@ -11,17 +11,18 @@
    and |b_T| (0.3 rad/s bins, columns), with the number of elites: how fitness falls as
    gaits get faster.
 
-Python standard library only; an independent reading of the files, not gaitmap's.
+The finished runs and their identities come from `gaitmap inspect DIR --json` (the binary:
+$GAITMAP, else target/release/gaitmap). Python standard library only; otherwise an
+independent reading of the files, not gaitmap's.
 """
 
 import argparse
 import csv
-import glob
 import os
 import statistics
 import sys
 
-from progress_files import run_identity
+from progress_files import runs
 
 parser = argparse.ArgumentParser()
 parser.add_argument("out")
@@ -30,13 +31,11 @@ parser.add_argument("--sigma", type=float, default=0.2)
 args = parser.parse_args()
 
 archives = {}
-for run in sorted(glob.glob(os.path.join(args.out, "runs", f"{args.robot}-r*"))):
-    path = os.path.join(run, "archive.csv")
-    if not os.path.exists(os.path.join(run, "done.json")) or not os.path.exists(path):
+for run in runs(args.out, args.robot):
+    if run["state"] != "finished":
         continue
-    identity = run_identity(run)
-    key = (int(identity["resolution"]), identity["selection"], identity["bounds"], float(identity["sigma"]))
-    rows = list(csv.DictReader(open(path)))
+    key = (run["resolution"], run["selection"], run["bounds"], float(run["sigma"]))
+    rows = list(csv.DictReader(open(os.path.join(run["path"], "archive.csv"))))
     archives.setdefault(key, []).append({int(r["cell"]): r for r in rows})
 if not archives:
     sys.exit(f"{args.out}: no finished {args.robot} runs")

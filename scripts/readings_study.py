@@ -1,5 +1,6 @@
 """The two readings' study (configs/readings-study.toml): the k of `some` and the phase
-unit, robot3 at 5 x 5, read off the sweep's summary.csv.
+unit, robot3 at 5 x 5, read off the sweep's summary.csv (while it runs: its finished runs, from
+`gaitmap inspect DIR --json`).
 
     python3 scripts/readings_study.py DIR [--gaitmap BIN] [--resamples B] [--svg FILE]
 
@@ -28,6 +29,8 @@ import sys
 import tempfile
 import tomllib
 
+from progress_files import gaitmap_binary, runs as sweep_runs
+
 K = "map_elites.some_k"
 UNIT = "controller.phase_unit"
 
@@ -38,21 +41,22 @@ parser.add_argument("--resamples", type=int, default=9999)
 parser.add_argument("--svg", metavar="FILE")
 args = parser.parse_args()
 here = os.path.dirname(os.path.abspath(__file__))
-gaitmap = args.gaitmap or os.path.join(here, "..", "target", "release", "gaitmap")
+gaitmap = gaitmap_binary(args.gaitmap)
 paper = tomllib.load(open(os.path.join(here, "..", "reference", "paper.toml"), "rb"))
 
 def finished_runs(out):
-    """The finished runs' rows from their done.json, for a sweep still running."""
-    import glob
+    """The finished runs' rows (`gaitmap inspect`, measures from their done.json), for a
+    sweep still running."""
     import json
 
     rows = []
-    for path in sorted(glob.glob(os.path.join(out, "runs", "*", "done.json"))):
-        done = json.load(open(path))
-        run = done["run"]
+    for run in sweep_runs(out, gaitmap=gaitmap):
+        if run["state"] != "finished":
+            continue
+        done = json.load(open(os.path.join(run["path"], "done.json")))
         row = {"sigma": str(run["sigma"]), "precision": done["precision"],
                "coverage": done["coverage"]}
-        row.update(run.get("factors", {}))
+        row.update(run["factors"])
         rows.append(row)
     return rows
 

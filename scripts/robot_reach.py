@@ -11,21 +11,25 @@ precision >= 4.5 at sigma 0.05; robot2 with a lower median coverage and a higher
 precision than robot3 at every sigma; no run ended by the tilt rule at sigma 0.4 or 0.8.
 
     python3 scripts/robot_reach.py DIR [--at N]
+
+The runs and their identities come from `gaitmap inspect DIR --json` (the binary: $GAITMAP,
+else target/release/gaitmap).
 """
 
 import argparse
 import csv
-import glob
 import os
 import statistics
 import sys
 
-from progress_files import progress_file, run_identity, whole_rows
+from progress_files import progress_file, runs as sweep_runs, whole_rows
 
 parser = argparse.ArgumentParser()
 parser.add_argument("out", nargs="?", default="results/robot-reach")
 parser.add_argument("--at", type=int, help="measures after this many evaluations")
 args = parser.parse_args()
+# Every run of the sweep's plan, with its identity and folder.
+planned = sweep_runs(args.out)
 
 
 def runs():
@@ -35,16 +39,15 @@ def runs():
         for r in csv.DictReader(open(path)):
             yield r["robot"], float(r["sigma"]), float(r["coverage"]), float(r["precision"]), r["stop_reason"]
         return
-    for run in sorted(glob.glob(os.path.join(args.out, "runs", "*"))):
-        path = progress_file(run)
+    for run in planned:
+        path = progress_file(run["path"])
         if path is None:
             continue
         row = next((p for p in whole_rows(path) if int(p["evaluation"]) == args.at), None)
         if row is None:
-            print(f"{os.path.basename(run)}: not yet at {args.at} evaluations", file=sys.stderr)
+            print(f"{run['name']}: not yet at {args.at} evaluations", file=sys.stderr)
             continue
-        identity = run_identity(run)
-        yield identity["robot"], float(identity["sigma"]), float(row["coverage"]), float(row["precision"]), "budget"
+        yield run["robot"], float(run["sigma"]), float(row["coverage"]), float(row["precision"]), "budget"
 
 
 by = {}
@@ -85,9 +88,9 @@ print()
 print(f"{'robot':<8} {'elites: turn rate (rad/s)':>26} {'forward speed (m/s)':>22}")
 for robot in sorted({k[0] for k in by}):
     el_t, el_f = [], []
-    for run in glob.glob(os.path.join(args.out, "runs", f"{robot}-*")):
-        path = os.path.join(run, "archive.csv")
-        if not os.path.exists(path):
+    for run in planned:
+        path = os.path.join(run["path"], "archive.csv")
+        if run["robot"] != robot or not os.path.exists(path):
             continue
         for e in csv.DictReader(open(path)):
             el_t.append(float(e["turn_rate"]))

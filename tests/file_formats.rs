@@ -1,6 +1,6 @@
 //! The files of a sweep folder say what they are (docs/file-formats.md, "Versions"): a
-//! folder written before `schema_version` existed still reads, merges, resumes and
-//! verifies; a file of a newer version is refused on one line and left as it is; and
+//! folder written before `schema_version` existed still reads, inspects, merges, resumes
+//! and verifies; a file of a newer version is refused on one line and left as it is; and
 //! `progress.csv` is read by its header, whatever the order of its columns.
 
 use std::path::{Path, PathBuf};
@@ -100,6 +100,10 @@ fn a_folder_written_before_schema_version_reads_merges_resumes_and_verifies() {
         .collect();
     assert!(olds.iter().all(|t| !t.contains("schema_version")));
     every_run_finished(&out);
+    let inspect = gaitmap(&["inspect", out.to_str().unwrap(), "--json"]);
+    assert!(inspect.status.success());
+    let listed: serde_json::Value = serde_json::from_slice(&inspect.stdout).unwrap();
+    assert_eq!(listed["counts"]["finished"], 2, "{listed}");
 
     let merge = gaitmap(&["merge", out.to_str().unwrap(), "--no-media"]);
     let stdout = String::from_utf8_lossy(&merge.stdout);

@@ -284,3 +284,84 @@ fn a_run_of_a_newer_format_is_refused_on_one_line() {
         "a newer done.json",
     );
 }
+
+/// A robot whose name reads like the start of a run folder's name: splitting the folder
+/// name at `-` (as the scripts did) takes it for robot `crab` at resolution 9.
+const DASHED: &str = "crab-r9-some-soft";
+
+#[test]
+fn a_robot_whose_name_has_dashes_is_given_back_whole() {
+    let tmp = tempfile::tempdir().unwrap();
+    let robot = tmp.path().join("dashed.toml");
+    let crab = include_str!("../robots/examples/crab.toml");
+    let description = crab.replacen("name = \"crab\"", &format!("name = \"{DASHED}\""), 1);
+    assert_ne!(description, crab);
+    std::fs::write(&robot, description).unwrap();
+    let config = format!(
+        "[map_elites]\nevaluations = 40\ninitial_population = 6\n\
+         turn_rate_extent = [-1.0, 1.0]\nforward_speed_extent = [-0.4, 0.4]\n\
+         [sweep]\nrobots = [{:?}]\nsigmas = [0.2]\nresolutions = [5]\n\
+         mutations = [\"all-hard\", \"some-hard\"]\nruns = 1\nresamples = 99\n",
+        robot.to_str().unwrap()
+    );
+    let (_, out) = swept(tmp.path(), &config);
+    let json = inspect_json(&out);
+    identities_are_the_plans(&json, &out);
+    let runs = json["runs"].as_array().unwrap();
+    assert_eq!(runs.len(), 2);
+    for (run, mutation) in runs.iter().zip(["all-hard", "some-hard"]) {
+        assert_eq!(run["robot"], DASHED);
+        assert_eq!(run["resolution"], 5);
+        assert_eq!(run["mutation"], mutation);
+        assert_eq!(run["sigma"], 0.2);
+        assert_eq!(run["state"], "finished");
+        assert_eq!(run["name"], format!("{DASHED}-r5-{mutation}-s0.2-00"));
+    }
+    scripts_read_the_robot_whole(&out);
+}
+
+/// scripts/robot_reach.py and scripts/precision_parts.py on the folder, through this
+/// build's `inspect` (when python3 is there).
+fn scripts_read_the_robot_whole(out: &Path) {
+    let python = |args: &[&str]| {
+        std::process::Command::new("python3")
+            .args(args)
+            .current_dir(env!("CARGO_MANIFEST_DIR"))
+            .env("GAITMAP", env!("CARGO_BIN_EXE_gaitmap"))
+            // No scripts/__pycache__ left in the checkout.
+            .env("PYTHONDONTWRITEBYTECODE", "1")
+            .output()
+    };
+    let Ok(version) = python(&["--version"]) else {
+        eprintln!("no python3: the scripts are not checked");
+        return;
+    };
+    assert!(version.status.success());
+    let dir = out.to_str().unwrap();
+    // Exit 2: the calibration's robots have no runs here, so their targets are unchecked.
+    let reach = python(&["scripts/robot_reach.py", dir, "--at", "20"]).unwrap();
+    let text = String::from_utf8_lossy(&reach.stdout);
+    assert_eq!(
+        reach.status.code(),
+        Some(2),
+        "{text}{}",
+        String::from_utf8_lossy(&reach.stderr)
+    );
+    let row: Vec<&str> = text
+        .lines()
+        .find(|l| l.starts_with(DASHED))
+        .unwrap_or_else(|| panic!("no row of {DASHED}: {text}"))
+        .split_whitespace()
+        .collect();
+    assert_eq!(row[..3], [DASHED, "0.2", "2"], "robot, σ, runs: {text}");
+    // Both operators' runs at σ 0.2 found, so the shared cells are counted.
+    let parts = python(&["scripts/precision_parts.py", dir, "--robot", DASHED]).unwrap();
+    let text = String::from_utf8_lossy(&parts.stdout);
+    assert!(
+        parts.status.success(),
+        "{text}{}",
+        String::from_utf8_lossy(&parts.stderr)
+    );
+    let row = text.lines().nth(2).unwrap_or_default();
+    assert!(row.split_whitespace().take(2).eq(["5", "hard"]), "{text}");
+}
