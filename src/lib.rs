@@ -61,6 +61,7 @@ pub mod registry;
 pub mod render;
 pub mod report;
 pub mod run;
+pub mod schema;
 pub mod selection;
 /// The MuJoCo layer (the crate `gaitmap-mujoco`), under the name the modules grew up with.
 pub use gaitmap_mujoco as sim;

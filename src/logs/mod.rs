@@ -70,12 +70,15 @@ pub enum LogError {
         what: &'static str,
         message: String,
     },
+    #[error(transparent)]
+    Schema(#[from] crate::schema::SchemaError),
 }
 
 /// One row of `progress.csv`: the map's measures after an evaluation, the candidate's
-/// descriptors and what became of it. Written and read by position under the header
-/// [`ProgressRow::columns`] (the measures' fields stand in place of `measures`).
-#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+/// descriptors and what became of it. Written by position under the header
+/// [`ProgressRow::columns`] (the measures' fields stand in place of `measures`); read by
+/// column name, as [`ProgressMeasures`].
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize)]
 pub(crate) struct ProgressRow {
     pub evaluation: u64,
     pub measures: Measures,
@@ -88,21 +91,43 @@ pub(crate) struct ProgressRow {
     pub forward_speed: f64,
     /// The candidate's cell (empty for NaN descriptors).
     pub cell: Option<usize>,
-    #[serde(
-        serialize_with = "format::flag",
-        deserialize_with = "format::read_flag"
-    )]
+    #[serde(serialize_with = "format::flag")]
     pub inserted: bool,
-    #[serde(
-        serialize_with = "format::flag",
-        deserialize_with = "format::read_flag"
-    )]
+    #[serde(serialize_with = "format::flag")]
     pub tilted: bool,
-    #[serde(
-        serialize_with = "format::flag",
-        deserialize_with = "format::read_flag"
-    )]
+    #[serde(serialize_with = "format::flag")]
     pub unstable: bool,
+}
+
+/// What the readers of `progress.csv` need of a row: the evaluation and the map's
+/// measures after it, read by column name ([`read_measures_at`]), so that the file's other
+/// columns and their order do not matter. Its fields are columns of [`ProgressRow`] (a unit
+/// test checks), flat because the csv crate reads no nested struct by name.
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
+pub(crate) struct ProgressMeasures {
+    pub evaluation: u64,
+    pub coverage: f64,
+    pub precision: f64,
+    pub reliability: f64,
+    pub qd_score: f64,
+}
+
+impl Columns for ProgressMeasures {
+    const OPTIONAL: &'static [&'static str] = &[];
+}
+
+impl ProgressMeasures {
+    fn map(self) -> MapMeasures {
+        MapMeasures {
+            evaluations: self.evaluation,
+            measures: Measures {
+                coverage: self.coverage,
+                precision: self.precision,
+                reliability: self.reliability,
+                qd_score: self.qd_score,
+            },
+        }
+    }
 }
 
 impl ProgressRow {
@@ -478,6 +503,8 @@ pub(crate) struct MeasuresAt {
 /// Streams `dir/progress.csv` once (memory independent of its length) and returns the map
 /// after each of `marks` evaluations (ascending): the state after the last row whose
 /// evaluation is at most the mark. A run that ended before a mark keeps its final map.
+/// Columns are found by name ([`ProgressMeasures`]); a header without one of them is
+/// refused, naming it, before any row is read.
 pub(crate) fn read_measures_at(dir: &Path, marks: &[u64]) -> Result<MeasuresAt, LogError> {
     debug_assert!(marks.windows(2).all(|w| w[0] <= w[1]), "marks ascending");
     let path = dir.join(PROGRESS_FILE);
@@ -495,12 +522,8 @@ pub(crate) fn read_measures_at(dir: &Path, marks: &[u64]) -> Result<MeasuresAt, 
         .headers()
         .map_err(|e| invalid(e.to_string()))?
         .clone();
-    let columns = ProgressRow::columns();
-    if !headers.iter().eq(columns.iter().copied()) {
-        return Err(invalid(format!(
-            "its header is not gaitmap's `{}`",
-            columns.join(",")
-        )));
+    if let Some(missing) = missing_columns::<ProgressMeasures>(&headers) {
+        return Err(invalid(missing));
     }
     let mut at = Vec::with_capacity(marks.len());
     let mut last = MapMeasures::EMPTY;
@@ -511,20 +534,18 @@ pub(crate) fn read_measures_at(dir: &Path, marks: &[u64]) -> Result<MeasuresAt, 
         .map_err(|e| invalid(e.to_string()))?
     {
         rows += 1;
-        let row: ProgressRow = record
-            .deserialize(None)
-            .map_err(|e| invalid(row_error(&e, &headers, &record)))?;
+        let row = record
+            .deserialize::<ProgressMeasures>(Some(&headers))
+            .map_err(|e| invalid(row_error(&e, &headers, &record)))?
+            .map();
         // Marks before this evaluation see the map as it was after the previous row.
-        while at.len() < marks.len() && marks[at.len()] < row.evaluation {
+        while at.len() < marks.len() && marks[at.len()] < row.evaluations {
             at.push(last);
         }
         if !row.measures.is_finite() {
             return Err(invalid(format!("row {rows}: a measure is not finite")));
         }
-        last = MapMeasures {
-            evaluations: row.evaluation,
-            measures: row.measures,
-        };
+        last = row;
     }
     if rows == 0 {
         return Err(invalid("it has no rows".into()));
@@ -536,6 +557,10 @@ pub(crate) fn read_measures_at(dir: &Path, marks: &[u64]) -> Result<MeasuresAt, 
 /// `meta.json`: how the run was made.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Meta {
+    /// The version of the file's format ([`crate::schema`]); None in files written before
+    /// it was recorded.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub schema_version: Option<u32>,
     pub run: RunSpec,
     pub settings: RunSettings,
     /// The robot's description (and MJCF) as the run used it; None in run folders made
@@ -563,6 +588,7 @@ pub fn write_meta(
     ended: SystemTime,
 ) -> Result<(), LogError> {
     let meta = Meta {
+        schema_version: Some(crate::schema::SCHEMA_VERSION),
         run: spec.clone(),
         settings: settings.clone(),
         robot: Some(robot.clone()),
@@ -586,6 +612,7 @@ pub(crate) fn read_meta(dir: &Path) -> Result<Meta, LogError> {
             path: path.clone(),
             source,
         })?;
+    crate::schema::check_json(&text, &path)?;
     serde_json::from_str(&text).map_err(|e| LogError::Invalid {
         path,
         what: "meta.json",
@@ -598,6 +625,10 @@ pub(crate) fn read_meta(dir: &Path) -> Result<Meta, LogError> {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Done {
+    /// The version of the file's format ([`crate::schema`]); None in markers written
+    /// before it was recorded, which then seal the same bytes as they always did.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub schema_version: Option<u32>,
     pub run: RunSpec,
     pub settings: RunSettings,
     pub evaluations: u64,
@@ -634,6 +665,9 @@ pub enum Completion {
     Damaged(String),
     /// A valid marker for a run of this name made with another seed or other settings.
     OtherSettings,
+    /// A marker of a newer format than this build reads ([`crate::schema`]): the run is
+    /// neither redone nor counted, and whoever meets it stops with this error.
+    Newer(crate::schema::SchemaError),
 }
 
 const LOGGED_FILES: [&str; 3] = [PROGRESS_FILE, ARCHIVE_FILE, META_FILE];
@@ -684,6 +718,7 @@ impl Done {
         })?;
         let m = &outcome.measures;
         Ok(Done {
+            schema_version: Some(crate::schema::SCHEMA_VERSION),
             run: spec.clone(),
             settings: settings.clone(),
             evaluations: outcome.evaluations,
@@ -751,6 +786,11 @@ impl Done {
             return Completion::Unfinished;
         };
         let damaged = |why: String| Completion::Damaged(why);
+        match crate::schema::check_json(&text, &dir.join(DONE_FILE)) {
+            Ok(_) => {}
+            Err(e @ crate::schema::SchemaError::Newer { .. }) => return Completion::Newer(e),
+            Err(e) => return damaged(e.to_string()),
+        }
         let done = match serde_json::from_str::<Done>(&text) {
             Ok(d) => d,
             Err(e) => return damaged(format!("done.json does not read back ({e})")),
@@ -998,7 +1038,7 @@ mod tests {
     }
 
     #[test]
-    fn progress_rows_are_written_and_read_under_the_header_earlier_versions_wrote() {
+    fn progress_rows_are_written_under_the_header_earlier_versions_wrote_and_read_by_name() {
         // As gaitmap has always written progress.csv (the measures' fields flat).
         assert_eq!(
             ProgressRow::columns().join(","),
@@ -1024,23 +1064,40 @@ mod tests {
         };
         assert_eq!(read.at, [after(1, 0.04, 3.0, 0.12, 3.0)]);
         assert_eq!(read.last, after(2, 0.08, 2.5, 0.2, 5.0));
-        // Another header is refused with the expected one.
+        // Read by name: the columns in another order (the fields moved with them) and
+        // without those a reader does not need read the same.
+        let reordered = "unstable,qd_score,tilted,reliability,precision,coverage,evaluation\n\
+                         0,3,0,0.12,3,0.04,1\n\
+                         0,5,0,0.2,2.5,0.08,2\n";
+        std::fs::write(dir.join(PROGRESS_FILE), reordered).unwrap();
+        assert_eq!(read_measures_at(&dir, &[1]).unwrap(), read);
+        // A missing column is named, with the file.
         std::fs::write(
             dir.join(PROGRESS_FILE),
-            text.replacen("coverage,precision", "precision,coverage", 1),
+            text.replacen(",qd_score,", ",qd,", 1),
         )
         .unwrap();
         let e = read_measures_at(&dir, &[1]).unwrap_err().to_string();
         assert!(
-            e.contains("its header is not gaitmap's `evaluation,coverage,"),
+            e.ends_with("progress.csv is not a valid progress.csv: it has no column `qd_score`"),
             "{e}"
         );
         std::fs::remove_dir_all(&dir).unwrap();
     }
 
+    #[test]
+    fn progress_readers_read_columns_the_writer_writes() {
+        let written = ProgressRow::columns();
+        for column in gaitmap_stats::columns::field_names::<ProgressMeasures>() {
+            assert!(written.contains(&column.as_str()), "{column}");
+        }
+    }
+
     fn a_marker() -> Done {
         let config = crate::config::Config::default();
         Done {
+            // As markers were written before the field: their seals must keep holding.
+            schema_version: None,
             run: crate::sweep::plan(&config)[0].clone(),
             settings: config.run_settings(),
             evaluations: 20_000,
@@ -1080,6 +1137,70 @@ mod tests {
         let changed: Done =
             serde_json::from_str(&text.replace("5.123456789012345", "5.123456789012346")).unwrap();
         assert_ne!(changed.seal(), recorded);
+    }
+
+    #[test]
+    fn markers_with_and_without_a_schema_version_keep_their_seals() {
+        // A marker as versions before schema_version wrote it: its canonical bytes, and so
+        // its seal, are what they were (no key, not even a null one).
+        let old = a_marker();
+        assert!(
+            !serde_json::to_string(&old)
+                .unwrap()
+                .contains("schema_version")
+        );
+        let tmp = tempfile::tempdir().unwrap();
+        old.write(tmp.path()).unwrap();
+        let text = std::fs::read_to_string(tmp.path().join(DONE_FILE)).unwrap();
+        assert!(!text.contains("schema_version"), "{text}");
+        let back: Done = serde_json::from_str(&text).unwrap();
+        assert_eq!(back.schema_version, None);
+        assert_eq!(Some(back.seal()), back.marker_blake3);
+        // A new one says its version first, and seals it.
+        let new = Done {
+            schema_version: Some(crate::schema::SCHEMA_VERSION),
+            ..a_marker()
+        };
+        new.write(tmp.path()).unwrap();
+        let text = std::fs::read_to_string(tmp.path().join(DONE_FILE)).unwrap();
+        assert!(
+            text.starts_with("{\n  \"schema_version\": 1,\n  \"run\""),
+            "{text}"
+        );
+        let back: Done = serde_json::from_str(&text).unwrap();
+        let recorded = back.marker_blake3.clone().unwrap();
+        assert_eq!(back.seal(), recorded);
+        let stripped: Done =
+            serde_json::from_str(&text.replacen("  \"schema_version\": 1,\n", "", 1)).unwrap();
+        assert_ne!(stripped.seal(), recorded, "the version is part of the seal");
+    }
+
+    #[test]
+    fn files_of_a_newer_schema_are_refused_not_redone() {
+        let tmp = tempfile::tempdir().unwrap();
+        let done = a_marker();
+        // A newer format may have fields this build does not know.
+        let text = serde_json::to_string_pretty(&done).unwrap().replacen(
+            '{',
+            "{\n  \"schema_version\": 2,\n  \"new_field\": [],",
+            1,
+        );
+        std::fs::write(tmp.path().join(DONE_FILE), &text).unwrap();
+        let Completion::Newer(e) = Done::read_valid(tmp.path(), &done.run, &done.settings) else {
+            panic!("a newer marker is neither finished nor damaged");
+        };
+        let e = e.to_string();
+        assert!(
+            e.contains("done.json has schema_version 2, newer than the 1"),
+            "{e}"
+        );
+        std::fs::write(tmp.path().join(META_FILE), &text).unwrap();
+        let e = read_meta(tmp.path()).unwrap_err().to_string();
+        assert!(
+            e.contains("meta.json has schema_version 2, newer than the 1"),
+            "{e}"
+        );
+        assert_eq!(e.lines().count(), 1);
     }
 
     #[test]

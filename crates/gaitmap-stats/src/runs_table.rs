@@ -196,12 +196,11 @@ impl StudySpec {
 /// Reads the table at `path` as `spec` says: one run per row, by column name (extra
 /// columns are ignored; CRLF line ends and quoted fields as CSV has them).
 pub fn read_table(path: &Path, spec: &StudySpec) -> Result<Study, StatsError> {
-    let file = crate::bounded::open_bounded(path, MAX_TABLE_BYTES).map_err(|e| {
-        StatsError::BadTable {
+    let file =
+        crate::bounded::open_bounded(path, MAX_TABLE_BYTES).map_err(|e| StatsError::BadTable {
             path: path.to_path_buf(),
             message: e.to_string(),
-        }
-    })?;
+        })?;
     parse_table(file, path, spec)
 }
 
