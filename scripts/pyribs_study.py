@@ -9,7 +9,9 @@ and its trace every 10 iterations.
     python3 scripts/pyribs_study.py OUT_DIR [--seeds 5] [--iterations 300]
 
 Writes OUT_DIR/runs.csv (run, seed, sigma, resolution, evaluations, precision, coverage,
-qd_score) and OUT_DIR/traces.csv (run, evaluation, precision, coverage).
+qd_score) and OUT_DIR/traces.csv (run, evaluation, precision, coverage). With the Python
+package gaitmap_stats installed (`pip install ./python`), the runs also go straight into
+its `analyze`, in-process, and the effects are written as OUT_DIR/effects-inprocess.csv.
 """
 
 import argparse
@@ -71,25 +73,46 @@ def main():
     p.add_argument("--iterations", type=int, default=300)
     args = p.parse_args()
     os.makedirs(args.out, exist_ok=True)
-    with open(os.path.join(args.out, "runs.csv"), "w", newline="") as f, open(
-        os.path.join(args.out, "traces.csv"), "w", newline=""
-    ) as t:
-        runs = csv.writer(f)
+    rows = []
+    with open(os.path.join(args.out, "traces.csv"), "w", newline="") as t:
         traces = csv.writer(t)
-        runs.writerow(["run", "seed", "sigma", "resolution", "evaluations", "precision", "coverage", "qd_score"])
         traces.writerow(["run", "evaluation", "precision", "coverage"])
-        run = 0
         for sigma in SIGMAS:
             for resolution in RESOLUTIONS:
                 for seed in range(args.seeds):
+                    run = len(rows)
                     evaluations, precision, coverage, qd = one_run(
                         sigma, resolution, 1000 + seed, args.iterations, run, traces
                     )
-                    runs.writerow(
-                        [run, seed, sigma, resolution, evaluations, f"{precision:.6f}", f"{coverage:.6f}", f"{qd:.4f}"]
-                    )
-                    run += 1
-    print(f"pyribs_study: {run} runs in {args.out}/runs.csv, traces in {args.out}/traces.csv")
+                    rows.append({
+                        "run": run, "seed": seed, "sigma": sigma, "resolution": resolution,
+                        "evaluations": evaluations, "precision": precision, "coverage": coverage,
+                        "qd_score": qd,
+                    })
+    # The table of runs for `gaitmap analyze --table`, every number in full (repr).
+    with open(os.path.join(args.out, "runs.csv"), "w", newline="") as f:
+        runs = csv.DictWriter(f, fieldnames=list(rows[0]))
+        runs.writeheader()
+        runs.writerows(rows)
+    print(f"pyribs_study: {len(rows)} runs in {args.out}/runs.csv, traces in {args.out}/traces.csv")
+    analyse_in_process(rows, args.out)
+
+
+def analyse_in_process(rows, out):
+    """The same runs straight into gaitmap_stats (no file, no binary): the effects as
+    OUT/effects-inprocess.csv, which scripts/pyribs-study compares with the CLI's."""
+    try:
+        import gaitmap_stats as gs
+    except ImportError:
+        print("pyribs_study: gaitmap_stats is not installed (pip install ./python); no in-process analysis")
+        return
+    objectives = {"precision": "max", "coverage": "max"}
+    factors = {"sigma": ["resolution"], "resolution": ["sigma"]}
+    effects = gs.analyze(rows, objectives, factors)
+    for factor in factors:
+        print(f"pyribs_study: in-process order of {factor}: {gs.partial_order(effects, factor)}")
+    with open(os.path.join(out, "effects-inprocess.csv"), "w", newline="") as f:
+        f.write(gs.effects_csv(rows, objectives, factors))
 
 
 if __name__ == "__main__":

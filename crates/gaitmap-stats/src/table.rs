@@ -352,6 +352,13 @@ pub fn render_latex(analysis: &Analysis) -> String {
     tex
 }
 
+/// The order beneath `t` in the LaTeX table, for math mode (`$…$`): empty when there is
+/// none.
+pub fn latex_order(t: &EffectTable) -> String {
+    let labels: Vec<String> = t.values.iter().map(|v| latex_math_value(v)).collect();
+    t.order.render(&labels, Notation::Latex)
+}
+
 fn latex_table(tex: &mut String, t: &EffectTable, last: bool) {
     let columns = &t.values[..t.values.len() - 1];
     let _ = writeln!(
@@ -383,8 +390,7 @@ fn latex_table(tex: &mut String, t: &EffectTable, last: bool) {
     }
     let _ = writeln!(tex, "\\hline");
     let _ = write!(tex, "\\end{{tabular}}");
-    let labels: Vec<String> = t.values.iter().map(|v| latex_math_value(v)).collect();
-    let order = t.order.render(&labels, Notation::Latex);
+    let order = latex_order(t);
     if !order.is_empty() {
         let _ = write!(tex, " \\\\\n${order}$");
     }
