@@ -42,6 +42,7 @@
 pub mod archive;
 pub mod behaviour;
 pub mod bench;
+pub mod cma_es;
 pub mod commands;
 pub mod compare;
 pub mod config;
