@@ -50,7 +50,7 @@ impl RunSpec {
             Parameter::Resolution => self.resolution.to_string(),
             Parameter::Sigma => self.sigma.to_string(),
             Parameter::Mutation => self.mutation.name().to_string(),
-            Parameter::Selection => self.mutation.selection().name().to_string(),
+            Parameter::Selection => self.mutation.gene_choice().name().to_string(),
             Parameter::Bounds => self.mutation.bounds().name().to_string(),
             Parameter::Robot => self.robot.clone(),
             Parameter::Named(name) => self.factors.get(name).cloned().unwrap_or_default(),

@@ -1,4 +1,4 @@
-//! The four mutation operators of docs/experiment.md, "MAP-Elites": gene selection (`all`
+//! The four mutation operators of docs/experiment.md, "MAP-Elites": gene choice (`all`
 //! or `some`) × bounds (`hard` clamps, `soft` reflects) for the bounded genes v0/v1. Phases
 //! and d are never bounded. This module only varies genomes; it neither evaluates nor
 //! selects parents.
@@ -12,21 +12,23 @@ use serde::{Deserialize, Serialize};
 
 use crate::controller::Gene;
 
-/// Which genes get noise.
+/// Which genes get noise: the first half of an operator's name. The statistics call it
+/// `selection`, the paper's parameter (its Table III's "mutation types"); it has nothing
+/// to do with the choice of parents ([`crate::selection`]).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
-pub enum Selection {
+pub enum GeneChoice {
     /// Every gene.
     All,
     /// Each gene with probability 1/k; one uniformly chosen gene when none was picked.
     Some,
 }
 
-impl Selection {
+impl GeneChoice {
     /// The first half of an operator's name: `all` or `some`.
     pub fn name(self) -> &'static str {
         match self {
-            Selection::All => "all",
-            Selection::Some => "some",
+            GeneChoice::All => "all",
+            GeneChoice::Some => "some",
         }
     }
 
@@ -41,7 +43,7 @@ impl Selection {
         mut touch: impl FnMut(usize, &mut R),
     ) {
         // k = 1 picks every gene: `all`, with its draws (no coin per gene).
-        if self == Selection::All || some_k.of(n) <= 1 {
+        if self == GeneChoice::All || some_k.of(n) <= 1 {
             for i in 0..n {
                 touch(i, rng);
             }
@@ -212,7 +214,7 @@ pub(crate) fn bounded_genes(layout: &[Gene]) -> Vec<bool> {
     layout.iter().map(|g| g.kind.is_bounded()).collect()
 }
 
-/// A mutation operator, named `selection-bounds` as in the paper.
+/// A mutation operator, named `choice-bounds` (`all-hard`, …) as in the paper.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub enum MutationOperator {
     AllHard,
@@ -238,10 +240,10 @@ impl MutationOperator {
         }
     }
 
-    pub fn selection(self) -> Selection {
+    pub fn gene_choice(self) -> GeneChoice {
         match self {
-            MutationOperator::AllHard | MutationOperator::AllSoft => Selection::All,
-            MutationOperator::SomeHard | MutationOperator::SomeSoft => Selection::Some,
+            MutationOperator::AllHard | MutationOperator::AllSoft => GeneChoice::All,
+            MutationOperator::SomeHard | MutationOperator::SomeSoft => GeneChoice::Some,
         }
     }
 
@@ -376,7 +378,7 @@ impl Mutator {
         child.clear();
         child.extend_from_slice(parent);
         self.operator
-            .selection()
+            .gene_choice()
             .each_gene(k, self.some_k, rng, |i, rng| self.perturb(child, i, rng));
         Ok(())
     }
@@ -408,12 +410,15 @@ mod tests {
     fn names_round_trip() {
         for m in MutationOperator::ALL {
             assert_eq!(m.name().parse::<MutationOperator>().unwrap(), m);
-            let parts = format!("{}-{}", m.selection().name(), m.bounds().name());
+            let parts = format!("{}-{}", m.gene_choice().name(), m.bounds().name());
             assert_eq!(parts, m.name());
         }
         assert_eq!(
-            "some-soft".parse::<MutationOperator>().unwrap().selection(),
-            Selection::Some
+            "some-soft"
+                .parse::<MutationOperator>()
+                .unwrap()
+                .gene_choice(),
+            GeneChoice::Some
         );
         assert!("all-hrad".parse::<MutationOperator>().is_err());
     }

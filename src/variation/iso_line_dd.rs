@@ -71,7 +71,7 @@ impl Variation for IsoLineDd {
         child.clear();
         child.extend(x.iter().zip(y).map(|(xi, yi)| xi + line * (yi - xi)));
         self.operator
-            .selection()
+            .gene_choice()
             .each_gene(x.len(), self.some_k, rng, |i, rng| {
                 child[i] += self.iso.sample(rng);
             });

@@ -23,7 +23,8 @@
 //! (its "mutation types", all vs some, footnote *mr*: grouped by mutation magnitude and
 //! map resolution), the other half is pooled: all vs some compares hard and soft runs
 //! alike, and hard vs soft compares all and some alike. The paper's "mutation types" is
-//! our `selection`.
+//! our `selection`: which genes are mutated, not how parents are chosen (a sweep over
+//! gaitmap's parent selection is the setting factor `map_elites.selection`).
 //!
 //! # Enough data
 //! A comparison needs at least [`MIN_RUNS_PER_ARM`] runs of each value in every group it
@@ -320,8 +321,8 @@ pub struct RunSummary {
     pub robot: String,
     pub resolution: Value,
     pub sigma: Value,
-    /// The mutation operator's name, its selection half, a dash, its bounds half
-    /// (`all-hard`, `some-soft`, …).
+    /// The mutation operator's name, its selection half (which genes are mutated), a
+    /// dash, its bounds half (`all-hard`, `some-soft`, …).
     pub mutation: String,
     pub precision: f64,
     pub coverage: f64,
@@ -335,6 +336,8 @@ pub struct RunSummary {
 
 impl RunSummary {
     /// The selection half of the operator (`all` or `some`): its name before the dash.
+    /// The paper's word for which genes are mutated, kept for its tables; not the choice
+    /// of parents (a sweep's setting factor `map_elites.selection`).
     pub fn selection(&self) -> &str {
         self.mutation
             .split_once('-')
