@@ -70,24 +70,47 @@ pub fn render_summary(report: &SweepReport, out: &Path) -> String {
         }
     }
     if let Some(a) = &report.analysis {
-        let _ = writeln!(
-            s,
-            "\nOrders from significant effects ({} % intervals, B = {}); full tables in {}:",
-            a.options.confidence * 100.0,
-            a.options.resamples,
-            out.join("effects.md").display()
-        );
-        for t in &a.tables {
-            let order = t.order_line();
-            let _ = writeln!(
-                s,
-                "  {:<12} {:<11} {order}",
-                t.measure.name(),
-                t.parameter.name()
-            );
-        }
+        orders(&mut s, a, out);
     }
     s
+}
+
+/// The summary's last part: the partial order of each table, one line each.
+fn orders(s: &mut String, a: &crate::stats::Analysis, out: &Path) {
+    use std::fmt::Write;
+    let _ = writeln!(
+        s,
+        "\nOrders from significant effects ({} % intervals, B = {}); full tables in {}:",
+        a.options.confidence * 100.0,
+        a.options.resamples,
+        out.join("effects.md").display()
+    );
+    let width = a
+        .tables
+        .iter()
+        .map(|t| label(t.parameter).chars().count())
+        .max()
+        .unwrap_or(0)
+        .max(11);
+    for t in &a.tables {
+        let order = t.order_line();
+        let _ = writeln!(
+            s,
+            "  {:<12} {:<width$} {order}",
+            t.measure.name(),
+            label(t.parameter)
+        );
+    }
+}
+
+/// A parameter as the summary's orders name it: the paper's `selection` says that it is
+/// which genes are mutated, so that it is not read as a setting factor such as
+/// `map_elites.selection` (which parents are drawn).
+fn label(parameter: Parameter) -> String {
+    match parameter {
+        Parameter::Selection => format!("{} (genes mutated)", parameter.name()),
+        p => p.name().to_string(),
+    }
 }
 
 /// The `--dry-run` listing: every run with its seed and folder, and the projection.
