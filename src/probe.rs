@@ -23,8 +23,9 @@ use crate::controller::genome_layout;
 use crate::evaluation::Evaluator;
 use crate::identity::{RunSpec, StopReason, derive_seed};
 use crate::morphology::Robot;
-use crate::mutation::{MutationOperator, Mutator, SomeK};
+use crate::mutation::{MutationOperator, SomeK};
 use crate::run::{RunError, grid_at, map_elites};
+use crate::variation::gaussian::GaussianMutation;
 use gaitmap_mujoco::Model;
 
 /// What to probe with.
@@ -311,7 +312,7 @@ fn measure_sensitivity(
     let layout = genome_layout(robot);
     let mutators = step_plan(options)
         .into_iter()
-        .map(|(m, s)| Mutator::new(m, s, some_k, &layout))
+        .map(|(m, s)| GaussianMutation::new(m, s, some_k, &layout))
         .collect::<Result<Vec<_>, _>>()?;
     let mut child = Vec::with_capacity(layout.len());
     let mut out = Vec::with_capacity(count);

@@ -22,8 +22,9 @@ use crate::identity::{RunOutcome, RunSpec, Step, StopReason};
 use crate::logs::{self, LogError};
 use crate::model::{ModelError, compile};
 use crate::morphology::{Robot, RobotError, load};
-use crate::mutation::{MutationError, Mutator};
+use crate::mutation::MutationError;
 use crate::selection::{self, ParentSelection};
+use crate::variation::gaussian::GaussianMutation;
 use crate::variation::{self, Variation};
 use gaitmap_mujoco::{Model, SimError};
 
@@ -189,7 +190,7 @@ fn check_robot_and_engine(spec: &RunSpec, robot: &Robot) -> Result<(), RunError>
 /// genome, or the run's variation operator applied to parents from the map.
 struct Breeder {
     neutral: Vec<f64>,
-    initial: Mutator,
+    initial: GaussianMutation,
     variation: Box<dyn Variation>,
     parents: Vec<usize>,
 }
@@ -210,7 +211,12 @@ impl Breeder {
         )?;
         Ok(Breeder {
             neutral: neutral_genome(robot),
-            initial: Mutator::new(me.initial_mutation, me.initial_sigma, me.some_k, &layout)?,
+            initial: GaussianMutation::new(
+                me.initial_mutation,
+                me.initial_sigma,
+                me.some_k,
+                &layout,
+            )?,
             parents: Vec::with_capacity(variation.parents()),
             variation,
         })

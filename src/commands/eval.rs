@@ -210,7 +210,7 @@ fn initial_genome(robot: &Robot, seed: u64) -> anyhow::Result<Vec<f64>> {
     use rand::SeedableRng;
     let defaults = crate::config::MapElitesSettings::default();
     let layout = crate::controller::genome_layout(robot);
-    let mutator = crate::mutation::Mutator::new(
+    let mutator = crate::variation::gaussian::GaussianMutation::new(
         defaults.initial_mutation,
         defaults.initial_sigma,
         defaults.some_k,

@@ -4,8 +4,9 @@
 use rand_distr::{Cauchy, Distribution};
 use rand_pcg::Pcg64;
 
+use super::genes::{apply_bounds, bounded_genes};
 use super::{Setup, Variation, check_lengths};
-use crate::mutation::{Bounds, MutationError, bounded_genes};
+use crate::mutation::{Bounds, MutationError};
 
 pub struct CauchyMutation {
     cauchy: Cauchy<f64>,
@@ -34,7 +35,11 @@ impl Variation for CauchyMutation {
         child.clear();
         child.extend(genes.map(|(&x, &bounded)| {
             let y = x + self.cauchy.sample(rng);
-            if bounded { self.bounds.apply(y) } else { y }
+            if bounded {
+                apply_bounds(self.bounds, y)
+            } else {
+                y
+            }
         }));
         Ok(())
     }

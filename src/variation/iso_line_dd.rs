@@ -20,8 +20,10 @@
 use rand_distr::{Distribution, Normal, StandardNormal};
 use rand_pcg::Pcg64;
 
+use super::gaussian::normal;
+use super::genes::{apply_bounds, bounded_genes, each_gene};
 use super::{Setup, Variation, check_lengths};
-use crate::mutation::{MutationError, MutationOperator, SomeK, bounded_genes, gaussian};
+use crate::mutation::{MutationError, MutationOperator, SomeK};
 
 /// Iso+LineDD for one run.
 #[derive(Debug, Clone)]
@@ -39,7 +41,7 @@ pub(super) fn build(setup: &Setup) -> Result<Box<dyn Variation>, MutationError> 
 
 impl IsoLineDd {
     pub fn new(setup: &Setup) -> Result<IsoLineDd, MutationError> {
-        let iso = gaussian(setup.sigma)?;
+        let iso = normal(setup.sigma)?;
         if !(setup.line_sigma.is_finite() && setup.line_sigma >= 0.0) {
             return Err(MutationError::BadSigma(setup.line_sigma));
         }
@@ -70,15 +72,19 @@ impl Variation for IsoLineDd {
         let line = self.line_sigma * n;
         child.clear();
         child.extend(x.iter().zip(y).map(|(xi, yi)| xi + line * (yi - xi)));
-        self.operator
-            .gene_choice()
-            .each_gene(x.len(), self.some_k, rng, |i, rng| {
+        each_gene(
+            self.operator.gene_choice(),
+            x.len(),
+            self.some_k,
+            rng,
+            |i, rng| {
                 child[i] += self.iso.sample(rng);
-            });
+            },
+        );
         let bounds = self.operator.bounds();
         for (gene, &bounded) in child.iter_mut().zip(&self.bounded) {
             if bounded {
-                *gene = bounds.apply(*gene);
+                *gene = apply_bounds(bounds, *gene);
             }
         }
         Ok(())
