@@ -10,9 +10,9 @@ use std::sync::Arc;
 use gaitmap::behaviour::BehaviourConfig;
 use gaitmap::controller::neutral_genome;
 use gaitmap::evaluation::{EvaluationConfig, Evaluator};
+use gaitmap::footage::{FilmSettings, GlPlatform, RenderSettings, film, still};
 use gaitmap::morphology::{ROBOT_NAMES, Robot, robot, to_mjcf};
-use gaitmap::render::{FilmSettings, GlPlatform, RenderSettings, film, still};
-use gaitmap::sim::render::{Frame, Renderer};
+use gaitmap::sim::offscreen::{Frame, Renderer};
 use gaitmap::sim::{Model, Simulation};
 
 mod common;

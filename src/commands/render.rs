@@ -1,6 +1,6 @@
 //! `gaitmap render`: a picture of a robot standing, or a video of one gait's evaluation,
 //! drawn offscreen by MuJoCo's renderer (EGL, or Xvfb + GLX) — no display or GPU needed.
-//! A thin wrapper over [`crate::render`].
+//! A thin wrapper over [`crate::footage`].
 
 use std::path::PathBuf;
 use std::sync::Arc;
@@ -12,10 +12,10 @@ use crate::commands::eval::{read_genome, robot_arg};
 use crate::config::BehaviourSettings;
 use crate::controller::PhaseUnit;
 use crate::evaluation::{EvaluationConfig, Evaluator};
+use crate::footage::video::{OutputFormat, VideoSettings, VideoWriter, write_png};
+use crate::footage::{Film, FilmSettings, GlPlatform, RenderSettings, elites, film, still};
 use crate::morphology::Robot;
-use crate::render::video::{OutputFormat, VideoSettings, VideoWriter, write_png};
-use crate::render::{Film, FilmSettings, GlPlatform, RenderSettings, elites, film, still};
-use gaitmap_mujoco::render::Renderer;
+use gaitmap_mujoco::offscreen::Renderer;
 use gaitmap_mujoco::{Model, Simulation};
 
 #[derive(Debug, clap::Args)]

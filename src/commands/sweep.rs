@@ -78,7 +78,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         None => Shard::from_env(|name| std::env::var(name).ok())?,
     };
     if args.dry_run {
-        print!("{}", sweep::render_dry_run(&config, &out)?);
+        print!("{}", sweep::dry_run_text(&config, &out)?);
         if let Some(shard) = shard {
             let share = sweep::plan(&config)
                 .iter()
@@ -170,7 +170,7 @@ fn print_outcome(report: &sweep::SweepReport, out: &std::path::Path) {
             out.display()
         ),
         None => {
-            print!("{}", sweep::render_summary(report, out));
+            print!("{}", sweep::summary_text(report, out));
             if let Some(r) = &report.report {
                 if let Some(why) = &r.media.unavailable {
                     eprintln!("note: report without pictures and videos: {why}");

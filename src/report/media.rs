@@ -1,6 +1,6 @@
 //! The report's pictures and videos (`DIR/report/media/`): a still of every robot of the
 //! sweep, and, for each robot's best final map (the one the heat maps show), a video of
-//! the elites' gaits replayed from the standing pose, drawn with [`crate::render`] in
+//! the elites' gaits replayed from the standing pose, drawn with [`crate::footage`] in
 //! parallel (one GL context per worker thread).
 //!
 //! What a report holds is bounded ([`MediaLimits`]): the fittest elites of a map up to a
@@ -15,13 +15,13 @@ use rayon::prelude::*;
 
 use super::data::RunFolder;
 use crate::evaluation::Evaluator;
+use crate::footage::elites::{Elite, read_run};
+use crate::footage::video::{VideoSettings, VideoWriter, write_png};
+use crate::footage::{FilmSettings, GlPlatform, RenderSettings, film, still};
 use crate::model::compile;
 use crate::morphology::{Robot, description::from_source, robot};
-use crate::render::elites::{Elite, read_run};
-use crate::render::video::{VideoSettings, VideoWriter, write_png};
-use crate::render::{FilmSettings, GlPlatform, RenderSettings, film, still};
 use gaitmap_mujoco::Simulation;
-use gaitmap_mujoco::render::Renderer;
+use gaitmap_mujoco::offscreen::Renderer;
 
 /// The folder inside the report folder that holds the media.
 pub(crate) const MEDIA_DIR: &str = "media";
@@ -417,7 +417,7 @@ fn make_video(
     )
     .map_err(|e| {
         // No ffmpeg means no video at all: say so once for the whole report.
-        if matches!(e, crate::render::video::VideoError::NoFfmpeg(_)) {
+        if matches!(e, crate::footage::video::VideoError::NoFfmpeg(_)) {
             (None, e.to_string())
         } else {
             fail(e.to_string())

@@ -13,8 +13,8 @@ pub mod claim;
 mod cost;
 mod inspect;
 mod plan;
-mod render;
 mod shard;
+mod text;
 
 use std::collections::{BTreeMap, BTreeSet};
 use std::path::{Path, PathBuf};
@@ -27,8 +27,8 @@ pub use inspect::{
     ClaimRecord, Counts, InspectError, InspectedRun, Inspection, State, inspect, render_inspection,
 };
 pub use plan::{Preset, QUICK_EVALUATIONS, check_folder_names, plan};
-pub use render::{render_dry_run, render_summary};
 pub use shard::{Shard, ShardError};
+pub use text::{dry_run_text, summary_text};
 
 use crate::config::{Config, ConfigError};
 use crate::identity::RunSpec;

@@ -16,7 +16,7 @@
 //! - a connector geom (a segment or arrow of the renderer's decor): `mjv_makeConnector`
 //!   with six numbers in 2.x, `mjv_connector` with two points from 3.0 ([`connector`]);
 //! - `mjvCamera` gained fields (3.x: `orthographic`): the renderer starts from
-//!   `mjv_defaultCamera` and sets its own (`render.rs`);
+//!   `mjv_defaultCamera` and sets its own (`offscreen.rs`);
 //! - enum constants: bindgen names them by their C names (`mjGEOM_SPHERE`) on both, as the
 //!   enums are declared differently (`build.rs`).
 

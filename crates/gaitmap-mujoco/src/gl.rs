@@ -15,7 +15,7 @@
 //! Thread rules are in the types: a [`GlPlatform`] (the library, the display, the X
 //! server) is shared between threads, while a [`GlContext`] is current on the thread that
 //! made it and can neither move to nor be used from another one (`!Send`, `!Sync`).
-//! This module knows nothing about MuJoCo; [`super::render`] draws into the context.
+//! This module knows nothing about MuJoCo; [`super::offscreen`] draws into the context.
 
 use std::ffi::{CStr, c_char, c_int, c_uint, c_ulong, c_void};
 use std::marker::PhantomData;

@@ -6,7 +6,7 @@
 //! MuJoCo's fatal errors come back as [`SimError`] through the C shim in `shim.c`; its
 //! warnings are counted per simulation. After a fatal error during a step the `mjData` is
 //! not fit to step (MuJoCo's stack mark was not restored): the simulation is poisoned and
-//! refuses to step or compute until [`Simulation::reset`]. [`render`] draws a simulation
+//! refuses to step or compute until [`Simulation::reset`]. [`offscreen`] draws a simulation
 //! with MuJoCo's own renderer in an OpenGL context from [`gl`]. This module knows nothing
 //! about robots or gaits.
 
@@ -14,7 +14,7 @@ pub mod engine;
 mod ffi;
 pub mod gl;
 mod limits;
-pub mod render;
+pub mod offscreen;
 
 use std::ffi::{CStr, CString, c_char, c_int};
 use std::path::Path;

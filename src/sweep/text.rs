@@ -12,7 +12,7 @@ use crate::stats::{Parameter, Value};
 
 /// The summary printed at the end of a sweep: mean final measures per parameter value and
 /// the partial orders the analysis found.
-pub fn render_summary(report: &SweepReport, out: &Path) -> String {
+pub fn summary_text(report: &SweepReport, out: &Path) -> String {
     use std::fmt::Write;
     let mut s = String::new();
     let _ = writeln!(
@@ -114,7 +114,7 @@ fn label(parameter: Parameter) -> String {
 }
 
 /// The `--dry-run` listing: every run with its seed and folder, and the projection.
-pub fn render_dry_run(config: &Config, out: &Path) -> Result<String, SweepError> {
+pub fn dry_run_text(config: &Config, out: &Path) -> Result<String, SweepError> {
     use std::fmt::Write;
     config.validate()?;
     let runs = plan(config);

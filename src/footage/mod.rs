@@ -1,5 +1,5 @@
 //! Pictures of the robots and films of their gaits, drawn with MuJoCo's own renderer
-//! ([`gaitmap_mujoco::render`]) and written as PNG, WebM or MP4 ([`video`]).
+//! ([`gaitmap_mujoco::offscreen`]) and written as PNG, WebM or MP4 ([`video`]).
 //!
 //! A still shows a robot standing (the neutral gait, all set points 0, after it settled
 //! for one period). A film shows evaluations of one gait exactly as
@@ -20,11 +20,11 @@ use std::sync::Arc;
 
 use crate::evaluation::{EvalError, Evaluation, EvaluationConfig, Evaluator};
 use crate::morphology::Robot;
-use gaitmap_mujoco::render::{Camera, Decor, Frame, RenderError, Renderer};
+use gaitmap_mujoco::offscreen::{Camera, Decor, Frame, RenderError, Renderer};
 use gaitmap_mujoco::{SimError, Simulation};
 
 pub use gaitmap_mujoco::gl::{GL_PACKAGES, GlError, GlPlatform};
-pub use gaitmap_mujoco::render::RenderSettings;
+pub use gaitmap_mujoco::offscreen::RenderSettings;
 
 /// Physics steps between two points of the drawn torso path.
 const TRAIL_EVERY_STEPS: u32 = 8;

@@ -7,7 +7,7 @@ use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::{Child, ChildStdin, Command, Stdio};
 
-use gaitmap_mujoco::render::Frame;
+use gaitmap_mujoco::offscreen::Frame;
 
 #[derive(Debug, thiserror::Error)]
 pub enum VideoError {
