@@ -21,6 +21,7 @@ use crate::identity::RunSpec;
 use crate::morphology::Robot;
 use crate::mutation::MutationOperator;
 use crate::run::{RunError, compile_robot, run_in_dir};
+use crate::stats::median;
 use crate::sweep::{Preset, plan};
 use gaitmap_mujoco::{Model, Simulation};
 
@@ -246,18 +247,6 @@ fn paired_parallel(
             .map(|h| h.join().expect("bench worker panicked"))
             .collect()
     })
-}
-
-fn median(mut v: Vec<f64>) -> f64 {
-    v.sort_by(f64::total_cmp);
-    let n = v.len();
-    if n == 0 {
-        f64::NAN
-    } else if n % 2 == 1 {
-        v[n / 2]
-    } else {
-        0.5 * (v[n / 2 - 1] + v[n / 2])
-    }
 }
 
 /// Rates summed over the workers of each round; ratio and rates are medians over rounds.

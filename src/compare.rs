@@ -302,19 +302,6 @@ fn cell(paper: &TableCell, analysis: &Analysis, sigmas: &[String]) -> CellCompar
     }
 }
 
-fn median(mut v: Vec<f64>) -> Option<f64> {
-    if v.is_empty() {
-        return None;
-    }
-    v.sort_by(f64::total_cmp);
-    let n = v.len();
-    Some(if n % 2 == 1 {
-        v[n / 2]
-    } else {
-        0.5 * (v[n / 2 - 1] + v[n / 2])
-    })
-}
-
 fn measure_of(run: &RunSummary, m: Measure) -> f64 {
     match m {
         Measure::Coverage => run.coverage,
@@ -393,7 +380,7 @@ pub fn compare(
                 paper: b.median,
                 paper_q1: b.q1,
                 paper_q3: b.q3,
-                ours: median(values).map(|m| (m, n)),
+                ours: (n > 0).then(|| (stats::median(values), n)),
             }
         })
         .collect();

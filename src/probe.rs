@@ -25,6 +25,7 @@ use crate::identity::{RunSpec, StopReason, derive_seed};
 use crate::morphology::Robot;
 use crate::mutation::{MutationOperator, SomeK};
 use crate::run::{RunError, grid_at, map_elites};
+use crate::stats::median;
 use crate::variation::gaussian::GaussianMutation;
 use gaitmap_mujoco::Model;
 
@@ -203,19 +204,6 @@ pub struct ProbeReport {
 pub struct ProbeProgress {
     pub evaluations_done: u64,
     pub evaluations_total: u64,
-}
-
-fn median(mut values: Vec<f64>) -> f64 {
-    if values.is_empty() {
-        return f64::NAN;
-    }
-    values.sort_by(f64::total_cmp);
-    let n = values.len();
-    if n % 2 == 1 {
-        values[n / 2]
-    } else {
-        0.5 * (values[n / 2 - 1] + values[n / 2])
-    }
 }
 
 /// Doubles an extent about its centre.
@@ -663,8 +651,6 @@ mod tests {
         assert_eq!(round_out(0.52, 0.05, true), 0.55);
         assert!((round_out(-0.31, 0.05, false) + 0.35).abs() < 1e-12);
         assert!((round_out(0.5, 0.05, true) - 0.5).abs() < 1e-12);
-        assert_eq!(median(vec![3.0, 1.0, 2.0]), 2.0);
-        assert_eq!(median(vec![4.0, 1.0, 2.0, 3.0]), 2.5);
     }
 
     #[test]

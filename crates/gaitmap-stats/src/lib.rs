@@ -304,6 +304,21 @@ pub fn sort_values(values: &mut [String]) {
     values.sort_by_cached_key(|v| Value::new(v.as_str()));
 }
 
+/// The median of `values`: the middle one, or the mean of the two middle ones of an even
+/// count; NaN for none (as a measure of no runs is spelled). NaNs among the values sort
+/// last ([`f64::total_cmp`]).
+pub fn median(mut values: Vec<f64>) -> f64 {
+    values.sort_by(f64::total_cmp);
+    let n = values.len();
+    if n == 0 {
+        f64::NAN
+    } else if n % 2 == 1 {
+        values[n / 2]
+    } else {
+        0.5 * (values[n / 2 - 1] + values[n / 2])
+    }
+}
+
 /// The files an analysis is written as, beside the runs it analyses: the CSV, Markdown
 /// and LaTeX renderings of [`render_csv`], [`render_markdown`] and [`render_latex`].
 pub const OUTPUT_FILES: [&str; 3] = ["effects.csv", "effects.md", "effects.tex"];
@@ -390,6 +405,14 @@ mod tests {
             resamples: 499,
             ..AnalyzeOptions::default()
         }
+    }
+
+    #[test]
+    fn the_median_is_the_middle_value_or_the_mean_of_the_middle_two() {
+        assert_eq!(median(vec![3.0, 1.0, 2.0]), 2.0);
+        assert_eq!(median(vec![4.0, 1.0, 2.0, 3.0]), 2.5);
+        assert_eq!(median(vec![7.0]), 7.0);
+        assert!(median(Vec::new()).is_nan());
     }
 
     #[test]
