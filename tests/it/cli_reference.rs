@@ -5,7 +5,7 @@
 
 use std::path::Path;
 
-mod common;
+use crate::common;
 use common::gaitmap;
 
 /// The help of `args` (`--help` appended), as the binary prints it.
@@ -37,7 +37,7 @@ fn reference() -> String {
         "# Command reference\n\n\
          Every command's `--help`, as `gaitmap` prints it. Generated: run\n\
          `scripts/cli-reference` after changing a command's flags or help\n\
-         (`tests/cli_reference.rs` fails while this file is stale).\n\n",
+         (`tests/it/cli_reference.rs` fails while this file is stale).\n\n",
     );
     md.push_str("## Contents\n\n");
     for c in &commands {

@@ -5,7 +5,7 @@
 
 use std::path::Path;
 
-mod common;
+use crate::common;
 use common::{fails_with_one_line, gaitmap};
 
 /// Rewrites field `column` of data line `line` (1 = the first after the header) of a CSV

@@ -11,7 +11,7 @@ use gaitmap::identity::RunSpec;
 use gaitmap::sweep::plan;
 use serde_json::Value;
 
-mod common;
+use crate::common;
 use common::{fails_with_one_line, gaitmap, quiet_sweep, quiet_sweep_command};
 
 /// 2 operators × 3 values of a setting factor × 1 run = 6 runs of 20 evaluations.
@@ -293,7 +293,7 @@ const DASHED: &str = "crab-r9-some-soft";
 fn a_robot_whose_name_has_dashes_is_given_back_whole() {
     let tmp = tempfile::tempdir().unwrap();
     let robot = tmp.path().join("dashed.toml");
-    let crab = include_str!("../robots/examples/crab.toml");
+    let crab = include_str!("../../robots/examples/crab.toml");
     let description = crab.replacen("name = \"crab\"", &format!("name = \"{DASHED}\""), 1);
     assert_ne!(description, crab);
     std::fs::write(&robot, description).unwrap();

@@ -4,7 +4,7 @@
 use std::path::Path;
 use std::process::Output;
 
-mod common;
+use crate::common;
 use common::gaitmap;
 
 /// Fails with exactly one line on stderr, `gaitmap: error: …`, containing `needle`.

@@ -3,7 +3,7 @@
 
 use std::path::Path;
 
-mod common;
+use crate::common;
 use common::gaitmap;
 
 const HEADER: &str = "robot,resolution,mutation,sigma,run,seed,evaluations,stop_reason,\

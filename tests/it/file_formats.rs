@@ -9,7 +9,7 @@ use gaitmap::config::Config;
 use gaitmap::logs::{self, Completion, Done};
 use gaitmap::sweep::{plan, run_dir};
 
-mod common;
+use crate::common;
 use common::{fails_with_one_line, gaitmap, quiet_sweep};
 
 /// 2 runs of 30 evaluations (one per operator): a few seconds.

@@ -13,7 +13,7 @@ use gaitmap::sweep::{plan, run_dir};
 
 const BIN: &str = env!("CARGO_BIN_EXE_gaitmap");
 
-mod common;
+use crate::common;
 use common::{TINY, gaitmap, quiet_sweep as sweep};
 
 fn write_config(dir: &Path, name: &str, text: &str) -> PathBuf {

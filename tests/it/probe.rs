@@ -9,7 +9,7 @@ use gaitmap::mutation::MutationOperator;
 use gaitmap::probe::{ProbeOptions, probe};
 use gaitmap::run::{compile_robot, map_elites};
 
-mod common;
+use crate::common;
 use common::gaitmap;
 
 #[test]

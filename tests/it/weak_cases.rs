@@ -5,7 +5,7 @@
 use std::path::Path;
 use std::process::Command;
 
-mod common;
+use crate::common;
 use common::{fails_with_one_line, gaitmap, quiet_sweep};
 
 fn text(bytes: &[u8]) -> String {
@@ -209,7 +209,7 @@ fn bench_refuses_a_memory_trace_it_cannot_make_before_measuring() {
 fn compare_says_when_robot3_is_another_description() {
     let tmp = tempfile::tempdir().unwrap();
     let robot = tmp.path().join("robot3.toml");
-    let builtin = include_str!("../robots/robot3.toml");
+    let builtin = include_str!("../../robots/robot3.toml");
     assert!(builtin.contains("friction = 0.3"));
     std::fs::write(&robot, builtin.replace("friction = 0.3", "friction = 0.35")).unwrap();
     let config = tmp.path().join("c.toml");

@@ -1,6 +1,4 @@
-//! What several integration tests share. Each test file compiles this module anew and
-//! uses only part of it.
-#![allow(dead_code)]
+//! What several modules of the integration tests share.
 
 use std::process::{Command, Output};
 
@@ -53,7 +51,7 @@ pub fn fails_with_one_line(out: &Output, want: &[&str], what: &str) {
     }
 }
 
-/// The tiny sweep of `tests/sweep.rs` and `tests/reliability.rs`: 1 robot × 2 σ × 1
+/// The tiny sweep of `tests/it/sweep.rs` and `tests/it/reliability.rs`: 1 robot × 2 σ × 1
 /// resolution × 2 operators × 2 runs = 8 runs of 30 evaluations.
 pub const TINY: &str = r#"
 [map_elites]

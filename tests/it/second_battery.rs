@@ -10,7 +10,7 @@ use std::os::unix::fs::FileTypeExt;
 use std::path::Path;
 use std::process::Command;
 
-mod common;
+use crate::common;
 use common::{fails_with_one_line, gaitmap, quiet_sweep};
 
 /// A character device with /dev/full's numbers at `path` (as root), else a FIFO: either is

@@ -5,7 +5,7 @@
 use std::collections::BTreeSet;
 use std::path::Path;
 
-mod common;
+use crate::common;
 use common::{fails_with_one_line, quiet_sweep};
 
 const KEY: &str = "map_elites.initial_population";

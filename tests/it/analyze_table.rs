@@ -1,7 +1,7 @@
 //! `gaitmap analyze --table`: the paper's analysis of any tool's table of runs. The deltas
 //! are checked against values worked out by hand; the bad tables against one-line errors.
 
-mod common;
+use crate::common;
 
 use std::path::Path;
 

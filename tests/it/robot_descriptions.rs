@@ -3,7 +3,7 @@
 //! robot and a model of one's own MJCF) load, compile and pass their checks.
 //!
 //! The bad files are the examples with one thing broken, written to a temporary folder;
-//! `cargo test --release --test robot_descriptions -- --nocapture` prints each file with
+//! `cargo test --release --test it robot_descriptions:: -- --nocapture` prints each file with
 //! its message.
 
 use std::path::Path;
@@ -11,9 +11,9 @@ use std::path::Path;
 use gaitmap::morphology::{Body, load};
 use gaitmap::run::compile_robot;
 
-const CRAB: &str = include_str!("../robots/examples/crab.toml");
-const LIZARD: &str = include_str!("../robots/examples/lizard-mjcf.toml");
-const LIZARD_XML: &str = include_str!("../robots/examples/lizard.xml");
+const CRAB: &str = include_str!("../../robots/examples/crab.toml");
+const LIZARD: &str = include_str!("../../robots/examples/lizard-mjcf.toml");
+const LIZARD_XML: &str = include_str!("../../robots/examples/lizard.xml");
 
 /// `text` with the first `from` replaced by `to` (which must be there).
 fn edit(text: &str, from: &str, to: &str) -> String {
@@ -289,7 +289,7 @@ fn the_examples_load_and_compile() {
     // A file holding a built-in description is that robot, with its seeds.
     let dir = tempfile::tempdir().unwrap();
     let copy = dir.path().join("robot3.toml");
-    std::fs::write(&copy, include_str!("../robots/robot3.toml")).unwrap();
+    std::fs::write(&copy, include_str!("../../robots/robot3.toml")).unwrap();
     let r = load(copy.to_str().unwrap()).unwrap();
     assert_eq!(r.seed_key(), "robot3");
     assert_eq!(crab.seed_key(), format!("crab@{}", crab.source.hash));

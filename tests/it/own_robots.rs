@@ -5,7 +5,7 @@
 
 use std::path::Path;
 
-mod common;
+use crate::common;
 use common::gaitmap;
 
 fn ok(args: &[&str]) -> String {
@@ -65,7 +65,7 @@ fn a_sweep_of_the_example_robots_runs_analyses_reports_and_resumes() {
     assert_eq!(meta["robot"]["origin"], "robots/examples/lizard-mjcf.toml");
     assert_eq!(
         meta["robot"]["mjcf"],
-        include_str!("../robots/examples/lizard.xml")
+        include_str!("../../robots/examples/lizard.xml")
     );
 
     // Resuming finds every run finished: the summary (wall times included) stays.
@@ -79,7 +79,7 @@ fn a_sweep_of_the_example_robots_runs_analyses_reports_and_resumes() {
 fn runs_of_two_versions_of_a_robot_never_mix() {
     let dir = tempfile::tempdir().unwrap();
     let robot = dir.path().join("crab.toml");
-    let crab = include_str!("../robots/examples/crab.toml");
+    let crab = include_str!("../../robots/examples/crab.toml");
     std::fs::write(&robot, crab).unwrap();
     let config = dir.path().join("sweep.toml");
     std::fs::write(

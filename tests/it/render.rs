@@ -15,7 +15,7 @@ use gaitmap::morphology::{ROBOT_NAMES, Robot, robot, to_mjcf};
 use gaitmap::sim::offscreen::{Frame, Renderer};
 use gaitmap::sim::{Model, Simulation};
 
-mod common;
+use crate::common;
 use common::gaitmap;
 
 fn small() -> RenderSettings {

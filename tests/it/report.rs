@@ -10,7 +10,7 @@ use std::path::Path;
 use gaitmap::report::{self, AnalysisSource, figures::FigureKind};
 use gaitmap::stats::{self, AnalyzeOptions};
 
-mod common;
+use crate::common;
 use common::gaitmap;
 
 const SUMMARY_HEADER: &str = "robot,resolution,mutation,sigma,run,seed,evaluations,stop_reason,\
@@ -399,7 +399,7 @@ fn bad_input_is_a_one_line_error() {
 }
 
 /// Writes a paper-shaped synthetic sweep and its report to `$GAITMAP_REPORT_FIXTURE` for
-/// looking at the figures: `GAITMAP_REPORT_FIXTURE=/tmp/fixture cargo test --test report
+/// looking at the figures: `GAITMAP_REPORT_FIXTURE=/tmp/fixture cargo test --test it report::
 /// -- --ignored`.
 #[test]
 #[ignore]

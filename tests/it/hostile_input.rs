@@ -8,11 +8,11 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 use std::sync::Arc;
 
-const LIZARD_XML: &str = include_str!("../robots/examples/lizard.xml");
-const LIZARD_TOML: &str = include_str!("../robots/examples/lizard-mjcf.toml");
-const CRAB_TOML: &str = include_str!("../robots/examples/crab.toml");
+const LIZARD_XML: &str = include_str!("../../robots/examples/lizard.xml");
+const LIZARD_TOML: &str = include_str!("../../robots/examples/lizard-mjcf.toml");
+const CRAB_TOML: &str = include_str!("../../robots/examples/crab.toml");
 
-mod common;
+use crate::common;
 use common::{fails_with_one_line, gaitmap};
 
 /// gaitmap under an address-space limit (`ulimit -v`, KiB), as the machine had:

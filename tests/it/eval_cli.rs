@@ -1,6 +1,6 @@
 //! `gaitmap genome` and `gaitmap eval` as a user runs them.
 
-mod common;
+use crate::common;
 use common::gaitmap;
 
 const FIELDS: [&str; 11] = [
