@@ -6,6 +6,10 @@
 //! LD_LIBRARY_PATH. The engine's version goes into `gaitmap --version`.
 
 fn main() {
+    // Without a rerun-if line Cargo runs this script again, and so compiles the whole
+    // library again, after a change of any file of the package (a test, a page of docs/).
+    // What it reads comes from gaitmap-mujoco's build script, which Cargo reruns it after.
+    println!("cargo:rerun-if-changed=build.rs");
     let version =
         std::env::var("DEP_MUJOCO_VERSION").expect("gaitmap-mujoco's build script sets it");
     println!("cargo:rustc-env=GAITMAP_MUJOCO_VERSION={version}");
