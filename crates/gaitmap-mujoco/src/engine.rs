@@ -3,7 +3,7 @@
 //!
 //! The engine is chosen at build time (`build.rs`): Debian's MuJoCo 2.2.2, the default, or
 //! a MuJoCo >= 3 (cfg `mujoco3`, from the PyPI wheel through `scripts/mujoco3`). A run's
-//! identity names its engine ([`crate::identity::RunSpec::engine`]), so runs of two engines
+//! identity names its engine (gaitmap's `RunSpec::engine`), so runs of two engines
 //! never count as one another's.
 //!
 //! Differences, each with the versions it concerns:

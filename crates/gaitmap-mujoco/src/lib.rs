@@ -10,6 +10,10 @@
 //! with MuJoCo's own renderer in an OpenGL context from [`gl`]. This module knows nothing
 //! about robots or gaits.
 
+// The modules' documentation is for the people who maintain them, and links the private
+// items it is about.
+#![allow(rustdoc::private_intra_doc_links)]
+
 pub mod engine;
 mod ffi;
 pub mod gl;

@@ -3,7 +3,7 @@
 //! over (precision, coverage)) with bootstrap intervals, the partial orders they imply, and
 //! the tables of the paper's Table III.
 //!
-//! Data flows `summary.csv` ─▶ [`summary`] ─▶ comparisons here (grouping, [`cliff`],
+//! Data flows `summary.csv` ─▶ [`RunSummary`] ─▶ comparisons here (grouping, [`cliff`],
 //! [`bootstrap`]) ─▶ [`order`] ─▶ [`table`] ─▶ `effects.{csv,md,tex}`. Figures are not
 //! made here.
 //!
@@ -35,6 +35,10 @@
 //! significant: not in the tables, the orders, the figures or the report. As a second
 //! guard, a zero-width interval at a delta other than ±1 (complete separation) is
 //! insufficient data too, whatever the counts.
+
+// The modules' documentation is for the people who maintain them, and links the private
+// items it is about.
+#![allow(rustdoc::private_intra_doc_links)]
 
 pub mod bootstrap;
 pub mod bounded;

@@ -162,7 +162,7 @@ pub enum Measure {
     Reliability,
     /// Mouret & Clune (2015): the mean over the run's filled cells of its elite's fitness
     /// divided by the best fitness any run of the robot and resolution found in that cell
-    /// (not the paper's precision; [`super::normalised`]).
+    /// (not the paper's precision; computed by gaitmap's `stats::normalised`).
     NormalisedPrecision,
     /// Mouret & Clune (2015): the same ratios summed and divided by the number of cells any
     /// run of the robot and resolution filled (not the paper's reliability).

@@ -45,7 +45,7 @@ pub fn flag<S: Serializer>(b: &bool, s: S) -> Result<S::Ok, S::Error> {
 }
 
 /// The CSV header of a row type whose fields may be structs of their own (a row carrying
-/// [`crate::archive::Measures`], a trace row carrying its sample): the names of `sample`'s
+/// gaitmap's `archive::Measures`, a trace row carrying its sample): the names of `sample`'s
 /// scalar fields in order, a nested struct's fields standing in place of the struct. The
 /// csv crate writes such rows field by field but cannot name their columns itself.
 pub fn column_names<T: serde::Serialize>(sample: &T) -> Vec<&'static str> {
