@@ -69,32 +69,7 @@ pub fn parse_effects<R: std::io::Read>(
     // Tables measure by measure, parameters in their table order, as stats writes them.
     let tables = tables
         .into_iter()
-        .map(|((measure, parameter, grouped_by), comparisons)| {
-            let mut values: Vec<String> = comparisons
-                .iter()
-                .flat_map(|c| [c.a.clone(), c.b.clone()])
-                .collect();
-            sort_values(&mut values);
-            values.dedup();
-            let index = |v: &str| values.iter().position(|x| x == v).expect("a value");
-            let mut s = Significance::new(values.len());
-            for c in comparisons.iter().filter(|c| c.significant) {
-                let (ia, ib) = (index(&c.a), index(&c.b));
-                if c.interval.low > 0.0 {
-                    s.set_better(ia, ib);
-                } else {
-                    s.set_better(ib, ia);
-                }
-            }
-            EffectTable {
-                parameter,
-                grouped_by,
-                measure,
-                values,
-                comparisons,
-                order: PartialOrder::from_significance(&s),
-            }
-        })
+        .map(|(key, comparisons)| effect_table(key, comparisons))
         .collect();
     let (objectives, pareto) = super::study::sweep_objectives();
     Ok(Analysis {
@@ -105,6 +80,38 @@ pub fn parse_effects<R: std::io::Read>(
         tables,
         single_values: Vec::new(),
     })
+}
+
+/// The table of one measure and parameter from its comparisons as the file lists them,
+/// with its values in order and the partial order its significant comparisons imply.
+fn effect_table(
+    (measure, parameter, grouped_by): TableKey,
+    comparisons: Vec<Comparison>,
+) -> EffectTable {
+    let mut values: Vec<String> = comparisons
+        .iter()
+        .flat_map(|c| [c.a.clone(), c.b.clone()])
+        .collect();
+    sort_values(&mut values);
+    values.dedup();
+    let index = |v: &str| values.iter().position(|x| x == v).expect("a value");
+    let mut s = Significance::new(values.len());
+    for c in comparisons.iter().filter(|c| c.significant) {
+        let (ia, ib) = (index(&c.a), index(&c.b));
+        if c.interval.low > 0.0 {
+            s.set_better(ia, ib);
+        } else {
+            s.set_better(ib, ia);
+        }
+    }
+    EffectTable {
+        parameter,
+        grouped_by,
+        measure,
+        values,
+        comparisons,
+        order: PartialOrder::from_significance(&s),
+    }
 }
 
 #[cfg(test)]
