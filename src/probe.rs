@@ -23,8 +23,10 @@ use crate::controller::genome_layout;
 use crate::evaluation::Evaluator;
 use crate::identity::{RunSpec, StopReason, derive_seed};
 use crate::morphology::Robot;
-use crate::mutation::{MutationOperator, Mutator, SomeK};
+use crate::mutation::{MutationOperator, SomeK};
 use crate::run::{RunError, grid_at, map_elites};
+use crate::stats::median;
+use crate::variation::gaussian::GaussianMutation;
 use gaitmap_mujoco::Model;
 
 /// What to probe with.
@@ -204,19 +206,6 @@ pub struct ProbeProgress {
     pub evaluations_total: u64,
 }
 
-fn median(mut values: Vec<f64>) -> f64 {
-    if values.is_empty() {
-        return f64::NAN;
-    }
-    values.sort_by(f64::total_cmp);
-    let n = values.len();
-    if n % 2 == 1 {
-        values[n / 2]
-    } else {
-        0.5 * (values[n / 2 - 1] + values[n / 2])
-    }
-}
-
 /// Doubles an extent about its centre.
 fn widened([lo, hi]: [f64; 2]) -> [f64; 2] {
     let (c, h) = (0.5 * (lo + hi), hi - lo);
@@ -311,7 +300,7 @@ fn measure_sensitivity(
     let layout = genome_layout(robot);
     let mutators = step_plan(options)
         .into_iter()
-        .map(|(m, s)| Mutator::new(m, s, some_k, &layout))
+        .map(|(m, s)| GaussianMutation::new(m, s, some_k, &layout))
         .collect::<Result<Vec<_>, _>>()?;
     let mut child = Vec::with_capacity(layout.len());
     let mut out = Vec::with_capacity(count);
@@ -662,8 +651,6 @@ mod tests {
         assert_eq!(round_out(0.52, 0.05, true), 0.55);
         assert!((round_out(-0.31, 0.05, false) + 0.35).abs() < 1e-12);
         assert!((round_out(0.5, 0.05, true) - 0.5).abs() < 1e-12);
-        assert_eq!(median(vec![3.0, 1.0, 2.0]), 2.0);
-        assert_eq!(median(vec![4.0, 1.0, 2.0, 3.0]), 2.5);
     }
 
     #[test]

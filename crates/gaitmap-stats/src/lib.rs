@@ -3,7 +3,7 @@
 //! over (precision, coverage)) with bootstrap intervals, the partial orders they imply, and
 //! the tables of the paper's Table III.
 //!
-//! Data flows `summary.csv` ─▶ [`summary`] ─▶ comparisons here (grouping, [`cliff`],
+//! Data flows `summary.csv` ─▶ [`RunSummary`] ─▶ comparisons here (grouping, [`cliff`],
 //! [`bootstrap`]) ─▶ [`order`] ─▶ [`table`] ─▶ `effects.{csv,md,tex}`. Figures are not
 //! made here.
 //!
@@ -23,7 +23,8 @@
 //! (its "mutation types", all vs some, footnote *mr*: grouped by mutation magnitude and
 //! map resolution), the other half is pooled: all vs some compares hard and soft runs
 //! alike, and hard vs soft compares all and some alike. The paper's "mutation types" is
-//! our `selection`.
+//! our `selection`: which genes are mutated, not how parents are chosen (a sweep over
+//! gaitmap's parent selection is the setting factor `map_elites.selection`).
 //!
 //! # Enough data
 //! A comparison needs at least [`MIN_RUNS_PER_ARM`] runs of each value in every group it
@@ -34,6 +35,10 @@
 //! significant: not in the tables, the orders, the figures or the report. As a second
 //! guard, a zero-width interval at a delta other than ±1 (complete separation) is
 //! insufficient data too, whatever the counts.
+
+// The modules' documentation is for the people who maintain them, and links the private
+// items it is about.
+#![allow(rustdoc::private_intra_doc_links)]
 
 pub mod bootstrap;
 pub mod bounded;
@@ -303,6 +308,21 @@ pub fn sort_values(values: &mut [String]) {
     values.sort_by_cached_key(|v| Value::new(v.as_str()));
 }
 
+/// The median of `values`: the middle one, or the mean of the two middle ones of an even
+/// count; NaN for none (as a measure of no runs is spelled). NaNs among the values sort
+/// last ([`f64::total_cmp`]).
+pub fn median(mut values: Vec<f64>) -> f64 {
+    values.sort_by(f64::total_cmp);
+    let n = values.len();
+    if n == 0 {
+        f64::NAN
+    } else if n % 2 == 1 {
+        values[n / 2]
+    } else {
+        0.5 * (values[n / 2 - 1] + values[n / 2])
+    }
+}
+
 /// The files an analysis is written as, beside the runs it analyses: the CSV, Markdown
 /// and LaTeX renderings of [`render_csv`], [`render_markdown`] and [`render_latex`].
 pub const OUTPUT_FILES: [&str; 3] = ["effects.csv", "effects.md", "effects.tex"];
@@ -320,8 +340,8 @@ pub struct RunSummary {
     pub robot: String,
     pub resolution: Value,
     pub sigma: Value,
-    /// The mutation operator's name, its selection half, a dash, its bounds half
-    /// (`all-hard`, `some-soft`, …).
+    /// The mutation operator's name, its selection half (which genes are mutated), a
+    /// dash, its bounds half (`all-hard`, `some-soft`, …).
     pub mutation: String,
     pub precision: f64,
     pub coverage: f64,
@@ -335,6 +355,8 @@ pub struct RunSummary {
 
 impl RunSummary {
     /// The selection half of the operator (`all` or `some`): its name before the dash.
+    /// The paper's word for which genes are mutated, kept for its tables; not the choice
+    /// of parents (a sweep's setting factor `map_elites.selection`).
     pub fn selection(&self) -> &str {
         self.mutation
             .split_once('-')
@@ -387,6 +409,14 @@ mod tests {
             resamples: 499,
             ..AnalyzeOptions::default()
         }
+    }
+
+    #[test]
+    fn the_median_is_the_middle_value_or_the_mean_of_the_middle_two() {
+        assert_eq!(median(vec![3.0, 1.0, 2.0]), 2.0);
+        assert_eq!(median(vec![4.0, 1.0, 2.0, 3.0]), 2.5);
+        assert_eq!(median(vec![7.0]), 7.0);
+        assert!(median(Vec::new()).is_nan());
     }
 
     #[test]
