@@ -46,15 +46,16 @@ RUSTDOCFLAGS="-D warnings" cargo doc --no-deps --release --locked
 step "scripts/check-stats-alone: gaitmap-stats built and tested with MuJoCo and libclang hidden"
 bash scripts/check-stats-alone
 
-step "scripts/check-bindings: the checked-in FFI bindings against a fresh bindgen run"
-bash scripts/setup.sh --with bindgen
-bash scripts/check-bindings
-
 step "gaitmap models --check"
 cargo run --release --locked -q -- models --check
 
 step "scripts/check-mujoco3"
 bash scripts/check-mujoco3
+
+# After check-mujoco3, which makes the second engine's venv whose headers it checks too.
+step "scripts/check-bindings: the checked-in FFI bindings against a fresh bindgen run"
+bash scripts/setup.sh --with bindgen
+bash scripts/check-bindings
 
 step "small sweep, then scripts/check-report on its report"
 bash scripts/setup.sh --with report
