@@ -69,7 +69,7 @@ fn main() {
         Command::Render(a) => commands::render::run(a),
     };
     if let Err(e) = result {
-        eprintln!("gaitmap: error: {}", one_report(&e));
+        eprintln!("gaitmap: error: {}", gaitmap_stats::one_line(e.as_ref()));
         std::process::exit(1);
     }
 }
@@ -99,18 +99,4 @@ fn exit_on_parse_error(e: &clap::Error) -> ! {
         line.strip_prefix("error: ").unwrap_or(&line)
     );
     std::process::exit(e.exit_code());
-}
-
-/// The error and its causes on one line, each said once: a message that already quotes
-/// its cause (`cannot write X: No space left on device`) is not followed by it again.
-fn one_report(e: &anyhow::Error) -> String {
-    let mut line = e.to_string();
-    for cause in e.chain().skip(1) {
-        let cause = cause.to_string();
-        if !line.contains(&cause) {
-            line.push_str(": ");
-            line.push_str(&cause);
-        }
-    }
-    line
 }

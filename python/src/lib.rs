@@ -33,20 +33,9 @@ fn guarded<T>(f: impl FnOnce() -> Result<T, String>) -> PyResult<T> {
     }
 }
 
-/// The one-line message of `e`, as the CLI prints it after `gaitmap: error: `: its causes
-/// joined by `: `, each said once (a message that quotes its cause is not followed by it).
+/// The one-line message of `e`, as the CLI prints it after `gaitmap: error: `.
 fn message(e: &StatsError) -> String {
-    let mut text = e.to_string();
-    let mut source = std::error::Error::source(e);
-    while let Some(s) = source {
-        let cause = s.to_string();
-        if !text.contains(&cause) {
-            text.push_str(": ");
-            text.push_str(&cause);
-        }
-        source = s.source();
-    }
-    text
+    gaitmap_stats::one_line(e)
 }
 
 /// The effects of the table `table` (CSV text, one row per run) as `effects.csv` holds

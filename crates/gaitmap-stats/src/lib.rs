@@ -127,6 +127,24 @@ pub enum StatsError {
     TooLarge(String),
 }
 
+/// An error and its causes on one line, each said once: a message that already quotes its
+/// cause (`cannot write X: No space left on device`) is not followed by it again. What
+/// the CLI prints after `gaitmap: error: `, and the Python package's exception text, so
+/// the two say the same.
+pub fn one_line(e: &(dyn std::error::Error + 'static)) -> String {
+    let mut line = e.to_string();
+    let mut source = e.source();
+    while let Some(cause) = source {
+        let text = cause.to_string();
+        if !line.contains(&text) {
+            line.push_str(": ");
+            line.push_str(&text);
+        }
+        source = cause.source();
+    }
+    line
+}
+
 /// The fewest runs of each value in every group for a comparison to count (see the
 /// module documentation, "Enough data").
 pub const MIN_RUNS_PER_ARM: usize = 3;
