@@ -11,7 +11,7 @@ use std::panic::{AssertUnwindSafe, catch_unwind};
 use std::path::Path;
 
 use gaitmap_stats::runs_table::{StudySpec, parse_table};
-use gaitmap_stats::{AnalyzeOptions, Measure, Parameter, StatsError, cliff};
+use gaitmap_stats::{AnalyzeOptions, EffectTable, Measure, Parameter, StatsError, cliff};
 use pyo3::exceptions::{PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
 
@@ -130,44 +130,43 @@ fn pareto_delta(a_points: Vec<Vec<f64>>, b_points: Vec<Vec<f64>>) -> PyResult<f6
 /// the note when there is none or data were insufficient, as the tables print it.
 #[pyfunction]
 fn partial_order(effects: &str, factor: &str, measure: &str) -> PyResult<String> {
-    guarded(|| {
-        let analysis = gaitmap_stats::parse_effects(effects.as_bytes(), Path::new("effects"), 0)
-            .map_err(|e| message(&e))?;
-        let (parameter, measure) = (Parameter::named(factor), Measure::named(measure));
-        let tables: Vec<_> = analysis
-            .tables
-            .iter()
-            .filter(|t| t.parameter == parameter && t.measure == measure)
-            .collect();
-        match tables[..] {
-            [t] => Ok(t.order_line()),
-            [] => Err(format!(
-                "the effects have no comparison of factor `{factor}` on `{}` (factors: {})",
-                measure.name(),
-                distinct(analysis.tables.iter().map(|t| t.parameter.name()))
-            )),
-            _ => Err(format!(
-                "factor `{factor}` has {} tables on `{}` (several groupings); pick the rows of one",
-                tables.len(),
-                measure.name()
-            )),
-        }
-    })
+    guarded(|| Ok(one_table(effects, factor, measure)?.order_line()))
 }
 
 /// The partial order's rendering in LaTeX, as the `.tex` table prints it (without `$`).
 #[pyfunction]
 fn partial_order_latex(effects: &str, factor: &str, measure: &str) -> PyResult<String> {
     guarded(|| {
-        let analysis = gaitmap_stats::parse_effects(effects.as_bytes(), Path::new("effects"), 0)
-            .map_err(|e| message(&e))?;
-        let table = analysis
-            .table(Parameter::named(factor), Measure::named(measure))
-            .ok_or_else(|| {
-                format!("the effects have no comparison of factor `{factor}` on `{measure}`")
-            })?;
-        Ok(gaitmap_stats::table::latex_order(table))
+        Ok(gaitmap_stats::table::latex_order(&one_table(
+            effects, factor, measure,
+        )?))
     })
+}
+
+/// The one table of `factor` on `measure` in `effects` (CSV text), or why there is none:
+/// no such comparison, or several (one per grouping), which no single order describes.
+fn one_table(effects: &str, factor: &str, measure: &str) -> Result<EffectTable, String> {
+    let analysis = gaitmap_stats::parse_effects(effects.as_bytes(), Path::new("effects"), 0)
+        .map_err(|e| message(&e))?;
+    let (parameter, measure) = (Parameter::named(factor), Measure::named(measure));
+    let mut tables: Vec<EffectTable> = analysis
+        .tables
+        .iter()
+        .filter(|t| t.parameter == parameter && t.measure == measure)
+        .cloned()
+        .collect();
+    match tables.len() {
+        1 => Ok(tables.remove(0)),
+        0 => Err(format!(
+            "the effects have no comparison of factor `{factor}` on `{}` (factors: {})",
+            measure.name(),
+            distinct(analysis.tables.iter().map(|t| t.parameter.name()))
+        )),
+        n => Err(format!(
+            "factor `{factor}` has {n} tables on `{}` (several groupings); pick the rows of one",
+            measure.name()
+        )),
+    }
 }
 
 fn distinct<'a>(names: impl Iterator<Item = &'a str>) -> String {
