@@ -124,14 +124,17 @@ def _rows(runs):
     return header, rows
 
 
-def table_csv(runs):
-    """The CSV text of `runs` (a DataFrame or dicts), as `gaitmap analyze --table` reads it."""
-    header, rows = _rows(runs)
+def _csv_text(header, rows):
     buffer = io.StringIO()
     writer = csv.writer(buffer, lineterminator="\n")
     writer.writerow(header)
     writer.writerows(rows)
     return buffer.getvalue()
+
+
+def table_csv(runs):
+    """The CSV text of `runs` (a DataFrame or dicts), as `gaitmap analyze --table` reads it."""
+    return _csv_text(*_rows(runs))
 
 
 def effects_csv(runs, objectives, factors, *, resamples=_native.DEFAULT_RESAMPLES,
@@ -203,9 +206,7 @@ def _effects_text(effects):
         records = effects.to_dict("records")
     else:
         records = list(effects)
-    buffer = io.StringIO()
-    writer = csv.writer(buffer, lineterminator="\n")
-    writer.writerow(list(EFFECT_COLUMNS))
+    rows = []
     for r in records:
         cells = []
         for column in EFFECT_COLUMNS:
@@ -216,8 +217,8 @@ def _effects_text(effects):
                 cells.append("")
             else:
                 cells.append(_cell(v))
-        writer.writerow(cells)
-    return buffer.getvalue()
+        rows.append(cells)
+    return _csv_text(list(EFFECT_COLUMNS), rows)
 
 
 def partial_order(effects, factor, measure="pareto", latex=False):
