@@ -15,6 +15,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::behaviour::{BehaviourConfig, TurnRateReading};
 use crate::controller::ControllerSettings;
+use crate::emitter::cma_me::{ParentRule, RestartRule};
 use crate::evaluation::EvaluationConfig;
 use crate::morphology::ROBOT_NAMES;
 use crate::mutation::{MutationOperator, SomeK};
@@ -165,6 +166,68 @@ pub struct MapElitesSettings {
     /// The k of the `some` operators: `"genes"` (the genome length) or a whole number.
     #[serde(skip_serializing_if = "is_default_some_k")]
     pub some_k: SomeK,
+    /// Where candidates come from after the initial population, a name of
+    /// [`crate::emitter::EMITTERS`].
+    #[serde(skip_serializing_if = "is_default_emitter")]
+    pub emitter: String,
+    /// How many such emitters share the map, taking turns a batch each.
+    #[serde(skip_serializing_if = "is_one")]
+    pub emitters: usize,
+    /// CMA-ME's candidates per batch λ (unset: 4 + ⌊3 ln n⌋, pyribs' default).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub cma_lambda: Option<usize>,
+    /// CMA-ME's initial step size σ0 (unset: the run's σ).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub cma_sigma0: Option<f64>,
+    /// CMA-ME's parents: `"filter"` (the candidates the map took) or `"mu"`.
+    #[serde(skip_serializing_if = "is_default")]
+    pub cma_selection: ParentRule,
+    /// CMA-ME's restarts: `"no-improvement"` or `"basic"`.
+    #[serde(skip_serializing_if = "is_default")]
+    pub cma_restart: RestartRule,
+    /// The σ bandit's arms.
+    #[serde(skip_serializing_if = "is_default_bandit_sigmas")]
+    pub bandit_sigmas: Vec<f64>,
+    /// [lo, hi] of a self-adaptive σ.
+    #[serde(
+        skip_serializing_if = "is_default_sigma_bounds",
+        deserialize_with = "crate::morphology::description::exactly"
+    )]
+    pub sigma_bounds: [f64; 2],
+}
+
+/// The default emitter, the paper's: the first registered.
+fn default_emitter() -> String {
+    crate::emitter::EMITTERS[0].name.to_string()
+}
+
+/// The σ bandit's default arms, the paper's σ values.
+const DEFAULT_BANDIT_SIGMAS: [f64; 5] = [0.05, 0.1, 0.2, 0.4, 0.8];
+/// The default bounds of a self-adaptive σ.
+const DEFAULT_SIGMA_BOUNDS: [f64; 2] = [0.01, 1.0];
+/// The most emitters a run may have, and the largest λ.
+const MAX_EMITTERS: usize = 256;
+const MAX_LAMBDA: usize = 10_000;
+const MAX_BANDIT_ARMS: usize = 100;
+
+fn is_default_emitter(name: &str) -> bool {
+    name == default_emitter()
+}
+
+fn is_one(n: &usize) -> bool {
+    *n == 1
+}
+
+fn is_default<T: Default + PartialEq>(x: &T) -> bool {
+    *x == T::default()
+}
+
+fn is_default_bandit_sigmas(s: &[f64]) -> bool {
+    s == DEFAULT_BANDIT_SIGMAS
+}
+
+fn is_default_sigma_bounds(b: &[f64; 2]) -> bool {
+    *b == DEFAULT_SIGMA_BOUNDS
 }
 
 /// The default variation operator, the paper's: the first registered.
@@ -200,8 +263,78 @@ impl MapElitesSettings {
     /// `sweep.toml`) while they hold their defaults, so that the runs of earlier versions,
     /// which did not have them, keep their identity and seals. A sweep factor may still
     /// set them ([`factors`]).
-    pub(crate) const OMITTED_WHEN_DEFAULT: [&'static str; 4] =
-        ["variation", "selection", "line_sigma", "some_k"];
+    pub(crate) const OMITTED_WHEN_DEFAULT: [&'static str; 12] = [
+        "variation",
+        "selection",
+        "line_sigma",
+        "some_k",
+        "emitter",
+        "emitters",
+        "cma_lambda",
+        "cma_sigma0",
+        "cma_selection",
+        "cma_restart",
+        "bandit_sigmas",
+        "sigma_bounds",
+    ];
+
+    /// CMA-ME's parameters.
+    pub fn cma(&self) -> crate::emitter::cma_me::Parameters {
+        crate::emitter::cma_me::Parameters {
+            lambda: self.cma_lambda,
+            sigma0: self.cma_sigma0,
+            parents: self.cma_selection,
+            restart: self.cma_restart,
+        }
+    }
+
+    /// The emitters' parameters, their σ kept within [`SIGMA_RANGE`].
+    fn validate_emitters(&self) -> Result<(), ConfigError> {
+        let bad = |text: String| Err(ConfigError::Invalid(text));
+        let known = crate::emitter::names();
+        if !known.contains(&self.emitter.as_str()) {
+            return bad(format!(
+                "map_elites.emitter {:?} is unknown (known: {})",
+                self.emitter,
+                known.join(", ")
+            ));
+        }
+        if !(1..=MAX_EMITTERS).contains(&self.emitters) {
+            return bad(format!(
+                "map_elites.emitters must be between 1 and {MAX_EMITTERS}, not {}",
+                self.emitters
+            ));
+        }
+        if let Some(l) = self.cma_lambda.filter(|l| !(2..=MAX_LAMBDA).contains(l)) {
+            return bad(format!(
+                "map_elites.cma_lambda must be between 2 and {MAX_LAMBDA} (CMA-ES ranks at least two candidates), not {l}"
+            ));
+        }
+        let in_range = |s: f64| (SIGMA_RANGE.0..=SIGMA_RANGE.1).contains(&s);
+        let range = format!("[{}, {}]", SIGMA_RANGE.0, SIGMA_RANGE.1);
+        if let Some(s) = self.cma_sigma0.filter(|&s| !in_range(s)) {
+            return bad(format!("map_elites.cma_sigma0 must be in {range}, not {s}"));
+        }
+        let arms = &self.bandit_sigmas;
+        if arms.is_empty() || arms.len() > MAX_BANDIT_ARMS {
+            return bad(format!(
+                "map_elites.bandit_sigmas must list 1 to {MAX_BANDIT_ARMS} values of σ, not {}",
+                arms.len()
+            ));
+        }
+        if let Some(s) = arms.iter().find(|&&s| !in_range(s)) {
+            return bad(format!(
+                "map_elites.bandit_sigmas: every σ must be in {range}, not {s}"
+            ));
+        }
+        let [lo, hi] = self.sigma_bounds;
+        if !(in_range(lo) && in_range(hi) && lo <= hi) {
+            return bad(format!(
+                "map_elites.sigma_bounds must be [lo, hi] with lo ≤ hi, both in {range}, not [{lo}, {hi}]"
+            ));
+        }
+        Ok(())
+    }
 }
 
 impl Default for MapElitesSettings {
@@ -218,6 +351,14 @@ impl Default for MapElitesSettings {
             selection: default_selection(),
             line_sigma: DEFAULT_LINE_SIGMA,
             some_k: SomeK::default(),
+            emitter: default_emitter(),
+            emitters: 1,
+            cma_lambda: None,
+            cma_sigma0: None,
+            cma_selection: ParentRule::default(),
+            cma_restart: RestartRule::default(),
+            bandit_sigmas: DEFAULT_BANDIT_SIGMAS.to_vec(),
+            sigma_bounds: DEFAULT_SIGMA_BOUNDS,
         }
     }
 }
@@ -295,7 +436,7 @@ impl RunSettings {
                 SIGMA_RANGE.1, m.line_sigma
             )));
         }
-        Ok(())
+        m.validate_emitters()
     }
 
     /// The evaluation's period, periods, tilt limit and samples, and that a sample is a
@@ -801,6 +942,69 @@ mod tests {
         let msg = c.validate().expect_err(needle).to_string();
         assert!(msg.contains(needle), "{msg} lacks {needle}");
         assert!(!msg.contains('\n'), "{msg}");
+    }
+
+    /// The emitters' parameters: each bad value refused on one line naming its key, from
+    /// the file as from a sweep factor; their defaults left out of the written settings.
+    #[test]
+    fn bad_emitter_parameters_are_named_on_one_line() {
+        for (text, needle) in [
+            (
+                "emitter = \"novelty\"",
+                "map_elites.emitter \"novelty\" is unknown (known: paper, cma-me",
+            ),
+            (
+                "emitters = 0",
+                "map_elites.emitters must be between 1 and 256, not 0",
+            ),
+            (
+                "cma_lambda = 1",
+                "map_elites.cma_lambda must be between 2 and 10000 (CMA-ES ranks at least two candidates), not 1",
+            ),
+            ("cma_lambda = -3", "cma_lambda"),
+            ("cma_lambda = 2.5", "cma_lambda"),
+            (
+                "cma_sigma0 = 0.0",
+                "map_elites.cma_sigma0 must be in [0.0001, 10], not 0",
+            ),
+            ("cma_selection = \"best\"", "cma_selection"),
+            ("cma_restart = \"never\"", "cma_restart"),
+            (
+                "bandit_sigmas = []",
+                "map_elites.bandit_sigmas must list 1 to 100 values of σ, not 0",
+            ),
+            (
+                "bandit_sigmas = [0.1, -0.2]",
+                "map_elites.bandit_sigmas: every σ must be in [0.0001, 10], not -0.2",
+            ),
+            ("bandit_sigmas = [0.1, 0]", "bandit_sigmas"),
+            (
+                "sigma_bounds = [0.5, 0.1]",
+                "map_elites.sigma_bounds must be [lo, hi] with lo ≤ hi",
+            ),
+            ("sigma_bounds = [0, 1]", "map_elites.sigma_bounds"),
+            ("sigma_bounds = [0.1]", "sigma_bounds"),
+        ] {
+            let file = format!("[map_elites]\n{text}\n");
+            let msg = match Config::from_toml(&file, Path::new("x.toml")) {
+                Ok(c) => c.validate().expect_err(text).to_string(),
+                Err(e) => e.to_string(),
+            };
+            assert!(msg.contains(needle), "{text}: {msg}");
+            assert!(!msg.contains('\n'), "{msg}");
+        }
+        let c = Config::from_toml(
+            "[map_elites]\nemitter = \"cma-me\"\ncma_lambda = 8\ncma_selection = \"mu\"\n",
+            Path::new("x.toml"),
+        )
+        .unwrap();
+        c.validate().unwrap();
+        assert_eq!(c.map_elites.cma().lambda, Some(8));
+        assert!(c.to_toml().contains("cma_selection = \"mu\""));
+        let plain = Config::default().to_toml();
+        for key in ["emitter", "cma_", "bandit", "sigma_bounds"] {
+            assert!(!plain.contains(key), "{key} in {plain}");
+        }
     }
 
     #[test]

@@ -152,6 +152,8 @@ pub struct RunOutcome {
     pub max_fitness: f64,
     pub unstable_evaluations: u64,
     pub physics_steps: u64,
+    /// What the run's emitters learnt, one JSON value each ([`crate::emitter`]).
+    pub emitters: serde_json::Value,
     pub archive: Archive,
 }
 

@@ -47,6 +47,7 @@ pub mod commands;
 pub mod compare;
 pub mod config;
 pub mod controller;
+pub mod emitter;
 pub mod evaluation;
 pub mod footage;
 pub mod fsutil;

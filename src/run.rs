@@ -14,18 +14,17 @@ use std::time::Instant;
 use rand::SeedableRng;
 use rand_pcg::Pcg64;
 
-use crate::archive::{Archive, Grid, Insertion};
+use crate::archive::{Archive, Grid};
 use crate::config::{ConfigError, RunSettings};
 use crate::controller::{genome_layout, neutral_genome};
+use crate::emitter::{self, Batch, EmitterError, Outcome, Scheduler};
 use crate::evaluation::{EvalError, Evaluator};
 use crate::identity::{RunOutcome, RunSpec, Step, StopReason};
 use crate::logs::{self, LogError};
 use crate::model::{ModelError, compile};
 use crate::morphology::{Robot, RobotError, load};
 use crate::mutation::MutationError;
-use crate::selection::{self, ParentSelection};
 use crate::variation::gaussian::GaussianMutation;
-use crate::variation::{self, Variation};
 use gaitmap_mujoco::{Model, SimError};
 
 #[derive(Debug, thiserror::Error)]
@@ -34,6 +33,8 @@ pub enum RunError {
     Config(#[from] ConfigError),
     #[error(transparent)]
     Mutation(#[from] MutationError),
+    #[error(transparent)]
+    Emitter(#[from] EmitterError),
     #[error(transparent)]
     Eval(#[from] EvalError),
     #[error(transparent)]
@@ -99,55 +100,85 @@ pub fn map_elites(
     settings.validate()?;
     check_robot_and_engine(spec, robot)?;
     let me = &settings.map_elites;
-    let mut breeder = Breeder::new(spec, settings, robot)?;
+    let layout = genome_layout(robot);
+    let initial = Initial::new(settings, robot)?;
     let mut rng = Pcg64::seed_from_u64(spec.seed);
     let mut archive = Archive::new(grid(spec, settings));
-    let mut selection = selection::build(&me.selection, archive.grid().cells())?;
-    let mut child = Vec::with_capacity(breeder.neutral.len());
+    let mut emitters = Scheduler::new(
+        &me.emitter,
+        me.emitters,
+        emitter::Setup {
+            operator: spec.mutation,
+            sigma: spec.sigma,
+            layout: &layout,
+            cells: archive.grid().cells(),
+            variation: &me.variation,
+            selection: &me.selection,
+            line_sigma: me.line_sigma,
+            some_k: me.some_k,
+            cma: me.cma(),
+            bandit_sigmas: &me.bandit_sigmas,
+            sigma_bounds: me.sigma_bounds,
+            seed: 0,
+        },
+        spec.seed,
+    )?;
+    let mut batch = Batch::default();
+    let mut outcomes = Vec::new();
     let mut tilted_in_a_row = 0u64;
     let mut unstable = 0u64;
     let mut stop_reason = StopReason::Budget;
     let mut evaluations = 0u64;
     let steps_before = evaluator.steps();
 
-    for evaluation in 1..=me.evaluations {
-        let from_map = evaluation > me.initial_population && !archive.is_empty();
-        let parent = if from_map {
-            Some(breeder.vary(&archive, selection.as_mut(), &mut child, &mut rng)?)
+    'run: while evaluations < me.evaluations {
+        let from_map = evaluations >= me.initial_population && !archive.is_empty();
+        if from_map {
+            emitters.ask(&archive, &mut rng, &mut batch)?;
         } else {
-            breeder.initial(&mut child, &mut rng)?;
-            None
-        };
-        let result = evaluator.evaluate(&child)?;
-        let b = &result.behaviour;
-        let insertion = if result.unstable {
-            unstable += 1;
-            Insertion {
-                cell: archive.grid().cell(b.turn_rate, b.forward_speed),
-                inserted: false,
+            batch.clear();
+            initial.genome(batch.push(None), &mut rng)?;
+        }
+        outcomes.clear();
+        for k in 0..batch.len() {
+            let genome = batch.genome(k);
+            let result = evaluator.evaluate(genome)?;
+            let b = &result.behaviour;
+            let outcome = Outcome::insert(
+                &mut archive,
+                genome,
+                [b.turn_rate, b.forward_speed],
+                b.fitness,
+                result.unstable,
+            );
+            unstable += u64::from(result.unstable);
+            outcomes.push(outcome);
+            evaluations += 1;
+            on_step(&Step {
+                evaluation: evaluations,
+                genome,
+                measures: archive.measures(),
+                result,
+                cell: outcome.insertion.cell,
+                inserted: outcome.insertion.inserted,
+            })?;
+            tilted_in_a_row = if result.tilted {
+                tilted_in_a_row + 1
+            } else {
+                0
+            };
+            if me.tilted_stop > 0 && tilted_in_a_row >= me.tilted_stop {
+                stop_reason = StopReason::Tilted;
+                break 'run;
             }
+            if evaluations == me.evaluations {
+                break 'run;
+            }
+        }
+        if from_map {
+            emitters.tell(&archive, &batch, &outcomes, &mut rng)?;
         } else {
-            archive.insert(&child, b.turn_rate, b.forward_speed, b.fitness)
-        };
-        selection.observe(parent, insertion);
-        let Insertion { cell, inserted } = insertion;
-        evaluations = evaluation;
-        on_step(&Step {
-            evaluation,
-            genome: &child,
-            measures: archive.measures(),
-            result,
-            cell,
-            inserted,
-        })?;
-        tilted_in_a_row = if result.tilted {
-            tilted_in_a_row + 1
-        } else {
-            0
-        };
-        if me.tilted_stop > 0 && tilted_in_a_row >= me.tilted_stop {
-            stop_reason = StopReason::Tilted;
-            break;
+            emitters.observe(&outcomes[0]);
         }
     }
     Ok(RunOutcome {
@@ -157,6 +188,7 @@ pub fn map_elites(
         max_fitness: archive.max_fitness(),
         unstable_evaluations: unstable,
         physics_steps: evaluator.steps() - steps_before,
+        emitters: emitters.state(),
         archive,
     })
 }
@@ -186,67 +218,29 @@ fn check_robot_and_engine(spec: &RunSpec, robot: &Robot) -> Result<(), RunError>
     )))
 }
 
-/// Where a run's candidates come from: the initial population's mutation of the neutral
-/// genome, or the run's variation operator applied to parents from the map.
-struct Breeder {
+/// The initial population: the neutral genome mutated by the initial operator.
+struct Initial {
     neutral: Vec<f64>,
-    initial: GaussianMutation,
-    variation: Box<dyn Variation>,
-    parents: Vec<usize>,
+    mutation: GaussianMutation,
 }
 
-impl Breeder {
-    fn new(spec: &RunSpec, settings: &RunSettings, robot: &Robot) -> Result<Breeder, RunError> {
+impl Initial {
+    fn new(settings: &RunSettings, robot: &Robot) -> Result<Initial, RunError> {
         let me = &settings.map_elites;
-        let layout = genome_layout(robot);
-        let variation = variation::build(
-            &me.variation,
-            &variation::Setup {
-                operator: spec.mutation,
-                sigma: spec.sigma,
-                layout: &layout,
-                line_sigma: me.line_sigma,
-                some_k: me.some_k,
-            },
-        )?;
-        Ok(Breeder {
+        Ok(Initial {
             neutral: neutral_genome(robot),
-            initial: GaussianMutation::new(
+            mutation: GaussianMutation::new(
                 me.initial_mutation,
                 me.initial_sigma,
                 me.some_k,
-                &layout,
+                &genome_layout(robot),
             )?,
-            parents: Vec::with_capacity(variation.parents()),
-            variation,
         })
     }
 
     /// A genome of the initial population into `child`.
-    fn initial(&self, child: &mut Vec<f64>, rng: &mut Pcg64) -> Result<(), RunError> {
-        Ok(self.initial.mutate(&self.neutral, child, rng)?)
-    }
-
-    /// A child of parents drawn from `archive` (not empty) into `child`; returns the cell
-    /// of the first parent, the one credited with the child.
-    fn vary(
-        &mut self,
-        archive: &Archive,
-        selection: &mut dyn ParentSelection,
-        child: &mut Vec<f64>,
-        rng: &mut Pcg64,
-    ) -> Result<usize, RunError> {
-        self.parents.clear();
-        for _ in 0..self.variation.parents() {
-            self.parents.push(selection.select(archive, rng));
-        }
-        let genomes: Vec<&[f64]> = self
-            .parents
-            .iter()
-            .map(|&cell| archive.get(cell).expect("a filled cell").genome.as_slice())
-            .collect();
-        self.variation.vary(&genomes, child, rng)?;
-        Ok(self.parents[0])
+    fn genome(&self, child: &mut Vec<f64>, rng: &mut Pcg64) -> Result<(), RunError> {
+        Ok(self.mutation.mutate(&self.neutral, child, rng)?)
     }
 }
 
@@ -279,6 +273,9 @@ pub(crate) fn run_in_dir(
     })?;
     progress.finish()?;
     logs::write_archive(dir, &outcome.archive, &genome_layout(robot))?;
+    if settings.map_elites.emitter != crate::emitter::EMITTERS[0].name {
+        logs::write_emitters(dir, &outcome.emitters)?;
+    }
     let wall_s = clock.elapsed().as_secs_f64();
     logs::write_meta(
         dir,

@@ -35,6 +35,7 @@ use crate::provenance::{git_commit, host_name, peak_rss_kib, rfc3339};
 
 pub const PROGRESS_FILE: &str = "progress.csv";
 pub const ARCHIVE_FILE: &str = "archive.csv";
+pub const EMITTERS_FILE: &str = "emitters.json";
 pub const META_FILE: &str = "meta.json";
 pub(crate) const DONE_FILE: &str = "done.json";
 pub(crate) const SUMMARY_FILE: &str = "summary.csv";
@@ -353,6 +354,18 @@ pub(crate) fn write_archive(
         path: path.clone(),
         source: std::io::Error::other(e.to_string()),
     })?;
+    atomically(&path, &bytes)
+}
+
+/// `emitters.json`: what a run's emitters learnt by its end (their JSON states, in order),
+/// for runs whose emitter is not the paper's.
+pub(crate) fn write_emitters(dir: &Path, state: &serde_json::Value) -> Result<(), LogError> {
+    let path = dir.join(EMITTERS_FILE);
+    let mut bytes = serde_json::to_vec_pretty(state).map_err(|e| LogError::Write {
+        path: path.clone(),
+        source: std::io::Error::other(e.to_string()),
+    })?;
+    bytes.push(b'\n');
     atomically(&path, &bytes)
 }
 

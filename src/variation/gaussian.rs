@@ -83,6 +83,18 @@ impl GaussianMutation {
         child: &mut Vec<f64>,
         rng: &mut R,
     ) -> Result<(), MutationError> {
+        self.mutate_with(&self.normal, parent, child, rng)
+    }
+
+    /// As [`GaussianMutation::mutate`], with the noise `normal` (another σ) in place of
+    /// the operator's own.
+    pub(crate) fn mutate_with<R: Rng + ?Sized>(
+        &self,
+        normal: &Normal<f64>,
+        parent: &[f64],
+        child: &mut Vec<f64>,
+        rng: &mut R,
+    ) -> Result<(), MutationError> {
         let k = self.bounded.len();
         if parent.len() != k {
             return Err(MutationError::WrongLength {
@@ -97,13 +109,19 @@ impl GaussianMutation {
             k,
             self.some_k,
             rng,
-            |i, rng| self.perturb(child, i, rng),
+            |i, rng| self.perturb(normal, child, i, rng),
         );
         Ok(())
     }
 
-    fn perturb<R: Rng + ?Sized>(&self, genome: &mut [f64], i: usize, rng: &mut R) {
-        let x = genome[i] + self.normal.sample(rng);
+    fn perturb<R: Rng + ?Sized>(
+        &self,
+        normal: &Normal<f64>,
+        genome: &mut [f64],
+        i: usize,
+        rng: &mut R,
+    ) {
+        let x = genome[i] + normal.sample(rng);
         genome[i] = if self.bounded[i] {
             apply_bounds(self.operator.bounds(), x)
         } else {

@@ -16,7 +16,7 @@ use crate::registry;
 
 pub mod cauchy;
 pub mod gaussian;
-mod genes;
+pub(crate) mod genes;
 pub mod iso_line_dd;
 
 /// A variation operator: writes a child made from `parents` (genomes of elites).

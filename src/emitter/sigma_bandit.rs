@@ -1,0 +1,121 @@
+//! A σ bandit (as in the dynamic-mutation work on MAP-Elites): UCB1 over a list of σ
+//! (`map_elites.bandit_sigmas`, the paper's five by default). Each batch is one child of
+//! the paper's operator (the run's `all`/`some` × `hard`/`soft`) at the chosen arm's σ, its
+//! parent from the run's parent selection; the arm's reward is 1 when the child took a new
+//! cell or improved an elite, else 0.
+//!
+//! UCB1 (Auer et al. 2002): every arm once, in list order, then the arm with the largest
+//! r̄_i + √(2 ln t / n_i) (r̄_i its mean reward, n_i its pulls, t all pulls), the first
+//! such arm on a tie. The run's σ is not used.
+
+use rand_pcg::Pcg64;
+
+use super::{Batch, Emitter, EmitterError, Outcome, Setup};
+use crate::archive::Archive;
+use crate::selection::{self, ParentSelection};
+use crate::variation::gaussian::GaussianMutation;
+
+pub(super) fn build(setup: &Setup) -> Result<Box<dyn Emitter>, EmitterError> {
+    let arms = setup
+        .bandit_sigmas
+        .iter()
+        .map(|&s| GaussianMutation::new(setup.operator, s, setup.some_k, setup.layout))
+        .collect::<Result<Vec<_>, _>>()?;
+    if arms.is_empty() {
+        return Err(crate::mutation::MutationError::BadSigma(f64::NAN).into());
+    }
+    Ok(Box::new(SigmaBandit {
+        pulls: vec![0; arms.len()],
+        rewards: vec![0.0; arms.len()],
+        sigmas: setup.bandit_sigmas.to_vec(),
+        arms,
+        selection: selection::build(setup.selection, setup.cells)?,
+        arm: 0,
+    }))
+}
+
+/// UCB1 over σ.
+pub struct SigmaBandit {
+    sigmas: Vec<f64>,
+    arms: Vec<GaussianMutation>,
+    pulls: Vec<u64>,
+    rewards: Vec<f64>,
+    selection: Box<dyn ParentSelection>,
+    /// The arm of the last ask.
+    arm: usize,
+}
+
+/// UCB1's arm for `pulls` and summed `rewards` per arm.
+pub fn ucb1(pulls: &[u64], rewards: &[f64]) -> usize {
+    if let Some(untried) = pulls.iter().position(|&n| n == 0) {
+        return untried;
+    }
+    let t: u64 = pulls.iter().sum();
+    let score =
+        |i: usize| rewards[i] / pulls[i] as f64 + (2.0 * (t as f64).ln() / pulls[i] as f64).sqrt();
+    (1..pulls.len()).fold(0, |best, i| if score(i) > score(best) { i } else { best })
+}
+
+impl Emitter for SigmaBandit {
+    fn ask(
+        &mut self,
+        archive: &Archive,
+        rng: &mut Pcg64,
+        batch: &mut Batch,
+    ) -> Result<(), EmitterError> {
+        self.arm = ucb1(&self.pulls, &self.rewards);
+        let parent = self.selection.select(archive, rng);
+        let genome = &archive.get(parent).expect("a filled cell").genome;
+        self.arms[self.arm].mutate(genome, batch.push(Some(parent)), rng)?;
+        Ok(())
+    }
+
+    fn tell(
+        &mut self,
+        _archive: &Archive,
+        batch: &Batch,
+        outcomes: &[Outcome],
+        _rng: &mut Pcg64,
+    ) -> Result<(), EmitterError> {
+        for (k, o) in outcomes.iter().enumerate() {
+            self.pulls[self.arm] += 1;
+            self.rewards[self.arm] += if o.added() { 1.0 } else { 0.0 };
+            self.selection.observe(batch.parent(k), o.insertion);
+        }
+        Ok(())
+    }
+
+    fn observe(&mut self, parent: Option<usize>, outcome: &Outcome) {
+        self.selection.observe(parent, outcome.insertion);
+    }
+
+    fn state(&self) -> serde_json::Value {
+        serde_json::json!({
+            "emitter": "sigma-bandit",
+            "sigmas": self.sigmas,
+            "pulls": self.pulls,
+            "rewards": self.rewards,
+        })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn ucb1_tries_every_arm_then_weighs_mean_against_doubt() {
+        assert_eq!(ucb1(&[0, 0, 0], &[0.0; 3]), 0);
+        assert_eq!(ucb1(&[1, 0, 3], &[1.0, 0.0, 0.0]), 1);
+        // t = 20: arm 0's 5/10 + √(2 ln 20 / 10) = 1.274; arm 1's 1/9 + √(2 ln 20 / 9)
+        // = 0.927; arm 2's 0/1 + √(2 ln 20) = 2.448: the barely tried one.
+        assert_eq!(ucb1(&[10, 9, 1], &[5.0, 1.0, 0.0]), 2);
+        // t = 1100: arm 0's 500/1000 + √(2 ln 1100 / 1000) = 0.618; 50 pulls add 0.529.
+        assert_eq!(ucb1(&[1000, 50, 50], &[500.0, 10.0, 45.0]), 2);
+        assert_eq!(ucb1(&[1000, 50, 50], &[900.0, 5.0, 5.0]), 0);
+        // 0.2 + 0.529 = 0.729 beats 0.618 for arms 1 and 2 alike: the first of them.
+        assert_eq!(ucb1(&[1000, 50, 50], &[500.0, 10.0, 10.0]), 1);
+        // A tie goes to the first arm.
+        assert_eq!(ucb1(&[4, 4], &[2.0, 2.0]), 0);
+    }
+}
