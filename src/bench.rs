@@ -96,7 +96,86 @@ pub struct BenchReport {
     /// The `paper` preset at the measured single-thread pipeline rates.
     pub paper_core_hours: f64,
     pub memory: Option<MemoryTrace>,
+    /// What CMA-ME's emitter machinery costs per candidate on robot5's genome.
+    pub cma_me: EmitterCost,
     pub mujoco: String,
+}
+
+/// The cost of an emitter's ask and tell per candidate, beside an evaluation's.
+#[derive(Debug, Clone, Serialize)]
+pub struct EmitterCost {
+    pub robot: String,
+    pub genes: usize,
+    /// Candidates per batch (pyribs' default λ for the genome).
+    pub lambda: usize,
+    /// Microseconds of ask + tell per candidate (no evaluation).
+    pub us_per_candidate: f64,
+    /// The same as a share of one evaluation at the robot's measured single-thread
+    /// pipeline rate (or, when the robot was not measured, the sweep's projection rate).
+    pub share_of_evaluation: f64,
+}
+
+/// CMA-ME's ask and tell on `robot`'s genome, timed for about a second on a 9 × 9 map
+/// with outcomes made up from random behaviours and fitnesses, beside one evaluation of
+/// the robot at `steps_per_s`.
+pub fn cma_me_cost(robot: &str, steps_per_s: f64) -> Result<EmitterCost, BenchError> {
+    use crate::emitter::{Batch, Outcome, Scheduler, Setup};
+    use rand::{RngExt, SeedableRng};
+    let (robot, model) = compile_robot(robot)?;
+    let layout = crate::controller::genome_layout(&robot);
+    let settings = RunSettings::default();
+    let me = &settings.map_elites;
+    let mut archive = crate::archive::Archive::new(crate::run::grid_at(&settings, 9));
+    archive.insert(&crate::controller::neutral_genome(&robot), 0.0, 0.0, 1.0);
+    let setup = Setup {
+        operator: MutationOperator::AllHard,
+        sigma: 0.4,
+        layout: &layout,
+        cells: archive.grid().cells(),
+        variation: &me.variation,
+        selection: &me.selection,
+        line_sigma: me.line_sigma,
+        some_k: me.some_k,
+        cma: me.cma(),
+        bandit_sigmas: &me.bandit_sigmas,
+        sigma_bounds: me.sigma_bounds,
+        seed: 0,
+    };
+    let emitter_error = |e: crate::emitter::EmitterError| BenchError::Run(e.into());
+    let mut scheduler = Scheduler::new("cma-me", 1, setup, 1).map_err(emitter_error)?;
+    let mut rng = rand_pcg::Pcg64::seed_from_u64(1);
+    let mut made = rand_pcg::Pcg64::seed_from_u64(2);
+    let (mut batch, mut outcomes) = (Batch::default(), Vec::new());
+    let (mut candidates, mut lambda) = (0u64, 0);
+    let clock = Instant::now();
+    while clock.elapsed().as_secs_f64() < 1.0 {
+        scheduler
+            .ask(&archive, &mut rng, &mut batch)
+            .map_err(emitter_error)?;
+        lambda = batch.len();
+        outcomes.clear();
+        for k in 0..batch.len() {
+            let b = [made.random_range(-3.0..3.0), made.random_range(-0.75..0.75)];
+            let fitness = made.random_range(0.0..10.0);
+            outcomes.push(Outcome::insert(&mut archive, batch.genome(k), b, fitness, false));
+        }
+        scheduler
+            .tell(&archive, &batch, &outcomes, &mut rng)
+            .map_err(emitter_error)?;
+        candidates += batch.len() as u64;
+    }
+    let us = clock.elapsed().as_secs_f64() * 1e6 / candidates as f64;
+    let steps = settings
+        .evaluation
+        .steps_per_evaluation(model.timestep_s())
+        .map_err(|e| BenchError::Run(e.into()))? as f64;
+    Ok(EmitterCost {
+        robot: robot.name.clone(),
+        genes: layout.len(),
+        lambda,
+        us_per_candidate: us,
+        share_of_evaluation: us * 1e-6 / (steps / steps_per_s),
+    })
 }
 
 /// The physics limit: a bare simulation stepped with the same set points, replaying the
@@ -299,7 +378,23 @@ pub fn run(options: &BenchOptions, progress: &dyn Fn(&str)) -> Result<BenchRepor
         None
     };
 
+    let robot5_rate = single
+        .iter()
+        .find(|t| t.robot == "robot5")
+        .map_or(crate::sweep::cost::steps_per_s("robot5"), |t| {
+            t.pipeline_steps_per_s
+        });
+    let cma_me = cma_me_cost("robot5", robot5_rate)?;
+    progress(&format!(
+        "CMA-ME on robot5's {} genes (λ {}): {:.1} µs per candidate for ask and tell, {:.3} % of an evaluation",
+        cma_me.genes,
+        cma_me.lambda,
+        cma_me.us_per_candidate,
+        100.0 * cma_me.share_of_evaluation
+    ));
+
     Ok(BenchReport {
+        cma_me,
         raw_steps_per_s: sum(&single, |t| t.raw_steps_per_s),
         pipeline_steps_per_s: sum(&single, |t| t.pipeline_steps_per_s),
         ratio: worst(&mut single.iter().map(|t| t.ratio)),

@@ -12,7 +12,7 @@ use serde::{Deserialize, Serialize};
 use crate::behaviour::{Behaviour, BehaviourConfig, Sample, describe, unwrap_angle};
 use crate::controller::{Controller, GenomeError, PhaseUnit};
 use crate::morphology::Robot;
-use gaitmap_mujoco::{Model, SimError, Simulation};
+use gaitmap_mujoco::{Model, SimError, SimState, Simulation};
 
 /// Timing of one evaluation and the tilt limit; defaults are the paper's.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -222,6 +222,19 @@ impl Evaluator {
     /// The samples of the last evaluation.
     pub fn trace(&self) -> &[TracePoint] {
         &self.trace
+    }
+
+    /// The simulation's state and the unstable count, to continue this evaluator's runs
+    /// elsewhere ([`Evaluator::restore`]).
+    pub fn state(&self) -> (SimState, u64) {
+        (self.sim.state(), self.unstable_total)
+    }
+
+    /// Continues from a [`Evaluator::state`] of an evaluator of the same robot and model.
+    pub fn restore(&mut self, sim: &SimState, unstable_total: u64) -> Result<(), EvalError> {
+        self.sim.set_state(sim)?;
+        self.unstable_total = unstable_total;
+        Ok(())
     }
 
     /// Puts the robot back into its initial standing pose.

@@ -113,6 +113,15 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         "paper preset: {:.0} core-hours at these single-thread rates",
         report.paper_core_hours
     );
+    let c = &report.cma_me;
+    println!(
+        "CMA-ME emitter on {}'s {} genes (λ {}): {:.1} µs per candidate for ask and tell, {:.3} % of an evaluation",
+        c.robot,
+        c.genes,
+        c.lambda,
+        c.us_per_candidate,
+        100.0 * c.share_of_evaluation
+    );
     if let Some(m) = &report.memory {
         println!(
             "memory of one worker over {} evaluations ({}): growth {} KiB after the initial population; samples (evaluation, KiB): {:?}",

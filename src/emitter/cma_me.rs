@@ -97,6 +97,14 @@ pub struct CmaMe {
     batches: u64,
 }
 
+/// What a checkpoint keeps of a CMA-ME emitter.
+#[derive(Serialize, Deserialize)]
+struct Saved {
+    search: Option<CmaEs>,
+    restarts: u64,
+    batches: u64,
+}
+
 /// A uniformly drawn elite's genome, as a mean.
 fn random_elite(archive: &Archive, rng: &mut Pcg64) -> DVector<f64> {
     let pick = rng.random_range(0..archive.filled());
@@ -172,6 +180,33 @@ impl Emitter for CmaMe {
             search.reset(random_elite(archive, rng), self.sigma0)?;
             self.restarts += 1;
         }
+        Ok(())
+    }
+
+    fn save(&self) -> String {
+        serde_json::to_string(&Saved {
+            search: self.search.clone(),
+            restarts: self.restarts,
+            batches: self.batches,
+        })
+        .expect("a CMA-ES state serialises")
+    }
+
+    fn restore(&mut self, saved: &str) -> Result<(), EmitterError> {
+        let s: Saved = super::read_saved("cma-me", saved)?;
+        if let Some(search) = &s.search
+            && search.dimension() != self.bounded.len()
+        {
+            return Err(EmitterError::State {
+                emitter: "cma-me",
+                why: format!(
+                    "a search of {} dimensions for {} genes",
+                    search.dimension(),
+                    self.bounded.len()
+                ),
+            });
+        }
+        (self.search, self.restarts, self.batches) = (s.search, s.restarts, s.batches);
         Ok(())
     }
 

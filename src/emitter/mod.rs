@@ -33,6 +33,9 @@ pub enum EmitterError {
     Cma(#[from] CmaError),
     #[error("unknown emitter {name:?} (known: {known})")]
     Unknown { name: String, known: String },
+    /// A checkpoint's state of an emitter that does not fit it.
+    #[error("the {emitter} emitter's saved state does not fit: {why}")]
+    State { emitter: &'static str, why: String },
 }
 
 /// What became of a candidate in the map.
@@ -175,6 +178,36 @@ pub trait Emitter: Send {
 
     /// What the emitter has learnt so far, for `emitters.json` of the run (JSON).
     fn state(&self) -> serde_json::Value;
+
+    /// Everything the emitter will draw and decide from, as JSON text, for a run's
+    /// checkpoint: a fresh emitter of the same set-up that restores it continues
+    /// identically.
+    fn save(&self) -> String;
+
+    /// Takes up a [`Emitter::save`] of an emitter of the same set-up.
+    fn restore(&mut self, saved: &str) -> Result<(), EmitterError>;
+}
+
+/// An emitter's saved state of type `T` read back from `saved`, or why not.
+pub(crate) fn read_saved<T: serde::de::DeserializeOwned>(
+    emitter: &'static str,
+    saved: &str,
+) -> Result<T, EmitterError> {
+    serde_json::from_str(saved).map_err(|e| EmitterError::State {
+        emitter,
+        why: e.to_string(),
+    })
+}
+
+/// A parent selection's saved scores put back, or why not.
+pub(crate) fn restore_selection(
+    emitter: &'static str,
+    selection: &mut dyn crate::selection::ParentSelection,
+    scores: &[f64],
+) -> Result<(), EmitterError> {
+    selection
+        .restore(scores)
+        .map_err(|why| EmitterError::State { emitter, why })
 }
 
 /// What an emitter is built from.
@@ -313,6 +346,30 @@ impl Scheduler {
     /// The emitters' states, in order.
     pub fn state(&self) -> serde_json::Value {
         serde_json::Value::Array(self.emitters.iter().map(|e| e.state()).collect())
+    }
+
+    /// Whose turn it is and every emitter's [`Emitter::save`].
+    pub fn save(&self) -> (usize, Vec<String>) {
+        (self.turn, self.emitters.iter().map(|e| e.save()).collect())
+    }
+
+    /// Takes up a [`Scheduler::save`] of a scheduler of the same set-up.
+    pub fn restore(&mut self, turn: usize, saved: &[String]) -> Result<(), EmitterError> {
+        if saved.len() != self.emitters.len() || turn >= saved.len() {
+            return Err(EmitterError::State {
+                emitter: "scheduler",
+                why: format!(
+                    "{} saved emitters (turn {turn}) for {}",
+                    saved.len(),
+                    self.emitters.len()
+                ),
+            });
+        }
+        for (e, text) in self.emitters.iter_mut().zip(saved) {
+            e.restore(text)?;
+        }
+        self.turn = turn;
+        Ok(())
     }
 }
 

@@ -80,4 +80,22 @@ impl Emitter for Paper {
     fn state(&self) -> serde_json::Value {
         serde_json::json!({ "emitter": "paper", "children": self.children })
     }
+
+    fn save(&self) -> String {
+        serde_json::json!({ "children": self.children, "selection": self.selection.save() })
+            .to_string()
+    }
+
+    fn restore(&mut self, saved: &str) -> Result<(), EmitterError> {
+        let s: Saved = super::read_saved("paper", saved)?;
+        super::restore_selection("paper", self.selection.as_mut(), &s.selection)?;
+        self.children = s.children;
+        Ok(())
+    }
+}
+
+#[derive(serde::Deserialize)]
+struct Saved {
+    children: u64,
+    selection: Vec<f64>,
 }

@@ -36,6 +36,13 @@ impl SelfAdaptive {
     }
 }
 
+#[derive(serde::Deserialize)]
+struct Saved {
+    sigmas: Vec<f64>,
+    child_sigma: f64,
+    selection: Vec<f64>,
+}
+
 /// The paper's operator with a σ per elite.
 pub struct SelfAdaptive {
     mutation: GaussianMutation,
@@ -92,6 +99,28 @@ impl Emitter for SelfAdaptive {
             self.sigmas[cell] = self.start;
         }
         self.selection.observe(parent, outcome.insertion);
+    }
+
+    fn save(&self) -> String {
+        serde_json::json!({
+            "sigmas": self.sigmas,
+            "child_sigma": self.child_sigma,
+            "selection": self.selection.save(),
+        })
+        .to_string()
+    }
+
+    fn restore(&mut self, saved: &str) -> Result<(), EmitterError> {
+        let s: Saved = super::read_saved("self-adaptive", saved)?;
+        if s.sigmas.len() != self.sigmas.len() {
+            return Err(EmitterError::State {
+                emitter: "self-adaptive",
+                why: format!("{} σ for {} cells", s.sigmas.len(), self.sigmas.len()),
+            });
+        }
+        super::restore_selection("self-adaptive", self.selection.as_mut(), &s.selection)?;
+        (self.sigmas, self.child_sigma) = (s.sigmas, s.child_sigma);
+        Ok(())
     }
 
     fn state(&self) -> serde_json::Value {

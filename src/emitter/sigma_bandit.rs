@@ -45,6 +45,14 @@ pub struct SigmaBandit {
     arm: usize,
 }
 
+#[derive(serde::Deserialize)]
+struct Saved {
+    pulls: Vec<u64>,
+    rewards: Vec<f64>,
+    arm: usize,
+    selection: Vec<f64>,
+}
+
 /// UCB1's arm for `pulls` and summed `rewards` per arm.
 pub fn ucb1(pulls: &[u64], rewards: &[f64]) -> usize {
     if let Some(untried) = pulls.iter().position(|&n| n == 0) {
@@ -87,6 +95,30 @@ impl Emitter for SigmaBandit {
 
     fn observe(&mut self, parent: Option<usize>, outcome: &Outcome) {
         self.selection.observe(parent, outcome.insertion);
+    }
+
+    fn save(&self) -> String {
+        serde_json::json!({
+            "pulls": self.pulls,
+            "rewards": self.rewards,
+            "arm": self.arm,
+            "selection": self.selection.save(),
+        })
+        .to_string()
+    }
+
+    fn restore(&mut self, saved: &str) -> Result<(), EmitterError> {
+        let s: Saved = super::read_saved("sigma-bandit", saved)?;
+        let arms = self.arms.len();
+        if s.pulls.len() != arms || s.rewards.len() != arms || s.arm >= arms {
+            return Err(EmitterError::State {
+                emitter: "sigma-bandit",
+                why: format!("{} arms saved for {arms}", s.pulls.len()),
+            });
+        }
+        super::restore_selection("sigma-bandit", self.selection.as_mut(), &s.selection)?;
+        (self.pulls, self.rewards, self.arm) = (s.pulls, s.rewards, s.arm);
+        Ok(())
     }
 
     fn state(&self) -> serde_json::Value {

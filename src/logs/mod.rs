@@ -292,6 +292,60 @@ impl ProgressLog {
         })
     }
 
+    /// Takes up the log a checkpoint kept at `kept` ([`ProgressLog::keep`]), cut back to
+    /// its first `bytes` (the rows up to the checkpoint), and goes on appending to it.
+    pub fn resume(dir: &Path, kept: &Path, bytes: u64) -> Result<ProgressLog, LogError> {
+        let partial = dir.join(PROGRESS_PARTIAL);
+        let reopen = || -> std::io::Result<File> {
+            if partial.exists() {
+                std::fs::remove_file(&partial)?;
+            }
+            if std::fs::hard_link(kept, &partial).is_err() {
+                std::fs::copy(kept, &partial)?;
+            }
+            let file = std::fs::OpenOptions::new().write(true).open(&partial)?;
+            if file.metadata()?.len() < bytes {
+                return Err(std::io::Error::other(format!(
+                    "{} is shorter than its checkpoint's {bytes} bytes",
+                    kept.display()
+                )));
+            }
+            file.set_len(bytes)?;
+            let mut file = file;
+            std::io::Seek::seek(&mut file, std::io::SeekFrom::End(0))?;
+            Ok(file)
+        };
+        let (file, registered) =
+            crate::interrupt::guard_file(&partial, reopen).map_err(write_err(&partial))?;
+        Ok(ProgressLog {
+            writer: csv::WriterBuilder::new()
+                .has_headers(false)
+                .from_writer(BufWriter::new(file)),
+            partial,
+            path: dir.join(PROGRESS_FILE),
+            _interrupt: registered,
+        })
+    }
+
+    /// Writes out and syncs the rows so far, and keeps the log under the name `kept` too
+    /// (a hard link, or a copy where links are not to be had), which an interrupt leaves;
+    /// returns the log's length, the rows a checkpoint covers.
+    pub fn keep(&mut self, kept: &Path) -> Result<u64, LogError> {
+        let partial = self.partial.clone();
+        self.writer.flush().map_err(write_err(&partial))?;
+        let file = self.writer.get_ref().get_ref();
+        file.sync_data().map_err(write_err(&partial))?;
+        let bytes = file.metadata().map_err(write_err(&partial))?.len();
+        let linked = std::fs::metadata(kept).is_ok_and(|k| k.len() == bytes);
+        if !linked {
+            let _ = std::fs::remove_file(kept);
+            if std::fs::hard_link(&partial, kept).is_err() {
+                std::fs::copy(&partial, kept).map_err(write_err(kept))?;
+            }
+        }
+        Ok(bytes)
+    }
+
     pub fn write(&mut self, step: &Step) -> Result<(), LogError> {
         self.writer
             .serialize(ProgressRow::new(step))

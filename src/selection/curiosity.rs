@@ -71,6 +71,22 @@ impl ParentSelection for Curiosity {
         last.expect("total > 0, so some weight is positive")
     }
 
+    fn save(&self) -> Vec<f64> {
+        self.scores.clone()
+    }
+
+    fn restore(&mut self, state: &[f64]) -> Result<(), String> {
+        if state.len() != self.scores.len() {
+            return Err(format!(
+                "{} scores for a map of {} cells",
+                state.len(),
+                self.scores.len()
+            ));
+        }
+        self.scores.copy_from_slice(state);
+        Ok(())
+    }
+
     fn observe(&mut self, parent: Option<usize>, candidate: Insertion) {
         if let Some(parent) = parent {
             self.scores[parent] += if candidate.inserted { REWARD } else { PENALTY };

@@ -22,6 +22,23 @@ pub trait ParentSelection: Send {
     /// What became of a candidate: its `parent` cell (`None` for the initial population)
     /// and its insertion into the map (an unstable candidate is never inserted).
     fn observe(&mut self, _parent: Option<usize>, _candidate: Insertion) {}
+
+    /// What the rule has learnt (a score per cell, or nothing), for a run's checkpoint.
+    fn save(&self) -> Vec<f64> {
+        Vec::new()
+    }
+
+    /// Takes up a [`ParentSelection::save`] of a rule for the same map.
+    fn restore(&mut self, state: &[f64]) -> Result<(), String> {
+        if state.is_empty() {
+            Ok(())
+        } else {
+            Err(format!(
+                "{} numbers for a rule that keeps none",
+                state.len()
+            ))
+        }
+    }
 }
 
 /// One rule as `map_elites.selection` names it; `build` makes it for a map of `cells`

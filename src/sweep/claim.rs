@@ -368,12 +368,15 @@ impl Claim<'_> {
         Ok(())
     }
 
-    /// Removes everything in the folder except the claim: what an earlier, interrupted
-    /// writer left (partial logs, temporary files).
+    /// Removes everything in the folder except the claim and a run's checkpoint (which
+    /// the run takes up if it is its own, [`crate::run::checkpoint`]): what an earlier,
+    /// interrupted writer left (partial logs, temporary files).
     pub(crate) fn clear_folder(&self) -> std::io::Result<()> {
+        use crate::run::checkpoint;
         for entry in std::fs::read_dir(&self.dir)? {
             let entry = entry?;
-            if entry.file_name() == CLAIM_FILE {
+            let name = entry.file_name();
+            if name == CLAIM_FILE || name == checkpoint::FILE || name == checkpoint::PROGRESS {
                 continue;
             }
             if entry.file_type()?.is_dir() {

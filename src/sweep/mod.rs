@@ -10,7 +10,7 @@
 //! printed is the command's (it sees [`SweepEvent`]s).
 
 pub mod claim;
-mod cost;
+pub(crate) mod cost;
 mod inspect;
 mod plan;
 mod shard;

@@ -16,6 +16,7 @@ mod analyze;
 mod analyze_table;
 mod bench;
 mod cli_reference;
+mod emitters;
 mod eval_cli;
 mod file_formats;
 mod hostile_input;

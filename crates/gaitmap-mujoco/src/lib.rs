@@ -225,6 +225,10 @@ impl Model {
     pub fn nu(&self) -> usize {
         self.raw().nu as usize
     }
+    /// Number of activation states (0 for gaitmap's position servos).
+    pub fn na(&self) -> usize {
+        self.raw().na as usize
+    }
     /// Number of joints, including the free joint of a floating base.
     pub fn njnt(&self) -> usize {
         self.raw().njnt as usize
@@ -518,6 +522,21 @@ enum Health {
     Poisoned(String),
 }
 
+/// A simulation's state as [`Simulation::state`] takes it.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct SimState {
+    pub time: f64,
+    /// [`Simulation::steps`].
+    pub steps: u64,
+    pub qpos: Vec<f64>,
+    pub qvel: Vec<f64>,
+    pub act: Vec<f64>,
+    pub ctrl: Vec<f64>,
+    pub qacc_warmstart: Vec<f64>,
+    pub xpos: Vec<f64>,
+    pub xquat: Vec<f64>,
+}
+
 /// One running simulation of a model: owns its `mjData`.
 #[derive(Debug)]
 pub struct Simulation {
@@ -644,6 +663,63 @@ impl Simulation {
         }
         // SAFETY: as in `slice`, and &mut self makes the borrow exclusive.
         unsafe { std::slice::from_raw_parts_mut(ptr, len) }
+    }
+
+    /// What the next steps depend on, to continue this simulation elsewhere exactly as it
+    /// would have gone on here ([`Simulation::set_state`]).
+    pub fn state(&self) -> SimState {
+        let (m, d) = (&*self.model, self.data());
+        SimState {
+            time: d.time,
+            steps: self.steps,
+            qpos: self.slice(d.qpos, m.nq()).to_vec(),
+            qvel: self.slice(d.qvel, m.nv()).to_vec(),
+            act: self.slice(d.act, m.na()).to_vec(),
+            ctrl: self.slice(d.ctrl, m.nu()).to_vec(),
+            qacc_warmstart: self.slice(d.qacc_warmstart, m.nv()).to_vec(),
+            xpos: self.slice(d.xpos, 3 * m.nbody()).to_vec(),
+            xquat: self.slice(d.xquat, 4 * m.nbody()).to_vec(),
+        }
+    }
+
+    /// Puts this simulation (of the same model) into `state`: the time, positions,
+    /// velocities, activations and controls, then `mj_forward` for the derived quantities,
+    /// then the constraint solver's warm start and the bodies' poses as they were (a step
+    /// leaves the poses of its start, which the caller may read before the next step).
+    pub fn set_state(&mut self, state: &SimState) -> Result<(), SimError> {
+        let m = Arc::clone(&self.model);
+        let fits = [
+            (state.qpos.len(), m.nq()),
+            (state.qvel.len(), m.nv()),
+            (state.act.len(), m.na()),
+            (state.ctrl.len(), m.nu()),
+            (state.qacc_warmstart.len(), m.nv()),
+            (state.xpos.len(), 3 * m.nbody()),
+            (state.xquat.len(), 4 * m.nbody()),
+        ];
+        if fits.iter().any(|(got, want)| got != want) {
+            return Err(SimError::Runtime(format!(
+                "a simulation state of other sizes than model {}'s",
+                m.name()
+            )));
+        }
+        self.health = Health::Ready;
+        // SAFETY: `data` is valid and exclusively borrowed through &mut self.
+        unsafe { self.data.as_mut() }.time = state.time;
+        let copy = |sim: &mut Simulation, ptr: *mut f64, from: &[f64]| {
+            sim.slice_mut(ptr, from.len()).copy_from_slice(from);
+        };
+        let d = *self.data();
+        copy(self, d.qpos, &state.qpos);
+        copy(self, d.qvel, &state.qvel);
+        copy(self, d.act, &state.act);
+        copy(self, d.ctrl, &state.ctrl);
+        self.forward()?;
+        copy(self, d.qacc_warmstart, &state.qacc_warmstart);
+        copy(self, d.xpos, &state.xpos);
+        copy(self, d.xquat, &state.xquat);
+        self.steps = state.steps;
+        Ok(())
     }
 
     /// MuJoCo's simulation time (goes back to 0 when MuJoCo resets an unstable state).

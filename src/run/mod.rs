@@ -18,6 +18,9 @@ use crate::archive::{Archive, Grid};
 use crate::config::{ConfigError, RunSettings};
 use crate::controller::{genome_layout, neutral_genome};
 use crate::emitter::{self, Batch, EmitterError, Outcome, Scheduler};
+use checkpoint::Checkpoint;
+
+pub mod checkpoint;
 use crate::evaluation::{EvalError, Evaluator};
 use crate::identity::{RunOutcome, RunSpec, Step, StopReason};
 use crate::logs::{self, LogError};
@@ -51,6 +54,9 @@ pub enum RunError {
     /// The run's identity names another engine than this build's.
     #[error("run {0}")]
     OtherEngine(String),
+    /// A checkpoint that does not fit its run.
+    #[error("the checkpoint of run {0}")]
+    Checkpoint(String),
     /// The caller's `on_step` ended the run early, for this reason.
     #[error("run stopped: {0}")]
     Stopped(String),
@@ -94,7 +100,29 @@ pub fn map_elites(
     settings: &RunSettings,
     robot: &Robot,
     evaluator: &mut Evaluator,
+    on_step: impl FnMut(&Step) -> Result<(), RunError>,
+) -> Result<RunOutcome, RunError> {
+    map_elites_from(spec, settings, robot, evaluator, None, on_step, |_, _| {
+        Ok(())
+    })
+}
+
+/// Makes a run's [`Checkpoint`] from the loop as it stands, given the bytes of the
+/// progress log that hold its rows.
+type MakeCheckpoint<'a> = dyn Fn(u64) -> Checkpoint + 'a;
+
+/// [`map_elites`], going on from `resume` (a checkpoint of this run: the map, the
+/// streams, the emitters and the simulation as they were) when given, and showing
+/// `on_batch` the evaluations so far and a maker of checkpoints after every complete
+/// batch.
+pub(crate) fn map_elites_from(
+    spec: &RunSpec,
+    settings: &RunSettings,
+    robot: &Robot,
+    evaluator: &mut Evaluator,
+    resume: Option<&Checkpoint>,
     mut on_step: impl FnMut(&Step) -> Result<(), RunError>,
+    mut on_batch: impl FnMut(u64, &MakeCheckpoint) -> Result<(), RunError>,
 ) -> Result<RunOutcome, RunError> {
     spec.validate()?;
     settings.validate()?;
@@ -129,9 +157,18 @@ pub fn map_elites(
     let mut unstable = 0u64;
     let mut stop_reason = StopReason::Budget;
     let mut evaluations = 0u64;
-    let steps_before = evaluator.steps();
+    let mut steps_before = evaluator.steps();
+    if let Some(c) = resume {
+        let bad = |why: String| RunError::Checkpoint(format!("{}: {why}", spec.name()));
+        checkpoint::fill(&mut archive, &c.elites).map_err(bad)?;
+        emitters.restore(c.turn, &c.emitters)?;
+        evaluator.restore(&(&c.sim).into(), c.unstable_total)?;
+        rng = c.rng.clone();
+        (evaluations, tilted_in_a_row, unstable) = (c.evaluations, c.tilted_in_a_row, c.unstable);
+        steps_before = c.steps_before;
+    }
 
-    'run: while evaluations < me.evaluations {
+    while evaluations < me.evaluations {
         let from_map = evaluations >= me.initial_population && !archive.is_empty();
         if from_map {
             emitters.ask(&archive, &mut rng, &mut batch)?;
@@ -169,17 +206,43 @@ pub fn map_elites(
             };
             if me.tilted_stop > 0 && tilted_in_a_row >= me.tilted_stop {
                 stop_reason = StopReason::Tilted;
-                break 'run;
+                break;
             }
             if evaluations == me.evaluations {
-                break 'run;
+                break;
             }
+        }
+        // A batch the budget or the early stop cut short is not told.
+        if outcomes.len() < batch.len() {
+            break;
         }
         if from_map {
             emitters.tell(&archive, &batch, &outcomes, &mut rng)?;
         } else {
             emitters.observe(&outcomes[0]);
         }
+        if stop_reason == StopReason::Tilted || evaluations == me.evaluations {
+            break;
+        }
+        on_batch(evaluations, &|progress_bytes| {
+            let (turn, saved) = emitters.save();
+            let (sim, unstable_total) = evaluator.state();
+            Checkpoint {
+                schema_version: crate::schema::SCHEMA_VERSION,
+                run: checkpoint::run_key(spec, settings),
+                evaluations,
+                tilted_in_a_row,
+                unstable,
+                steps_before,
+                unstable_total,
+                progress_bytes,
+                rng: rng.clone(),
+                elites: checkpoint::elites(&archive),
+                turn,
+                emitters: saved,
+                sim: sim.into(),
+            }
+        })?;
     }
     Ok(RunOutcome {
         evaluations,
@@ -259,19 +322,67 @@ pub(crate) fn run_in_dir(
 ) -> Result<logs::Done, RunError> {
     let started = std::time::SystemTime::now();
     let clock = Instant::now();
-    let mut evaluator = Evaluator::new(
-        robot,
-        model,
-        settings.evaluation,
-        settings.behaviour.behaviour_config(&settings.evaluation),
-        settings.controller.phase_unit,
-    )?;
-    let mut progress = logs::ProgressLog::create(dir)?;
-    let outcome = map_elites(spec, settings, robot, &mut evaluator, |step| {
-        progress.write(step)?;
-        on_step(step)
-    })?;
-    progress.finish()?;
+    let new_evaluator = || {
+        Evaluator::new(
+            robot,
+            model.clone(),
+            settings.evaluation,
+            settings.behaviour.behaviour_config(&settings.evaluation),
+            settings.controller.phase_unit,
+        )
+    };
+    let key = checkpoint::run_key(spec, settings);
+    let kept = checkpoint::progress(dir);
+    let removed = |source| LogError::Write {
+        path: dir.join(checkpoint::FILE),
+        source,
+    };
+    // A checkpoint of this run resumes it; one that turns out not to fit is dropped and the
+    // run starts again from nothing.
+    let mut resume = checkpoint::read(dir, &key);
+    let outcome = loop {
+        let mut evaluator = new_evaluator()?;
+        let progress = std::cell::RefCell::new(match &resume {
+            Some(c) => logs::ProgressLog::resume(dir, &kept, c.progress_bytes)?,
+            None => {
+                checkpoint::remove(dir).map_err(removed)?;
+                logs::ProgressLog::create(dir)?
+            }
+        });
+        let mut last = resume.as_ref().map_or(0, |c| c.evaluations);
+        let made = map_elites_from(
+            spec,
+            settings,
+            robot,
+            &mut evaluator,
+            resume.as_ref(),
+            |step| {
+                progress.borrow_mut().write(step)?;
+                on_step(step)
+            },
+            |evaluations, make| {
+                if evaluations >= last + checkpoint::EVERY {
+                    let bytes = progress.borrow_mut().keep(&kept)?;
+                    checkpoint::write(dir, &make(bytes)).map_err(removed)?;
+                    last = evaluations;
+                }
+                Ok(())
+            },
+        );
+        match made {
+            Err(RunError::Checkpoint(_) | RunError::Emitter(EmitterError::State { .. }))
+                if resume.is_some() =>
+            {
+                resume = None;
+            }
+            made => {
+                let outcome = made?;
+                progress.into_inner().finish()?;
+                break outcome;
+            }
+        }
+    };
+    checkpoint::remove(dir).map_err(removed)?;
     logs::write_archive(dir, &outcome.archive, &genome_layout(robot))?;
     if settings.map_elites.emitter != crate::emitter::EMITTERS[0].name {
         logs::write_emitters(dir, &outcome.emitters)?;
