@@ -157,7 +157,13 @@ pub fn cma_me_cost(robot: &str, steps_per_s: f64) -> Result<EmitterCost, BenchEr
         for k in 0..batch.len() {
             let b = [made.random_range(-3.0..3.0), made.random_range(-0.75..0.75)];
             let fitness = made.random_range(0.0..10.0);
-            outcomes.push(Outcome::insert(&mut archive, batch.genome(k), b, fitness, false));
+            outcomes.push(Outcome::insert(
+                &mut archive,
+                batch.genome(k),
+                b,
+                fitness,
+                false,
+            ));
         }
         scheduler
             .tell(&archive, &batch, &outcomes, &mut rng)
