@@ -79,6 +79,12 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         println!("{}", serde_json::to_string(&report)?);
         return Ok(());
     }
+    print_report(&report);
+    Ok(())
+}
+
+/// The text report of `gaitmap bench`.
+fn print_report(report: &bench::BenchReport) {
     println!("MuJoCo {}, {} threads", report.mujoco, report.threads);
     println!(
         "{:<8} {:>16} {:>16} {:>8} {:>18} {:>8}",
@@ -128,5 +134,4 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
             m.evaluations, m.robot, m.growth_kib, m.rss_kib
         );
     }
-    Ok(())
 }

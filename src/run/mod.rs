@@ -128,14 +128,66 @@ pub(crate) fn map_elites_from(
     settings.validate()?;
     check_robot_and_engine(spec, robot)?;
     let me = &settings.map_elites;
-    let layout = genome_layout(robot);
     let initial = Initial::new(settings, robot)?;
-    let mut rng = Pcg64::seed_from_u64(spec.seed);
-    let mut archive = Archive::new(grid(spec, settings));
-    let mut emitters = Scheduler::new(
-        &me.emitter,
-        me.emitters,
-        emitter::Setup {
+    let mut l = Loop::new(spec, settings, robot, evaluator)?;
+    if let Some(c) = resume {
+        l.resume(spec, c, evaluator)?;
+    }
+    while l.evaluations < me.evaluations {
+        let from_map = l.evaluations >= me.initial_population && !l.archive.is_empty();
+        l.batch.clear();
+        if from_map {
+            l.emitters.ask(&l.archive, &mut l.rng, &mut l.batch)?;
+        } else {
+            initial.genome(l.batch.push(None), &mut l.rng)?;
+        }
+        // A batch the budget or the early stop cut short is not told.
+        if !l.evaluate_batch(settings, evaluator, &mut on_step)? {
+            break;
+        }
+        if from_map {
+            l.emitters
+                .tell(&l.archive, &l.batch, &l.outcomes, &mut l.rng)?;
+        } else {
+            l.emitters.observe(&l.outcomes[0]);
+        }
+        if l.stop_reason == StopReason::Tilted || l.evaluations == me.evaluations {
+            break;
+        }
+        on_batch(l.evaluations, &|bytes| {
+            l.checkpoint(spec, settings, evaluator, bytes)
+        })?;
+    }
+    Ok(l.outcome(evaluator))
+}
+
+/// The loop's state between two batches: what a checkpoint holds.
+struct Loop {
+    rng: Pcg64,
+    archive: Archive,
+    emitters: Scheduler,
+    batch: Batch,
+    outcomes: Vec<Outcome>,
+    tilted_in_a_row: u64,
+    unstable: u64,
+    evaluations: u64,
+    stop_reason: StopReason,
+    /// The evaluator's physics steps when the run began.
+    steps_before: u64,
+}
+
+impl Loop {
+    /// A run's start: its stream seeded with its seed, an empty map, its emitters.
+    fn new(
+        spec: &RunSpec,
+        settings: &RunSettings,
+        robot: &Robot,
+        evaluator: &Evaluator,
+    ) -> Result<Loop, RunError> {
+        let me = &settings.map_elites;
+        let layout = genome_layout(robot);
+        let archive = Archive::new(grid(spec, settings));
+        let setup = emitter::Setup {
             operator: spec.mutation,
             sigma: spec.sigma,
             layout: &layout,
@@ -148,112 +200,127 @@ pub(crate) fn map_elites_from(
             bandit_sigmas: &me.bandit_sigmas,
             sigma_bounds: me.sigma_bounds,
             seed: 0,
-        },
-        spec.seed,
-    )?;
-    let mut batch = Batch::default();
-    let mut outcomes = Vec::new();
-    let mut tilted_in_a_row = 0u64;
-    let mut unstable = 0u64;
-    let mut stop_reason = StopReason::Budget;
-    let mut evaluations = 0u64;
-    let mut steps_before = evaluator.steps();
-    if let Some(c) = resume {
-        let bad = |why: String| RunError::Checkpoint(format!("{}: {why}", spec.name()));
-        checkpoint::fill(&mut archive, &c.elites).map_err(bad)?;
-        emitters.restore(c.turn, &c.emitters)?;
-        evaluator.restore(&(&c.sim).into(), c.unstable_total)?;
-        rng = c.rng.clone();
-        (evaluations, tilted_in_a_row, unstable) = (c.evaluations, c.tilted_in_a_row, c.unstable);
-        steps_before = c.steps_before;
+        };
+        Ok(Loop {
+            rng: Pcg64::seed_from_u64(spec.seed),
+            emitters: Scheduler::new(&me.emitter, me.emitters, setup, spec.seed)?,
+            archive,
+            batch: Batch::default(),
+            outcomes: Vec::new(),
+            tilted_in_a_row: 0,
+            unstable: 0,
+            evaluations: 0,
+            stop_reason: StopReason::Budget,
+            steps_before: evaluator.steps(),
+        })
     }
 
-    while evaluations < me.evaluations {
-        let from_map = evaluations >= me.initial_population && !archive.is_empty();
-        if from_map {
-            emitters.ask(&archive, &mut rng, &mut batch)?;
-        } else {
-            batch.clear();
-            initial.genome(batch.push(None), &mut rng)?;
-        }
-        outcomes.clear();
-        for k in 0..batch.len() {
-            let genome = batch.genome(k);
+    /// Puts the loop and `evaluator` where checkpoint `c` of this run left them.
+    fn resume(
+        &mut self,
+        spec: &RunSpec,
+        c: &Checkpoint,
+        evaluator: &mut Evaluator,
+    ) -> Result<(), RunError> {
+        let bad = |why: String| RunError::Checkpoint(format!("{}: {why}", spec.name()));
+        checkpoint::fill(&mut self.archive, &c.elites).map_err(bad)?;
+        self.emitters.restore(c.turn, &c.emitters)?;
+        evaluator.restore(&(&c.sim).into(), c.unstable_total)?;
+        self.rng = c.rng.clone();
+        self.evaluations = c.evaluations;
+        self.tilted_in_a_row = c.tilted_in_a_row;
+        self.unstable = c.unstable;
+        self.steps_before = c.steps_before;
+        Ok(())
+    }
+
+    /// Evaluates the batch's candidates in order, inserting each and showing it to
+    /// `on_step`, until the budget or the tilted early stop; whether it got through all.
+    fn evaluate_batch(
+        &mut self,
+        settings: &RunSettings,
+        evaluator: &mut Evaluator,
+        on_step: &mut impl FnMut(&Step) -> Result<(), RunError>,
+    ) -> Result<bool, RunError> {
+        let me = &settings.map_elites;
+        self.outcomes.clear();
+        for k in 0..self.batch.len() {
+            let genome = self.batch.genome(k);
             let result = evaluator.evaluate(genome)?;
             let b = &result.behaviour;
             let outcome = Outcome::insert(
-                &mut archive,
+                &mut self.archive,
                 genome,
                 [b.turn_rate, b.forward_speed],
                 b.fitness,
                 result.unstable,
             );
-            unstable += u64::from(result.unstable);
-            outcomes.push(outcome);
-            evaluations += 1;
+            self.unstable += u64::from(result.unstable);
+            self.outcomes.push(outcome);
+            self.evaluations += 1;
             on_step(&Step {
-                evaluation: evaluations,
+                evaluation: self.evaluations,
                 genome,
-                measures: archive.measures(),
+                measures: self.archive.measures(),
                 result,
                 cell: outcome.insertion.cell,
                 inserted: outcome.insertion.inserted,
             })?;
-            tilted_in_a_row = if result.tilted {
-                tilted_in_a_row + 1
+            self.tilted_in_a_row = if result.tilted {
+                self.tilted_in_a_row + 1
             } else {
                 0
             };
-            if me.tilted_stop > 0 && tilted_in_a_row >= me.tilted_stop {
-                stop_reason = StopReason::Tilted;
+            if me.tilted_stop > 0 && self.tilted_in_a_row >= me.tilted_stop {
+                self.stop_reason = StopReason::Tilted;
                 break;
             }
-            if evaluations == me.evaluations {
+            if self.evaluations == me.evaluations {
                 break;
             }
         }
-        // A batch the budget or the early stop cut short is not told.
-        if outcomes.len() < batch.len() {
-            break;
-        }
-        if from_map {
-            emitters.tell(&archive, &batch, &outcomes, &mut rng)?;
-        } else {
-            emitters.observe(&outcomes[0]);
-        }
-        if stop_reason == StopReason::Tilted || evaluations == me.evaluations {
-            break;
-        }
-        on_batch(evaluations, &|progress_bytes| {
-            let (turn, saved) = emitters.save();
-            let (sim, unstable_total) = evaluator.state();
-            Checkpoint {
-                schema_version: crate::schema::SCHEMA_VERSION,
-                run: checkpoint::run_key(spec, settings),
-                evaluations,
-                tilted_in_a_row,
-                unstable,
-                steps_before,
-                unstable_total,
-                progress_bytes,
-                rng: rng.clone(),
-                elites: checkpoint::elites(&archive),
-                turn,
-                emitters: saved,
-                sim: sim.into(),
-            }
-        })?;
+        Ok(self.outcomes.len() == self.batch.len())
     }
-    Ok(RunOutcome {
-        evaluations,
-        stop_reason,
-        measures: archive.measures(),
-        max_fitness: archive.max_fitness(),
-        unstable_evaluations: unstable,
-        physics_steps: evaluator.steps() - steps_before,
-        emitters: emitters.state(),
-        archive,
-    })
+
+    /// The checkpoint of the loop as it stands, its log `progress_bytes` long.
+    fn checkpoint(
+        &self,
+        spec: &RunSpec,
+        settings: &RunSettings,
+        evaluator: &Evaluator,
+        progress_bytes: u64,
+    ) -> Checkpoint {
+        let (turn, emitters) = self.emitters.save();
+        let (sim, unstable_total) = evaluator.state();
+        Checkpoint {
+            schema_version: crate::schema::SCHEMA_VERSION,
+            run: checkpoint::run_key(spec, settings),
+            evaluations: self.evaluations,
+            tilted_in_a_row: self.tilted_in_a_row,
+            unstable: self.unstable,
+            steps_before: self.steps_before,
+            unstable_total,
+            progress_bytes,
+            rng: self.rng.clone(),
+            elites: checkpoint::elites(&self.archive),
+            turn,
+            emitters,
+            sim: sim.into(),
+        }
+    }
+
+    fn outcome(self, evaluator: &Evaluator) -> RunOutcome {
+        RunOutcome {
+            evaluations: self.evaluations,
+            stop_reason: self.stop_reason,
+            measures: self.archive.measures(),
+            max_fitness: self.archive.max_fitness(),
+            unstable_evaluations: self.unstable,
+            physics_steps: evaluator.steps() - self.steps_before,
+            emitters: self.emitters.state(),
+            archive: self.archive,
+        }
+    }
 }
 
 /// The run's robot is the one `spec` names, in the version it names, and this build's
@@ -307,6 +374,54 @@ impl Initial {
     }
 }
 
+/// One attempt at the run `spec` in `dir`, from `resume` or from the start: the progress
+/// log streamed (taken up from the checkpoint's) and a checkpoint every
+/// [`checkpoint::EVERY`] evaluations.
+fn attempt(
+    spec: &RunSpec,
+    settings: &RunSettings,
+    robot: &Robot,
+    evaluator: &mut Evaluator,
+    dir: &Path,
+    resume: Option<&Checkpoint>,
+    on_step: &(dyn Fn(&Step) -> Result<(), RunError> + Sync),
+) -> Result<RunOutcome, RunError> {
+    let kept = checkpoint::progress(dir);
+    let failed = |source| LogError::Write {
+        path: dir.join(checkpoint::FILE),
+        source,
+    };
+    let progress = std::cell::RefCell::new(match resume {
+        Some(c) => logs::ProgressLog::resume(dir, &kept, c.progress_bytes)?,
+        None => {
+            checkpoint::remove(dir).map_err(failed)?;
+            logs::ProgressLog::create(dir)?
+        }
+    });
+    let mut last = resume.map_or(0, |c| c.evaluations);
+    let outcome = map_elites_from(
+        spec,
+        settings,
+        robot,
+        evaluator,
+        resume,
+        |step| {
+            progress.borrow_mut().write(step)?;
+            on_step(step)
+        },
+        |evaluations, make| {
+            if evaluations >= last + checkpoint::EVERY {
+                let bytes = progress.borrow_mut().keep(&kept)?;
+                checkpoint::write(dir, &make(bytes)).map_err(failed)?;
+                last = evaluations;
+            }
+            Ok(())
+        },
+    )?;
+    progress.into_inner().finish()?;
+    Ok(outcome)
+}
+
 /// Runs `spec` into `dir` (which must exist and hold no finished run): streams
 /// `progress.csv`, then writes `archive.csv`, `meta.json` and, last, `done.json`, each
 /// through a temporary name. `on_step` sees every evaluation after it is logged (progress
@@ -331,55 +446,30 @@ pub(crate) fn run_in_dir(
             settings.controller.phase_unit,
         )
     };
-    let key = checkpoint::run_key(spec, settings);
-    let kept = checkpoint::progress(dir);
     let removed = |source| LogError::Write {
         path: dir.join(checkpoint::FILE),
         source,
     };
     // A checkpoint of this run resumes it; one that turns out not to fit is dropped and the
     // run starts again from nothing.
-    let mut resume = checkpoint::read(dir, &key);
+    let mut resume = checkpoint::read(dir, &checkpoint::run_key(spec, settings));
     let outcome = loop {
         let mut evaluator = new_evaluator()?;
-        let progress = std::cell::RefCell::new(match &resume {
-            Some(c) => logs::ProgressLog::resume(dir, &kept, c.progress_bytes)?,
-            None => {
-                checkpoint::remove(dir).map_err(removed)?;
-                logs::ProgressLog::create(dir)?
-            }
-        });
-        let mut last = resume.as_ref().map_or(0, |c| c.evaluations);
-        let made = map_elites_from(
+        match attempt(
             spec,
             settings,
             robot,
             &mut evaluator,
+            dir,
             resume.as_ref(),
-            |step| {
-                progress.borrow_mut().write(step)?;
-                on_step(step)
-            },
-            |evaluations, make| {
-                if evaluations >= last + checkpoint::EVERY {
-                    let bytes = progress.borrow_mut().keep(&kept)?;
-                    checkpoint::write(dir, &make(bytes)).map_err(removed)?;
-                    last = evaluations;
-                }
-                Ok(())
-            },
-        );
-        match made {
+            on_step,
+        ) {
             Err(RunError::Checkpoint(_) | RunError::Emitter(EmitterError::State { .. }))
                 if resume.is_some() =>
             {
                 resume = None;
             }
-            made => {
-                let outcome = made?;
-                progress.into_inner().finish()?;
-                break outcome;
-            }
+            made => break made?,
         }
     };
     checkpoint::remove(dir).map_err(removed)?;

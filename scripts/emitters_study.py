@@ -1,0 +1,131 @@
+#!/usr/bin/env python3
+"""The emitters' study (docs/emitters.md) from its two sweeps: configs/emitters-study.toml
+(the paper's all-hard at σ 0.4, CMA-ME, the σ bandit and self-adaptive σ) and
+configs/emitters-study-s0.05.toml (all-hard at σ 0.05). Writes OUT/runs.csv (one row per
+run: robot, resolution, operator and the final coverage, precision and QD score) and
+OUT/traces.csv (every run's map after every 250 evaluations), runs the paper's analysis on
+them with `gaitmap analyze --table` (operator compared within robot × resolution, Pareto
+delta over coverage and precision, 99 % bootstrap intervals; the report draws the traces),
+and prints the medians and every delta against σ 0.4 as Markdown.
+
+    python3 scripts/emitters_study.py results/emitters results/emitters-s0.05 [--out DIR]
+        [--gaitmap target/release/gaitmap]
+
+DIR defaults to results/emitters-study.
+"""
+import argparse
+import csv
+import os
+import statistics
+import subprocess
+import sys
+
+EVERY = 250
+ORDER = ["σ 0.4", "σ 0.05", "cma-me", "sigma-bandit", "self-adaptive"]
+
+
+def runs_of(sweep):
+    """(row of summary.csv, run folder) for every run of a sweep."""
+    with open(os.path.join(sweep, "summary.csv"), newline="") as f:
+        rows = list(csv.DictReader(f))
+    for r in rows:
+        name = f"{r['robot']}-r{r['resolution']}-{r['mutation']}-s{r['sigma']}"
+        emitter = r.get("map_elites.emitter")
+        if emitter:
+            name += f"-map_elites.emitter={emitter}"
+        name += f"-{int(r['run']):02d}"
+        folder = os.path.join(sweep, "runs", name)
+        if not os.path.isdir(folder):
+            sys.exit(f"emitters_study: {folder} is missing (summary.csv names it)")
+        yield r, folder
+
+
+def operator(row):
+    emitter = row.get("map_elites.emitter") or "paper"
+    return f"σ {row['sigma']}" if emitter == "paper" else emitter
+
+
+def main():
+    p = argparse.ArgumentParser()
+    p.add_argument("sweeps", nargs="+")
+    p.add_argument("--out", default="results/emitters-study")
+    p.add_argument("--gaitmap", default="target/release/gaitmap")
+    a = p.parse_args()
+    os.makedirs(a.out, exist_ok=True)
+    table, traces = [], []
+    for sweep in a.sweeps:
+        for row, folder in runs_of(sweep):
+            run = os.path.basename(folder)
+            table.append({
+                "run": run,
+                "robot": row["robot"],
+                "resolution": row["resolution"],
+                "operator": operator(row),
+                "coverage": row["coverage"],
+                "precision": row["precision"],
+                "qd_score": row["qd_score"],
+            })
+            with open(os.path.join(folder, "progress.csv"), newline="") as f:
+                rows = list(csv.DictReader(f))
+            for k, r in enumerate(rows):
+                if int(r["evaluation"]) % EVERY == 0 or k == len(rows) - 1:
+                    traces.append({"run": run, "evaluation": r["evaluation"],
+                                   "coverage": r["coverage"], "precision": r["precision"]})
+    for name, rows in [("runs.csv", table), ("traces.csv", traces)]:
+        with open(os.path.join(a.out, name), "w", newline="") as f:
+            w = csv.DictWriter(f, fieldnames=list(rows[0]), lineterminator="\n")
+            w.writeheader()
+            w.writerows(rows)
+    command = [a.gaitmap, "analyze", "--table", os.path.join(a.out, "runs.csv"),
+               "--objectives", "coverage:max,precision:max",
+               "--factor", "operator:robot+resolution",
+               "--traces", os.path.join(a.out, "traces.csv"), "--out", a.out]
+    print("$ " + " ".join(command))
+    subprocess.run(command, check=True, stdout=subprocess.DEVNULL)
+
+    print("\nMedian final coverage / precision / QD score (runs)\n")
+    groups = sorted({(r["robot"], int(r["resolution"])) for r in table})
+    print("| operator | " + " | ".join(f"{g[0]} {g[1]}×{g[1]}" for g in groups) + " |")
+    print("|---|" + "---|" * len(groups))
+    for op in ORDER:
+        cells = []
+        for robot, res in groups:
+            rs = [r for r in table if r["operator"] == op and r["robot"] == robot
+                  and int(r["resolution"]) == res]
+            if not rs:
+                cells.append("")
+                continue
+            m = lambda k: statistics.median(float(r[k]) for r in rs)
+            cells.append(f"{m('coverage'):.3f} / {m('precision'):.2f} / {m('qd_score'):.1f} ({len(rs)})")
+        print(f"| {op} | " + " | ".join(cells) + " |")
+
+    with open(os.path.join(a.out, "effects.csv"), newline="") as f:
+        effects = [e for e in csv.DictReader(f) if e["parameter"] == "operator"]
+    print("\nDeltas against σ 0.4 (a vs σ 0.4; > 0: a better), within robot × resolution, "
+          "99 % intervals; * significant\n")
+    print("| a | Pareto | Cliff coverage | Cliff precision |")
+    print("|---|---|---|---|")
+    for op in ORDER[1:]:
+        cells = []
+        for measure in ["pareto", "coverage", "precision"]:
+            e = next((e for e in effects if e["measure"] == measure and
+                      {e["a"], e["b"]} == {op, "σ 0.4"}), None)
+            if e is None:
+                cells.append("")
+                continue
+            sign = 1 if e["a"] == op else -1
+            d, lo, hi = (sign * float(e[k]) for k in ["delta", "ci_low", "ci_high"])
+            lo, hi = min(lo, hi), max(lo, hi)
+            star = "*" if e["significant"] == "true" else ""
+            cells.append(f"{d:+.3f} [{lo:+.3f}, {hi:+.3f}]{star}")
+        print(f"| {op} | " + " | ".join(cells) + " |")
+    with open(os.path.join(a.out, "effects.md")) as f:
+        text = f.read()
+    print("\nOrders (effects.md):")
+    for line in text.splitlines():
+        if line.startswith("## ") or line.startswith("Order:"):
+            print("  " + line)
+
+
+if __name__ == "__main__":
+    main()
