@@ -235,7 +235,8 @@ pub struct Setup<'a> {
     pub bandit_sigmas: &'a [f64],
     /// The bounds of a self-adaptive σ (`map_elites.sigma_bounds`).
     pub sigma_bounds: [f64; 2],
-    /// A seed of this emitter's own (for generators an emitter keeps in its state).
+    /// A seed of this emitter's own (for generators an emitter keeps in its state);
+    /// [`Scheduler::new`] sets it for each of its emitters, whatever the caller put here.
     pub seed: u64,
 }
 
