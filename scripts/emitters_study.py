@@ -45,6 +45,40 @@ def operator(row):
     return f"σ {row['sigma']}" if emitter == "paper" else emitter
 
 
+def write(folder, name, rows):
+    with open(os.path.join(folder, name), "w", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=list(rows[0]), lineterminator="\n")
+        w.writeheader()
+        w.writerows(rows)
+
+
+def analyze(gaitmap, folder, factor):
+    """`gaitmap analyze --table` of folder's runs.csv and traces.csv, into folder."""
+    command = [gaitmap, "analyze", "--table", os.path.join(folder, "runs.csv"),
+               "--objectives", "coverage:max,precision:max", "--factor", factor,
+               "--traces", os.path.join(folder, "traces.csv"), "--out", folder]
+    print("$ " + " ".join(command))
+    subprocess.run(command, check=True, stdout=subprocess.DEVNULL)
+
+
+def against(effects, op, measure):
+    """`op` against σ 0.4 on `measure` (sign turned so that > 0 means op is better)."""
+    e = next((e for e in effects if e["measure"] == measure and
+              {e["a"], e["b"]} == {op, "σ 0.4"}), None)
+    if e is None:
+        return ""
+    sign = 1 if e["a"] == op else -1
+    d, lo, hi = (sign * float(e[k]) for k in ["delta", "ci_low", "ci_high"])
+    lo, hi = min(lo, hi), max(lo, hi)
+    star = "*" if e["significant"] == "true" else ""
+    return f"{d:+.3f} [{lo:+.3f}, {hi:+.3f}]{star}"
+
+
+def read_effects(folder):
+    with open(os.path.join(folder, "effects.csv"), newline="") as f:
+        return [e for e in csv.DictReader(f) if e["parameter"] == "operator"]
+
+
 def main():
     p = argparse.ArgumentParser()
     p.add_argument("sweeps", nargs="+")
@@ -71,17 +105,18 @@ def main():
                 if int(r["evaluation"]) % EVERY == 0 or k == len(rows) - 1:
                     traces.append({"run": run, "evaluation": r["evaluation"],
                                    "coverage": r["coverage"], "precision": r["precision"]})
-    for name, rows in [("runs.csv", table), ("traces.csv", traces)]:
-        with open(os.path.join(a.out, name), "w", newline="") as f:
-            w = csv.DictWriter(f, fieldnames=list(rows[0]), lineterminator="\n")
-            w.writeheader()
-            w.writerows(rows)
-    command = [a.gaitmap, "analyze", "--table", os.path.join(a.out, "runs.csv"),
-               "--objectives", "coverage:max,precision:max",
-               "--factor", "operator:robot+resolution",
-               "--traces", os.path.join(a.out, "traces.csv"), "--out", a.out]
-    print("$ " + " ".join(command))
-    subprocess.run(command, check=True, stdout=subprocess.DEVNULL)
+    write(a.out, "runs.csv", table)
+    write(a.out, "traces.csv", traces)
+    analyze(a.gaitmap, a.out, "operator:robot+resolution")
+    # Each robot × resolution alone too, for its own traces figure and deltas.
+    groups = sorted({(r["robot"], int(r["resolution"])) for r in table})
+    for robot, res in groups:
+        sub = os.path.join(a.out, f"{robot}-r{res}")
+        os.makedirs(sub, exist_ok=True)
+        keep = {r["run"] for r in table if r["robot"] == robot and int(r["resolution"]) == res}
+        write(sub, "runs.csv", [r for r in table if r["run"] in keep])
+        write(sub, "traces.csv", [t for t in traces if t["run"] in keep])
+        analyze(a.gaitmap, sub, "operator")
 
     print("\nMedian final coverage / precision / QD score (runs)\n")
     groups = sorted({(r["robot"], int(r["resolution"])) for r in table})
@@ -99,26 +134,20 @@ def main():
             cells.append(f"{m('coverage'):.3f} / {m('precision'):.2f} / {m('qd_score'):.1f} ({len(rs)})")
         print(f"| {op} | " + " | ".join(cells) + " |")
 
-    with open(os.path.join(a.out, "effects.csv"), newline="") as f:
-        effects = [e for e in csv.DictReader(f) if e["parameter"] == "operator"]
+    effects = read_effects(a.out)
     print("\nDeltas against σ 0.4 (a vs σ 0.4; > 0: a better), within robot × resolution, "
           "99 % intervals; * significant\n")
     print("| a | Pareto | Cliff coverage | Cliff precision |")
     print("|---|---|---|---|")
     for op in ORDER[1:]:
-        cells = []
-        for measure in ["pareto", "coverage", "precision"]:
-            e = next((e for e in effects if e["measure"] == measure and
-                      {e["a"], e["b"]} == {op, "σ 0.4"}), None)
-            if e is None:
-                cells.append("")
-                continue
-            sign = 1 if e["a"] == op else -1
-            d, lo, hi = (sign * float(e[k]) for k in ["delta", "ci_low", "ci_high"])
-            lo, hi = min(lo, hi), max(lo, hi)
-            star = "*" if e["significant"] == "true" else ""
-            cells.append(f"{d:+.3f} [{lo:+.3f}, {hi:+.3f}]{star}")
+        cells = [against(effects, op, m) for m in ["pareto", "coverage", "precision"]]
         print(f"| {op} | " + " | ".join(cells) + " |")
+    print("\nPareto delta against σ 0.4 in each robot × resolution alone (6 against 6 runs)\n")
+    print("| a | " + " | ".join(f"{g[0]} {g[1]}×{g[1]}" for g in groups) + " |")
+    print("|---|" + "---|" * len(groups))
+    per = {g: read_effects(os.path.join(a.out, f"{g[0]}-r{g[1]}")) for g in groups}
+    for op in ORDER[1:]:
+        print(f"| {op} | " + " | ".join(against(per[g], op, "pareto") for g in groups) + " |")
     with open(os.path.join(a.out, "effects.md")) as f:
         text = f.read()
     print("\nOrders (effects.md):")

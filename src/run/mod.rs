@@ -1,10 +1,11 @@
 //! One MAP-Elites run (docs/experiment.md, "MAP-Elites"): an initial population from the
-//! neutral genome, then uniform parent selection, mutation, continuous evaluation and
-//! insertion until the budget or the tilted early stop; the map's measures after every
-//! evaluation.
+//! neutral genome, then batches from the run's emitters (by default the paper's uniform
+//! parent selection and mutation), continuous evaluation and insertion until the budget
+//! or the tilted early stop; the map's measures after every evaluation.
 //!
 //! [`map_elites`] is the loop itself, reporting each evaluation to a callback;
-//! [`run_in_dir`] runs it into a run folder through [`crate::logs`]. Which runs to make
+//! [`run_in_dir`] runs it into a run folder through [`crate::logs`], with a
+//! [`checkpoint`] every 500 evaluations that a killed run resumes from. Which runs to make
 //! and in what order is [`crate::sweep`]'s business.
 
 use std::path::Path;
@@ -88,10 +89,11 @@ pub fn grid_at(settings: &RunSettings, resolution: usize) -> Grid {
 /// simulation for the whole run). `on_step` sees every evaluation in order; an error from
 /// it ends the run.
 ///
-/// Parents come from the run's parent selection (`map_elites.selection`, [`selection`]),
-/// children from its variation operator (`map_elites.variation`, [`variation`]). The
+/// After the initial population, candidates come in batches from the run's emitters
+/// (`map_elites.emitter`, [`crate::emitter`]; the default is the paper's parent selection
+/// and variation operator, one child a batch), which are told what became of each. The
 /// random stream is one Pcg64 seeded with `spec.seed`, drawn in a fixed order (the
-/// parents, then the variation's draws), so the run depends on nothing else.
+/// emitters' draws, batch by batch), so the run depends on nothing else.
 /// Unstable evaluations are logged but not inserted. While the map is empty (e.g. every
 /// initial genome was unstable) new genomes keep coming from the initial population's
 /// operator.
