@@ -68,7 +68,7 @@ def against(effects, op, measure):
     if e is None:
         return ""
     sign = 1 if e["a"] == op else -1
-    d, lo, hi = (sign * float(e[k]) for k in ["delta", "ci_low", "ci_high"])
+    d, lo, hi = (sign * float(e[k]) + 0.0 for k in ["delta", "ci_low", "ci_high"])
     lo, hi = min(lo, hi), max(lo, hi)
     star = "*" if e["significant"] == "true" else ""
     return f"{d:+.3f} [{lo:+.3f}, {hi:+.3f}]{star}"
