@@ -119,7 +119,7 @@ pub struct EmitterCost {
 /// with outcomes made up from random behaviours and fitnesses, beside one evaluation of
 /// the robot at `steps_per_s`.
 pub fn cma_me_cost(robot: &str, steps_per_s: f64) -> Result<EmitterCost, BenchError> {
-    use crate::emitter::{Batch, Outcome, Scheduler, Setup};
+    use crate::emitter::{Batch, Outcome, Scheduler};
     use rand::{RngExt, SeedableRng};
     let (robot, model) = compile_robot(robot)?;
     let layout = crate::controller::genome_layout(&robot);
@@ -127,20 +127,8 @@ pub fn cma_me_cost(robot: &str, steps_per_s: f64) -> Result<EmitterCost, BenchEr
     let me = &settings.map_elites;
     let mut archive = crate::archive::Archive::new(crate::run::grid_at(&settings, 9));
     archive.insert(&crate::controller::neutral_genome(&robot), 0.0, 0.0, 1.0);
-    let setup = Setup {
-        operator: MutationOperator::AllHard,
-        sigma: 0.4,
-        layout: &layout,
-        cells: archive.grid().cells(),
-        variation: &me.variation,
-        selection: &me.selection,
-        line_sigma: me.line_sigma,
-        some_k: me.some_k,
-        cma: me.cma(),
-        bandit_sigmas: &me.bandit_sigmas,
-        sigma_bounds: me.sigma_bounds,
-        seed: 0,
-    };
+    let cells = archive.grid().cells();
+    let setup = me.emitter_setup(MutationOperator::AllHard, 0.4, &layout, cells);
     let emitter_error = |e: crate::emitter::EmitterError| BenchError::Run(e.into());
     let mut scheduler = Scheduler::new("cma-me", 1, setup, 1).map_err(emitter_error)?;
     let mut rng = rand_pcg::Pcg64::seed_from_u64(1);

@@ -278,6 +278,31 @@ impl MapElitesSettings {
         "sigma_bounds",
     ];
 
+    /// What a run's emitters are built from, for its `operator` at `sigma` on a genome
+    /// of `layout` and a map of `cells` cells (the seed is [`crate::emitter::Scheduler`]'s).
+    pub fn emitter_setup<'a>(
+        &'a self,
+        operator: MutationOperator,
+        sigma: f64,
+        layout: &'a [crate::controller::Gene],
+        cells: usize,
+    ) -> crate::emitter::Setup<'a> {
+        crate::emitter::Setup {
+            operator,
+            sigma,
+            layout,
+            cells,
+            variation: &self.variation,
+            selection: &self.selection,
+            line_sigma: self.line_sigma,
+            some_k: self.some_k,
+            cma: self.cma(),
+            bandit_sigmas: &self.bandit_sigmas,
+            sigma_bounds: self.sigma_bounds,
+            seed: 0,
+        }
+    }
+
     /// CMA-ME's parameters.
     pub fn cma(&self) -> crate::emitter::cma_me::Parameters {
         crate::emitter::cma_me::Parameters {

@@ -37,52 +37,6 @@ pub struct SavedElite {
     pub fitness: f64,
 }
 
-/// [`SimState`] as the file spells it.
-#[derive(Debug, Clone, Serialize, Deserialize)]
-pub struct SavedSim {
-    pub time: f64,
-    pub steps: u64,
-    pub qpos: Vec<f64>,
-    pub qvel: Vec<f64>,
-    pub act: Vec<f64>,
-    pub ctrl: Vec<f64>,
-    pub qacc_warmstart: Vec<f64>,
-    pub xpos: Vec<f64>,
-    pub xquat: Vec<f64>,
-}
-
-impl From<SimState> for SavedSim {
-    fn from(s: SimState) -> SavedSim {
-        SavedSim {
-            time: s.time,
-            steps: s.steps,
-            qpos: s.qpos,
-            qvel: s.qvel,
-            act: s.act,
-            ctrl: s.ctrl,
-            qacc_warmstart: s.qacc_warmstart,
-            xpos: s.xpos,
-            xquat: s.xquat,
-        }
-    }
-}
-
-impl From<&SavedSim> for SimState {
-    fn from(s: &SavedSim) -> SimState {
-        SimState {
-            time: s.time,
-            steps: s.steps,
-            qpos: s.qpos.clone(),
-            qvel: s.qvel.clone(),
-            act: s.act.clone(),
-            ctrl: s.ctrl.clone(),
-            qacc_warmstart: s.qacc_warmstart.clone(),
-            xpos: s.xpos.clone(),
-            xquat: s.xquat.clone(),
-        }
-    }
-}
-
 /// The state of a run between two batches.
 #[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct Checkpoint {
@@ -102,7 +56,7 @@ pub struct Checkpoint {
     pub elites: Vec<SavedElite>,
     pub turn: usize,
     pub emitters: Vec<String>,
-    pub sim: SavedSim,
+    pub sim: SimState,
 }
 
 /// The hash that ties a checkpoint to one run: its identity and settings as JSON.

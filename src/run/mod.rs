@@ -18,7 +18,7 @@ use rand_pcg::Pcg64;
 use crate::archive::{Archive, Grid};
 use crate::config::{ConfigError, RunSettings};
 use crate::controller::{genome_layout, neutral_genome};
-use crate::emitter::{self, Batch, EmitterError, Outcome, Scheduler};
+use crate::emitter::{Batch, EmitterError, Outcome, Scheduler};
 use checkpoint::Checkpoint;
 
 pub mod checkpoint;
@@ -189,20 +189,8 @@ impl Loop {
         let me = &settings.map_elites;
         let layout = genome_layout(robot);
         let archive = Archive::new(grid(spec, settings));
-        let setup = emitter::Setup {
-            operator: spec.mutation,
-            sigma: spec.sigma,
-            layout: &layout,
-            cells: archive.grid().cells(),
-            variation: &me.variation,
-            selection: &me.selection,
-            line_sigma: me.line_sigma,
-            some_k: me.some_k,
-            cma: me.cma(),
-            bandit_sigmas: &me.bandit_sigmas,
-            sigma_bounds: me.sigma_bounds,
-            seed: 0,
-        };
+        let cells = archive.grid().cells();
+        let setup = me.emitter_setup(spec.mutation, spec.sigma, &layout, cells);
         Ok(Loop {
             rng: Pcg64::seed_from_u64(spec.seed),
             emitters: Scheduler::new(&me.emitter, me.emitters, setup, spec.seed)?,
@@ -227,7 +215,7 @@ impl Loop {
         let bad = |why: String| RunError::Checkpoint(format!("{}: {why}", spec.name()));
         checkpoint::fill(&mut self.archive, &c.elites).map_err(bad)?;
         self.emitters.restore(c.turn, &c.emitters)?;
-        evaluator.restore(&(&c.sim).into(), c.unstable_total)?;
+        evaluator.restore(&c.sim, c.unstable_total)?;
         self.rng = c.rng.clone();
         self.evaluations = c.evaluations;
         self.tilted_in_a_row = c.tilted_in_a_row;
@@ -307,7 +295,7 @@ impl Loop {
             elites: checkpoint::elites(&self.archive),
             turn,
             emitters,
-            sim: sim.into(),
+            sim,
         }
     }
 

@@ -522,8 +522,9 @@ enum Health {
     Poisoned(String),
 }
 
-/// A simulation's state as [`Simulation::state`] takes it.
-#[derive(Debug, Clone, PartialEq, Default)]
+/// A simulation's state as [`Simulation::state`] takes it (serialisable, for a run's
+/// checkpoint).
+#[derive(Debug, Clone, PartialEq, Default, serde::Serialize, serde::Deserialize)]
 pub struct SimState {
     pub time: f64,
     /// [`Simulation::steps`].
