@@ -335,9 +335,8 @@ impl MapElitesSettings {
                 "map_elites.cma_lambda must be between 2 and {MAX_LAMBDA} (CMA-ES ranks at least two candidates), not {l}"
             ));
         }
-        let in_range = |s: f64| (SIGMA_RANGE.0..=SIGMA_RANGE.1).contains(&s);
         let range = format!("[{}, {}]", SIGMA_RANGE.0, SIGMA_RANGE.1);
-        if let Some(s) = self.cma_sigma0.filter(|&s| !in_range(s)) {
+        if let Some(s) = self.cma_sigma0.filter(|&s| !sigma_in_range(s)) {
             return bad(format!("map_elites.cma_sigma0 must be in {range}, not {s}"));
         }
         let arms = &self.bandit_sigmas;
@@ -347,13 +346,13 @@ impl MapElitesSettings {
                 arms.len()
             ));
         }
-        if let Some(s) = arms.iter().find(|&&s| !in_range(s)) {
+        if let Some(s) = arms.iter().find(|&&s| !sigma_in_range(s)) {
             return bad(format!(
                 "map_elites.bandit_sigmas: every σ must be in {range}, not {s}"
             ));
         }
         let [lo, hi] = self.sigma_bounds;
-        if !(in_range(lo) && in_range(hi) && lo <= hi) {
+        if !(sigma_in_range(lo) && sigma_in_range(hi) && lo <= hi) {
             return bad(format!(
                 "map_elites.sigma_bounds must be [lo, hi] with lo ≤ hi, both in {range}, not [{lo}, {hi}]"
             ));
@@ -829,8 +828,13 @@ pub(crate) fn check_robot(reference: &str) -> Result<crate::morphology::Robot, C
     Ok(crate::morphology::load(reference)?)
 }
 
+/// σ within [`SIGMA_RANGE`] (which a NaN is not).
+fn sigma_in_range(sigma: f64) -> bool {
+    (SIGMA_RANGE.0..=SIGMA_RANGE.1).contains(&sigma)
+}
+
 pub(crate) fn check_sigma(sigma: f64) -> Result<(), ConfigError> {
-    if (SIGMA_RANGE.0..=SIGMA_RANGE.1).contains(&sigma) {
+    if sigma_in_range(sigma) {
         Ok(())
     } else {
         Err(ConfigError::BadSigma(sigma))

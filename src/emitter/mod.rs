@@ -107,43 +107,42 @@ impl Outcome {
 }
 
 /// The candidates of one ask: genomes with the cell of the parent credited with each
-/// (None when the candidate has none in the map, as CMA-ME's). The genomes' buffers are
-/// reused from batch to batch.
+/// (None when the candidate has none in the map, as CMA-ME's). The batch holds one
+/// candidate per entry of `parents`; the genomes' buffers (at least as many) are reused
+/// from batch to batch.
 #[derive(Debug, Default)]
 pub struct Batch {
     genomes: Vec<Vec<f64>>,
     parents: Vec<Option<usize>>,
-    len: usize,
 }
 
 impl Batch {
     pub fn clear(&mut self) {
-        self.len = 0;
         self.parents.clear();
     }
 
     /// A new candidate's genome buffer (emptied, its capacity kept), credited to `parent`.
     pub fn push(&mut self, parent: Option<usize>) -> &mut Vec<f64> {
-        if self.len == self.genomes.len() {
+        let k = self.parents.len();
+        if k == self.genomes.len() {
             self.genomes.push(Vec::new());
         }
         self.parents.push(parent);
-        self.len += 1;
-        let genome = &mut self.genomes[self.len - 1];
+        let genome = &mut self.genomes[k];
         genome.clear();
         genome
     }
 
     pub fn len(&self) -> usize {
-        self.len
+        self.parents.len()
     }
 
     pub fn is_empty(&self) -> bool {
-        self.len == 0
+        self.parents.is_empty()
     }
 
     pub fn genome(&self, i: usize) -> &[f64] {
-        &self.genomes[..self.len][i]
+        &self.genomes[..self.len()][i]
     }
 
     pub fn parent(&self, i: usize) -> Option<usize> {
@@ -197,6 +196,17 @@ pub(crate) fn read_saved<T: serde::de::DeserializeOwned>(
         emitter,
         why: e.to_string(),
     })
+}
+
+/// Shows `selection` what became of each candidate of `batch`, credited to its parent.
+pub(crate) fn observe_batch(
+    selection: &mut dyn crate::selection::ParentSelection,
+    batch: &Batch,
+    outcomes: &[Outcome],
+) {
+    for (k, o) in outcomes.iter().enumerate() {
+        selection.observe(batch.parent(k), o.insertion);
+    }
 }
 
 /// A parent selection's saved scores put back, or why not.

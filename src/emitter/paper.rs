@@ -66,9 +66,7 @@ impl Emitter for Paper {
         outcomes: &[Outcome],
         _rng: &mut Pcg64,
     ) -> Result<(), EmitterError> {
-        for (k, o) in outcomes.iter().enumerate() {
-            self.selection.observe(batch.parent(k), o.insertion);
-        }
+        super::observe_batch(self.selection.as_mut(), batch, outcomes);
         self.children += outcomes.len() as u64;
         Ok(())
     }

@@ -85,12 +85,12 @@ impl Emitter for SelfAdaptive {
         outcomes: &[Outcome],
         _rng: &mut Pcg64,
     ) -> Result<(), EmitterError> {
-        for (k, o) in outcomes.iter().enumerate() {
+        for o in outcomes {
             if let (true, Some(cell)) = (o.insertion.inserted, o.insertion.cell) {
                 self.sigmas[cell] = self.child_sigma;
             }
-            self.selection.observe(batch.parent(k), o.insertion);
         }
+        super::observe_batch(self.selection.as_mut(), batch, outcomes);
         Ok(())
     }
 

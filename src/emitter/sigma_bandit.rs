@@ -85,11 +85,9 @@ impl Emitter for SigmaBandit {
         outcomes: &[Outcome],
         _rng: &mut Pcg64,
     ) -> Result<(), EmitterError> {
-        for (k, o) in outcomes.iter().enumerate() {
-            self.pulls[self.arm] += 1;
-            self.rewards[self.arm] += if o.added() { 1.0 } else { 0.0 };
-            self.selection.observe(batch.parent(k), o.insertion);
-        }
+        self.pulls[self.arm] += outcomes.len() as u64;
+        self.rewards[self.arm] += outcomes.iter().filter(|o| o.added()).count() as f64;
+        super::observe_batch(self.selection.as_mut(), batch, outcomes);
         Ok(())
     }
 

@@ -19,6 +19,7 @@ use serde::{Deserialize, Serialize};
 use crate::archive::Archive;
 use crate::config::RunSettings;
 use crate::identity::RunSpec;
+use crate::logs::LogError;
 use gaitmap_mujoco::SimState;
 
 /// Evaluations between two checkpoints.
@@ -102,16 +103,24 @@ pub fn read(dir: &Path, key: &str) -> Option<Checkpoint> {
 }
 
 /// Writes `c` into `dir` through a temporary name.
-pub fn write(dir: &Path, c: &Checkpoint) -> std::io::Result<()> {
-    let text = serde_json::to_string(c).map_err(std::io::Error::other)?;
-    crate::fsutil::write_atomically(&dir.join(FILE), text.as_bytes())
+pub fn write(dir: &Path, c: &Checkpoint) -> Result<(), LogError> {
+    let path = dir.join(FILE);
+    let failed = |source| LogError::Write {
+        path: path.clone(),
+        source,
+    };
+    let text = serde_json::to_string(c).map_err(|e| failed(std::io::Error::other(e)))?;
+    crate::fsutil::write_atomically(&path, text.as_bytes()).map_err(failed)
 }
 
 /// Removes a checkpoint's files from `dir` (those there).
-pub fn remove(dir: &Path) -> std::io::Result<()> {
+pub fn remove(dir: &Path) -> Result<(), LogError> {
     for name in [FILE, PROGRESS] {
-        match std::fs::remove_file(dir.join(name)) {
-            Err(e) if e.kind() != std::io::ErrorKind::NotFound => return Err(e),
+        let path = dir.join(name);
+        match std::fs::remove_file(&path) {
+            Err(source) if source.kind() != std::io::ErrorKind::NotFound => {
+                return Err(LogError::Write { path, source });
+            }
             _ => {}
         }
     }

@@ -377,14 +377,10 @@ fn attempt(
     on_step: &(dyn Fn(&Step) -> Result<(), RunError> + Sync),
 ) -> Result<RunOutcome, RunError> {
     let kept = checkpoint::progress(dir);
-    let failed = |source| LogError::Write {
-        path: dir.join(checkpoint::FILE),
-        source,
-    };
     let progress = std::cell::RefCell::new(match resume {
         Some(c) => logs::ProgressLog::resume(dir, &kept, c.progress_bytes)?,
         None => {
-            checkpoint::remove(dir).map_err(failed)?;
+            checkpoint::remove(dir)?;
             logs::ProgressLog::create(dir)?
         }
     });
@@ -402,7 +398,7 @@ fn attempt(
         |evaluations, make| {
             if evaluations >= last + checkpoint::EVERY {
                 let bytes = progress.borrow_mut().keep(&kept)?;
-                checkpoint::write(dir, &make(bytes)).map_err(failed)?;
+                checkpoint::write(dir, &make(bytes))?;
                 last = evaluations;
             }
             Ok(())
@@ -436,10 +432,6 @@ pub(crate) fn run_in_dir(
             settings.controller.phase_unit,
         )
     };
-    let removed = |source| LogError::Write {
-        path: dir.join(checkpoint::FILE),
-        source,
-    };
     // A checkpoint of this run resumes it; one that turns out not to fit is dropped and the
     // run starts again from nothing.
     let mut resume = checkpoint::read(dir, &checkpoint::run_key(spec, settings));
@@ -462,7 +454,7 @@ pub(crate) fn run_in_dir(
             made => break made?,
         }
     };
-    checkpoint::remove(dir).map_err(removed)?;
+    checkpoint::remove(dir)?;
     logs::write_archive(dir, &outcome.archive, &genome_layout(robot))?;
     if settings.map_elites.emitter != crate::emitter::EMITTERS[0].name {
         logs::write_emitters(dir, &outcome.emitters)?;
