@@ -101,6 +101,7 @@ fn main() {
             wall_s: 1.0,
             file_bytes: names.map(|n| std::fs::metadata(dir.join(n)).unwrap().len()),
             file_blake3: Some(names.map(|n| logs::file_blake3(&dir.join(n)).unwrap())),
+            emitters_blake3: None,
             marker_blake3: None,
         };
         done.write(&dir).unwrap();

@@ -714,6 +714,11 @@ pub struct Done {
     /// before hashes were recorded: those are checked by size only).
     #[serde(default)]
     pub file_blake3: Option<[String; 3]>,
+    /// BLAKE3 of `emitters.json`, hex, for a run that wrote one (absent for the paper's
+    /// emitter, and in markers of gaitmap before 2026-12-24, whose `emitters.json` was not
+    /// checked).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub emitters_blake3: Option<String>,
     /// BLAKE3 of this marker's canonical bytes without this field ([`Done::seal`]), hex:
     /// a changed value of the marker itself (a digit of `precision`) is caught too.
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -779,6 +784,15 @@ impl Done {
             path: dir.to_path_buf(),
             source: std::io::Error::other("a log file is missing"),
         })?;
+        let emitters = dir.join(EMITTERS_FILE);
+        let emitters_blake3 = if emitters.exists() {
+            Some(file_blake3(&emitters).map_err(|source| LogError::Read {
+                path: emitters,
+                source,
+            })?)
+        } else {
+            None
+        };
         let file_blake3 = logged_hashes(dir).map_err(|source| LogError::Read {
             path: dir.to_path_buf(),
             source,
@@ -800,6 +814,7 @@ impl Done {
             wall_s,
             file_bytes,
             file_blake3: Some(file_blake3),
+            emitters_blake3,
             marker_blake3: None,
         })
     }
@@ -891,6 +906,17 @@ impl Done {
                     Ok(_) => return damaged(format!("{name} differs from its hash in done.json")),
                     Err(e) => return damaged(format!("{name} cannot be read ({e})")),
                 }
+            }
+        }
+        if let Some(recorded) = &done.emitters_blake3 {
+            match file_blake3(&dir.join(EMITTERS_FILE)) {
+                Ok(h) if h == *recorded => {}
+                Ok(_) => {
+                    return damaged(format!(
+                        "{EMITTERS_FILE} differs from its hash in done.json"
+                    ));
+                }
+                Err(e) => return damaged(format!("{EMITTERS_FILE} cannot be read ({e})")),
             }
         }
         if let Err(why) = done.measures_match_archive(dir) {
@@ -1181,6 +1207,7 @@ mod tests {
             wall_s: 501.25,
             file_bytes: [10, 20, 30],
             file_blake3: None,
+            emitters_blake3: None,
             marker_blake3: None,
         }
     }

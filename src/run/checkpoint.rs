@@ -58,6 +58,10 @@ pub struct Checkpoint {
     pub turn: usize,
     pub emitters: Vec<String>,
     pub sim: SimState,
+    /// Wall-clock seconds the run had taken up to here, over every process that worked on
+    /// it (0 in checkpoints written before it was recorded).
+    #[serde(default)]
+    pub wall_s: f64,
 }
 
 /// The hash that ties a checkpoint to one run: its identity and settings as JSON.

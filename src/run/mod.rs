@@ -296,6 +296,7 @@ impl Loop {
             turn,
             emitters,
             sim,
+            wall_s: 0.0,
         }
     }
 
@@ -385,6 +386,7 @@ fn attempt(
         }
     });
     let mut last = resume.map_or(0, |c| c.evaluations);
+    let (clock, wall_before) = (Instant::now(), resume.map_or(0.0, |c| c.wall_s));
     let outcome = map_elites_from(
         spec,
         settings,
@@ -398,7 +400,11 @@ fn attempt(
         |evaluations, make| {
             if evaluations >= last + checkpoint::EVERY {
                 let bytes = progress.borrow_mut().keep(&kept)?;
-                checkpoint::write(dir, &make(bytes))?;
+                let state = Checkpoint {
+                    wall_s: wall_before + clock.elapsed().as_secs_f64(),
+                    ..make(bytes)
+                };
+                checkpoint::write(dir, &state)?;
                 last = evaluations;
             }
             Ok(())
@@ -459,7 +465,8 @@ pub(crate) fn run_in_dir(
     if settings.map_elites.emitter != crate::emitter::EMITTERS[0].name {
         logs::write_emitters(dir, &outcome.emitters)?;
     }
-    let wall_s = clock.elapsed().as_secs_f64();
+    // A resumed run's time is the checkpoint's (its earlier processes' up to it) and this one's.
+    let wall_s = resume.as_ref().map_or(0.0, |c| c.wall_s) + clock.elapsed().as_secs_f64();
     logs::write_meta(
         dir,
         spec,

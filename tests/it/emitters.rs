@@ -39,6 +39,25 @@ fn checkpointed(run: &Path) -> Option<u64> {
     c["evaluations"].as_u64()
 }
 
+/// Adds `seconds` to the wall time recorded in `run`'s checkpoint (edited as text: the
+/// checkpoint's other numbers, the 128-bit generator among them, stay as written).
+/// Returns the time it recorded.
+fn add_to_checkpoint_wall_time(run: &Path, seconds: f64) -> f64 {
+    let path = run.join("checkpoint.json");
+    let text = std::fs::read_to_string(&path).unwrap();
+    let key = "\"wall_s\":";
+    let start = text
+        .find(key)
+        .expect("the checkpoint records its wall time")
+        + key.len();
+    let end = start + text[start..].find([',', '}', '\n']).unwrap();
+    let recorded: f64 = text[start..end].trim().parse().unwrap();
+    assert!(recorded > 0.0, "the checkpoint's wall time is {recorded}");
+    let edited = format!("{}{}{}", &text[..start], recorded + seconds, &text[end..]);
+    std::fs::write(&path, edited).unwrap();
+    recorded
+}
+
 fn killed_and_resumed_equals_uninterrupted(extra: &str, files: &[&str]) {
     let tmp = tempfile::tempdir().unwrap();
     let config = one_run(tmp.path(), 1300, extra);
@@ -84,14 +103,25 @@ fn killed_and_resumed_equals_uninterrupted(extra: &str, files: &[&str]) {
     );
     assert!(!run.join("done.json").exists());
     let kept = std::fs::metadata(run.join("checkpoint-progress.csv")).unwrap();
+    // The time before the checkpoint counts in the run's wall time: make it 1000 s more.
+    let before = add_to_checkpoint_wall_time(&run, 1000.0);
 
+    let resumed = Instant::now();
     let out = quiet_sweep(&config, &cut);
+    let resumed = resumed.elapsed().as_secs_f64();
     assert!(
         out.status.success(),
         "{}",
         String::from_utf8_lossy(&out.stderr)
     );
     assert_eq!(run_folder(&cut), run);
+    let done: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(run.join("done.json")).unwrap()).unwrap();
+    let wall = done["wall_s"].as_f64().unwrap();
+    assert!(
+        wall >= before + 1000.0 && wall <= before + 1000.0 + resumed,
+        "wall_s {wall}: the checkpoint's {before} + 1000 s and at most the resume's {resumed} s"
+    );
     // The log the checkpoint kept became progress.csv: the run went on from it.
     assert_eq!(
         std::fs::metadata(run.join("progress.csv")).unwrap().ino(),
@@ -230,6 +260,46 @@ fn emitters_are_a_sweep_factor_and_leave_their_state_beside_their_runs() {
             .unwrap()
             .contains("map_elites.emitter")
     );
+
+    // done.json seals emitters.json: one changed in a byte and one removed make their
+    // runs damaged; the other two stay finished.
+    let state = |e: &str| {
+        runs.join(format!(
+            "robot2-r5-all-hard-s0.2-map_elites.emitter={e}-00/emitters.json"
+        ))
+    };
+    let mut bytes = std::fs::read(state("cma-me")).unwrap();
+    let digit = bytes.iter().position(u8::is_ascii_digit).unwrap();
+    bytes[digit] = if bytes[digit] == b'9' {
+        b'8'
+    } else {
+        bytes[digit] + 1
+    };
+    std::fs::write(state("cma-me"), bytes).unwrap();
+    std::fs::remove_file(state("sigma-bandit")).unwrap();
+    let o = gaitmap(&["inspect", out_dir.to_str().unwrap(), "--json"]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let json: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let states: std::collections::BTreeMap<String, String> = json["runs"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|r| {
+            (
+                r["name"].as_str().unwrap().to_owned(),
+                r["state"].as_str().unwrap().to_owned(),
+            )
+        })
+        .collect();
+    for (emitter, want) in [
+        ("paper", "finished"),
+        ("cma-me", "damaged"),
+        ("sigma-bandit", "damaged"),
+        ("self-adaptive", "finished"),
+    ] {
+        let name = format!("robot2-r5-all-hard-s0.2-map_elites.emitter={emitter}-00");
+        assert_eq!(states[&name], want, "{emitter}: {states:?}");
+    }
 }
 
 #[test]
