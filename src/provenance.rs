@@ -4,27 +4,11 @@
 
 use std::time::SystemTime;
 
-/// The git commit gaitmap was built from: `GAITMAP_GIT_COMMIT` at build time if set, else
-/// `git rev-parse HEAD` in the current folder, else "unknown".
+/// The git commit gaitmap was built from, set by `build.rs`: with `-dirty` when its
+/// sources differed from that commit, "unknown" when it was not built in a git work tree.
+/// It is never the commit of the folder a run happens to be started in.
 pub fn git_commit() -> String {
-    static COMMIT: std::sync::OnceLock<String> = std::sync::OnceLock::new();
-    COMMIT
-        .get_or_init(|| {
-            if let Some(c) = option_env!("GAITMAP_GIT_COMMIT") {
-                return c.to_string();
-            }
-            std::process::Command::new("git")
-                .args(["rev-parse", "HEAD"])
-                .stderr(std::process::Stdio::null())
-                .output()
-                .ok()
-                .filter(|o| o.status.success())
-                .and_then(|o| String::from_utf8(o.stdout).ok())
-                .map(|s| s.trim().to_string())
-                .filter(|s| !s.is_empty())
-                .unwrap_or_else(|| "unknown".into())
-        })
-        .clone()
+    env!("GAITMAP_GIT_COMMIT").to_string()
 }
 
 /// The cores this process may use (1 when the system cannot tell).

@@ -203,3 +203,65 @@ fn memory_does_not_grow_with_evaluations() {
         "peak RSS grew from {short} KiB (20 evaluations) to {long} KiB (200)"
     );
 }
+
+/// `git ARGS` in `dir`, its output trimmed, if git is there and succeeds.
+fn git(dir: &Path, args: &[&str]) -> Option<String> {
+    let o = std::process::Command::new("git")
+        .arg("-C")
+        .arg(dir)
+        .args(args)
+        .output()
+        .ok()?;
+    o.status
+        .success()
+        .then(|| String::from_utf8_lossy(&o.stdout).trim().to_string())
+}
+
+/// A run's meta.json names the commit gaitmap was built from, wherever it is started: not
+/// the commit of another repository it runs in, and "unknown" only for a build outside git.
+#[test]
+fn meta_names_the_commit_gaitmap_was_built_from_not_the_folders() {
+    let tmp = tempfile::tempdir().unwrap();
+    let elsewhere = tmp.path().join("another-repository");
+    std::fs::create_dir(&elsewhere).unwrap();
+    let other = git(&elsewhere, &["init", "-q"]).and_then(|_| {
+        let id = ["-c", "user.name=t", "-c", "user.email=t@t"];
+        let commit = [&id[..], &["commit", "-q", "--allow-empty", "-m", "x"]].concat();
+        git(&elsewhere, &commit)?;
+        git(&elsewhere, &["rev-parse", "HEAD"])
+    });
+    let out = tmp.path().join("run");
+    let o = std::process::Command::new(env!("CARGO_BIN_EXE_gaitmap"))
+        .current_dir(&elsewhere)
+        .args([
+            "run",
+            "--robot",
+            "robot2",
+            "--evaluations",
+            "5",
+            "--allow-short-budget",
+        ])
+        .arg("--out")
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let meta: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("meta.json")).unwrap()).unwrap();
+    let recorded = meta["git_commit"].as_str().unwrap();
+    let built = git(
+        Path::new(env!("CARGO_MANIFEST_DIR")),
+        &["rev-parse", "HEAD"],
+    );
+    match built {
+        // -dirty when the sources were edited since the commit.
+        Some(head) => assert!(
+            recorded == head || recorded == format!("{head}-dirty"),
+            "meta.json names {recorded}, gaitmap was built from {head}"
+        ),
+        None => assert_eq!(recorded, "unknown"),
+    }
+    if let Some(other) = other {
+        assert!(!recorded.starts_with(&other), "the folder's commit {other}");
+    }
+}
