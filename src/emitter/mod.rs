@@ -261,6 +261,7 @@ pub const EMITTERS: &[Registration] = &[
     Registration::new("cma-me", "CMA-ME's improvement emitter: CMA-ES ranked by new cells, then improvements", cma_me::build),
     Registration::new("sigma-bandit", "UCB1 over a list of σ, rewarded by new cells and improvements", sigma_bandit::build),
     Registration::new("self-adaptive", "each elite carries its σ, mutated log-normally before its genes", self_adaptive::build),
+    Registration::new("sigma-mixture", "the σ bandit's control: each child's σ drawn uniformly from the same list", sigma_bandit::build_mixture),
 ];
 
 /// The registered names, for error messages.
@@ -486,7 +487,7 @@ pub(crate) mod tests {
         let e = build("novelty", &setup(&layout)).err().unwrap().to_string();
         assert_eq!(
             e,
-            "unknown emitter \"novelty\" (known: paper, cma-me, sigma-bandit, self-adaptive)"
+            "unknown emitter \"novelty\" (known: paper, cma-me, sigma-bandit, self-adaptive, sigma-mixture)"
         );
         for r in EMITTERS {
             assert!(build(r.name, &setup(&layout)).is_ok(), "{}", r.name);

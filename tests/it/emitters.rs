@@ -212,7 +212,8 @@ fn a_checkpoint_of_other_settings_is_ignored() {
 }
 
 /// The emitters as a sweep factor: one run each, `emitters.json` beside every run but the
-/// paper's, the bandit's pulls one per candidate after the initial population.
+/// paper's, the σ bandit's and the σ mixture's pulls one per candidate after the initial
+/// population.
 #[test]
 fn emitters_are_a_sweep_factor_and_leave_their_state_beside_their_runs() {
     let tmp = tempfile::tempdir().unwrap();
@@ -222,7 +223,7 @@ fn emitters_are_a_sweep_factor_and_leave_their_state_beside_their_runs() {
         "[map_elites]\nevaluations = 160\ninitial_population = 40\n\n[sweep]\n\
          robots = [\"robot2\"]\nsigmas = [0.2]\nresolutions = [5]\nmutations = [\"all-hard\"]\n\
          runs = 1\nresamples = 99\n\n[sweep.factors]\n\
-         \"map_elites.emitter\" = [\"paper\", \"cma-me\", \"sigma-bandit\", \"self-adaptive\"]\n",
+         \"map_elites.emitter\" = [\"paper\", \"cma-me\", \"sigma-bandit\", \"self-adaptive\", \"sigma-mixture\"]\n",
     )
     .unwrap();
     let out_dir = tmp.path().join("out");
@@ -233,14 +234,20 @@ fn emitters_are_a_sweep_factor_and_leave_their_state_beside_their_runs() {
         String::from_utf8_lossy(&out.stderr)
     );
     let runs = out_dir.join("runs");
-    for emitter in ["paper", "cma-me", "sigma-bandit", "self-adaptive"] {
+    for emitter in [
+        "paper",
+        "cma-me",
+        "sigma-bandit",
+        "self-adaptive",
+        "sigma-mixture",
+    ] {
         let run = runs.join(format!(
             "robot2-r5-all-hard-s0.2-map_elites.emitter={emitter}-00"
         ));
         assert!(run.join("done.json").exists(), "{emitter}");
         let state = run.join("emitters.json");
         assert_eq!(state.exists(), emitter != "paper", "{emitter}");
-        if emitter == "sigma-bandit" {
+        if emitter.starts_with("sigma-") {
             let s: serde_json::Value =
                 serde_json::from_str(&std::fs::read_to_string(state).unwrap()).unwrap();
             let pulls: u64 = s[0]["pulls"]
@@ -249,7 +256,8 @@ fn emitters_are_a_sweep_factor_and_leave_their_state_beside_their_runs() {
                 .iter()
                 .map(|p| p.as_u64().unwrap())
                 .sum();
-            assert_eq!(pulls, 120);
+            assert_eq!(pulls, 120, "{emitter}");
+            assert_eq!(s[0]["emitter"], emitter);
         }
     }
     let summary = std::fs::read_to_string(out_dir.join("summary.csv")).unwrap();
@@ -296,6 +304,7 @@ fn emitters_are_a_sweep_factor_and_leave_their_state_beside_their_runs() {
         ("cma-me", "damaged"),
         ("sigma-bandit", "damaged"),
         ("self-adaptive", "finished"),
+        ("sigma-mixture", "finished"),
     ] {
         let name = format!("robot2-r5-all-hard-s0.2-map_elites.emitter={emitter}-00");
         assert_eq!(states[&name], want, "{emitter}: {states:?}");
