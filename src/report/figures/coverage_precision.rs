@@ -83,12 +83,56 @@ impl CpAxes {
 
 const WIDTH: u32 = 1200;
 const PANEL_HEIGHT: u32 = 520;
+/// The header's height with a legend of one row.
 const HEADER: u32 = 96;
+/// The legend's first row, and the distance between two rows (px).
+const LEGEND_Y: i32 = 56;
+const LEGEND_ROW: i32 = 26;
 
 impl CoveragePrecision {
     fn columns(&self) -> usize {
         self.panels.len().clamp(1, 2)
     }
+
+    /// Where each legend entry starts, the values' and then the marks': left to right,
+    /// and on a new row where an entry would cross the figure's right edge (many values
+    /// would otherwise run off it).
+    fn legend_positions(&self) -> Vec<(i32, i32)> {
+        let values = self
+            .values
+            .iter()
+            .map(|v| 34 + (v.chars().count() as i32 * 10).max(24) + 26);
+        let marks = self
+            .marks
+            .iter()
+            .map(|e| 10 + mark_label(*e).chars().count() as i32 * 8 + 22);
+        let (mut x, mut y) = (20, LEGEND_Y);
+        let mut at = Vec::new();
+        for (k, width) in values.chain(marks).enumerate() {
+            let is_mark = k >= self.values.len();
+            if k == self.values.len() {
+                x += 20;
+            }
+            if x + width > WIDTH as i32 - 10 && k > 0 {
+                // A mark is drawn around its x: it starts a row a little further in.
+                (x, y) = (if is_mark { 26 } else { 20 }, y + LEGEND_ROW);
+            }
+            at.push((x, y));
+            x += width;
+        }
+        at
+    }
+
+    /// The header's height: one row of legend more than the first, for each row it takes.
+    fn header_height(&self) -> u32 {
+        let last = self.legend_positions().last().map_or(LEGEND_Y, |p| p.1);
+        HEADER + (last - LEGEND_Y) as u32
+    }
+}
+
+/// A mark's legend label.
+fn mark_label(evaluation: u64) -> String {
+    format!("evaluation {evaluation}")
 }
 
 /// Draws the mark shape `k` (circle, triangle, square) at the pixel `(x, y)` of `area`.
@@ -122,20 +166,20 @@ fn mark<DB: DrawingBackend>(
 impl Plot for CoveragePrecision {
     fn size(&self) -> (u32, u32) {
         let rows = self.panels.len().div_ceil(self.columns()).max(1) as u32;
-        (WIDTH, HEADER + rows * PANEL_HEIGHT)
+        (WIDTH, self.header_height() + rows * PANEL_HEIGHT)
     }
 
     fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> PlotResult {
-        let (header, body) = root.split_vertically(HEADER);
+        let (header, body) = root.split_vertically(self.header_height());
         header.draw(&Text::new(
             format!("{} by {}", self.axes.title(), self.parameter),
             (20, 12),
             text(TITLE),
         ))?;
         // Legend: one swatch per value, then the marks, then the shading.
-        let mut x = 20;
-        let y = 56;
+        let at = self.legend_positions();
         for (i, v) in self.values.iter().enumerate() {
+            let (x, y) = at[i];
             let colour = plot::value_colour(i);
             header.draw(&PathElement::new(
                 vec![(x, y), (x + 28, y)],
@@ -150,19 +194,17 @@ impl Plot for CoveragePrecision {
                 (x + 34, y),
                 anchored(text(LABEL), HPos::Left, VPos::Center),
             ))?;
-            x += 34 + (v.chars().count() as i32 * 10).max(24) + 26;
         }
-        x += 20;
         for (k, e) in self.marks.iter().enumerate() {
+            let (x, y) = at[self.values.len() + k];
             mark(&header, k, (x, y), RGBColor(255, 255, 255))?;
-            let label = format!("evaluation {e}");
             header.draw(&Text::new(
-                label.clone(),
+                mark_label(*e),
                 (x + 10, y),
                 anchored(text(TICK), HPos::Left, VPos::Center),
             ))?;
-            x += 10 + label.chars().count() as i32 * 8 + 22;
         }
+        let note_y = at.last().map_or(LEGEND_Y, |p| p.1) + LEGEND_ROW;
         let note = if self.axes.isocurves {
             "lines: mean of the runs; shaded: dominated by at least half of the runs at the \
              end; grey: reliability G = P·C"
@@ -171,7 +213,7 @@ impl Plot for CoveragePrecision {
         };
         header.draw(&Text::new(
             note,
-            (20, 82),
+            (20, note_y),
             anchored(text(SMALL).color(&GREY), HPos::Left, VPos::Center),
         ))?;
 
@@ -314,4 +356,55 @@ fn draw_dominated_area<DB: DrawingBackend>(chart: &mut Chart<'_, DB>, g: &CpGrou
         )))?;
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn figure(values: &[&str]) -> CoveragePrecision {
+        CoveragePrecision {
+            parameter: "operator".into(),
+            axes: CpAxes::paper(),
+            values: values.iter().map(|v| v.to_string()).collect(),
+            marks: [88, 313, 1250],
+            panels: Vec::new(),
+        }
+    }
+
+    /// Five short values and the three marks fit on one row, as they always did; six
+    /// longer ones (the emitters' study) take a second row, and the header grows by it,
+    /// with every entry inside the figure.
+    #[test]
+    fn a_legend_too_wide_for_one_row_takes_another() {
+        let five = figure(&["0.05", "0.1", "0.2", "0.4", "0.8"]);
+        let rows = |f: &CoveragePrecision| {
+            let mut ys: Vec<i32> = f.legend_positions().iter().map(|p| p.1).collect();
+            ys.dedup();
+            ys.len()
+        };
+        assert_eq!(rows(&five), 1);
+        assert_eq!(five.header_height(), HEADER);
+        let six = figure(&[
+            "cma-me",
+            "self-adaptive",
+            "sigma-bandit",
+            "sigma-mixture",
+            "σ 0.05",
+            "σ 0.4",
+        ]);
+        assert_eq!(rows(&six), 2);
+        assert_eq!(six.header_height(), HEADER + LEGEND_ROW as u32);
+        let at = six.legend_positions();
+        // The last mark (its label is 15 characters) still ends inside the figure.
+        let (x, _) = at[at.len() - 1];
+        assert!(x + 10 + 15 * 8 <= WIDTH as i32, "{at:?}");
+        let many: Vec<String> = (0..40).map(|i| format!("value {i:02}")).collect();
+        let refs: Vec<&str> = many.iter().map(String::as_str).collect();
+        let wide = figure(&refs);
+        assert!(rows(&wide) > 4);
+        for (x, _) in wide.legend_positions() {
+            assert!((20..WIDTH as i32 - 100).contains(&x), "{x}");
+        }
+    }
 }
