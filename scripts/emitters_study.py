@@ -1,15 +1,17 @@
 #!/usr/bin/env python3
-"""The emitters' study (docs/emitters.md) from its two sweeps: configs/emitters-study.toml
-(the paper's all-hard at σ 0.4, CMA-ME, the σ bandit and self-adaptive σ) and
-configs/emitters-study-s0.05.toml (all-hard at σ 0.05). Writes OUT/runs.csv (one row per
-run: robot, resolution, operator and the final coverage, precision and QD score) and
+"""The emitters' study (docs/emitters.md) from its sweeps: configs/emitters-study.toml
+(the paper's all-hard at σ 0.4, CMA-ME, the σ bandit and self-adaptive σ),
+configs/emitters-study-s0.05.toml (all-hard at σ 0.05) and, if given,
+configs/emitters-study-mixture.toml (the σ bandit's control, the σ mixture). Writes
+OUT/runs.csv (one row per run: robot, resolution, operator and the final coverage,
+precision and QD score) and
 OUT/traces.csv (every run's map after every 250 evaluations), runs the paper's analysis on
 them with `gaitmap analyze --table` (operator compared within robot × resolution, Pareto
 delta over coverage and precision, 99 % bootstrap intervals; the report draws the traces),
 and prints the medians and every delta against σ 0.4 as Markdown.
 
-    python3 scripts/emitters_study.py results/emitters results/emitters-s0.05 [--out DIR]
-        [--gaitmap target/release/gaitmap]
+    python3 scripts/emitters_study.py results/emitters results/emitters-s0.05
+        [results/emitters-mixture] [--out DIR] [--gaitmap target/release/gaitmap]
 
 DIR defaults to results/emitters-study.
 """
@@ -21,7 +23,7 @@ import subprocess
 import sys
 
 EVERY = 250
-ORDER = ["σ 0.4", "σ 0.05", "cma-me", "sigma-bandit", "self-adaptive"]
+ORDER = ["σ 0.4", "σ 0.05", "cma-me", "sigma-bandit", "self-adaptive", "sigma-mixture"]
 
 
 def runs_of(sweep):
@@ -61,10 +63,10 @@ def analyze(gaitmap, folder, factor):
     subprocess.run(command, check=True, stdout=subprocess.DEVNULL)
 
 
-def against(effects, op, measure):
-    """`op` against σ 0.4 on `measure` (sign turned so that > 0 means op is better)."""
+def against(effects, op, measure, base="σ 0.4"):
+    """`op` against `base` on `measure` (sign turned so that > 0 means op is better)."""
     e = next((e for e in effects if e["measure"] == measure and
-              {e["a"], e["b"]} == {op, "σ 0.4"}), None)
+              {e["a"], e["b"]} == {op, base}), None)
     if e is None:
         return ""
     sign = 1 if e["a"] == op else -1
@@ -148,6 +150,17 @@ def main():
     per = {g: read_effects(os.path.join(a.out, f"{g[0]}-r{g[1]}")) for g in groups}
     for op in ORDER[1:]:
         print(f"| {op} | " + " | ".join(against(per[g], op, "pareto") for g in groups) + " |")
+    if {"sigma-bandit", "sigma-mixture"} <= {r["operator"] for r in table}:
+        print("\nThe σ bandit against its control, the σ mixture (> 0: the bandit better)\n")
+        print("| | Pareto | Cliff coverage | Cliff precision |")
+        print("|---|---|---|---|")
+        cells = [against(effects, "sigma-bandit", m, "sigma-mixture")
+                 for m in ["pareto", "coverage", "precision"]]
+        print("| within robot × resolution | " + " | ".join(cells) + " |")
+        for g in groups:
+            cells = [against(per[g], "sigma-bandit", m, "sigma-mixture")
+                     for m in ["pareto", "coverage", "precision"]]
+            print(f"| {g[0]} {g[1]}×{g[1]} | " + " | ".join(cells) + " |")
     with open(os.path.join(a.out, "effects.md")) as f:
         text = f.read()
     print("\nOrders (effects.md):")

@@ -185,7 +185,7 @@ pub struct MapElitesSettings {
     /// CMA-ME's restarts: `"no-improvement"` or `"basic"`.
     #[serde(skip_serializing_if = "is_default")]
     pub cma_restart: RestartRule,
-    /// The σ bandit's arms.
+    /// The σ bandit's arms (and the σ mixture's).
     #[serde(skip_serializing_if = "is_default_bandit_sigmas")]
     pub bandit_sigmas: Vec<f64>,
     /// [lo, hi] of a self-adaptive σ.
