@@ -366,7 +366,7 @@ mod tests {
         CoveragePrecision {
             parameter: "operator".into(),
             axes: CpAxes::paper(),
-            values: values.iter().map(|v| v.to_string()).collect(),
+            values: values.iter().map(ToString::to_string).collect(),
             marks: [88, 313, 1250],
             panels: Vec::new(),
         }
