@@ -17,6 +17,7 @@ DIR defaults to results/emitters-study.
 """
 import argparse
 import csv
+import json
 import os
 import statistics
 import subprocess
@@ -26,25 +27,32 @@ EVERY = 250
 ORDER = ["σ 0.4", "σ 0.05", "cma-me", "sigma-bandit", "self-adaptive", "sigma-mixture"]
 
 
-def runs_of(sweep):
-    """(row of summary.csv, run folder) for every run of a sweep."""
-    with open(os.path.join(sweep, "summary.csv"), newline="") as f:
-        rows = list(csv.DictReader(f))
-    for r in rows:
-        name = f"{r['robot']}-r{r['resolution']}-{r['mutation']}-s{r['sigma']}"
-        emitter = r.get("map_elites.emitter")
-        if emitter:
-            name += f"-map_elites.emitter={emitter}"
-        name += f"-{int(r['run']):02d}"
-        folder = os.path.join(sweep, "runs", name)
-        if not os.path.isdir(folder):
-            sys.exit(f"emitters_study: {folder} is missing (summary.csv names it)")
-        yield r, folder
+def runs_of(sweep, gaitmap):
+    """(row, run folder) for every finished run of a sweep: its robot, resolution, σ and
+    sweep factors as `gaitmap inspect --json` gives them, and its final measures from its
+    done.json."""
+    out = subprocess.run([gaitmap, "inspect", sweep, "--json"], check=True,
+                         capture_output=True, text=True).stdout
+    for run in json.loads(out)["runs"]:
+        if run["state"] != "finished":
+            sys.exit(f"emitters_study: {run['name']} in {sweep} is {run['state']}, not finished")
+        folder = os.path.join(sweep, run["folder"])
+        with open(os.path.join(folder, "done.json")) as f:
+            done = json.load(f)
+        row = {"robot": run["robot"], "resolution": run["resolution"], "sigma": run["sigma"],
+               "factors": run["factors"]}
+        row.update({k: done[k] for k in ["coverage", "precision", "qd_score"]})
+        yield row, folder
 
 
 def operator(row):
-    emitter = row.get("map_elites.emitter") or "paper"
-    return f"σ {row['sigma']}" if emitter == "paper" else emitter
+    """The paper's emitter by its σ, another by its name and any other factor it was run
+    with (`cma-me cma_restart=basic emitters=5`)."""
+    factors = dict(row["factors"])
+    emitter = factors.pop("map_elites.emitter", "paper")
+    if emitter == "paper":
+        return f"σ {row['sigma']}"
+    return " ".join([emitter] + [f"{k.split('.')[-1]}={v}" for k, v in sorted(factors.items())])
 
 
 def write(folder, name, rows):
@@ -90,7 +98,7 @@ def main():
     os.makedirs(a.out, exist_ok=True)
     table, traces = [], []
     for sweep in a.sweeps:
-        for row, folder in runs_of(sweep):
+        for row, folder in runs_of(sweep, a.gaitmap):
             run = os.path.basename(folder)
             table.append({
                 "run": run,
@@ -120,11 +128,13 @@ def main():
         write(sub, "traces.csv", [t for t in traces if t["run"] in keep])
         analyze(a.gaitmap, sub, "operator")
 
+    order = [op for op in ORDER if any(r["operator"] == op for r in table)]
+    order += sorted({r["operator"] for r in table} - set(order))
     print("\nMedian final coverage / precision / QD score (runs)\n")
     groups = sorted({(r["robot"], int(r["resolution"])) for r in table})
     print("| operator | " + " | ".join(f"{g[0]} {g[1]}×{g[1]}" for g in groups) + " |")
     print("|---|" + "---|" * len(groups))
-    for op in ORDER:
+    for op in order:
         cells = []
         for robot, res in groups:
             rs = [r for r in table if r["operator"] == op and r["robot"] == robot
@@ -141,14 +151,14 @@ def main():
           "99 % intervals; * significant\n")
     print("| a | Pareto | Cliff coverage | Cliff precision |")
     print("|---|---|---|---|")
-    for op in ORDER[1:]:
+    for op in order[1:]:
         cells = [against(effects, op, m) for m in ["pareto", "coverage", "precision"]]
         print(f"| {op} | " + " | ".join(cells) + " |")
     print("\nPareto delta against σ 0.4 in each robot × resolution alone (6 against 6 runs)\n")
     print("| a | " + " | ".join(f"{g[0]} {g[1]}×{g[1]}" for g in groups) + " |")
     print("|---|" + "---|" * len(groups))
     per = {g: read_effects(os.path.join(a.out, f"{g[0]}-r{g[1]}")) for g in groups}
-    for op in ORDER[1:]:
+    for op in order[1:]:
         print(f"| {op} | " + " | ".join(against(per[g], op, "pareto") for g in groups) + " |")
     if {"sigma-bandit", "sigma-mixture"} <= {r["operator"] for r in table}:
         print("\nThe σ bandit against its control, the σ mixture (> 0: the bandit better)\n")
