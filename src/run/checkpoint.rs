@@ -64,6 +64,14 @@ pub struct Checkpoint {
     pub wall_s: f64,
 }
 
+/// What a run folder adds to the loop's state in a checkpoint: whose it is ([`run_key`]),
+/// how long its progress log is, and the wall time so far.
+pub struct Stamp<'a> {
+    pub run: &'a str,
+    pub progress_bytes: u64,
+    pub wall_s: f64,
+}
+
 /// The hash that ties a checkpoint to one run: its identity and settings as JSON.
 pub fn run_key(spec: &RunSpec, settings: &RunSettings) -> String {
     let text = serde_json::to_string(&(spec, settings)).expect("a run's identity serialises");

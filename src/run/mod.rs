@@ -109,9 +109,9 @@ pub fn map_elites(
     })
 }
 
-/// Makes a run's [`Checkpoint`] from the loop as it stands, given the bytes of the
-/// progress log that hold its rows.
-type MakeCheckpoint<'a> = dyn Fn(u64) -> Checkpoint + 'a;
+/// Makes a run's [`Checkpoint`] from the loop as it stands and the run folder's
+/// [`checkpoint::Stamp`].
+type MakeCheckpoint<'a> = dyn Fn(checkpoint::Stamp) -> Checkpoint + 'a;
 
 /// [`map_elites`], going on from `resume` (a checkpoint of this run: the map, the
 /// streams, the emitters and the simulation as they were) when given, and showing
@@ -156,9 +156,7 @@ pub(crate) fn map_elites_from(
         if l.stop_reason == StopReason::Tilted || l.evaluations == me.evaluations {
             break;
         }
-        on_batch(l.evaluations, &|bytes| {
-            l.checkpoint(spec, settings, evaluator, bytes)
-        })?;
+        on_batch(l.evaluations, &|stamp| l.checkpoint(evaluator, stamp))?;
     }
     Ok(l.outcome(evaluator))
 }
@@ -272,31 +270,25 @@ impl Loop {
         Ok(self.outcomes.len() == self.batch.len())
     }
 
-    /// The checkpoint of the loop as it stands, its log `progress_bytes` long.
-    fn checkpoint(
-        &self,
-        spec: &RunSpec,
-        settings: &RunSettings,
-        evaluator: &Evaluator,
-        progress_bytes: u64,
-    ) -> Checkpoint {
+    /// The checkpoint of the loop as it stands, with the run folder's `stamp`.
+    fn checkpoint(&self, evaluator: &Evaluator, stamp: checkpoint::Stamp) -> Checkpoint {
         let (turn, emitters) = self.emitters.save();
         let (sim, unstable_total) = evaluator.state();
         Checkpoint {
             schema_version: crate::schema::SCHEMA_VERSION,
-            run: checkpoint::run_key(spec, settings),
+            run: stamp.run.to_string(),
             evaluations: self.evaluations,
             tilted_in_a_row: self.tilted_in_a_row,
             unstable: self.unstable,
             steps_before: self.steps_before,
             unstable_total,
-            progress_bytes,
+            progress_bytes: stamp.progress_bytes,
             rng: self.rng.clone(),
             elites: checkpoint::elites(&self.archive),
             turn,
             emitters,
             sim,
-            wall_s: 0.0,
+            wall_s: stamp.wall_s,
         }
     }
 
@@ -378,6 +370,7 @@ fn attempt(
     on_step: &(dyn Fn(&Step) -> Result<(), RunError> + Sync),
 ) -> Result<RunOutcome, RunError> {
     let kept = checkpoint::progress(dir);
+    let key = checkpoint::run_key(spec, settings);
     let progress = std::cell::RefCell::new(match resume {
         Some(c) => logs::ProgressLog::resume(dir, &kept, c.progress_bytes)?,
         None => {
@@ -399,11 +392,11 @@ fn attempt(
         },
         |evaluations, make| {
             if evaluations >= last + checkpoint::EVERY {
-                let bytes = progress.borrow_mut().keep(&kept)?;
-                let state = Checkpoint {
+                let state = make(checkpoint::Stamp {
+                    run: &key,
+                    progress_bytes: progress.borrow_mut().keep(&kept)?,
                     wall_s: wall_before + clock.elapsed().as_secs_f64(),
-                    ..make(bytes)
-                };
+                });
                 checkpoint::write(dir, &state)?;
                 last = evaluations;
             }
