@@ -899,24 +899,17 @@ impl Done {
         if done.run != *spec || done.settings != *settings {
             return Completion::OtherSettings;
         }
-        if let Some(hashes) = &done.file_blake3 {
-            for (name, recorded) in LOGGED_FILES.iter().zip(hashes) {
-                match file_blake3(&dir.join(name)) {
-                    Ok(h) if h == *recorded => {}
-                    Ok(_) => return damaged(format!("{name} differs from its hash in done.json")),
-                    Err(e) => return damaged(format!("{name} cannot be read ({e})")),
-                }
-            }
-        }
-        if let Some(recorded) = &done.emitters_blake3 {
-            match file_blake3(&dir.join(EMITTERS_FILE)) {
+        // Every file with a recorded hash: the three logged ones, and emitters.json.
+        let hashed = done
+            .file_blake3
+            .iter()
+            .flat_map(|hashes| LOGGED_FILES.iter().zip(hashes))
+            .chain(done.emitters_blake3.iter().map(|h| (&EMITTERS_FILE, h)));
+        for (name, recorded) in hashed {
+            match file_blake3(&dir.join(name)) {
                 Ok(h) if h == *recorded => {}
-                Ok(_) => {
-                    return damaged(format!(
-                        "{EMITTERS_FILE} differs from its hash in done.json"
-                    ));
-                }
-                Err(e) => return damaged(format!("{EMITTERS_FILE} cannot be read ({e})")),
+                Ok(_) => return damaged(format!("{name} differs from its hash in done.json")),
+                Err(e) => return damaged(format!("{name} cannot be read ({e})")),
             }
         }
         if let Err(why) = done.measures_match_archive(dir) {
