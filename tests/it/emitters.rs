@@ -9,7 +9,7 @@ use std::path::{Path, PathBuf};
 use std::process::Stdio;
 use std::time::{Duration, Instant};
 
-use crate::common::{fails_with_one_line, gaitmap, quiet_sweep, quiet_sweep_command};
+use crate::common::{fails_with_one_line, gaitmap, inspect_json, quiet_sweep, quiet_sweep_command};
 
 /// One robot2 run of `evaluations` with the `[map_elites]` lines `extra`.
 fn one_run(dir: &Path, evaluations: u64, extra: &str) -> PathBuf {
@@ -285,9 +285,7 @@ fn emitters_are_a_sweep_factor_and_leave_their_state_beside_their_runs() {
     };
     std::fs::write(state("cma-me"), bytes).unwrap();
     std::fs::remove_file(state("sigma-bandit")).unwrap();
-    let o = gaitmap(&["inspect", out_dir.to_str().unwrap(), "--json"]);
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    let json: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let json = inspect_json(&out_dir);
     let states: std::collections::BTreeMap<String, String> = json["runs"]
         .as_array()
         .unwrap()

@@ -100,9 +100,7 @@ fn a_folder_written_before_schema_version_reads_merges_resumes_and_verifies() {
         .collect();
     assert!(olds.iter().all(|t| !t.contains("schema_version")));
     every_run_finished(&out);
-    let inspect = gaitmap(&["inspect", out.to_str().unwrap(), "--json"]);
-    assert!(inspect.status.success());
-    let listed: serde_json::Value = serde_json::from_slice(&inspect.stdout).unwrap();
+    let listed = crate::common::inspect_json(&out);
     assert_eq!(listed["counts"]["finished"], 2, "{listed}");
 
     let merge = gaitmap(&["merge", out.to_str().unwrap(), "--no-media"]);

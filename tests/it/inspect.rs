@@ -12,7 +12,7 @@ use gaitmap::sweep::plan;
 use serde_json::Value;
 
 use crate::common;
-use common::{fails_with_one_line, gaitmap, quiet_sweep, quiet_sweep_command};
+use common::{fails_with_one_line, gaitmap, inspect_json, quiet_sweep, quiet_sweep_command};
 
 /// 2 operators × 3 values of a setting factor × 1 run = 6 runs of 20 evaluations.
 const SIX_RUNS: &str = r#"
@@ -39,12 +39,6 @@ fn swept(tmp: &Path, text: &str) -> (PathBuf, PathBuf) {
     let o = quiet_sweep(&config, &out);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     (config, out)
-}
-
-fn inspect_json(out: &Path) -> Value {
-    let o = gaitmap(&["inspect", out.to_str().unwrap(), "--json"]);
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    serde_json::from_slice(&o.stdout).unwrap()
 }
 
 fn inspect_text(out: &Path) -> String {

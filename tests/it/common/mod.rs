@@ -10,6 +10,13 @@ pub fn gaitmap(args: &[&str]) -> Output {
         .expect("the binary runs")
 }
 
+/// `gaitmap inspect OUT --json`, which must succeed, as JSON.
+pub fn inspect_json(out: &std::path::Path) -> serde_json::Value {
+    let o = gaitmap(&["inspect", out.to_str().unwrap(), "--json"]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    serde_json::from_slice(&o.stdout).unwrap()
+}
+
 /// `gaitmap sweep --quiet --no-media --threads 2 --config CONFIG --out OUT`: the small
 /// sweeps of the tests, without pictures or videos.
 pub fn quiet_sweep(config: &std::path::Path, out: &std::path::Path) -> Output {
